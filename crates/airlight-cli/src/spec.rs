@@ -1,0 +1,224 @@
+//! The JSON/TOML objects of conventions.md (light, medium, phase, profile,
+//! colour, method), deserialised with unknown fields rejected and converted
+//! into validated core types *during* deserialisation, so that a value out of
+//! range is reported by the parser with its line, column and path.
+
+use airlight_core::{Expansion, Light, MediumRgb, Method, Phase, Profile};
+use serde::Deserialize;
+
+/// A colour field: a number or `[r, g, b]`.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Colour {
+    Grey(f64),
+    Rgb([f64; 3]),
+}
+
+impl Colour {
+    pub fn rgb(self) -> [f64; 3] {
+        match self {
+            Colour::Grey(v) => [v; 3],
+            Colour::Rgb(c) => c,
+        }
+    }
+    pub fn is_grey_number(&self) -> bool {
+        matches!(self, Colour::Grey(_))
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+enum PhaseSpec {
+    Isotropic,
+    Rayleigh,
+    Hg { g: f64 },
+    Schlick { k: f64 },
+    DoubleHg { g1: f64, g2: f64, weight: f64 },
+    CornetteShanks { g: f64 },
+}
+
+/// A validated phase function.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(try_from = "PhaseSpec")]
+pub struct PhaseField(pub Phase);
+
+impl TryFrom<PhaseSpec> for PhaseField {
+    type Error = String;
+    fn try_from(p: PhaseSpec) -> Result<Self, String> {
+        let r = match p {
+            PhaseSpec::Isotropic => Ok(Phase::Isotropic),
+            PhaseSpec::Rayleigh => Ok(Phase::Rayleigh),
+            PhaseSpec::Hg { g } => Phase::hg(g),
+            PhaseSpec::Schlick { k } => Phase::schlick(k),
+            PhaseSpec::DoubleHg { g1, g2, weight } => Phase::double_hg(g1, g2, weight),
+            PhaseSpec::CornetteShanks { g } => Phase::cornette_shanks(g),
+        };
+        r.map(PhaseField).map_err(|e| e.to_string())
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MediumSpec {
+    sigma_s: Colour,
+    sigma_t: Colour,
+    #[serde(default)]
+    phase: Option<PhaseField>,
+}
+
+/// A validated medium; remembers whether its coefficients were plain numbers.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(try_from = "MediumSpec")]
+pub struct MediumField {
+    pub medium: MediumRgb,
+    pub numbers: bool,
+}
+
+impl TryFrom<MediumSpec> for MediumField {
+    type Error = String;
+    fn try_from(m: MediumSpec) -> Result<Self, String> {
+        let phase = m.phase.map(|p| p.0).unwrap_or(Phase::Isotropic);
+        let medium = MediumRgb::new(m.sigma_s.rgb(), m.sigma_t.rgb(), phase).map_err(|e| e.to_string())?;
+        Ok(MediumField { medium, numbers: m.sigma_s.is_grey_number() && m.sigma_t.is_grey_number() })
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+enum ProfileSpec {
+    CosPower { exponent: f64 },
+    Cone { inner_angle: f64, outer_angle: f64 },
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+enum LightSpec {
+    Point { position: [f64; 3], intensity: Colour },
+    Spot { position: [f64; 3], direction: [f64; 3], intensity: Colour, profile: ProfileSpec },
+}
+
+/// A validated light with its colour.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(try_from = "LightSpec")]
+pub struct LightField {
+    pub light: Light,
+    pub intensity: [f64; 3],
+    pub number: bool,
+}
+
+fn check_intensity(c: Colour) -> Result<[f64; 3], String> {
+    let rgb = c.rgb();
+    for v in rgb {
+        if !v.is_finite() || v < 0.0 {
+            return Err(format!("light.intensity: must be finite and >= 0 (got {v})"));
+        }
+    }
+    Ok(rgb)
+}
+
+impl TryFrom<LightSpec> for LightField {
+    type Error = String;
+    fn try_from(l: LightSpec) -> Result<Self, String> {
+        match l {
+            LightSpec::Point { position, intensity } => Ok(LightField {
+                light: Light::point(position).map_err(|e| e.to_string())?,
+                intensity: check_intensity(intensity)?,
+                number: intensity.is_grey_number(),
+            }),
+            LightSpec::Spot { position, direction, intensity, profile } => {
+                let profile = match profile {
+                    ProfileSpec::CosPower { exponent } => Profile::cos_power(exponent),
+                    ProfileSpec::Cone { inner_angle, outer_angle } => Profile::cone(inner_angle, outer_angle),
+                }
+                .map_err(|e| e.to_string())?;
+                Ok(LightField {
+                    light: Light::spot(position, direction, profile).map_err(|e| e.to_string())?,
+                    intensity: check_intensity(intensity)?,
+                    number: intensity.is_grey_number(),
+                })
+            }
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum ExpansionSpec {
+    Fixed,
+    Midpoint,
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+enum MethodObject {
+    Auto { tolerance: Option<f64> },
+    Reference,
+    ClosedForm,
+    First { terms: Option<usize>, expansion: Option<ExpansionSpec> },
+    Dual { terms: Option<usize>, expansion: Option<ExpansionSpec> },
+    Adaptive { tolerance: Option<f64>, terms: Option<usize> },
+    GaussLegendre { nodes: Option<usize> },
+    RayMarch { steps: Option<usize> },
+    Equiangular { samples: Option<usize>, seed: Option<u64> },
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum MethodSpec {
+    Name(String),
+    Object(MethodObject),
+}
+
+/// A method by name or as an object with parameters. A tolerance left out
+/// is `None` here and filled in from the query's `tolerance` field.
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(try_from = "MethodSpec")]
+pub struct MethodField {
+    pub method: Method,
+    /// True when the object gave its own tolerance.
+    pub has_tolerance: bool,
+}
+
+impl TryFrom<MethodSpec> for MethodField {
+    type Error = String;
+    fn try_from(m: MethodSpec) -> Result<Self, String> {
+        let exp = |e: Option<ExpansionSpec>| match e {
+            Some(ExpansionSpec::Fixed) => Expansion::Fixed,
+            _ => Expansion::Midpoint,
+        };
+        let (method, has_tolerance) = match m {
+            MethodSpec::Name(n) => (
+                Method::by_name(&n).ok_or_else(|| {
+                    format!(
+                        "method: unknown method {n:?} (expected auto, reference, closed_form, first, dual, adaptive, gauss_legendre, ray_march or equiangular)"
+                    )
+                })?,
+                false,
+            ),
+            MethodSpec::Object(o) => {
+                let d = Method::DEFAULT_TOLERANCE;
+                match o {
+                    MethodObject::Auto { tolerance } => (Method::Auto { tolerance: tolerance.unwrap_or(d) }, tolerance.is_some()),
+                    MethodObject::Reference => (Method::Reference, false),
+                    MethodObject::ClosedForm => (Method::ClosedForm, false),
+                    MethodObject::First { terms, expansion } => {
+                        (Method::First { terms: terms.unwrap_or(8), expansion: exp(expansion) }, false)
+                    }
+                    MethodObject::Dual { terms, expansion } => {
+                        (Method::Dual { terms: terms.unwrap_or(8), expansion: exp(expansion) }, false)
+                    }
+                    MethodObject::Adaptive { tolerance, terms } => {
+                        (Method::Adaptive { tolerance: tolerance.unwrap_or(d), terms: terms.unwrap_or(0) }, tolerance.is_some())
+                    }
+                    MethodObject::GaussLegendre { nodes } => (Method::GaussLegendre { nodes: nodes.unwrap_or(16) }, false),
+                    MethodObject::RayMarch { steps } => (Method::RayMarch { steps: steps.unwrap_or(256) }, false),
+                    MethodObject::Equiangular { samples, seed } => {
+                        (Method::Equiangular { samples: samples.unwrap_or(256), seed: seed.unwrap_or(1) }, false)
+                    }
+                }
+            }
+        };
+        method.validate().map_err(|e| e.to_string())?;
+        Ok(MethodField { method, has_tolerance })
+    }
+}

@@ -1,0 +1,48 @@
+//! # airlight-core
+//!
+//! Single scattering of light in a homogeneous medium (the *air-light*),
+//! computed analytically after Pegoraro, Schott and Parker, "An Analytical
+//! Approach to Single Scattering for Anisotropic Media and Light
+//! Distributions", and beyond it.
+//!
+//! The air-light of a ray segment lit by a point or spot light is
+//!
+//! ```text
+//! L_m = sigma_s Int_{t_min}^{t_max} e^{-sigma_t (t - t_min)} I(cos_l(t)) e^{-sigma_t r(t)} / r(t)^2 phase(mu(t)) dt
+//! ```
+//!
+//! (the contract: `shared/spec/conventions.md`, copied into the repository's
+//! `docs/conventions.md`). The API in a few lines:
+//!
+//! ```
+//! use airlight_core::{airlight, Light, Medium, Method, Phase, Profile, Ray};
+//! let ray = Ray::new([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.0, 20.0).unwrap();
+//! let medium = Medium::new(0.1, 0.2, Phase::hg(0.9).unwrap()).unwrap();
+//! let light = Light::spot([1.0, 0.0, 5.0], [0.0, 0.0, -1.0], Profile::cone(20.0, 30.0).unwrap()).unwrap();
+//! let l = airlight(&ray, &medium, &light, &Method::Auto { tolerance: 1e-6 }).unwrap();
+//! let r = airlight(&ray, &medium, &light, &Method::Reference).unwrap();
+//! assert!((l.value - r.value).abs() <= 1e-6 * r.value);
+//! ```
+//!
+//! The crate is `#![no_std]` without the default `std` feature (enable
+//! `libm` instead) and allocates nothing on the evaluation path.
+
+#![cfg_attr(not(feature = "std"), no_std)]
+
+pub mod error;
+pub mod eval;
+pub mod frame;
+pub mod light;
+pub mod math;
+pub mod medium;
+pub mod moments;
+pub mod phase;
+pub mod quad;
+pub mod series;
+pub mod special;
+
+pub use error::{EvalError, ParamError};
+pub use eval::{airlight, airlight_rgb, Estimate, Expansion, Method};
+pub use light::{Light, Profile, Regime};
+pub use medium::{Medium, MediumRgb, Ray};
+pub use phase::Phase;

@@ -1,0 +1,238 @@
+//! Light emission profiles (conventions.md section 3).
+//!
+//! `I(cos_l) = intensity * profile(cos_l)`, with `cos_l` the cosine between
+//! the light's unit axis and the direction to the lit point.
+//!
+//! | profile | value | kinks (non-analytic cosines) |
+//! |---|---|---|
+//! | uniform (point light) | 1 | none |
+//! | cos_power, e > 0 | max(cos_l, 0)^e | cos_l = 0 (unless e is an even integer... it is clamped, so always) |
+//! | cone (glTF KHR_lights_punctual) | s^2, s = clamp((cos_l - cos a_o)/(cos a_i - cos a_o), 0, 1) | cos_l = cos a_o, cos_l = cos a_i |
+//!
+//! The evaluators split their domain at the kinks and classify each piece by
+//! its regime ([`Regime`]); inside one regime the profile is analytic and is
+//! written once, generic over [`Scalar`].
+
+use crate::error::{finite, ParamError};
+use crate::math::{self, Vec3};
+use crate::series::Scalar;
+
+/// The angular emission profile of a light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Profile {
+    /// A point light: the same intensity in every direction.
+    Uniform,
+    /// `max(cos_l, 0)^exponent`.
+    CosPower { exponent: f64 },
+    /// glTF cone; angles in degrees, with their cosines cached.
+    Cone { inner_deg: f64, outer_deg: f64, cos_inner: f64, cos_outer: f64 },
+}
+
+/// Which analytic branch of the profile a piece of the domain lies in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Regime {
+    /// Profile identically zero (outside the cone, or behind a cos_power spot).
+    Dark,
+    /// Profile identically one (point light, or inside a cone's inner angle).
+    Full,
+    /// The smooth part: `cos^e` for cos > 0, or the cone's falloff `s^2`.
+    Smooth,
+}
+
+impl Profile {
+    pub fn cos_power(exponent: f64) -> Result<Self, ParamError> {
+        let e = finite("light.profile.exponent", exponent)?;
+        if e > 0.0 {
+            Ok(Profile::CosPower { exponent: e })
+        } else {
+            Err(ParamError::with_value("light.profile.exponent", "must be > 0", e))
+        }
+    }
+
+    pub fn cone(inner_deg: f64, outer_deg: f64) -> Result<Self, ParamError> {
+        let i = finite("light.profile.inner_angle", inner_deg)?;
+        let o = finite("light.profile.outer_angle", outer_deg)?;
+        if !(0.0..90.0).contains(&i) {
+            return Err(ParamError::with_value("light.profile.inner_angle", "must lie in [0, 90) degrees", i));
+        }
+        if !(o > i && o <= 90.0) {
+            return Err(ParamError::with_value(
+                "light.profile.outer_angle",
+                "must be greater than inner_angle and at most 90 degrees",
+                o,
+            ));
+        }
+        let rad = math::PI / 180.0;
+        Ok(Profile::Cone {
+            inner_deg: i,
+            outer_deg: o,
+            cos_inner: math::cos(i * rad),
+            cos_outer: math::cos(o * rad),
+        })
+    }
+
+    pub fn validate(&self) -> Result<(), ParamError> {
+        match *self {
+            Profile::Uniform => Ok(()),
+            Profile::CosPower { exponent } => Profile::cos_power(exponent).map(|_| ()),
+            Profile::Cone { inner_deg, outer_deg, .. } => Profile::cone(inner_deg, outer_deg).map(|_| ()),
+        }
+    }
+
+    /// The cosines at which the profile has a kink (at most two).
+    pub fn kinks(&self) -> ([f64; 2], usize) {
+        match *self {
+            Profile::Uniform => ([0.0; 2], 0),
+            Profile::CosPower { .. } => ([0.0, 0.0], 1),
+            Profile::Cone { cos_inner, cos_outer, .. } => ([cos_outer, cos_inner], 2),
+        }
+    }
+
+    /// The regime at cosine `c` (decided on the value, so a piece between two
+    /// consecutive kinks is classified by its midpoint).
+    pub fn regime(&self, c: f64) -> Regime {
+        match *self {
+            Profile::Uniform => Regime::Full,
+            Profile::CosPower { .. } => {
+                if c > 0.0 {
+                    Regime::Smooth
+                } else {
+                    Regime::Dark
+                }
+            }
+            Profile::Cone { cos_inner, cos_outer, .. } => {
+                if c <= cos_outer {
+                    Regime::Dark
+                } else if c >= cos_inner {
+                    Regime::Full
+                } else {
+                    Regime::Smooth
+                }
+            }
+        }
+    }
+
+    /// The profile's value at cosine `c` in f64 (with the clamps).
+    pub fn eval(&self, c: f64) -> f64 {
+        match self.regime(c) {
+            Regime::Dark => 0.0,
+            Regime::Full => 1.0,
+            Regime::Smooth => self.eval_smooth(c),
+        }
+    }
+
+    /// The analytic branch of the smooth regime, for any [`Scalar`]; valid
+    /// where `regime` is `Smooth`.
+    #[inline]
+    pub fn eval_smooth<S: Scalar>(&self, c: S) -> S {
+        match *self {
+            Profile::Uniform => S::constant(1.0),
+            Profile::CosPower { exponent } => c.powf(exponent),
+            Profile::Cone { cos_inner, cos_outer, .. } => {
+                let s = (c - cos_outer) * (1.0 / (cos_inner - cos_outer));
+                s * s
+            }
+        }
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Profile::Uniform => "uniform",
+            Profile::CosPower { .. } => "cos_power",
+            Profile::Cone { .. } => "cone",
+        }
+    }
+}
+
+/// A light of unit intensity: position, axis and profile. The intensity
+/// (a colour) multiplies the air-light outside, so that a grey medium is
+/// integrated once for all three channels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    pub position: Vec3,
+    /// Unit axis (ignored by `Profile::Uniform`).
+    pub axis: Vec3,
+    pub profile: Profile,
+}
+
+impl Light {
+    /// A point light.
+    pub fn point(position: Vec3) -> Result<Self, ParamError> {
+        check_vec("light.position", position)?;
+        Ok(Light { position, axis: [0.0, 0.0, 1.0], profile: Profile::Uniform })
+    }
+
+    /// A spot light; `direction` is normalised here.
+    pub fn spot(position: Vec3, direction: Vec3, profile: Profile) -> Result<Self, ParamError> {
+        check_vec("light.position", position)?;
+        check_vec("light.direction", direction)?;
+        profile.validate()?;
+        let axis = math::normalize(direction)
+            .ok_or(ParamError::new("light.direction", "must be a non-zero vector"))?;
+        Ok(Light { position, axis, profile })
+    }
+
+    /// The profile towards point `p` (1 for a point light).
+    pub fn profile_towards(&self, p: Vec3) -> f64 {
+        match self.profile {
+            Profile::Uniform => 1.0,
+            _ => {
+                let d = math::sub(p, self.position);
+                let r = math::norm(d);
+                if r == 0.0 {
+                    return 0.0;
+                }
+                self.profile.eval(math::dot(d, self.axis) / r)
+            }
+        }
+    }
+}
+
+pub(crate) fn check_vec(field: &'static str, v: Vec3) -> Result<Vec3, ParamError> {
+    for x in v {
+        finite(field, x)?;
+    }
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::series::Series;
+
+    #[test]
+    fn cone_is_gltf_attenuation() {
+        let p = Profile::cone(20.0, 30.0).unwrap();
+        assert_eq!(p.eval(1.0), 1.0);
+        assert_eq!(p.eval(math::cos(31f64.to_radians())), 0.0);
+        let c = 0.5 * (math::cos(20f64.to_radians()) + math::cos(30f64.to_radians()));
+        assert!((p.eval(c) - 0.25).abs() < 1e-15);
+    }
+
+    #[test]
+    fn cos_power_clamps_behind() {
+        let p = Profile::cos_power(3.0).unwrap();
+        assert_eq!(p.eval(-0.5), 0.0);
+        assert!((p.eval(0.5) - 0.125).abs() < 1e-16);
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        assert_eq!(Profile::cone(30.0, 20.0).unwrap_err().field, "light.profile.outer_angle");
+        assert_eq!(Profile::cone(-1.0, 20.0).unwrap_err().field, "light.profile.inner_angle");
+        assert_eq!(Profile::cone(10.0, 91.0).unwrap_err().field, "light.profile.outer_angle");
+        assert_eq!(Profile::cos_power(0.0).unwrap_err().field, "light.profile.exponent");
+        assert_eq!(
+            Light::spot([0.0; 3], [0.0; 3], Profile::Uniform).unwrap_err().field,
+            "light.direction"
+        );
+        assert_eq!(Light::point([f64::NAN, 0.0, 0.0]).unwrap_err().field, "light.position");
+    }
+
+    #[test]
+    fn smooth_branch_series_matches_values() {
+        let p = Profile::cos_power(7.5).unwrap();
+        let s = p.eval_smooth(Series::<10>::variable(0.6, 0.1));
+        assert!((s.eval(0.3) - p.eval(0.63)).abs() < 1e-13);
+    }
+}

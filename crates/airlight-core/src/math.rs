@@ -1,0 +1,121 @@
+//! The one std/libm switch: every transcendental function the crate uses goes
+//! through here, so that `#![no_std]` builds (feature `libm`) and `std` builds
+//! compute with the same names. With both features on, `std` wins.
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("airlight-core needs either the `std` or the `libm` feature for its math functions");
+
+macro_rules! unary {
+    ($($name:ident => $libm:ident),* $(,)?) => {$(
+        #[inline(always)]
+        pub fn $name(x: f64) -> f64 {
+            #[cfg(feature = "std")]
+            { x.$name() }
+            #[cfg(all(not(feature = "std"), feature = "libm"))]
+            { libm::$libm(x) }
+        }
+    )*};
+}
+
+unary!(
+    sqrt => sqrt, exp => exp, ln => log, sin => sin, cos => cos, exp_m1 => expm1,
+    ln_1p => log1p, abs => fabs, floor => floor, ceil => ceil, log2 => log2, log10 => log10,
+    acos => acos, tan => tan, cbrt => cbrt,
+);
+
+#[inline(always)]
+pub fn powf(x: f64, y: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.powf(y)
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::pow(x, y)
+    }
+}
+
+#[inline(always)]
+pub fn powi(x: f64, n: i32) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.powi(n)
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::pow(x, n as f64)
+    }
+}
+
+#[inline(always)]
+pub fn hypot(x: f64, y: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.hypot(y)
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::hypot(x, y)
+    }
+}
+
+#[inline(always)]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        y.atan2(x)
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::atan2(y, x)
+    }
+}
+
+/// `(sin x, cos x)`.
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    (sin(x), cos(x))
+}
+
+pub const PI: f64 = core::f64::consts::PI;
+pub const FRAC_1_4PI: f64 = 1.0 / (4.0 * core::f64::consts::PI);
+/// Euler-Mascheroni constant.
+pub const EULER_GAMMA: f64 = 0.577_215_664_901_532_860_6;
+
+/// 3-vector helpers on plain arrays (the core has no vector dependency).
+pub type Vec3 = [f64; 3];
+
+#[inline]
+pub fn dot(a: Vec3, b: Vec3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+#[inline]
+pub fn sub(a: Vec3, b: Vec3) -> Vec3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+#[inline]
+pub fn add(a: Vec3, b: Vec3) -> Vec3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+#[inline]
+pub fn scale(a: Vec3, s: f64) -> Vec3 {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+#[inline]
+pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+#[inline]
+pub fn norm(a: Vec3) -> f64 {
+    hypot(hypot(a[0], a[1]), a[2])
+}
+/// Normalised copy, or `None` for a zero or non-finite vector.
+#[inline]
+pub fn normalize(a: Vec3) -> Option<Vec3> {
+    let n = norm(a);
+    if n > 0.0 && n.is_finite() {
+        Some(scale(a, 1.0 / n))
+    } else {
+        None
+    }
+}

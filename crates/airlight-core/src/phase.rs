@@ -1,0 +1,222 @@
+//! Phase functions of the scattering cosine `mu`, each normalised to 1 over
+//! the sphere (conventions.md section 2).
+//!
+//! | type | phase(mu) |
+//! |---|---|
+//! | isotropic | 1/(4 pi) |
+//! | rayleigh | 3/(16 pi) (1 + mu^2) |
+//! | hg | (1 - g^2) / (4 pi (1 + g^2 - 2 g mu)^{3/2}) |
+//! | schlick | (1 - k^2) / (4 pi (1 - k mu)^2) |
+//! | double_hg | w hg(g1) + (1 - w) hg(g2) |
+//! | cornette_shanks | 3 (1 - g^2)(1 + mu^2) / (8 pi (2 + g^2)(1 + g^2 - 2 g mu)^{3/2}) |
+//!
+//! Every formula is evaluated from `1 - mu` and `1 + mu`, which the callers
+//! know without cancellation (`1 - mu = 2 v^2 / (1 + v^2)` on the v side of
+//! the dual formulation, for instance): `1 + g^2 - 2 g mu` is written
+//! `(1 - g)^2 + 2 g (1 - mu)`, whose two terms have the same sign for
+//! `g > 0` (forward peaks, the hard case) and `(1 + g)^2 - 2|g|(1 + mu)` is not
+//! needed because for `g < 0` the form `(1 - g)^2 + 2 g (1 - mu)` equals
+//! `(1 + g)^2 + 2|g| (1 + mu)`, again a sum of non-negative terms.
+//! So the denominators keep full relative accuracy up to `|g| = 1 - 1e-15`.
+//! Generic over [`Scalar`]: `f64` gives values, `Series<N>` Taylor coefficients.
+
+use crate::error::{finite, ParamError};
+use crate::math::{self, FRAC_1_4PI};
+use crate::series::Scalar;
+
+/// A phase function (conventions.md section 2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Phase {
+    Isotropic,
+    Rayleigh,
+    HenyeyGreenstein { g: f64 },
+    Schlick { k: f64 },
+    DoubleHg { g1: f64, g2: f64, weight: f64 },
+    CornetteShanks { g: f64 },
+}
+
+fn asymmetry(field: &'static str, g: f64) -> Result<f64, ParamError> {
+    let g = finite(field, g)?;
+    if g.abs() < 1.0 {
+        Ok(g)
+    } else {
+        Err(ParamError::with_value(field, "must lie in (-1, 1)", g))
+    }
+}
+
+impl Phase {
+    /// Henyey-Greenstein, validated.
+    pub fn hg(g: f64) -> Result<Self, ParamError> {
+        Ok(Phase::HenyeyGreenstein { g: asymmetry("medium.phase.g", g)? })
+    }
+    pub fn schlick(k: f64) -> Result<Self, ParamError> {
+        Ok(Phase::Schlick { k: asymmetry("medium.phase.k", k)? })
+    }
+    pub fn double_hg(g1: f64, g2: f64, weight: f64) -> Result<Self, ParamError> {
+        let g1 = asymmetry("medium.phase.g1", g1)?;
+        let g2 = asymmetry("medium.phase.g2", g2)?;
+        let w = finite("medium.phase.weight", weight)?;
+        if !(0.0..=1.0).contains(&w) {
+            return Err(ParamError::with_value("medium.phase.weight", "must lie in [0, 1]", w));
+        }
+        Ok(Phase::DoubleHg { g1, g2, weight: w })
+    }
+    pub fn cornette_shanks(g: f64) -> Result<Self, ParamError> {
+        Ok(Phase::CornetteShanks { g: asymmetry("medium.phase.g", g)? })
+    }
+
+    /// Checks the parameters of a phase built directly from the enum.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        match *self {
+            Phase::Isotropic | Phase::Rayleigh => Ok(()),
+            Phase::HenyeyGreenstein { g } => Phase::hg(g).map(|_| ()),
+            Phase::Schlick { k } => Phase::schlick(k).map(|_| ()),
+            Phase::DoubleHg { g1, g2, weight } => Phase::double_hg(g1, g2, weight).map(|_| ()),
+            Phase::CornetteShanks { g } => Phase::cornette_shanks(g).map(|_| ()),
+        }
+    }
+
+    /// The JSON name of the type.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Phase::Isotropic => "isotropic",
+            Phase::Rayleigh => "rayleigh",
+            Phase::HenyeyGreenstein { .. } => "hg",
+            Phase::Schlick { .. } => "schlick",
+            Phase::DoubleHg { .. } => "double_hg",
+            Phase::CornetteShanks { .. } => "cornette_shanks",
+        }
+    }
+
+    /// True when the phase function is the constant 1/(4 pi).
+    pub fn is_isotropic(&self) -> bool {
+        match *self {
+            Phase::Isotropic => true,
+            Phase::HenyeyGreenstein { g } => g == 0.0,
+            Phase::Schlick { k } => k == 0.0,
+            Phase::DoubleHg { g1, g2, weight } => {
+                (g1 == 0.0 || weight == 0.0) && (g2 == 0.0 || weight == 1.0)
+            }
+            Phase::Rayleigh | Phase::CornetteShanks { .. } => false,
+        }
+    }
+
+    /// phase(mu) in f64.
+    pub fn eval(&self, mu: f64) -> f64 {
+        let mu = mu.clamp(-1.0, 1.0);
+        self.eval_split(1.0 - mu, 1.0 + mu)
+    }
+
+    /// phase as a function of `omm = 1 - mu` and `opm = 1 + mu` (both known
+    /// to full relative accuracy by the caller), for any [`Scalar`].
+    #[inline]
+    pub fn eval_split<S: Scalar>(&self, omm: S, opm: S) -> S {
+        match *self {
+            Phase::Isotropic => S::constant(FRAC_1_4PI),
+            Phase::Rayleigh => {
+                // 1 + mu^2 = (omm^2 + opm^2) / 2
+                (omm * omm + opm * opm) * (3.0 / (32.0 * math::PI))
+            }
+            Phase::HenyeyGreenstein { g } => hg_split(g, omm),
+            Phase::Schlick { k } => {
+                // 1 - k mu = (1 - k) + k (1 - mu)
+                let d = omm * k + (1.0 - k);
+                (d * d).recip() * ((1.0 - k * k) * FRAC_1_4PI)
+            }
+            Phase::DoubleHg { g1, g2, weight } => {
+                hg_split(g1, omm) * weight + hg_split(g2, omm) * (1.0 - weight)
+            }
+            Phase::CornetteShanks { g } => {
+                let base = omm * (2.0 * g) + (1.0 - g) * (1.0 - g);
+                let one_plus_mu2 = (omm * omm + opm * opm) * 0.5;
+                one_plus_mu2 * base.powf(-1.5)
+                    * (3.0 * (1.0 - g * g) / (8.0 * math::PI * (2.0 + g * g)))
+            }
+        }
+    }
+}
+
+#[inline]
+fn hg_split<S: Scalar>(g: f64, omm: S) -> S {
+    // 1 + g^2 - 2 g mu = (1 - g)^2 + 2 g (1 - mu)
+    let base = omm * (2.0 * g) + (1.0 - g) * (1.0 - g);
+    base.powf(-1.5) * ((1.0 - g * g) * FRAC_1_4PI)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Integral over the sphere, 2 pi Int_{-1}^{1} p(mu) dmu, by composite
+    /// Gauss-Legendre on panels graded towards mu = 1 (where forward peaks are).
+    fn sphere_integral(p: &Phase, moment: u32) -> f64 {
+        let (x, w) = crate::quad::gauss_legendre_32();
+        let mut total = 0.0;
+        // panels in t = 1 - mu on a geometric grid from 2 down to 1e-12
+        let mut hi = 2.0f64;
+        while hi > 1e-14 {
+            let lo = if hi > 1e-12 { hi * 0.25 } else { 0.0 };
+            let (c, r) = (0.5 * (hi + lo), 0.5 * (hi - lo));
+            for i in 0..32 {
+                let t = c + r * x[i];
+                let mu = 1.0 - t;
+                total += w[i] * r * p.eval_split(t, 2.0 - t) * mu.powi(moment as i32);
+            }
+            hi = lo;
+        }
+        2.0 * math::PI * total
+    }
+
+    fn any_phase() -> impl Strategy<Value = Phase> {
+        let g = -0.99f64..0.99;
+        prop_oneof![
+            Just(Phase::Isotropic),
+            Just(Phase::Rayleigh),
+            g.clone().prop_map(|g| Phase::HenyeyGreenstein { g }),
+            g.clone().prop_map(|k| Phase::Schlick { k }),
+            (g.clone(), g.clone(), 0.0f64..1.0).prop_map(|(g1, g2, weight)| Phase::DoubleHg { g1, g2, weight }),
+            g.prop_map(|g| Phase::CornetteShanks { g }),
+        ]
+    }
+
+    proptest! {
+        #[test]
+        fn every_phase_integrates_to_one(p in any_phase()) {
+            let i = sphere_integral(&p, 0);
+            prop_assert!((i - 1.0).abs() < 1e-12, "{p:?}: {i}");
+        }
+
+        #[test]
+        fn hg_mean_cosine_is_g(g in -0.995f64..0.995) {
+            let m = sphere_integral(&Phase::HenyeyGreenstein { g }, 1);
+            prop_assert!((m - g).abs() < 1e-12, "g={g}: {m}");
+        }
+    }
+
+    #[test]
+    fn edge_asymmetries_integrate_to_one() {
+        for g in [0.999, -0.999, 0.9999] {
+            let i = sphere_integral(&Phase::HenyeyGreenstein { g }, 0);
+            assert!((i - 1.0).abs() < 1e-12, "g={g}: {i}");
+        }
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        assert_eq!(Phase::hg(1.0).unwrap_err().field, "medium.phase.g");
+        assert_eq!(Phase::schlick(f64::NAN).unwrap_err().field, "medium.phase.k");
+        assert_eq!(Phase::double_hg(0.5, 0.2, 1.5).unwrap_err().field, "medium.phase.weight");
+        assert!(Phase::double_hg(0.5, -0.99, 0.0).is_ok());
+    }
+
+    #[test]
+    fn split_form_matches_textbook_form() {
+        let g = 0.8;
+        for mu in [-1.0, -0.3, 0.0, 0.5, 0.99, 1.0] {
+            let textbook = (1.0 - g * g) * FRAC_1_4PI / (1.0 + g * g - 2.0 * g * mu).powf(1.5);
+            let ours = Phase::HenyeyGreenstein { g }.eval(mu);
+            assert!((ours - textbook).abs() <= 1e-14 * textbook);
+        }
+    }
+}

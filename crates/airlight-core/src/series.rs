@@ -1,0 +1,412 @@
+//! Truncated Taylor series arithmetic, fixed capacity, no allocation.
+//!
+//! A [`Series<N>`] holds the coefficients `c_0 .. c_{N-1}` of
+//! `f(x0 + e) = sum_k c_k e^k + O(e^N)`. Arithmetic on series is exact
+//! (up to rounding) in the kept orders: the product is the truncated Cauchy
+//! product, and `/`, `sqrt`, `exp`, `ln` and `powf` use the classical
+//! recurrences that follow from differentiating `q b = a`, `s^2 = a`,
+//! `y' = a' y`, `a l' = a'` and `a y' = p a' y` (Knuth, TAOCP vol. 2, 4.7;
+//! Griewank and Walther, *Evaluating Derivatives*, ch. 13). Each costs
+//! `O(N^2)` operations; no recurrence divides by anything but `c_0`.
+//!
+//! Phase functions and light profiles are written once, generic over
+//! [`Scalar`], and give their value with `f64` and their Taylor coefficients
+//! with `Series<N>` at any expansion point.
+//!
+//! Accuracy: each coefficient carries the rounding of its recurrence, a few
+//! ulps times the condition of the operation; no truncation error beyond
+//! order `N - 1` (that is the Taylor remainder, which the evaluators
+//! estimate). Tested against known expansions in this file.
+
+use core::ops::{Add, Div, Mul, Neg, Sub};
+
+use crate::math;
+
+/// What phase functions and light profiles need of a number.
+pub trait Scalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+{
+    fn constant(c: f64) -> Self;
+    /// The value at the expansion point (the number itself for `f64`).
+    fn value(&self) -> f64;
+    fn sqrt(self) -> Self;
+    fn exp(self) -> Self;
+    fn ln(self) -> Self;
+    fn powf(self, p: f64) -> Self;
+    fn recip(self) -> Self {
+        Self::constant(1.0) / self
+    }
+}
+
+impl Scalar for f64 {
+    #[inline]
+    fn constant(c: f64) -> Self {
+        c
+    }
+    #[inline]
+    fn value(&self) -> f64 {
+        *self
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        math::sqrt(self)
+    }
+    #[inline]
+    fn exp(self) -> Self {
+        math::exp(self)
+    }
+    #[inline]
+    fn ln(self) -> Self {
+        math::ln(self)
+    }
+    #[inline]
+    fn powf(self, p: f64) -> Self {
+        math::powf(self, p)
+    }
+}
+
+/// A Taylor series truncated after `N` coefficients.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Series<const N: usize> {
+    pub c: [f64; N],
+}
+
+impl<const N: usize> Series<N> {
+    pub const ZERO: Self = Series { c: [0.0; N] };
+
+    /// The independent variable `x = x0 + scale * s`, as a series in `s`.
+    /// With `scale` the half-width of a piece, the coefficients come out
+    /// already multiplied by `scale^k`, which keeps them O(1).
+    #[inline]
+    pub fn variable(x0: f64, scale: f64) -> Self {
+        let mut c = [0.0; N];
+        if N > 0 {
+            c[0] = x0;
+        }
+        if N > 1 {
+            c[1] = scale;
+        }
+        Series { c }
+    }
+
+    #[inline]
+    pub fn constant(v: f64) -> Self {
+        let mut c = [0.0; N];
+        if N > 0 {
+            c[0] = v;
+        }
+        Series { c }
+    }
+
+    /// Horner evaluation at `s` (in the series' own variable).
+    pub fn eval(&self, s: f64) -> f64 {
+        self.c.iter().rev().fold(0.0, |acc, &ck| acc * s + ck)
+    }
+
+    /// The first `m` coefficients of the series (`m <= N`), the rest zero:
+    /// the same function truncated to a lower order.
+    pub fn truncated(&self, m: usize) -> Self {
+        let mut out = *self;
+        for ck in out.c.iter_mut().skip(m) {
+            *ck = 0.0;
+        }
+        out
+    }
+
+    /// `outer(self)`, where `outer` is a series in `(y - self.c[0])`:
+    /// Horner in the shifted inner series. `O(N^3)`; used for composition
+    /// with functions whose Taylor series is known in closed form.
+    pub fn compose(outer: &Self, inner: &Self) -> Self {
+        let mut d = *inner;
+        d.c[0] = 0.0;
+        let mut acc = Self::ZERO;
+        for k in (0..N).rev() {
+            acc = acc * d;
+            acc.c[0] += outer.c[k];
+        }
+        acc
+    }
+}
+
+impl<const N: usize> Add for Series<N> {
+    type Output = Self;
+    #[inline]
+    fn add(mut self, o: Self) -> Self {
+        for k in 0..N {
+            self.c[k] += o.c[k];
+        }
+        self
+    }
+}
+impl<const N: usize> Sub for Series<N> {
+    type Output = Self;
+    #[inline]
+    fn sub(mut self, o: Self) -> Self {
+        for k in 0..N {
+            self.c[k] -= o.c[k];
+        }
+        self
+    }
+}
+impl<const N: usize> Neg for Series<N> {
+    type Output = Self;
+    #[inline]
+    fn neg(mut self) -> Self {
+        for ck in self.c.iter_mut() {
+            *ck = -*ck;
+        }
+        self
+    }
+}
+impl<const N: usize> Add<f64> for Series<N> {
+    type Output = Self;
+    #[inline]
+    fn add(mut self, o: f64) -> Self {
+        self.c[0] += o;
+        self
+    }
+}
+impl<const N: usize> Sub<f64> for Series<N> {
+    type Output = Self;
+    #[inline]
+    fn sub(mut self, o: f64) -> Self {
+        self.c[0] -= o;
+        self
+    }
+}
+impl<const N: usize> Mul<f64> for Series<N> {
+    type Output = Self;
+    #[inline]
+    fn mul(mut self, o: f64) -> Self {
+        for ck in self.c.iter_mut() {
+            *ck *= o;
+        }
+        self
+    }
+}
+impl<const N: usize> Div<f64> for Series<N> {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: f64) -> Self {
+        self * (1.0 / o)
+    }
+}
+
+impl<const N: usize> Mul for Series<N> {
+    type Output = Self;
+    /// Truncated Cauchy product.
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        let mut c = [0.0; N];
+        for k in 0..N {
+            let mut acc = 0.0;
+            for j in 0..=k {
+                acc += self.c[j] * o.c[k - j];
+            }
+            c[k] = acc;
+        }
+        Series { c }
+    }
+}
+
+impl<const N: usize> Div for Series<N> {
+    type Output = Self;
+    /// `q = a / b`: `q_k = (a_k - sum_{j=1..k} b_j q_{k-j}) / b_0`.
+    #[inline]
+    fn div(self, b: Self) -> Self {
+        let mut q = [0.0; N];
+        let inv = 1.0 / b.c[0];
+        for k in 0..N {
+            let mut acc = self.c[k];
+            for j in 1..=k {
+                acc -= b.c[j] * q[k - j];
+            }
+            q[k] = acc * inv;
+        }
+        Series { c: q }
+    }
+}
+
+impl<const N: usize> Scalar for Series<N> {
+    #[inline]
+    fn constant(c: f64) -> Self {
+        Series::constant(c)
+    }
+    #[inline]
+    fn value(&self) -> f64 {
+        self.c[0]
+    }
+
+    /// `s^2 = a`: `s_k = (a_k - sum_{j=1..k-1} s_j s_{k-j}) / (2 s_0)`.
+    fn sqrt(self) -> Self {
+        let mut s = [0.0; N];
+        s[0] = math::sqrt(self.c[0]);
+        let inv = 0.5 / s[0];
+        for k in 1..N {
+            let mut acc = self.c[k];
+            for j in 1..k {
+                acc -= s[j] * s[k - j];
+            }
+            s[k] = acc * inv;
+        }
+        Series { c: s }
+    }
+
+    /// `y' = a' y`: `y_k = (1/k) sum_{j=1..k} j a_j y_{k-j}`.
+    fn exp(self) -> Self {
+        let mut y = [0.0; N];
+        y[0] = math::exp(self.c[0]);
+        for k in 1..N {
+            let mut acc = 0.0;
+            for j in 1..=k {
+                acc += (j as f64) * self.c[j] * y[k - j];
+            }
+            y[k] = acc / k as f64;
+        }
+        Series { c: y }
+    }
+
+    /// `a l' = a'`: `l_k = (a_k - (1/k) sum_{j=1..k-1} j l_j a_{k-j}) / a_0`.
+    fn ln(self) -> Self {
+        let mut l = [0.0; N];
+        l[0] = math::ln(self.c[0]);
+        let inv = 1.0 / self.c[0];
+        for k in 1..N {
+            let mut acc = 0.0;
+            for j in 1..k {
+                acc += (j as f64) * l[j] * self.c[k - j];
+            }
+            l[k] = (self.c[k] - acc / k as f64) * inv;
+        }
+        Series { c: l }
+    }
+
+    /// `a y' = p a' y`: `y_k = (1/(k a_0)) sum_{j=1..k} (p j - (k - j)) a_j y_{k-j}`.
+    fn powf(self, p: f64) -> Self {
+        let mut y = [0.0; N];
+        y[0] = math::powf(self.c[0], p);
+        let inv = 1.0 / self.c[0];
+        for k in 1..N {
+            let mut acc = 0.0;
+            for j in 1..=k {
+                acc += (p * j as f64 - (k - j) as f64) * self.c[j] * y[k - j];
+            }
+            y[k] = acc * inv / k as f64;
+        }
+        Series { c: y }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const N: usize = 12;
+    type S = Series<N>;
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol * b.abs().max(1e-300)
+    }
+
+    fn factorial(k: usize) -> f64 {
+        (1..=k).map(|i| i as f64).product()
+    }
+
+    #[test]
+    fn exp_matches_known_expansion() {
+        // exp(x0 + e) = e^x0 sum e^k / k!
+        let x0 = 0.7;
+        let y = S::variable(x0, 1.0).exp();
+        for k in 0..N {
+            assert!(close(y.c[k], x0.exp() / factorial(k), 1e-14), "k={k}");
+        }
+    }
+
+    #[test]
+    fn ln_matches_known_expansion() {
+        // ln(x0 + e) = ln x0 + sum_{k>=1} (-1)^{k+1} e^k / (k x0^k)
+        let x0 = 1.5;
+        let y = S::variable(x0, 1.0).ln();
+        assert!(close(y.c[0], x0.ln(), 1e-15));
+        for k in 1..N {
+            let want = (-1f64).powi(k as i32 + 1) / (k as f64 * x0.powi(k as i32));
+            assert!(close(y.c[k], want, 1e-13), "k={k}");
+        }
+    }
+
+    #[test]
+    fn powf_matches_binomial_series() {
+        // (x0 + e)^p = sum binom(p, k) x0^{p-k} e^k
+        let (x0, p) = (0.8, -1.5);
+        let y = S::variable(x0, 1.0).powf(p);
+        let mut binom = 1.0;
+        for k in 0..N {
+            let want = binom * x0.powf(p - k as f64);
+            assert!(close(y.c[k], want, 1e-13), "k={k}: {} vs {want}", y.c[k]);
+            binom *= (p - k as f64) / (k + 1) as f64;
+        }
+    }
+
+    #[test]
+    fn sqrt_and_div_are_inverse_of_mul() {
+        let a = S::variable(2.0, 0.5) * S::variable(2.0, 0.5) + 1.0;
+        let s = a.sqrt();
+        let back = s * s;
+        for k in 0..N {
+            assert!((back.c[k] - a.c[k]).abs() < 1e-14, "k={k}");
+        }
+        let q = a / s;
+        for k in 0..N {
+            assert!((q.c[k] - s.c[k]).abs() < 1e-14, "k={k}");
+        }
+    }
+
+    #[test]
+    fn rational_function_matches_geometric_series() {
+        // 1 / (1 + x^2) at x0 = 0: 1 - e^2 + e^4 - ...
+        let x = S::variable(0.0, 1.0);
+        let y = (x * x + 1.0).recip();
+        for k in 0..N {
+            let want = if k % 2 == 0 { (-1f64).powi(k as i32 / 2) } else { 0.0 };
+            assert!((y.c[k] - want).abs() < 1e-15, "k={k}");
+        }
+    }
+
+    #[test]
+    fn scaled_variable_scales_coefficients() {
+        let r = 0.25;
+        let a = S::variable(0.3, 1.0).powf(2.5);
+        let b = S::variable(0.3, r).powf(2.5);
+        for k in 0..N {
+            assert!(close(b.c[k], a.c[k] * r.powi(k as i32), 1e-13));
+        }
+        // and evaluating reproduces the function inside the radius
+        let s = 0.4;
+        assert!(close(b.eval(s), (0.3f64 + r * s).powf(2.5), 1e-12));
+    }
+
+    #[test]
+    fn compose_matches_direct_evaluation() {
+        // exp(sin-like series): compose the exp series at y0 with an inner series
+        let inner = S::variable(0.2, 1.0) * S::variable(0.2, 1.0); // (0.2+e)^2
+        let y0 = inner.c[0];
+        let mut outer = S::ZERO;
+        for k in 0..N {
+            outer.c[k] = y0.exp() / factorial(k);
+        }
+        let composed = S::compose(&outer, &inner);
+        let direct = inner.exp();
+        for k in 0..N {
+            assert!(close(composed.c[k], direct.c[k], 1e-13), "k={k}");
+        }
+    }
+}

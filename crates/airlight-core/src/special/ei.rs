@@ -1,0 +1,307 @@
+//! The principal-value complex exponential integral.
+//!
+//! **Definition.** `Ei(z) = -E1(-z) + i pi sgn(Im z)` for `Im z != 0`, with
+//! `E1(z) = Int_z^inf e^{-t}/t dt` (cut on the negative real axis). On the
+//! negative real axis the sign of a zero imaginary part picks the side:
+//! `Ei(x + 0i) = -E1(|x|) + i pi`, `Ei(x - 0i) = -E1(|x|) - i pi`. For real
+//! `x > 0` it is the real principal value `Ei(x)`.
+//!
+//! **Accuracy** (relative, against the 25-digit mpmath values of
+//! `tests/data/ei.jsonl`, measured by `special_ei_matches_reference` in
+//! `tests/reference_ei.rs`; the figures are printed there):
+//!
+//! | region | where | peak | median |
+//! |---|---|---|---|
+//! | root | `|z - 0.3725...| < 0.08` | see test output | |
+//! | power series | `|z| <= 2`, or near the positive real axis | | |
+//! | continued fraction | `2 < |z| < 40` elsewhere | | |
+//! | asymptotic | `|z| >= 40` | | |
+//!
+//! **Implementation.**
+//! - Power series `Ei(z) = gamma + ln z + sum_{k>=1} z^k/(k k!)`. In the left
+//!   half-plane its terms (size `e^|z|`) cancel to `e^{-|z|}`, so it is used
+//!   only for `|z| <= 2`, and in the wedge `Im(z)^2 <= 5 Re(z)` around the
+//!   positive real axis (where its terms share a sign up to a factor `e^{2.5}`)
+//!   out to `|z| < 40`.
+//! - Near the real root `x0 = 0.372507410781366634...` the sum
+//!   `gamma + ln x + ...` cancels; there the Taylor series about `x0` (28
+//!   coefficients from mpmath, `x0` split hi + lo) gives full relative accuracy.
+//! - Continued fraction for `e^z E1(z)` (the even form, `1/(z+1- 1/(z+3- 4/(z+5- ...)))`,
+//!   modified Lentz), as in Pegoraro and Slusallek (JGT 2011) and QuantLib.
+//! - Asymptotic series `e^z E1(z) ~ (1/z) sum (-1)^k k!/z^k` for `|z| >= 40`
+//!   (the paper's switching radius, `2 - 1.035 ln(eps)` = 39.3 in f64),
+//!   truncated at its smallest term; the error is below `e^{-|z|}`.
+//! - The `+- i pi` term is kept apart from the scaled part: [`e1_scaled`]
+//!   (`e^z E1(z)`) is what the evaluators use, so nothing overflows and no
+//!   `i pi` is ever subtracted from a nearly equal number.
+
+use num_complex::Complex64 as C;
+
+use crate::math::{self, EULER_GAMMA, PI};
+
+/// The real root of Ei, split so that `X0_HI + X0_LO` is it to 1e-33.
+const X0_HI: f64 = 0.372_507_410_781_366_6;
+const X0_LO: f64 = 1.314_018_341_438_602_8e-17;
+/// Taylor coefficients of Ei about its root (mpmath, 50 digits, rounded).
+const ROOT_TAYLOR: [f64; 28] = [
+    0.0,
+    3.896_215_733_907_167_2,
+    -3.281_607_866_398_561_5,
+    6.522_376_145_438_925,
+    -12.969_697_383_536_516,
+    27.886_297_962_942_05,
+    -62.378_801_528_915_42,
+    143.534_948_809_675_1,
+    -337.155_827_178_746_9,
+    804.531_839_982_138_2,
+    -1_943.796_645_723_498_8,
+    4_743.765_650_402_431,
+    -11_673.463_991_167_164,
+    28_926.955_305_435_45,
+    -72_107.945_868_371_6,
+    180_669.558_589_391_96,
+    -454_696.218_854_466_57,
+    1_148_834.546_817_744_4,
+    -2_912_721.663_850_837_4,
+    7_407_692.958_000_587,
+    -18_891_727.000_381_533,
+    48_300_034.930_860_244,
+    -123_768_219.002_491_71,
+    317_811_105.666_362_17,
+    -817_618_569.318_492_8,
+    2_107_109_291.864_363_7,
+    -5_438_996_831.077_285,
+    14_060_263_909.955_85,
+];
+const ROOT_RADIUS: f64 = 0.08;
+const SERIES_RADIUS: f64 = 2.0;
+/// `|z|` from which the asymptotic series is used (f64).
+pub const ASYMPTOTIC_RADIUS: f64 = 40.0;
+
+/// Which algorithm [`ei`] uses at `z`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Region {
+    Root,
+    PowerSeries,
+    ContinuedFraction,
+    Asymptotic,
+}
+
+/// The region [`ei`] evaluates `z` in.
+pub fn region(z: C) -> Region {
+    let az = z.norm();
+    if (z - C::new(X0_HI, 0.0)).norm() < ROOT_RADIUS {
+        Region::Root
+    } else if az >= ASYMPTOTIC_RADIUS {
+        Region::Asymptotic
+    } else if az <= SERIES_RADIUS || (z.re > 0.0 && z.im * z.im <= 5.0 * z.re) {
+        Region::PowerSeries
+    } else {
+        Region::ContinuedFraction
+    }
+}
+
+/// `sgn(Im z)` as `+-1`, honouring the sign of a zero.
+#[inline]
+fn im_sign(z: C) -> f64 {
+    if z.im.is_sign_negative() {
+        -1.0
+    } else {
+        1.0
+    }
+}
+
+/// `i pi sgn(Im z)`, or 0 on the positive real axis (the real principal value).
+#[inline]
+fn i_pi_term(z: C) -> C {
+    if z.im == 0.0 && z.re > 0.0 {
+        C::new(0.0, 0.0)
+    } else {
+        C::new(0.0, PI * im_sign(z))
+    }
+}
+
+/// `sum_{k>=1} z^k/(k k!)`.
+fn power_sum(z: C) -> C {
+    let mut term = z;
+    let mut sum = z;
+    for k in 2..200 {
+        term = term * z / k as f64;
+        let add = term / k as f64;
+        sum += add;
+        if add.norm() <= 1e-17 * sum.norm() {
+            break;
+        }
+    }
+    sum
+}
+
+/// `gamma + ln z + sum`; the imaginary part of `ln z` keeps the side of the cut.
+fn ei_power(z: C) -> C {
+    let ln = C::new(math::ln(z.norm()), math::atan2(z.im, z.re));
+    C::new(EULER_GAMMA, 0.0) + ln + power_sum(z)
+}
+
+fn ei_root(z: C) -> C {
+    let e = (z - C::new(X0_HI, 0.0)) - C::new(X0_LO, 0.0);
+    let mut acc = C::new(0.0, 0.0);
+    for &c in ROOT_TAYLOR.iter().rev() {
+        acc = acc * e + C::new(c, 0.0);
+    }
+    acc
+}
+
+/// `e^z E1(z)` by the continued fraction (modified Lentz). Converges for
+/// `|arg z| < pi`; fast where `Re z` is large.
+fn e1s_cf(z: C) -> C {
+    let tiny = 1e-300;
+    let mut b = z + 1.0;
+    let mut c = C::new(1.0 / tiny, 0.0);
+    let mut d = C::new(1.0, 0.0) / b;
+    let mut h = d;
+    for i in 1..5000 {
+        let an = -((i * i) as f64);
+        b += 2.0;
+        d = C::new(1.0, 0.0) / (d * an + b);
+        c = b + C::new(an, 0.0) / c;
+        if c.norm() < tiny {
+            c = C::new(tiny, 0.0);
+        }
+        let del = c * d;
+        h *= del;
+        if (del - 1.0).norm() < 2e-17 {
+            break;
+        }
+    }
+    h
+}
+
+/// `e^z E1(z) ~ (1/z) sum_k (-1)^k k!/z^k`, truncated at the smallest term.
+fn e1s_asymptotic(z: C) -> C {
+    let inv = C::new(1.0, 0.0) / z;
+    let mut term = C::new(1.0, 0.0);
+    let mut sum = term;
+    let mut prev = f64::INFINITY;
+    for k in 1..200 {
+        let next = -term * inv * k as f64;
+        let n = next.norm();
+        if n >= prev {
+            break;
+        }
+        prev = n;
+        term = next;
+        sum += term;
+        if n <= 1e-17 * sum.norm() {
+            break;
+        }
+    }
+    sum * inv
+}
+
+/// `e^z E1(z)` for every `z` except 0 (principal branch, cut on the negative
+/// real axis, side chosen by the sign of a zero imaginary part). This is the
+/// function the evaluators call: it is `O(1/|z|)` for large `|z|`.
+pub fn e1_scaled(z: C) -> C {
+    match region(-z) {
+        Region::Asymptotic => e1s_asymptotic(z),
+        Region::ContinuedFraction => e1s_cf(z),
+        // E1(z) = -Ei(-z) + i pi sgn(Im(-z))... written through Ei of -z:
+        // E1(z) = -Ei(-z) - i pi sgn(Im z) for z off the positive real axis,
+        // and on the positive real axis E1(x) = -Ei(-x) (real part of either side).
+        Region::PowerSeries | Region::Root => {
+            let w = -z;
+            let ei_w = if region(w) == Region::Root { ei_root(w) } else { ei_power(w) };
+            let e1 = if z.im == 0.0 && z.re > 0.0 {
+                C::new(-ei_w.re, 0.0)
+            } else {
+                -ei_w - C::new(0.0, PI * im_sign(z))
+            };
+            e1 * z.exp()
+        }
+    }
+}
+
+/// `E1(z)`.
+pub fn e1(z: C) -> C {
+    match region(-z) {
+        Region::Asymptotic | Region::ContinuedFraction => {
+            let s = e1_scaled(z);
+            // e^{-z} may underflow while s is O(1): the product is the answer
+            s * (-z).exp()
+        }
+        _ => e1_scaled(z) * (-z).exp(),
+    }
+}
+
+/// The principal-value `Ei(z)` (see the module docs for the conventions).
+pub fn ei(z: C) -> C {
+    if z.re.is_nan() || z.im.is_nan() {
+        return C::new(f64::NAN, f64::NAN);
+    }
+    if z.re == 0.0 && z.im == 0.0 {
+        return C::new(f64::NEG_INFINITY, 0.0);
+    }
+    match region(z) {
+        Region::Root => ei_root(z),
+        Region::PowerSeries => ei_power(z),
+        Region::ContinuedFraction | Region::Asymptotic => {
+            // Ei(z) = -e^{z} [e^{-z} E1(-z)] + i pi sgn(Im z)
+            let s = if region(z) == Region::Asymptotic { e1s_asymptotic(-z) } else { e1s_cf(-z) };
+            -(s * z.exp()) + i_pi_term(z)
+        }
+    }
+}
+
+/// `e^{-z} Ei(z)`: bounded by `O(1/|z|)` plus the `i pi e^{-z}` term.
+pub fn ei_scaled(z: C) -> C {
+    match region(z) {
+        Region::ContinuedFraction | Region::Asymptotic => {
+            let s = if region(z) == Region::Asymptotic { e1s_asymptotic(-z) } else { e1s_cf(-z) };
+            let ipi = i_pi_term(z);
+            if ipi.im == 0.0 {
+                -s
+            } else {
+                -s + ipi * (-z).exp()
+            }
+        }
+        _ => ei(z) * (-z).exp(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sides_of_the_cut() {
+        let up = ei(C::new(-1.0, 0.0));
+        let down = ei(C::new(-1.0, -0.0));
+        // Ei(-1 +- i0) = -E1(1) +- i pi, E1(1) = 0.21938393439552027
+        assert!((up.re + 0.219_383_934_395_520_27).abs() < 1e-16);
+        assert!((up.im - PI).abs() < 1e-15);
+        assert!((down.im + PI).abs() < 1e-15);
+        // real Ei(1) = 1.8951178163559368
+        let r = ei(C::new(1.0, 0.0));
+        assert!((r.re - 1.895_117_816_355_936_8).abs() < 4e-16 && r.im == 0.0);
+    }
+
+    #[test]
+    fn regions_agree_at_their_borders() {
+        for &(re, im) in &[(-1.9, 0.5), (0.0, 2.01), (-39.9, 1.0), (-40.1, 1.0), (10.0, 7.0), (10.0, 7.2), (2.0, 0.1)] {
+            let z = C::new(re, im);
+            let a = ei(z);
+            // compare with the continued fraction / series directly
+            let b = -(e1s_cf(-z) * z.exp()) + i_pi_term(z);
+            assert!((a - b).norm() <= 1e-13 * a.norm(), "{z}: {a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn scaled_e1_does_not_overflow() {
+        let z = C::new(800.0, 3.0);
+        let s = e1_scaled(z);
+        assert!(s.norm().is_finite() && (s * z - 1.0).norm() < 1e-2);
+        let far = ei_scaled(C::new(1000.0, 0.0));
+        assert!((far.re - 1.0e-3 * (1.0 + 1e-3)).abs() < 1e-8);
+    }
+}
