@@ -128,7 +128,11 @@ impl Geometry {
         let d = ray.direction;
         let lo = math::sub(light.position, ray.origin);
         let x_h = math::dot(lo, d);
-        let h = math::norm(math::cross(lo, d));
+        // (l - o) x d / |d_raw|: the vector from the line to the light, turned
+        // by 90 degrees; its length is h, computed without cancellation.
+        let raw = ray.direction_raw;
+        let cvec = math::scale(math::accurate_offset_cross(light.position, ray.origin, raw), 1.0 / math::norm(raw));
+        let h = math::norm(cvec);
         let (t_min, t_max) = (ray.t_min, ray.t_max);
         let sigma_t = medium.sigma_t;
         let log_shift = sigma_t * (t_min - x_h);
@@ -157,7 +161,8 @@ impl Geometry {
         let (d_el, d_c) = match light.profile {
             Profile::Uniform => (0.0, 0.0),
             _ => {
-                let q = math::sub(lo, math::scale(d, x_h));
+                // q = l - o - x_h d = d x ((l - o) x d), free of cancellation
+                let q = math::cross(d, cvec);
                 (math::dot(d, light.axis), -math::dot(q, light.axis) / h)
             }
         };
@@ -306,14 +311,21 @@ impl Frame {
     /// `sigma_s e^{-sigma_t ((t - t_min) + r)} f / r^2`.
     #[inline]
     pub fn integrand_t(&self, t: f64) -> f64 {
-        let dt = t - self.x_h;
+        self.integrand_dt(t - self.x_h)
+    }
+
+    /// The same integrand as a function of `dt = t - x_h`, the distance past
+    /// the foot: near a grazing light (`h` tiny) `t` itself cannot resolve the
+    /// peak of width `h`, `dt` can.
+    #[inline]
+    pub fn integrand_dt(&self, dt: f64) -> f64 {
         if dt.is_infinite() {
             return 0.0;
         }
         let r = math::hypot(self.h, dt);
         let side = if dt < 0.0 { Side::V } else { Side::Nu };
         let x = var_at(self.h, dt);
-        let e = math::exp(-self.sigma_t * ((t - self.t_min) + r));
+        let e = math::exp(-self.sigma_t * ((dt + (self.x_h - self.t_min)) + r));
         if e == 0.0 {
             return 0.0;
         }
@@ -342,6 +354,18 @@ impl Frame {
         }
         out[..n].sort_unstable_by(|a, b| a.partial_cmp(b).unwrap());
         n
+    }
+
+    /// `t - x_h` at variable `x` of a side.
+    pub fn dt_at(&self, side: Side, x: f64) -> f64 {
+        if x <= 0.0 {
+            return if side == Side::Nu { f64::INFINITY } else { f64::NEG_INFINITY };
+        }
+        let u = 0.5 * (x - 1.0 / x);
+        match side {
+            Side::V => self.h * u,
+            Side::Nu => -self.h * u,
+        }
     }
 
     /// The ray parameter `t` at variable `x` of a side.

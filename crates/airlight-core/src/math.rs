@@ -47,6 +47,51 @@ pub fn powi(x: f64, n: i32) -> f64 {
     }
 }
 
+/// `x * y + z` with one rounding.
+#[inline(always)]
+pub fn fma(x: f64, y: f64, z: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.mul_add(y, z)
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::fma(x, y, z)
+    }
+}
+
+/// `a - b` as an unevaluated sum `hi + lo` (Knuth's TwoSum): exact.
+#[inline]
+pub fn two_diff(a: f64, b: f64) -> (f64, f64) {
+    let s = a - b;
+    let bb = s - a;
+    let err = (a - (s - bb)) - (b + bb);
+    (s, err)
+}
+
+/// `a b - c d` to nearly full relative accuracy (Kahan's algorithm with FMA).
+#[inline]
+pub fn diff_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
+    let w = c * d;
+    let e = fma(-c, d, w);
+    let f = fma(a, b, -w);
+    f + e
+}
+
+/// `(l - o) x d` accurate to a few ulps of its own length, even when `l`
+/// lies within rounding distance of the line `o + t d` (where the plain
+/// formula loses `|l - o| / |(l - o) x d|` in relative accuracy).
+pub fn accurate_offset_cross(l: Vec3, o: Vec3, d: Vec3) -> Vec3 {
+    let (x, ex) = two_diff(l[0], o[0]);
+    let (y, ey) = two_diff(l[1], o[1]);
+    let (z, ez) = two_diff(l[2], o[2]);
+    [
+        diff_of_products(y, d[2], z, d[1]) + (ey * d[2] - ez * d[1]),
+        diff_of_products(z, d[0], x, d[2]) + (ez * d[0] - ex * d[2]),
+        diff_of_products(x, d[1], y, d[0]) + (ex * d[1] - ey * d[0]),
+    ]
+}
+
 #[inline(always)]
 pub fn hypot(x: f64, y: f64) -> f64 {
     #[cfg(feature = "std")]

@@ -73,6 +73,9 @@ pub struct Ray {
     pub origin: Vec3,
     /// Unit direction.
     pub direction: Vec3,
+    /// The direction as given (the line is defined by it exactly; the
+    /// frame uses it where the normalisation's rounding would show).
+    pub direction_raw: Vec3,
     pub t_min: f64,
     /// May be `f64::INFINITY`.
     pub t_max: f64,
@@ -83,6 +86,7 @@ impl Ray {
     pub fn new(origin: Vec3, direction: Vec3, t_min: f64, t_max: f64) -> Result<Self, ParamError> {
         check_vec("ray.origin", origin)?;
         check_vec("ray.direction", direction)?;
+        let direction_raw = direction;
         let direction =
             math::normalize(direction).ok_or(ParamError::new("ray.direction", "must be a non-zero vector"))?;
         let t_min = finite("ray.t_min", t_min)?;
@@ -92,7 +96,7 @@ impl Ray {
         if t_max < t_min {
             return Err(ParamError::with_value("ray.t_max", "must be >= t_min", t_max));
         }
-        Ok(Ray { origin, direction, t_min, t_max })
+        Ok(Ray { origin, direction, direction_raw, t_min, t_max })
     }
 
     pub fn at(&self, t: f64) -> Vec3 {

@@ -1,5 +1,6 @@
 //! `reference`: adaptive Gauss-Kronrod (7-15) quadrature of the direct
-//! t-integral of conventions.md section 1, in f64.
+//! t-integral of conventions.md section 1, in f64, in the variable
+//! `dt = t - x_h` (so that a peak of width `h` far from the origin is resolved).
 //!
 //! The segment is split before integration at the foot of the perpendicular
 //! `x_h`, at `x_h +- h 3^k` (the `1/r^2` peak has width `h`), at the profile's
@@ -19,7 +20,7 @@ use crate::math;
 use crate::quad::gk15;
 
 const CAP: usize = 2048;
-const REL_TOL: f64 = 1e-14;
+const REL_TOL: f64 = 1e-13;
 
 #[derive(Clone, Copy)]
 struct Panel {
@@ -81,19 +82,9 @@ fn tail_scale(f: &Frame) -> f64 {
 fn panel(f: &Frame, a: f64, b: f64, tail: bool) -> Panel {
     let (val, err) = if tail {
         let c = tail_scale(f);
-        gk15(
-            &mut |s: f64| {
-                if s <= 0.0 {
-                    0.0
-                } else {
-                    f.integrand_t(f.x_h + c / s) * c / (s * s)
-                }
-            },
-            a,
-            b,
-        )
+        gk15(&mut |s: f64| if s <= 0.0 { 0.0 } else { f.integrand_dt(c / s) * c / (s * s) }, a, b)
     } else {
-        gk15(&mut |t| f.integrand_t(t), a, b)
+        gk15(&mut |dt| f.integrand_dt(dt), a, b)
     };
     Panel { a, b, val, err, tail }
 }
@@ -102,25 +93,27 @@ pub fn evaluate(f: &Frame) -> Estimate {
     // breakpoints of the finite part
     let mut bp = [0.0f64; 160];
     let mut n = 0;
-    let mut push = |t: f64, bp: &mut [f64; 160], n: &mut usize| {
+    let push = |t: f64, bp: &mut [f64; 160], n: &mut usize| {
         if *n < bp.len() && t.is_finite() {
             bp[*n] = t;
             *n += 1;
         }
     };
-    let t_end_finite = if f.t_max.is_finite() { f.t_max } else { f.x_h + tail_scale(f) };
-    push(f.t_min, &mut bp, &mut n);
-    push(t_end_finite, &mut bp, &mut n);
-    push(f.x_h, &mut bp, &mut n);
+    // everything below is in dt = t - x_h
+    let lo = f.t_min - f.x_h;
+    let hi = if f.t_max.is_finite() { f.t_max - f.x_h } else { tail_scale(f) };
+    push(lo, &mut bp, &mut n);
+    push(hi, &mut bp, &mut n);
+    push(0.0, &mut bp, &mut n);
     let mut k = f.h * 0.01;
     while k < 3e3 * f.h {
-        push(f.x_h - k, &mut bp, &mut n);
-        push(f.x_h + k, &mut bp, &mut n);
+        push(-k, &mut bp, &mut n);
+        push(k, &mut bp, &mut n);
         k *= 3.0;
     }
     if f.sigma_t > 0.0 {
         for j in 1..=40 {
-            push(f.x_h.max(f.t_min) + j as f64 / f.sigma_t, &mut bp, &mut n);
+            push(lo.max(0.0) + j as f64 / f.sigma_t, &mut bp, &mut n);
         }
     }
     let mut kinks = [0.0; 4];
@@ -129,11 +122,11 @@ pub fn evaluate(f: &Frame) -> Estimate {
     for half in f.halves() {
         let m = f.kinks(half, &mut kinks);
         for &x in &kinks[..m] {
-            let t = f.t_at(half.side, x);
-            if t <= t_end_finite {
-                push(t, &mut bp, &mut n);
+            let dt = f.dt_at(half.side, x);
+            if dt <= hi {
+                push(dt, &mut bp, &mut n);
             } else if half.side == Side::Nu && ntk < 8 {
-                tail_kinks[ntk] = tail_scale(f) / (t - f.x_h);
+                tail_kinks[ntk] = tail_scale(f) / dt;
                 ntk += 1;
             }
         }
@@ -143,7 +136,7 @@ pub fn evaluate(f: &Frame) -> Estimate {
 
     let mut heap = Heap { items: [Panel { a: 0.0, b: 0.0, val: 0.0, err: 0.0, tail: false }; CAP], len: 0 };
     for w in bp.windows(2) {
-        let (a, b) = (w[0].max(f.t_min), w[1].min(t_end_finite));
+        let (a, b) = (w[0].max(lo), w[1].min(hi));
         if b > a {
             heap.push(panel(f, a, b, false));
         }
