@@ -29,6 +29,9 @@
 
 #![cfg_attr(not(feature = "std"), no_std)]
 
+#[cfg(feature = "alloc")]
+extern crate alloc;
+
 pub mod error;
 pub mod eval;
 pub mod frame;
@@ -38,6 +41,8 @@ pub mod medium;
 pub mod moments;
 pub mod phase;
 pub mod quad;
+#[cfg(feature = "alloc")]
+pub mod scene;
 pub mod series;
 pub mod special;
 

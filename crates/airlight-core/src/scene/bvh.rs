@@ -35,7 +35,12 @@ pub struct Triangle {
 
 impl Triangle {
     pub fn new(v: [Vec3; 3], object: u32) -> Self {
-        Triangle { v0: v[0], e1: math::sub(v[1], v[0]), e2: math::sub(v[2], v[0]), object }
+        Triangle {
+            v0: v[0],
+            e1: math::sub(v[1], v[0]),
+            e2: math::sub(v[2], v[0]),
+            object,
+        }
     }
     /// The (unnormalised) geometric normal `e1 x e2`.
     pub fn normal(&self) -> Vec3 {
@@ -84,7 +89,10 @@ pub struct Aabb {
 }
 
 impl Aabb {
-    pub const EMPTY: Aabb = Aabb { min: [f64::INFINITY; 3], max: [f64::NEG_INFINITY; 3] };
+    pub const EMPTY: Aabb = Aabb {
+        min: [f64::INFINITY; 3],
+        max: [f64::NEG_INFINITY; 3],
+    };
     fn grow(&mut self, p: Vec3) {
         for k in 0..3 {
             self.min[k] = self.min[k].min(p[k]);
@@ -147,7 +155,11 @@ impl Bvh {
         let centroids: Vec<Vec3> = triangles.iter().map(Triangle::centroid).collect();
         let mut order: Vec<u32> = (0..triangles.len() as u32).collect();
         let mut nodes = Vec::with_capacity(2 * triangles.len() / MAX_LEAF + 1);
-        nodes.push(BvhNode { bounds: Aabb::EMPTY, left_first: 0, count: triangles.len() as u32 });
+        nodes.push(BvhNode {
+            bounds: Aabb::EMPTY,
+            left_first: 0,
+            count: triangles.len() as u32,
+        });
         // (node, depth) still to split.
         let mut work: Vec<(usize, usize)> = alloc::vec![(0, 0)];
         while let Some((ni, depth)) = work.pop() {
@@ -183,8 +195,16 @@ impl Bvh {
                 continue;
             }
             let left = nodes.len();
-            nodes.push(BvhNode { bounds: Aabb::EMPTY, left_first: first as u32, count: i as u32 });
-            nodes.push(BvhNode { bounds: Aabb::EMPTY, left_first: (first + i) as u32, count: (count - i) as u32 });
+            nodes.push(BvhNode {
+                bounds: Aabb::EMPTY,
+                left_first: first as u32,
+                count: i as u32,
+            });
+            nodes.push(BvhNode {
+                bounds: Aabb::EMPTY,
+                left_first: (first + i) as u32,
+                count: (count - i) as u32,
+            });
             nodes[ni].left_first = left as u32;
             nodes[ni].count = 0;
             work.push((left, depth + 1));
@@ -195,7 +215,10 @@ impl Bvh {
             sorted.push(triangles[t as usize]);
         }
         triangles.clear();
-        Bvh { nodes, triangles: sorted }
+        Bvh {
+            nodes,
+            triangles: sorted,
+        }
     }
 
     /// The nearest hit in `(t_min, t_max)`: its `t` and triangle index.
@@ -369,7 +392,9 @@ mod tests {
             let o = [8.0 * math::cos(a), 3.0 * math::sin(1.3 * a), 8.0 * math::sin(a)];
             let d = math::normalize([-o[0] + math::sin(a * 3.1), -o[1], -o[2] + math::cos(a * 2.3)]).unwrap();
             let want = brute(&tris, o, d);
-            let got = bvh.intersect(o, d, 0.0, f64::INFINITY).map(|(t, i)| (t, bvh.triangles[i as usize].object));
+            let got = bvh
+                .intersect(o, d, 0.0, f64::INFINITY)
+                .map(|(t, i)| (t, bvh.triangles[i as usize].object));
             assert_eq!(want, got, "ray {k}");
             assert_eq!(want.is_some(), bvh.occluded(o, d, 0.0, f64::INFINITY));
             hits += want.is_some() as usize;

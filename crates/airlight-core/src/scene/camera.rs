@@ -12,9 +12,11 @@
 //! ```
 //!
 //! With `n` samples per pixel the offsets are stratified: an `m x m` grid of
-//! cell centres when `n = m^2`, otherwise the shifted Hammersley set
-//! `((s + 1/2)/n, frac(radical_inverse_2(s) + 1/(2n)))`, which has one point
-//! in each of the `n` columns and each of the `n` rows. Both are deterministic.
+//! cell centres when `n = m^2`, otherwise the rank-1 lattice
+//! `((s + 1/2)/n, ((s p mod n) + 1/2)/n)` with `p` the integer nearest
+//! `0.618 n` that is coprime to `n` (a Fibonacci-like lattice), which has one
+//! point in each of the `n` columns and each of the `n` rows. Both are
+//! deterministic.
 
 use crate::error::{finite, ParamError};
 use crate::math::{self, Vec3};
@@ -42,8 +44,19 @@ pub struct Camera {
 
 impl Camera {
     /// Checks every parameter; the fields named in errors are the scene file's.
-    pub fn new(position: Vec3, look_at: Vec3, up: Vec3, fov_y: f64, width: u32, height: u32) -> Result<Self, ParamError> {
-        for (f, v) in [("camera.position", position), ("camera.look_at", look_at), ("camera.up", up)] {
+    pub fn new(
+        position: Vec3,
+        look_at: Vec3,
+        up: Vec3,
+        fov_y: f64,
+        width: u32,
+        height: u32,
+    ) -> Result<Self, ParamError> {
+        for (f, v) in [
+            ("camera.position", position),
+            ("camera.look_at", look_at),
+            ("camera.up", up),
+        ] {
             for x in v {
                 finite(f, x)?;
             }
@@ -51,17 +64,32 @@ impl Camera {
         let forward = math::normalize(math::sub(look_at, position))
             .ok_or(ParamError::new("camera.look_at", "must differ from camera.position"))?;
         math::normalize(up).ok_or(ParamError::new("camera.up", "must be a non-zero vector"))?;
-        let right = math::normalize(math::cross(forward, up))
-            .ok_or(ParamError::new("camera.up", "must not be parallel to the viewing direction"))?;
+        let right = math::normalize(math::cross(forward, up)).ok_or(ParamError::new(
+            "camera.up",
+            "must not be parallel to the viewing direction",
+        ))?;
         let up = math::cross(right, forward);
         let fov_y = finite("camera.fov_y", fov_y)?;
         if !(fov_y > 0.0 && fov_y < 180.0) {
-            return Err(ParamError::with_value("camera.fov_y", "must lie in (0, 180) degrees", fov_y));
+            return Err(ParamError::with_value(
+                "camera.fov_y",
+                "must lie in (0, 180) degrees",
+                fov_y,
+            ));
         }
         check_resolution("camera.width", width)?;
         check_resolution("camera.height", height)?;
         let tan_half = math::tan(0.5 * fov_y * math::PI / 180.0);
-        Ok(Camera { position, forward, right, up, fov_y, width, height, tan_half })
+        Ok(Camera {
+            position,
+            forward,
+            right,
+            up,
+            fov_y,
+            width,
+            height,
+            tan_half,
+        })
     }
 
     /// The same camera at another resolution.
@@ -76,7 +104,10 @@ impl Camera {
         let (w, h) = (self.width as f64, self.height as f64);
         let x = (2.0 * (i as f64 + sx) / w - 1.0) * self.tan_half * w / h;
         let y = (1.0 - 2.0 * (j as f64 + sy) / h) * self.tan_half;
-        let d = math::add(self.forward, math::add(math::scale(self.right, x), math::scale(self.up, y)));
+        let d = math::add(
+            self.forward,
+            math::add(math::scale(self.right, x), math::scale(self.up, y)),
+        );
         // |d| >= 1: never zero.
         math::scale(d, 1.0 / math::norm(d))
     }
@@ -97,10 +128,20 @@ pub fn sample_offset(s: u32, n: u32) -> (f64, f64) {
         let (a, b) = (s % m, s / m);
         ((a as f64 + 0.5) / m as f64, (b as f64 + 0.5) / m as f64)
     } else {
-        let x = (s as f64 + 0.5) / n as f64;
-        let y = radical_inverse_2(s) + 0.5 / n as f64;
-        (x, y - math::floor(y))
+        let mut p = ((n as f64 * 0.618_033_988_749_894_9) as u32).max(1);
+        while gcd(p, n) != 1 {
+            p += 1;
+        }
+        let y = ((s as u64 * p as u64) % n as u64) as f64;
+        ((s as f64 + 0.5) / n as f64, (y + 0.5) / n as f64)
     }
+}
+
+fn gcd(mut a: u32, mut b: u32) -> u32 {
+    while b != 0 {
+        (a, b) = (b, a % b);
+    }
+    a
 }
 
 fn isqrt(n: u32) -> u32 {
@@ -112,10 +153,6 @@ fn isqrt(n: u32) -> u32 {
         m += 1;
     }
     m
-}
-
-fn radical_inverse_2(s: u32) -> f64 {
-    s.reverse_bits() as f64 * (1.0 / 4_294_967_296.0)
 }
 
 #[cfg(test)]

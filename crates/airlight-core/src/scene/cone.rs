@@ -98,10 +98,28 @@ mod tests {
     fn ray_behind_a_downward_spot_is_dark() {
         let light = Light::spot([0.0, 5.0, 0.0], [0.0, -1.0, 0.0], Profile::cone(10.0, 20.0).unwrap()).unwrap();
         // A horizontal ray above the light.
-        assert!(!segment_may_be_lit(&light, [-10.0, 6.0, 0.0], [1.0, 0.0, 0.0], 0.0, f64::INFINITY));
+        assert!(!segment_may_be_lit(
+            &light,
+            [-10.0, 6.0, 0.0],
+            [1.0, 0.0, 0.0],
+            0.0,
+            f64::INFINITY
+        ));
         // A ray through the axis below it.
-        assert!(segment_may_be_lit(&light, [-10.0, 1.0, 0.0], [1.0, 0.0, 0.0], 0.0, f64::INFINITY));
+        assert!(segment_may_be_lit(
+            &light,
+            [-10.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            0.0,
+            f64::INFINITY
+        ));
         // Unbounded ray heading down into the cone.
-        assert!(segment_may_be_lit(&light, [0.0, 10.0, 0.0], [0.0, -1.0, 0.0], 0.0, f64::INFINITY));
+        assert!(segment_may_be_lit(
+            &light,
+            [0.0, 10.0, 0.0],
+            [0.0, -1.0, 0.0],
+            0.0,
+            f64::INFINITY
+        ));
     }
 }

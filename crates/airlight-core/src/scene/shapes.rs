@@ -23,7 +23,11 @@ pub struct Transform {
 
 impl Default for Transform {
     fn default() -> Self {
-        Transform { translate: [0.0; 3], rotate_y_deg: 0.0, scale: [1.0; 3] }
+        Transform {
+            translate: [0.0; 3],
+            rotate_y_deg: 0.0,
+            scale: [1.0; 3],
+        }
     }
 }
 
@@ -39,7 +43,11 @@ impl Transform {
                 return Err(ParamError::with_value("scale", "must be > 0", x));
             }
         }
-        Ok(Transform { translate, rotate_y_deg, scale })
+        Ok(Transform {
+            translate,
+            rotate_y_deg,
+            scale,
+        })
     }
 
     pub fn apply(&self, p: Vec3) -> Vec3 {
@@ -92,7 +100,11 @@ pub fn check_box(min: Vec3, max: Vec3) -> Result<(), ParamError> {
         finite("min", min[k])?;
         finite("max", max[k])?;
         if !(min[k] < max[k]) {
-            return Err(ParamError::with_value("max", "must exceed min in every coordinate", max[k]));
+            return Err(ParamError::with_value(
+                "max",
+                "must exceed min in every coordinate",
+                max[k],
+            ));
         }
     }
     Ok(())
@@ -134,14 +146,20 @@ mod tests {
         assert_eq!(t, Some(4.0));
         let t = intersect_sphere([0.0; 3], [0.0, 0.0, 1.0], [0.0; 3], 1.0, 0.0, f64::INFINITY);
         assert_eq!(t, Some(1.0));
-        assert_eq!(intersect_sphere([0.0, 2.0, -5.0], [0.0, 0.0, 1.0], [0.0; 3], 1.0, 0.0, 1e9), None);
+        assert_eq!(
+            intersect_sphere([0.0, 2.0, -5.0], [0.0, 0.0, 1.0], [0.0; 3], 1.0, 0.0, 1e9),
+            None
+        );
     }
 
     #[test]
     fn plane_hit_and_parallel_miss() {
         let t = intersect_plane([0.0, 2.0, 0.0], [0.0, -1.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0], 0.0, 10.0);
         assert_eq!(t, Some(2.0));
-        assert_eq!(intersect_plane([0.0, 2.0, 0.0], [1.0, 0.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0], 0.0, 10.0), None);
+        assert_eq!(
+            intersect_plane([0.0, 2.0, 0.0], [1.0, 0.0, 0.0], [0.0; 3], [0.0, 1.0, 0.0], 0.0, 10.0),
+            None
+        );
     }
 
     #[test]
