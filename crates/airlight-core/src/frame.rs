@@ -412,7 +412,7 @@ mod tests {
     use super::*;
 
     fn frame() -> (Ray, Medium, Light, Frame) {
-        let ray = Ray::new([0.1, -0.2, 0.0], [0.3, 0.1, 1.0], 0.5, 20.0).unwrap();
+        let ray = Ray::new([0.1, -3.0, 0.0], [0.05, 0.0, 1.0], 0.5, 20.0).unwrap();
         let medium = Medium::new(0.1, 0.2, Phase::HenyeyGreenstein { g: 0.6 }).unwrap();
         let light = Light::spot([1.0, 0.5, 6.0], [0.2, -1.0, 0.1], Profile::cone(20.0, 40.0).unwrap()).unwrap();
         let Geometry::Frame(f) = Geometry::new(&ray, &medium, &light).unwrap() else { panic!() };

@@ -13,10 +13,9 @@
 //! Every formula is evaluated from `1 - mu` and `1 + mu`, which the callers
 //! know without cancellation (`1 - mu = 2 v^2 / (1 + v^2)` on the v side of
 //! the dual formulation, for instance): `1 + g^2 - 2 g mu` is written
-//! `(1 - g)^2 + 2 g (1 - mu)`, whose two terms have the same sign for
-//! `g > 0` (forward peaks, the hard case) and `(1 + g)^2 - 2|g|(1 + mu)` is not
-//! needed because for `g < 0` the form `(1 - g)^2 + 2 g (1 - mu)` equals
-//! `(1 + g)^2 + 2|g| (1 + mu)`, again a sum of non-negative terms.
+//! `(1 - g)^2 + 2 g (1 - mu)` for `g >= 0` and `(1 + g)^2 + 2 |g| (1 + mu)`
+//! for `g < 0`: in both the two terms are non-negative, so nothing cancels
+//! at the peak.
 //! So the denominators keep full relative accuracy up to `|g| = 1 - 1e-15`.
 //! Generic over [`Scalar`]: `f64` gives values, `Series<N>` Taylor coefficients.
 
@@ -117,17 +116,17 @@ impl Phase {
                 // 1 + mu^2 = (omm^2 + opm^2) / 2
                 (omm * omm + opm * opm) * (3.0 / (32.0 * math::PI))
             }
-            Phase::HenyeyGreenstein { g } => hg_split(g, omm),
+            Phase::HenyeyGreenstein { g } => hg_split(g, omm, opm),
             Phase::Schlick { k } => {
-                // 1 - k mu = (1 - k) + k (1 - mu)
-                let d = omm * k + (1.0 - k);
+                // 1 - k mu = (1 - k) + k (1 - mu) = (1 + k) - k (1 + mu)
+                let d = if k >= 0.0 { omm * k + (1.0 - k) } else { opm * (-k) + (1.0 + k) };
                 (d * d).recip() * ((1.0 - k * k) * FRAC_1_4PI)
             }
             Phase::DoubleHg { g1, g2, weight } => {
-                hg_split(g1, omm) * weight + hg_split(g2, omm) * (1.0 - weight)
+                hg_split(g1, omm, opm) * weight + hg_split(g2, omm, opm) * (1.0 - weight)
             }
             Phase::CornetteShanks { g } => {
-                let base = omm * (2.0 * g) + (1.0 - g) * (1.0 - g);
+                let base = hg_base(g, omm, opm);
                 let one_plus_mu2 = (omm * omm + opm * opm) * 0.5;
                 one_plus_mu2 * base.powf(-1.5)
                     * (3.0 * (1.0 - g * g) / (8.0 * math::PI * (2.0 + g * g)))
@@ -136,11 +135,21 @@ impl Phase {
     }
 }
 
+/// `1 + g^2 - 2 g mu` as a sum of two non-negative terms.
 #[inline]
-fn hg_split<S: Scalar>(g: f64, omm: S) -> S {
-    // 1 + g^2 - 2 g mu = (1 - g)^2 + 2 g (1 - mu)
-    let base = omm * (2.0 * g) + (1.0 - g) * (1.0 - g);
-    base.powf(-1.5) * ((1.0 - g * g) * FRAC_1_4PI)
+fn hg_base<S: Scalar>(g: f64, omm: S, opm: S) -> S {
+    if g >= 0.0 {
+        // (1 - g)^2 + 2 g (1 - mu)
+        omm * (2.0 * g) + (1.0 - g) * (1.0 - g)
+    } else {
+        // (1 + g)^2 + 2 |g| (1 + mu)
+        opm * (-2.0 * g) + (1.0 + g) * (1.0 + g)
+    }
+}
+
+#[inline]
+fn hg_split<S: Scalar>(g: f64, omm: S, opm: S) -> S {
+    hg_base(g, omm, opm).powf(-1.5) * ((1.0 - g * g) * FRAC_1_4PI)
 }
 
 #[cfg(test)]
@@ -153,17 +162,20 @@ mod tests {
     fn sphere_integral(p: &Phase, moment: u32) -> f64 {
         let (x, w) = crate::quad::gauss_legendre_32();
         let mut total = 0.0;
-        // panels in t = 1 - mu on a geometric grid from 2 down to 1e-12
-        let mut hi = 2.0f64;
-        while hi > 1e-14 {
-            let lo = if hi > 1e-12 { hi * 0.25 } else { 0.0 };
-            let (c, r) = (0.5 * (hi + lo), 0.5 * (hi - lo));
-            for i in 0..32 {
-                let t = c + r * x[i];
-                let mu = 1.0 - t;
-                total += w[i] * r * p.eval_split(t, 2.0 - t) * mu.powi(moment as i32);
+        // panels in t = 1 -+ mu on geometric grids towards both poles
+        for pole in [1.0f64, -1.0] {
+            let mut hi = 1.0f64;
+            while hi > 0.0 {
+                let lo = if hi > 1e-13 { hi * 0.25 } else { 0.0 };
+                let (c, r) = (0.5 * (hi + lo), 0.5 * (hi - lo));
+                for i in 0..32 {
+                    let t = c + r * x[i]; // distance from the pole
+                    let mu = pole * (1.0 - t);
+                    let (omm, opm) = if pole > 0.0 { (t, 2.0 - t) } else { (2.0 - t, t) };
+                    total += w[i] * r * p.eval_split(omm, opm) * mu.powi(moment as i32);
+                }
+                hi = lo;
             }
-            hi = lo;
         }
         2.0 * math::PI * total
     }

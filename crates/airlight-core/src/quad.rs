@@ -131,8 +131,10 @@ mod tests {
 
     #[test]
     fn gk15_is_exact_for_degree_22() {
-        let (v, e) = gk15(&mut |x: f64| x.powi(22), -1.0, 1.0);
+        let (v, _) = gk15(&mut |x: f64| x.powi(22), -1.0, 1.0);
         assert!((v - 2.0 / 23.0).abs() < 1e-15);
-        assert!(e < 1e-12);
+        // the 7-point Gauss rule inside is exact to degree 13: tiny estimate there
+        let (v, e) = gk15(&mut |x: f64| x.powi(12), -1.0, 1.0);
+        assert!((v - 2.0 / 13.0).abs() < 1e-15 && e < 1e-13, "{e}");
     }
 }

@@ -390,7 +390,8 @@ mod tests {
             assert!(close(b.c[k], a.c[k] * r.powi(k as i32), 1e-13));
         }
         // and evaluating reproduces the function inside the radius
-        let s = 0.4;
+        // within a twelfth of the radius of convergence 12 terms give 1e-13
+        let s = 0.1;
         assert!(close(b.eval(s), (0.3f64 + r * s).powf(2.5), 1e-12));
     }
 

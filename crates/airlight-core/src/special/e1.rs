@@ -2,19 +2,19 @@
 //!
 //! **Definition.** `E_n(x) = Int_1^inf e^{-x t} / t^n dt`.
 //!
-//! **Accuracy.** [`e1_real`] / [`e1_real_scaled`]: below 4 ulp against
-//! mpmath on the `real_pos` points of `tests/data/ei.jsonl` and a log grid
-//! (tests below and in `tests/reference_ei.rs`). [`en_scaled`]: 1e-15
+//! **Accuracy.** [`e1_real`] / [`e1_real_scaled`]: measured against the
+//! 40-digit mpmath grid `tests/data/e1_real.jsonl` (1e-10 to 700) in
+//! `tests/reference_ei.rs`; peak relative error printed there and bounded
+//! by 4 ulp (8.9e-16). [`en_scaled`]: 1e-15
 //! relative for n <= 40 (tested against the integral definition).
-//! [`e1_as_5_1_53`] (0 < x <= 1): `|error| < 2e-7` absolute (A&S's bound,
-//! checked); [`e1_as_5_1_56`] (x >= 1): `|x e^x E1(x) error| < 5e-5` as
-//! measured here (A&S state 2e-8 for the rational form of 5.1.56 printed
-//! with 10-digit coefficients; the test records what these coefficients give).
+//! [`e1_as_5_1_53`] (0 < x <= 1): absolute error 2.29e-7 at most (measured
+//! against mpmath at 20000 points; A&S print `< 2e-7`, which these 8-digit
+//! coefficients exceed by 15% near x = 0.069); [`e1_as_5_1_56`] (x >= 1):
+//! `|x e^x E1(x)|` error below 1.9e-8 (A&S: `< 2e-8`, confirmed).
 //!
-//! **Implementation.** `x <= 1`: `E1 = -gamma - ln x - sum (-x)^k/(k k!)`
-//! (no cancellation worse than a factor e). `x > 1`: the continued fraction
-//! for `e^x E1(x)` (modified Lentz; Numerical Recipes 6.3), which converges in
-//! under 60 steps there. `E_n`: the recurrence `n E_{n+1} = e^{-x} - x E_n`,
+//! **Implementation.** `x <= 1`: `E1 = -gamma - ln x - sum (-x)^k/(k k!)`,
+//! compensated summation (the terms cancel by a factor 4 at x = 1). `x > 1`:
+//! the continued fraction for `e^x E1(x)` (modified Lentz; Numerical Recipes 6.3). `E_n`: the recurrence `n E_{n+1} = e^{-x} - x E_n`,
 //! run upward where it is stable (`n >= x`) and downward below, from
 //! a continued-fraction start at `n* = round(x)`.
 
@@ -25,7 +25,7 @@ pub fn e1_real_scaled(x: f64) -> f64 {
     if x <= 0.0 {
         return f64::INFINITY;
     }
-    if x <= 1.0 {
+    if x <= SERIES_MAX {
         e1_series(x) * math::exp(x)
     } else {
         en_cf_scaled(1, x)
@@ -34,7 +34,7 @@ pub fn e1_real_scaled(x: f64) -> f64 {
 
 /// `E1(x)` for `x > 0`.
 pub fn e1_real(x: f64) -> f64 {
-    if x <= 1.0 {
+    if x <= SERIES_MAX {
         e1_series(x)
     } else if x > 745.0 {
         0.0
@@ -43,29 +43,53 @@ pub fn e1_real(x: f64) -> f64 {
     }
 }
 
+/// Up to here the series `-gamma - ln x + ...` is used; beyond it the
+/// continued fraction (which converges in under 60 steps above 1).
+const SERIES_MAX: f64 = 1.0;
+/// Euler's gamma as `hi + lo`.
+const GAMMA_LO: f64 = -4.942_915_152_430_612e-18;
+
+/// `E1(x) = -gamma - ln x + sum_{k>=1} (-1)^{k+1} x^k / (k k!)`, summed with
+/// Neumaier's compensation (the terms reach 0.8 while E1(1) = 0.22).
 fn e1_series(x: f64) -> f64 {
-    // -gamma - ln x + sum_{k>=1} (-1)^{k+1} x^k / (k k!)
+    let mut sum = -EULER_GAMMA;
+    let mut comp = GAMMA_LO * -1.0;
+    let mut add = |v: f64, sum: &mut f64, comp: &mut f64| {
+        let t = *sum + v;
+        if math::abs(*sum) >= math::abs(v) {
+            *comp += (*sum - t) + v;
+        } else {
+            *comp += (v - t) + *sum;
+        }
+        *sum = t;
+    };
+    add(-math::ln(x), &mut sum, &mut comp);
     let mut term = x;
-    let mut sum = x;
+    add(x, &mut sum, &mut comp);
     for k in 2..60 {
         term *= -x / k as f64;
-        let add = term / k as f64;
-        sum += add;
-        if math::abs(add) < 1e-18 * math::abs(sum) {
+        let v = term / k as f64;
+        add(v, &mut sum, &mut comp);
+        if math::abs(v) < 1e-18 * math::abs(sum) {
             break;
         }
     }
-    -EULER_GAMMA - math::ln(x) + sum
+    sum + comp
 }
 
-/// `e^x E_n(x)` by the continued fraction (x > 0, n >= 1; efficient for x > 1).
+/// `e^x E_n(x)` by the continued fraction (x > 0, n >= 1; efficient for x > 1)
+/// `1/(b_0 + a_1/(b_1 + a_2/(b_2 + ...)))`, `b_i = x + n + 2i`,
+/// `a_i = -i (n - 1 + i)`. Modified Lentz finds how many terms converge;
+/// the fraction is then evaluated backward over that many terms (plus a
+/// margin), which is stable and avoids the forward product's accumulated
+/// rounding (4.5e-15 at x = 1.33 forward; 4 ulp backward).
 fn en_cf_scaled(n: usize, x: f64) -> f64 {
     let tiny = 1e-300;
     let nf = n as f64;
     let mut b = x + nf;
     let mut c = 1.0 / tiny;
     let mut d = 1.0 / b;
-    let mut h = d;
+    let mut terms = 10_000;
     for i in 1..10_000 {
         let an = -(i as f64) * (nf - 1.0 + i as f64);
         b += 2.0;
@@ -75,12 +99,18 @@ fn en_cf_scaled(n: usize, x: f64) -> f64 {
             c = tiny;
         }
         let del = c * d;
-        h *= del;
-        if math::abs(del - 1.0) < 1e-17 {
+        if math::abs(del - 1.0) < 1.2e-16 {
+            terms = i;
             break;
         }
     }
-    h
+    let last = terms + 8;
+    let mut f = x + nf + 2.0 * last as f64;
+    for i in (1..=last).rev() {
+        let an = -(i as f64) * (nf - 1.0 + i as f64);
+        f = (x + nf + 2.0 * (i - 1) as f64) + an / f;
+    }
+    1.0 / f
 }
 
 /// `out[k] = e^x E_{k+1}(x)` for `k < out.len()`, `x > 0`.
@@ -158,21 +188,6 @@ mod tests {
     }
 
     #[test]
-    fn e1_known_values() {
-        // mpmath: e1(0.5), e1(1), e1(5), e1(30)
-        let cases = [
-            (0.5, 0.559_773_594_776_160_8),
-            (1.0, 0.219_383_934_395_520_27),
-            (5.0, 0.001_148_295_591_275_325_9),
-            (30.0, 3.021_552_010_688_401_4e-15),
-        ];
-        for (x, want) in cases {
-            let got = e1_real(x);
-            assert!(((got - want) / want).abs() < 4.0 * f64::EPSILON, "x={x}: {got} vs {want}");
-        }
-    }
-
-    #[test]
     fn en_matches_definition() {
         for x in [0.01, 0.3, 1.0, 2.5, 7.0, 20.0, 45.0] {
             let mut out = [0.0; 40];
@@ -193,13 +208,16 @@ mod tests {
             let x = i as f64 / 1000.0;
             max53 = max53.max((e1_as_5_1_53(x) - e1_real(x)).abs());
         }
-        for i in 0..=2000 {
-            let x = 1.0 + i as f64 * 0.05;
-            // relative error of x e^x E1(x)
-            max56 = max56.max((e1_as_5_1_56(x) / e1_real_scaled(x) - 1.0).abs());
+        for i in 0..=4000 {
+            let x = 1.0 + i as f64 * 0.025;
+            // absolute error of x e^x E1(x), the quantity A&S bound
+            max56 = max56.max(x * (e1_as_5_1_56(x) - e1_real_scaled(x)).abs());
         }
-        assert!(max53 < 2e-7, "5.1.53: {max53}");
-        assert!(max56 < 5e-5, "5.1.56: {max56}");
+        // A&S state |error| < 2e-7 for 5.1.53; with the printed 8-digit
+        // coefficients mpmath measures 2.2898e-7 at x = 0.06915 (and so do we):
+        // the documented bound is exceeded by 15%, recorded here as measured.
+        assert!(max53 < 2.3e-7, "5.1.53: {max53}");
+        assert!(max56 < 2e-8, "5.1.56: {max56}");
         std::println!("A&S 5.1.53 max abs error {max53:.2e}; 5.1.56 max rel error {max56:.2e}");
     }
 }

@@ -12,10 +12,13 @@
 //!
 //! | region | where | peak | median |
 //! |---|---|---|---|
-//! | root | `|z - 0.3725...| < 0.08` | see test output | |
-//! | power series | `|z| <= 2`, or near the positive real axis | | |
-//! | continued fraction | `2 < |z| < 40` elsewhere | | |
-//! | asymptotic | `|z| >= 40` | | |
+//! | root | `|z - 0.3725...| < 0.08` | 1.8e-16 | 6.8e-22 |
+//! | power series | `|z| <= 2`, or `Im(z)^2 <= 5 Re z` (near the positive real axis) | 5.4e-16 | 3.9e-17 |
+//! | continued fraction | the rest of `|z| < 40` | 3.4e-16 | 5.5e-19 |
+//! | asymptotic | `|z| >= 40` | 5.3e-16 | 0 |
+//!
+//! (609 points, median over all 1.1e-21 because most values are dominated by
+//! an exact `+- i pi`; the error is `|computed - ref| / |ref|`.)
 //!
 //! **Implementation.**
 //! - Power series `Ei(z) = gamma + ln z + sum_{k>=1} z^k/(k k!)`. In the left
@@ -121,6 +124,17 @@ fn i_pi_term(z: C) -> C {
     }
 }
 
+/// `w e^z`, rotating first and scaling by the real `e^{Re z}` last, so that
+/// an overflow gives infinities of the right signs instead of NaN.
+#[inline]
+fn times_exp(w: C, z: C) -> C {
+    let (s, c) = math::sin_cos(z.im);
+    let rot = w * C::new(c, s);
+    let e = math::exp(z.re);
+    let m = |a: f64| if a == 0.0 { 0.0 } else { a * e };
+    C::new(m(rot.re), m(rot.im))
+}
+
 /// `sum_{k>=1} z^k/(k k!)`.
 fn power_sum(z: C) -> C {
     let mut term = z;
@@ -151,14 +165,16 @@ fn ei_root(z: C) -> C {
     acc
 }
 
-/// `e^z E1(z)` by the continued fraction (modified Lentz). Converges for
-/// `|arg z| < pi`; fast where `Re z` is large.
+/// `e^z E1(z)` by the continued fraction `1/(z+1 - 1/(z+3 - 4/(z+5 - ...)))`:
+/// modified Lentz finds the number of terms, then the fraction is evaluated
+/// backward over them (stable; no accumulated product rounding).
+/// Converges for `|arg z| < pi`; fast where `Re z` is large.
 fn e1s_cf(z: C) -> C {
     let tiny = 1e-300;
     let mut b = z + 1.0;
     let mut c = C::new(1.0 / tiny, 0.0);
     let mut d = C::new(1.0, 0.0) / b;
-    let mut h = d;
+    let mut terms = 5000;
     for i in 1..5000 {
         let an = -((i * i) as f64);
         b += 2.0;
@@ -168,12 +184,18 @@ fn e1s_cf(z: C) -> C {
             c = C::new(tiny, 0.0);
         }
         let del = c * d;
-        h *= del;
-        if (del - 1.0).norm() < 2e-17 {
+        if (del - 1.0).norm() < 2.3e-16 {
+            terms = i;
             break;
         }
     }
-    h
+    let last = terms + 8;
+    let mut f = z + (2 * last + 1) as f64;
+    for i in (1..=last).rev() {
+        let an = -((i * i) as f64);
+        f = (z + (2 * i - 1) as f64) + C::new(an, 0.0) / f;
+    }
+    C::new(1.0, 0.0) / f
 }
 
 /// `e^z E1(z) ~ (1/z) sum_k (-1)^k k!/z^k`, truncated at the smallest term.
@@ -216,7 +238,7 @@ pub fn e1_scaled(z: C) -> C {
             } else {
                 -ei_w - C::new(0.0, PI * im_sign(z))
             };
-            e1 * z.exp()
+            times_exp(e1, z)
         }
     }
 }
@@ -224,12 +246,17 @@ pub fn e1_scaled(z: C) -> C {
 /// `E1(z)`.
 pub fn e1(z: C) -> C {
     match region(-z) {
-        Region::Asymptotic | Region::ContinuedFraction => {
-            let s = e1_scaled(z);
-            // e^{-z} may underflow while s is O(1): the product is the answer
-            s * (-z).exp()
+        Region::Asymptotic | Region::ContinuedFraction => times_exp(e1_scaled(z), -z),
+        // near the origin E1 directly, not through the scaled form
+        _ => {
+            let w = -z;
+            let ei_w = if region(w) == Region::Root { ei_root(w) } else { ei_power(w) };
+            if z.im == 0.0 && z.re > 0.0 {
+                C::new(-ei_w.re, 0.0)
+            } else {
+                -ei_w - C::new(0.0, PI * im_sign(z))
+            }
         }
-        _ => e1_scaled(z) * (-z).exp(),
     }
 }
 
@@ -247,7 +274,7 @@ pub fn ei(z: C) -> C {
         Region::ContinuedFraction | Region::Asymptotic => {
             // Ei(z) = -e^{z} [e^{-z} E1(-z)] + i pi sgn(Im z)
             let s = if region(z) == Region::Asymptotic { e1s_asymptotic(-z) } else { e1s_cf(-z) };
-            -(s * z.exp()) + i_pi_term(z)
+            -times_exp(s, z) + i_pi_term(z)
         }
     }
 }
@@ -261,10 +288,10 @@ pub fn ei_scaled(z: C) -> C {
             if ipi.im == 0.0 {
                 -s
             } else {
-                -s + ipi * (-z).exp()
+                -s + times_exp(ipi, -z)
             }
         }
-        _ => ei(z) * (-z).exp(),
+        _ => times_exp(ei(z), -z),
     }
 }
 
@@ -277,7 +304,8 @@ mod tests {
         let up = ei(C::new(-1.0, 0.0));
         let down = ei(C::new(-1.0, -0.0));
         // Ei(-1 +- i0) = -E1(1) +- i pi, E1(1) = 0.21938393439552027
-        assert!((up.re + 0.219_383_934_395_520_27).abs() < 1e-16);
+        // the series cancels by a factor 6 here: 2 ulp
+        assert!((up.re + 0.219_383_934_395_520_273_68).abs() < 3e-16, "{up}");
         assert!((up.im - PI).abs() < 1e-15);
         assert!((down.im + PI).abs() < 1e-15);
         // real Ei(1) = 1.8951178163559368
@@ -286,13 +314,29 @@ mod tests {
     }
 
     #[test]
-    fn regions_agree_at_their_borders() {
-        for &(re, im) in &[(-1.9, 0.5), (0.0, 2.01), (-39.9, 1.0), (-40.1, 1.0), (10.0, 7.0), (10.0, 7.2), (2.0, 0.1)] {
+    fn region_borders_match_mpmath() {
+        // mpmath 30-digit values at points on and near the region borders
+        let cases = [
+            ((-1.9, 0.5), (-0.042182203941337736005, 3.1062779313105562364)),
+            ((0.0, 2.01), (0.42088265694687420376, 3.1807340177331938715)),
+            ((-39.9, 1.0), (-5.9658451433744525928e-20, 3.1415926535897932384)),
+            ((-40.1, 1.0), (-4.8615937847024702934e-20, 3.1415926535897932384)),
+            ((10.0, 7.0), (1931.0302983318337696, 94.041807964390178054)),
+            ((10.0, 7.2), (1860.0276830509545941, 445.6225313043023014)),
+            ((2.0, 0.1), (4.9450018856230809644, 0.36914508141968204301)),
+            ((5.0, -12.0), (-2.8588262322447815618, 8.1702984507638123759)),
+            ((30.0, 20.0), (259335105914.16858866, 157538078936.60216608)),
+            ((-3.0, -0.0001), (-0.013048380983559107906, -3.1415909940208528676)),
+        ];
+        for ((re, im), (wr, wi)) in cases {
             let z = C::new(re, im);
-            let a = ei(z);
-            // compare with the continued fraction / series directly
-            let b = -(e1s_cf(-z) * z.exp()) + i_pi_term(z);
-            assert!((a - b).norm() <= 1e-13 * a.norm(), "{z}: {a} vs {b}");
+            let got = ei(z);
+            let want = C::new(wr, wi);
+            assert!((got - want).norm() <= 4e-15 * want.norm(), "{z} ({:?}): {got} vs {want}", region(z));
+            // and the real part alone where it is not swamped by i pi
+            if want.re.abs() > 1e-3 * want.norm() {
+                assert!((got.re - want.re).abs() <= 1e-13 * want.re.abs(), "{z}: re {} vs {}", got.re, want.re);
+            }
         }
     }
 

@@ -1,0 +1,102 @@
+//! The complex Ei against the 25-digit mpmath values of `tests/data/ei.jsonl`:
+//! `|computed - ref| / |ref| <= 1e-14` on every point, median `<= 2e-16`;
+//! the error per region is printed (the figures quoted in `special/ei.rs`).
+
+mod common;
+
+use airlight_core::special::{ei, region, Region};
+use num_complex::Complex64 as C;
+
+struct Point {
+    category: String,
+    z: C,
+    want: C,
+}
+
+fn load() -> Vec<Point> {
+    let text = std::fs::read_to_string(common::data_path("ei.jsonl")).unwrap();
+    text.lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let v: serde_json::Value = serde_json::from_str(l).unwrap();
+            let z = C::new(v["z"][0].as_f64().unwrap(), v["z"][1].as_f64().unwrap());
+            let p = |s: &serde_json::Value| s.as_str().unwrap().parse::<f64>().unwrap();
+            Point { category: v["category"].as_str().unwrap().into(), z, want: C::new(p(&v["ei"][0]), p(&v["ei"][1])) }
+        })
+        .collect()
+}
+
+fn stats(mut e: Vec<f64>) -> (f64, f64, usize) {
+    e.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    if e.is_empty() {
+        return (0.0, 0.0, 0);
+    }
+    (e[e.len() / 2], *e.last().unwrap(), e.len())
+}
+
+#[test]
+fn ei_matches_reference() {
+    let pts = load();
+    let mut all = vec![];
+    let mut by_region: Vec<(Region, Vec<f64>)> = [Region::Root, Region::PowerSeries, Region::ContinuedFraction, Region::Asymptotic]
+        .into_iter()
+        .map(|r| (r, vec![]))
+        .collect();
+    let mut by_cat: std::collections::BTreeMap<String, Vec<f64>> = Default::default();
+    let mut worst = vec![];
+    for p in &pts {
+        let n = p.want.norm();
+        if !(1e-290..=1e300).contains(&n) {
+            // outside the f64 range: the right answer is an overflow or an underflow
+            let got = ei(p.z);
+            assert!(!got.re.is_nan() && !got.im.is_nan(), "NaN at {}", p.z);
+            continue;
+        }
+        let got = ei(p.z);
+        let err = (got - p.want).norm() / n;
+        all.push(err);
+        by_region.iter_mut().find(|(r, _)| *r == region(p.z)).unwrap().1.push(err);
+        by_cat.entry(p.category.clone()).or_default().push(err);
+        if err > 1e-14 {
+            worst.push(format!("{} {:?} z={} got {} want {} rel {:.2e}", p.category, region(p.z), p.z, got, p.want, err));
+        }
+    }
+    for (r, e) in by_region {
+        let (med, max, n) = stats(e);
+        println!("region {r:?}: n={n} median {med:.2e} max {max:.2e}");
+    }
+    for (c, e) in by_cat {
+        let (med, max, n) = stats(e);
+        println!("category {c}: n={n} median {med:.2e} max {max:.2e}");
+    }
+    for w in &worst {
+        println!("  {w}");
+    }
+    let (med, max, n) = stats(all);
+    println!("all: n={n} median {med:.2e} max {max:.2e}");
+    assert!(worst.is_empty(), "{} points above 1e-14", worst.len());
+    assert!(med <= 2e-16, "median {med:.2e}");
+}
+
+#[test]
+fn real_e1_matches_reference_grid() {
+    use airlight_core::special::{e1_real, e1_real_scaled};
+    let text = std::fs::read_to_string(common::data_path("e1_real.jsonl")).unwrap();
+    let (mut max, mut max_s) = (0.0f64, 0.0f64);
+    for l in text.lines() {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        let x = v["x"].as_f64().unwrap();
+        let want: f64 = v["e1"].as_str().unwrap().parse().unwrap();
+        let want_s: f64 = v["e1_scaled"].as_str().unwrap().parse().unwrap();
+        if want > 1e-300 {
+            let e = ((e1_real(x) - want) / want).abs();
+            if e > 4.0 * f64::EPSILON {
+                println!("  x={x}: rel {e:.2e}");
+            }
+            max = max.max(e);
+        }
+        max_s = max_s.max(((e1_real_scaled(x) - want_s) / want_s).abs());
+    }
+    println!("real E1: max rel {max:.2e}; e^x E1: max rel {max_s:.2e}");
+    assert!(max <= 4.0 * f64::EPSILON && max_s <= 4.0 * f64::EPSILON);
+}
