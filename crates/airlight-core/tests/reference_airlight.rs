@@ -47,3 +47,69 @@ fn nothing_is_nan_negative_or_infinite() {
         }
     }
 }
+
+/// The target: error <= tolerance on >= 99% of lines and <= 10x on all.
+fn meets(method: Method, tol: f64) {
+    let errs = errors(method);
+    let (p99, max) = report(&format!("{method:?}"), &errs);
+    assert!(p99 <= tol && max <= 10.0 * tol, "{method:?}: p99 {p99:.2e}, max {max:.2e}");
+}
+
+#[test]
+fn adaptive_meets_its_tolerance() {
+    for tol in [1e-3, 1e-6, 1e-9] {
+        meets(Method::Adaptive { tolerance: tol, terms: 0 }, tol);
+    }
+}
+
+#[test]
+fn auto_meets_its_tolerance() {
+    for tol in [1e-3, 1e-6, 1e-9] {
+        meets(Method::Auto { tolerance: tol }, tol);
+    }
+}
+
+#[test]
+fn closed_form_is_exact_where_it_applies() {
+    let mut n = 0;
+    for c in load_airlight() {
+        let m = c.medium.channel(0);
+        if let Ok(e) = airlight(&c.ray, &m, &c.light, &Method::ClosedForm) {
+            let v = e.value * c.intensity[0];
+            assert!(rel_err(v, c.reference) < 1e-12, "line {}: {v} vs {}", c.line, c.reference);
+            n += 1;
+        }
+    }
+    assert!(n >= 5, "only {n} isotropic lines");
+}
+
+/// The paper's methods are not held to a tolerance (math-notes: they fail on
+/// forward peaks and kinks); this prints their error for the record and
+/// checks only that they are finite where they answer.
+#[test]
+fn paper_methods_error_table() {
+    use airlight_core::Expansion::*;
+    for (name, m) in [
+        ("first fixed 8", Method::First { terms: 8, expansion: Fixed }),
+        ("first mid 8", Method::First { terms: 8, expansion: Midpoint }),
+        ("dual fixed 8", Method::Dual { terms: 8, expansion: Fixed }),
+        ("dual mid 8", Method::Dual { terms: 8, expansion: Midpoint }),
+        ("dual mid 16", Method::Dual { terms: 16, expansion: Midpoint }),
+        ("dual mid 24", Method::Dual { terms: 24, expansion: Midpoint }),
+        ("gauss_legendre 16", Method::GaussLegendre { nodes: 16 }),
+        ("gauss_legendre 64", Method::GaussLegendre { nodes: 64 }),
+        ("ray_march 256", Method::RayMarch { steps: 256 }),
+        ("equiangular 256", Method::Equiangular { samples: 256, seed: 7 }),
+    ] {
+        let mut e: Vec<f64> = load_airlight()
+            .iter()
+            .filter_map(|c| {
+                let v = airlight(&c.ray, &c.medium.channel(0), &c.light, &m).ok()?.value * c.intensity[0];
+                assert!(v.is_finite());
+                Some(rel_err(v, c.reference))
+            })
+            .collect();
+        e.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        println!("{name:>20}: median {:.2e} p90 {:.2e} max {:.2e}", e[e.len() / 2], e[e.len() * 9 / 10], e[e.len() - 1]);
+    }
+}
