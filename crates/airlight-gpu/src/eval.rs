@@ -1,0 +1,248 @@
+//! Batch evaluation of eval queries on the GPU.
+//!
+//! The host builds each query's frame in f64 with airlight-core
+//! ([`airlight_core::frame::Geometry`]: foot of the perpendicular, `h` from a
+//! cross product, `d_c` without cancellation), so that the grazing and
+//! near-light cases keep their digits, and sends the GPU one [`Job`] per
+//! medium channel in f32: `v_lo`, `v_hi`, `H`, the folded exponent `E_lo` and
+//! `ln(2 sigma_s / h)`. The GPU plans the pieces and evaluates the series
+//! (airlight.wgsl) or the closed form (closed_form.wgsl). The degenerate
+//! configurations (light on the ray's line outside the segment, nothing to
+//! integrate) are elementary and evaluated on the host.
+
+use std::collections::BTreeMap;
+
+use airlight_core::frame::{Frame, Geometry};
+use airlight_core::{EvalError, Light, Medium, MediumRgb, Ray};
+use bytemuck::{Pod, Zeroable};
+
+use crate::device::{groups_for, pipeline, run_compute, Gpu};
+use crate::error::GpuError;
+use crate::shader::{profile_params, Entry, PhaseKind, SeriesParams, Variant};
+
+/// One eval query (conventions.md section 5), already validated.
+#[derive(Clone, Copy, Debug)]
+pub struct EvalQuery {
+    pub ray: Ray,
+    pub medium: MediumRgb,
+    pub light: Light,
+    /// RGB radiant intensity, W/sr.
+    pub intensity: [f64; 3],
+    /// Relative tolerance (f32 bounds what is reachable to about 1e-6).
+    pub tolerance: f64,
+}
+
+/// The GPU's record of one evaluation (see job.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
+pub struct Job {
+    pub geo0: [f32; 4],
+    pub geo1: [f32; 4],
+    pub phase: [f32; 4],
+    pub prof: [f32; 4],
+}
+
+/// `v` at `t = x_h + dt`, cancellation-free on both sides of the foot.
+fn v_of(h: f64, dt: f64) -> f64 {
+    let r = h.hypot(dt);
+    if dt < 0.0 {
+        h / (r + dt.abs())
+    } else {
+        (r + dt) / h
+    }
+}
+
+/// A frame's job (unit intensity).
+pub fn job_of(f: &Frame, light: &Light) -> Job {
+    let dt_lo = f.t_min - f.x_h;
+    let v_lo = v_of(f.h, dt_lo).max(1e-30);
+    let v_hi = if f.t_max.is_finite() {
+        v_of(f.h, f.t_max - f.x_h)
+    } else {
+        f64::INFINITY
+    };
+    let v_hi = if v_hi > 1e30 { -1.0 } else { v_hi };
+    let e_lo = -f.sigma_t * f.h.hypot(dt_lo);
+    let ln_pre = (2.0 * f.sigma_s / f.h).ln();
+    let (_, phase) = PhaseKind::of(&f.phase);
+    let (kind, prof) = profile_params(&light.profile);
+    Job {
+        geo0: [v_lo as f32, v_hi as f32, f.big_h as f32, e_lo as f32],
+        geo1: [ln_pre as f32, f.d_el as f32, f.d_c as f32, kind as f32],
+        phase,
+        prof,
+    }
+}
+
+/// How one channel of a query is answered.
+#[derive(Clone, Copy, Debug)]
+pub enum Planned {
+    /// On the GPU, in this variant.
+    Gpu(Variant, Job),
+    /// Exactly on the host (degenerate geometry), unit intensity.
+    Host(f64),
+}
+
+/// The variant that evaluates `medium`'s phase with `light`'s profile.
+pub fn eval_variant(phase: &airlight_core::Phase, light: &Light, series: SeriesParams) -> Variant {
+    let (phase, _) = PhaseKind::of(phase);
+    let (kind, _) = profile_params(&light.profile);
+    Variant {
+        entry: Entry::Eval,
+        phase,
+        cos_power: kind == crate::shader::LIGHT_COS_POWER,
+        cone: kind == crate::shader::LIGHT_CONE,
+        series,
+    }
+}
+
+/// Plans one channel.
+pub fn plan(
+    ray: &Ray,
+    medium: &Medium,
+    light: &Light,
+    tolerance: f64,
+) -> Result<Planned, EvalError> {
+    let series = SeriesParams::for_tolerance(tolerance);
+    match Geometry::new(ray, medium, light)? {
+        Geometry::Zero => Ok(Planned::Host(0.0)),
+        Geometry::OnLine(l) => Ok(Planned::Host(l.value())),
+        Geometry::Frame(f) => Ok(Planned::Gpu(
+            eval_variant(&medium.phase, light, series),
+            job_of(&f, light),
+        )),
+    }
+}
+
+/// Compiled pipelines, one per variant, reused across calls.
+#[derive(Default)]
+pub struct Evaluator {
+    pipelines: BTreeMap<Variant, wgpu::ComputePipeline>,
+}
+
+impl Evaluator {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn pipeline(
+        &mut self,
+        device: &wgpu::Device,
+        v: Variant,
+    ) -> Result<&wgpu::ComputePipeline, GpuError> {
+        if !self.pipelines.contains_key(&v) {
+            let p = pipeline(device, &v.source()?, v.entry_point(), "airlight eval")?;
+            self.pipelines.insert(v, p);
+        }
+        Ok(&self.pipelines[&v])
+    }
+
+    /// Runs `jobs` through `variant`: the unit-intensity air-light of each.
+    pub fn execute(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        variant: Variant,
+        jobs: &[Job],
+    ) -> Result<Vec<f32>, GpuError> {
+        if jobs.is_empty() {
+            return Ok(Vec::new());
+        }
+        let p = self.pipeline(device, variant)?;
+        let out = run_compute(
+            device,
+            queue,
+            p,
+            &[bytemuck::cast_slice(jobs)],
+            None,
+            (jobs.len() * 4) as u64,
+            groups_for(jobs.len()),
+        )?;
+        Ok(bytemuck::cast_slice::<u8, f32>(&out).to_vec())
+    }
+
+    /// Evaluates a batch: per query the RGB radiance, or the query's error.
+    pub fn eval_batch(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        queries: &[EvalQuery],
+    ) -> Result<Vec<Result<[f32; 3], EvalError>>, GpuError> {
+        // per query: per channel either a host value or (variant, index in its group)
+        enum Slot {
+            Host(f64),
+            Gpu(Variant, usize),
+        }
+        let mut groups: BTreeMap<Variant, Vec<Job>> = BTreeMap::new();
+        let mut slots: Vec<Result<[Slot; 3], EvalError>> = Vec::with_capacity(queries.len());
+        for q in queries {
+            let grey = q.medium.is_grey();
+            let mut chans: Vec<Slot> = Vec::with_capacity(3);
+            let mut err = None;
+            for c in 0..3 {
+                if grey && c > 0 {
+                    chans.push(match chans[0] {
+                        Slot::Host(v) => Slot::Host(v),
+                        Slot::Gpu(v, i) => Slot::Gpu(v, i),
+                    });
+                    continue;
+                }
+                if q.intensity[c] == 0.0 && !grey {
+                    chans.push(Slot::Host(0.0));
+                    continue;
+                }
+                match plan(&q.ray, &q.medium.channel(c), &q.light, q.tolerance) {
+                    Ok(Planned::Host(v)) => chans.push(Slot::Host(v)),
+                    Ok(Planned::Gpu(var, job)) => {
+                        let g = groups.entry(var).or_default();
+                        g.push(job);
+                        chans.push(Slot::Gpu(var, g.len() - 1));
+                    }
+                    Err(e) => {
+                        err = Some(e);
+                        break;
+                    }
+                }
+            }
+            slots.push(match err {
+                Some(e) => Err(e),
+                None => {
+                    let mut it = chans.into_iter();
+                    Ok([it.next().unwrap(), it.next().unwrap(), it.next().unwrap()])
+                }
+            });
+        }
+        let mut results: BTreeMap<Variant, Vec<f32>> = BTreeMap::new();
+        for (v, jobs) in &groups {
+            results.insert(*v, self.execute(device, queue, *v, jobs)?);
+        }
+        Ok(slots
+            .into_iter()
+            .zip(queries)
+            .map(|(s, q)| {
+                s.map(|chans| {
+                    let mut out = [0.0f32; 3];
+                    for c in 0..3 {
+                        let unit = match chans[c] {
+                            Slot::Host(v) => v,
+                            Slot::Gpu(v, i) => results[&v][i] as f64,
+                        };
+                        out[c] = (unit * q.intensity[c]) as f32;
+                    }
+                    out
+                })
+            })
+            .collect())
+    }
+}
+
+/// Evaluates a batch on a device of the crate's choosing (what
+/// `airlight eval --backend gpu` calls). `Err(GpuError::NoAdapter)` when
+/// there is no GPU.
+pub fn eval_batch(
+    queries: &[EvalQuery],
+) -> Result<(Vec<Result<[f32; 3], EvalError>>, String), GpuError> {
+    let gpu = Gpu::new()?;
+    let r = Evaluator::new().eval_batch(&gpu.device, &gpu.queue, queries)?;
+    Ok((r, gpu.adapter_name))
+}

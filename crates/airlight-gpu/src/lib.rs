@@ -1,0 +1,25 @@
+//! # airlight-gpu
+//!
+//! The air-light of airlight-core on the GPU: WGSL compute shaders in f32,
+//! run through wgpu (any Vulkan, Metal, DX12 or GL device; Mesa's lavapipe on
+//! a machine without a GPU).
+//!
+//! - [`shader`]: the WGSL modules (one concept each, in `src/shaders/`) and
+//!   their composition into variants specialised to a scene.
+//! - [`device`]: adapter and device setup, kept apart from the work.
+//! - [`eval`]: batch evaluation of eval queries ([`eval_batch`]).
+//!
+//! The method on the GPU mirrors the core's: the dual variables, splits at
+//! the profile's kinks, dark pieces skipped, midpoint Taylor series of
+//! profile x phase against closed-form kernel moments computed in their stable
+//! direction, the closed form (two complex Ei terms) for isotropic media lit
+//! by point lights. See `docs/gpu.md`.
+
+pub mod device;
+pub mod error;
+pub mod eval;
+pub mod shader;
+
+pub use device::{gpu_or_skip, Gpu};
+pub use error::GpuError;
+pub use eval::{eval_batch, EvalQuery, Evaluator, Job};
