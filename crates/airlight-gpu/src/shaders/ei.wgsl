@@ -7,7 +7,8 @@
 // What is computed (Pegoraro and Slusallek, JGT 2011, and the seed paper's
 // evaluation; regions as in QuantLib `exponentialintegrals.cpp`, radii for f32):
 // - |z - x0| < 0.08, x0 = 0.3725074107813666 the real root: Taylor series
-//   about x0 (14 mpmath coefficients, x0 split hi + lo), full relative accuracy.
+//   about x0 (14 mpmath coefficients, x0 split hi + lo, the lo part applied
+//   through the derivative), full relative accuracy.
 // - |z| <= 2, or |z| < 20 in the wedge Im(z)^2 <= 5 Re(z) around the positive
 //   real axis: power series gamma + ln z + sum z^k/(k k!). In the left
 //   half-plane its terms cancel (e^|z| down to e^-|z|), hence the radius 2.
@@ -46,12 +47,17 @@ fn ei_root(z: vec2f) -> vec2f {
         -12.969697383536516, 27.88629796294205, -62.37880152891542, 143.5349488096751,
         -337.1558271787469, 804.5318399821382, -1943.7966457234988, 4743.765650402431,
         -11673.463991167164, 28926.95530543545);
-    let e = vec2f((z.x - EI_X0_HI) - EI_X0_LO, z.y);
+    // e_hi = z - X0_HI is exact (Sterbenz); the low part enters as the first
+    // order correction -X0_LO P'(e_hi), never as a sum of two constants that
+    // a shader compiler may reassociate (NIR does) and round away.
+    let e = vec2f(z.x - EI_X0_HI, z.y);
     var acc = vec2f(0.0, 0.0);
+    var der = vec2f(0.0, 0.0);
     for (var k = 13; k >= 0; k--) {
+        der = c_mul(der, e) + acc;
         acc = c_mul(acc, e) + vec2f(c[k], 0.0);
     }
-    return acc;
+    return acc - EI_X0_LO * der;
 }
 
 // e^w E1(w) by the continued fraction 1/(w+1- 1/(w+3- 4/(w+5- ...))).
