@@ -356,6 +356,27 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// One line, in the words of the scene file rather than of our Rust types.
+fn tidy(message: &str) -> String {
+    let mut m = message.trim().replace('\n', "; ");
+    m = m.replace(
+        "data did not match any variant of untagged enum Colour",
+        "a colour (albedo, background, sigma_s, sigma_t, intensity) must be a number or [r, g, b]",
+    );
+    m = m.replace(
+        "data did not match any variant of untagged enum ScaleSpec",
+        "scale must be a positive number or [x, y, z]",
+    );
+    m = m.replace(
+        "data did not match any variant of untagged enum MethodSpec",
+        "method must be a name or a table with a type",
+    );
+    for t in ["CameraSpec", "RenderSpec", "AnimationSpec", "MediumSpec", "SceneFile"] {
+        m = m.replace(&format!("struct {t}"), "a table");
+    }
+    m
+}
+
 fn path_of(p: &serde_path_to_error::Path) -> Option<String> {
     let s = p.to_string();
     (s != ".").then_some(s)
@@ -373,7 +394,7 @@ pub fn parse(text: &str, format: Format, file: &str) -> Result<SceneFile, SceneE
                     file: file.to_string(),
                     position: inner.span().map(|s| line_col(text, s.start)),
                     path,
-                    message: inner.message().trim().to_string(),
+                    message: tidy(inner.message()),
                 }
             })?
         }
@@ -391,7 +412,7 @@ pub fn parse(text: &str, format: Format, file: &str) -> Result<SceneFile, SceneE
                     file: file.to_string(),
                     position: (e.line() > 0).then(|| (e.line(), e.column())),
                     path,
-                    message: msg,
+                    message: tidy(&msg),
                 }
             };
             let s = r.map_err(|e| {

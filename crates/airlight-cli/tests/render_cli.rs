@@ -1,0 +1,445 @@
+//! End-to-end tests of `airlight render`: the binary on real files.
+//! Renders are tiny (a few hundred pixels) to keep the default run fast.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_airlight");
+
+/// A fresh scratch folder for one test.
+fn scratch(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("airlight-render-cli-{tag}-{}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn examples() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn render(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .arg("render")
+        .args(args)
+        .output()
+        .expect("run airlight")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Reads an EXR back: (width, height, channel names, RGB pixels top row first).
+fn read_exr(path: &Path) -> (usize, usize, Vec<String>, Vec<[f32; 3]>) {
+    let img = exr::prelude::read_all_flat_layers_from_file(path).expect("a readable EXR");
+    let layer = &img.layer_data[0];
+    let (w, h) = (layer.size.0, layer.size.1);
+    let names: Vec<String> = layer.channel_data.list.iter().map(|c| c.name.to_string()).collect();
+    let mut px = vec![[0.0f32; 3]; w * h];
+    for ch in &layer.channel_data.list {
+        let c = match ch.name.to_string().as_str() {
+            "R" => 0,
+            "G" => 1,
+            "B" => 2,
+            n => panic!("unexpected channel {n}"),
+        };
+        let exr::prelude::FlatSamples::F32(v) = &ch.sample_data else {
+            panic!("channel {} is not f32", ch.name)
+        };
+        for (k, s) in v.iter().enumerate() {
+            px[k][c] = *s;
+        }
+    }
+    (w, h, names, px)
+}
+
+const SCENE: &str = r#"
+[camera]
+position = [0.0, 1.6, -6.0]
+look_at  = [0.0, 1.0, 0.0]
+fov_y    = 50.0
+width    = 24
+height   = 14
+
+[medium]
+sigma_s = [0.04, 0.04, 0.045]
+sigma_t = [0.05, 0.05, 0.055]
+phase   = { type = "hg", g = 0.8 }
+
+[[lights]]
+type = "spot"
+position  = [0.0, 4.0, 0.0]
+direction = [0.0, -1.0, 0.2]
+intensity = [200.0, 150.0, 100.0]
+profile   = { type = "cone", inner_angle = 15.0, outer_angle = 25.0 }
+
+[[objects]]
+type = "plane"
+point  = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+albedo = [0.5, 0.5, 0.5]
+
+[[objects]]
+type = "mesh"
+path = "tri.obj"
+translate = [0.0, 0.5, 1.0]
+albedo = 0.7
+
+[render]
+method = "auto"
+tolerance = 1e-4
+samples_per_pixel = 1
+background = [0.0, 0.0, 0.0]
+"#;
+
+const TRI_OBJ: &str = "v -1 0 0\nv 1 0 0\nv 0 1.5 0\nf 1 2 3\n";
+
+/// Writes the test scene (with `edit` applied) and its mesh into `dir`.
+fn write_scene(dir: &Path, name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    fs::write(dir.join("tri.obj"), TRI_OBJ).unwrap();
+    let p = dir.join(name);
+    fs::write(&p, edit(SCENE)).unwrap();
+    p
+}
+
+#[test]
+fn renders_a_scene_to_a_readable_exr_and_png() {
+    let d = scratch("ok");
+    let scene = write_scene(&d, "s.toml", |s| s.to_string());
+    let out = d.join("out.exr");
+    let png = d.join("out.png");
+    let o = render(&[
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (w, h, names, px) = read_exr(&out);
+    assert_eq!((w, h), (24, 14));
+    let mut sorted = names.clone();
+    sorted.sort();
+    assert_eq!(sorted, ["B", "G", "R"]);
+    assert!(px.iter().flatten().all(|v| v.is_finite() && *v >= 0.0));
+    assert!(px.iter().any(|p| p[0] > 0.0), "the image is black");
+    // The spot lights the floor below the image centre: the bottom half is brighter.
+    let mean = |rows: std::ops::Range<usize>| -> f32 {
+        rows.flat_map(|j| (0..w).map(move |i| (j, i)))
+            .map(|(j, i)| px[j * w + i][0])
+            .sum()
+    };
+    assert!(mean(7..14) > mean(0..7));
+    let png_bytes = fs::read(&png).unwrap();
+    assert_eq!(&png_bytes[1..4], b"PNG");
+    // One summary line on stderr naming the resolution and the method.
+    let e = stderr(&o);
+    assert!(e.contains("24x14") && e.contains("auto"), "{e}");
+    // No temporary files are left.
+    let names: Vec<_> = fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(names.len(), 4, "{names:?}");
+}
+
+#[test]
+fn json_scene_and_overrides() {
+    let d = scratch("json");
+    let v: serde_json::Value = {
+        let t: toml::Value = toml::from_str(SCENE).unwrap();
+        serde_json::to_value(t).unwrap()
+    };
+    fs::write(d.join("tri.obj"), TRI_OBJ).unwrap();
+    let scene = d.join("s.json");
+    fs::write(&scene, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let out = d.join("j.exr");
+    let o = render(&[
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "12",
+        "--method",
+        "reference",
+        "--spp",
+        "4",
+        "--threads",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (w, h, _, _) = read_exr(&out);
+    assert_eq!((w, h), (12, 7));
+    assert!(stderr(&o).contains("reference"), "{}", stderr(&o));
+}
+
+#[test]
+fn default_scene_renders_without_a_file() {
+    let d = scratch("default");
+    let out = d.join("stage.exr");
+    let o = render(&["-o", out.to_str().unwrap(), "--width", "32", "--height", "18"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (w, h, _, px) = read_exr(&out);
+    assert_eq!((w, h), (32, 18));
+    assert!(px.iter().any(|p| p[1] > 0.0));
+}
+
+#[test]
+fn every_example_renders_and_the_lighthouse_turns() {
+    let d = scratch("examples");
+    for s in ["stage", "park", "road", "lighthouse"] {
+        let out = d.join(format!("{s}.exr"));
+        let scene = examples().join(format!("{s}.toml"));
+        let o = render(&[
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "16",
+            "--height",
+            "9",
+        ]);
+        assert!(o.status.success(), "{s}: {}", stderr(&o));
+    }
+    let scene = examples().join("lighthouse.toml");
+    let (a, b) = (d.join("f0.exr"), d.join("f16.exr"));
+    for (f, out) in [("0", &a), ("16", &b)] {
+        let o = render(&[
+            scene.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "16",
+            "--height",
+            "9",
+            "--frame",
+            f,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    assert_ne!(read_exr(&a).3, read_exr(&b).3, "frame 16 equals frame 0");
+}
+
+/// A bad input: exit status 2, one line on stderr containing every `needle`,
+/// no output file, and an existing output left as it was.
+fn assert_rejected(tag: &str, edit: impl Fn(&str) -> String, needles: &[&str]) {
+    let d = scratch(tag);
+    let scene = write_scene(&d, "bad.toml", edit);
+    let out = d.join("out.exr");
+    let o = render(&[scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{tag}: {e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "{tag}: not one line: {e}");
+    assert!(!e.contains("panicked"), "{tag}: {e}");
+    for n in needles {
+        assert!(e.contains(n), "{tag}: {e:?} lacks {n:?}");
+    }
+    assert!(!out.exists(), "{tag}: an output file was written");
+    // An existing file is not touched.
+    fs::write(&out, b"old").unwrap();
+    let o = render(&[scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(fs::read(&out).unwrap(), b"old", "{tag}");
+    assert_eq!(fs::read_dir(&d).unwrap().count(), 3, "{tag}: stray files");
+}
+
+fn rep(from: &'static str, to: &'static str) -> impl Fn(&str) -> String {
+    move |s: &str| {
+        assert!(s.contains(from), "{from}");
+        s.replacen(from, to, 1)
+    }
+}
+
+#[test]
+fn syntax_error_names_file_line_and_column() {
+    let line = SCENE.lines().position(|l| l == "[render]").unwrap() + 1;
+    let at = format!("bad.toml:{line}:");
+    assert_rejected("syntax", rep("[render]", "[render"), &[&at]);
+}
+
+#[test]
+fn json_syntax_error_names_line_and_column() {
+    let d = scratch("jsonsyntax");
+    let scene = d.join("bad.json");
+    fs::write(&scene, "{\"camera\": {\n  \"position\": [0, 0,]}}").unwrap();
+    let o = render(&[scene.to_str().unwrap(), "-o", d.join("o.exr").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("bad.json:2:"), "{}", stderr(&o));
+}
+
+#[test]
+fn unknown_field_is_an_error() {
+    assert_rejected(
+        "unknown",
+        rep("fov_y    = 50.0", "fov_y    = 50.0\nfov_x = 3"),
+        &["bad.toml:", "camera", "fov_x"],
+    );
+}
+
+#[test]
+fn missing_field_is_an_error() {
+    assert_rejected(
+        "missing",
+        rep("height   = 14\n", ""),
+        &["bad.toml:", "camera", "height"],
+    );
+}
+
+#[test]
+fn wrong_type_is_an_error() {
+    assert_rejected(
+        "type",
+        rep("width    = 24", "width    = \"wide\""),
+        &["bad.toml:6:", "camera.width"],
+    );
+}
+
+#[test]
+fn negative_sigma_is_an_error() {
+    assert_rejected(
+        "neg",
+        rep("sigma_s = [0.04, 0.04, 0.045]", "sigma_s = [-0.04, 0.04, 0.045]"),
+        &["medium.sigma_s"],
+    );
+}
+
+#[test]
+fn scattering_above_extinction_is_an_error() {
+    assert_rejected(
+        "sts",
+        rep("sigma_t = [0.05, 0.05, 0.055]", "sigma_t = [0.03, 0.05, 0.055]"),
+        &["medium.sigma_t"],
+    );
+}
+
+#[test]
+fn asymmetry_of_one_is_an_error() {
+    assert_rejected("g", rep("g = 0.8", "g = -1.0"), &["medium.phase.g"]);
+}
+
+#[test]
+fn inner_angle_above_outer_is_an_error() {
+    assert_rejected(
+        "cone",
+        rep("inner_angle = 15.0", "inner_angle = 25.0"),
+        &["lights[0]", "outer_angle"],
+    );
+}
+
+#[test]
+fn fov_out_of_range_is_an_error() {
+    assert_rejected("fov0", rep("fov_y    = 50.0", "fov_y    = 0.0"), &["camera.fov_y"]);
+    assert_rejected("fov180", rep("fov_y    = 50.0", "fov_y    = 180.0"), &["camera.fov_y"]);
+}
+
+#[test]
+fn zero_vectors_are_errors() {
+    assert_rejected(
+        "normal",
+        rep("normal = [0.0, 1.0, 0.0]", "normal = [0.0, 0.0, 0.0]"),
+        &["objects[0]", "normal"],
+    );
+    assert_rejected(
+        "dir",
+        rep("direction = [0.0, -1.0, 0.2]", "direction = [0.0, 0.0, 0.0]"),
+        &["light.direction"],
+    );
+    assert_rejected(
+        "look",
+        rep("look_at  = [0.0, 1.0, 0.0]", "look_at  = [0.0, 1.6, -6.0]"),
+        &["camera.look_at"],
+    );
+}
+
+#[test]
+fn bad_resolutions_are_errors() {
+    assert_rejected("w0", rep("width    = 24", "width    = 0"), &["camera.width"]);
+    assert_rejected("h16385", rep("height   = 14", "height   = 16385"), &["camera.height"]);
+    assert_rejected("wneg", rep("width    = 24", "width    = -3"), &["camera.width"]);
+}
+
+#[test]
+fn nan_values_are_errors() {
+    assert_rejected(
+        "nanpos",
+        rep("position  = [0.0, 4.0, 0.0]", "position  = [nan, 4.0, 0.0]"),
+        &["light.position"],
+    );
+    assert_rejected(
+        "nanalb",
+        rep("albedo = [0.5, 0.5, 0.5]", "albedo = [0.5, nan, 0.5]"),
+        &["albedo"],
+    );
+}
+
+#[test]
+fn missing_obj_is_an_error() {
+    assert_rejected(
+        "noobj",
+        rep("path = \"tri.obj\"", "path = \"nowhere.obj\""),
+        &["objects[1].path", "nowhere.obj"],
+    );
+}
+
+#[test]
+fn malformed_obj_is_an_error() {
+    let d = scratch("badobj");
+    let scene = write_scene(&d, "bad.toml", |s| s.replace("tri.obj", "broken.obj"));
+    fs::write(d.join("broken.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 zero\nf 1 2 3\n").unwrap();
+    let out = d.join("out.exr");
+    let o = render(&[scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("broken.obj:3") && e.contains("objects[1].path"), "{e}");
+    assert!(!out.exists());
+    fs::write(d.join("broken.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").unwrap();
+    let o = render(&[scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("broken.obj:4"), "{}", stderr(&o));
+}
+
+#[test]
+fn unwritable_output_is_an_error_before_rendering() {
+    let d = scratch("unwritable");
+    let scene = write_scene(&d, "s.toml", |s| s.to_string());
+    for out in [d.join("no/such/folder/out.exr"), d.clone()] {
+        let o = render(&[scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert_eq!(stderr(&o).trim_end().lines().count(), 1, "{}", stderr(&o));
+    }
+    let o = render(&[
+        scene.to_str().unwrap(),
+        "-o",
+        d.join("ok.exr").to_str().unwrap(),
+        "--png",
+        "/no/such/dir/p.png",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        !d.join("ok.exr").exists(),
+        "the EXR was written although the PNG path is bad"
+    );
+}
+
+#[test]
+fn bad_command_line_values_are_errors() {
+    let d = scratch("cli");
+    let scene = write_scene(&d, "s.toml", |s| s.to_string());
+    let out = d.join("o.exr");
+    let s = scene.to_str().unwrap();
+    let o2 = out.to_str().unwrap();
+    for args in [
+        vec![s, "-o", o2, "--method", "magic"],
+        vec![s, "-o", o2, "--tolerance", "2"],
+        vec![s, "-o", o2, "--spp", "0"],
+        vec![s, "-o", o2, "--width", "0"],
+        vec![s, "-o", o2, "--height", "20000"],
+        vec![s, "-o", o2, "--frame", "3"],
+        vec!["nope.yaml", "-o", o2],
+        vec!["missing.toml", "-o", o2],
+    ] {
+        let o = render(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("panicked"));
+        assert!(!out.exists(), "{args:?}");
+    }
+}
