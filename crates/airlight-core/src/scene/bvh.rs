@@ -117,9 +117,16 @@ impl Aabb {
     fn hit(&self, o: Vec3, inv_d: Vec3, t_min: f64, t_max: f64) -> Option<f64> {
         let (mut lo, mut hi) = (t_min, t_max);
         for k in 0..3 {
+            if inv_d[k].is_infinite() {
+                // Parallel to the slab: inside it (boundary included) or a miss.
+                // (0 * inf would be NaN for an origin on the slab's plane.)
+                if o[k] < self.min[k] || o[k] > self.max[k] {
+                    return None;
+                }
+                continue;
+            }
             let t0 = (self.min[k] - o[k]) * inv_d[k];
             let t1 = (self.max[k] - o[k]) * inv_d[k];
-            // max/min ignore a NaN (origin on a slab plane with d[k] = 0).
             lo = lo.max(t0.min(t1));
             hi = hi.min(t0.max(t1));
         }
@@ -414,6 +421,20 @@ mod tests {
         assert_eq!(seen, 5000);
         let leaves = bvh.nodes.iter().filter(|n| n.count > 0).count();
         assert!(5000 / leaves <= MAX_LEAF, "mean leaf size {}", 5000 / leaves);
+    }
+
+    #[test]
+    fn ray_in_the_plane_of_a_flat_box_still_hits() {
+        // Triangles with z = 0 exactly, a ray with z = 0 and d_z = 0.
+        let tris: Vec<Triangle> = (0..40)
+            .map(|k| {
+                let x = k as f64;
+                Triangle::new([[x, -1.0, 0.0], [x, 1.0, 0.0], [x, 0.0, 1.0]], k)
+            })
+            .collect();
+        let bvh = Bvh::build(tris);
+        let h = bvh.intersect([-5.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.0, f64::INFINITY);
+        assert!(h.is_some());
     }
 
     #[test]
