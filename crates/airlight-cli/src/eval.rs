@@ -1,5 +1,326 @@
-//! `airlight eval` (being written).
+//! `airlight eval`: JSON Lines queries (conventions.md section 5) in, one
+//! JSON answer per line out, in order.
+//!
+//! A bad line answers `{"error": "...", "line": N}` naming the field (its
+//! path in the query and, for syntax errors, the column) and the batch goes
+//! on; the exit status is 1 if any line failed. Blank lines are skipped.
+//! `--method` and `--tolerance` replace what each line says (the command
+//! line wins over the file), so a file of queries can be re-run with another
+//! evaluator unchanged. Lines are evaluated in parallel (rayon), in chunks,
+//! and written in input order.
+
+use std::io::{BufRead, BufWriter, Write};
+use std::path::PathBuf;
 use std::process::ExitCode;
-#[derive(clap::Args)]
-pub struct EvalArgs {}
-pub fn run(_a: EvalArgs) -> ExitCode { ExitCode::from(2) }
+
+use airlight_core::{airlight, Estimate, EvalError, Method, Ray};
+use rayon::prelude::*;
+use serde::Deserialize;
+use serde_json::{json, Value};
+
+use crate::spec::{LightField, MediumField, MethodField};
+
+#[derive(clap::Args, Debug)]
+pub struct EvalArgs {
+    /// Query file (JSON Lines); standard input when absent or `-`.
+    pub input: Option<PathBuf>,
+    /// Evaluator for every line (a name, or a JSON object such as
+    /// '{"type": "dual", "terms": 12}'); overrides the lines' "method".
+    #[arg(long)]
+    pub method: Option<String>,
+    /// Relative tolerance for every line; overrides the lines' "tolerance".
+    #[arg(long)]
+    pub tolerance: Option<f64>,
+    /// Where to evaluate: cpu (f64) or gpu (f32 WGSL through wgpu).
+    #[arg(long, default_value = "cpu")]
+    pub backend: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RaySpec {
+    origin: [f64; 3],
+    direction: [f64; 3],
+    #[serde(default)]
+    t_min: f64,
+    #[serde(default)]
+    t_max: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Query {
+    ray: RaySpec,
+    medium: MediumField,
+    light: LightField,
+    #[serde(default)]
+    method: Option<MethodField>,
+    #[serde(default)]
+    tolerance: Option<f64>,
+}
+
+/// A parsed, validated query.
+pub struct Parsed {
+    pub ray: Ray,
+    pub medium: MediumField,
+    pub light: LightField,
+    pub method: Method,
+}
+
+/// The command-line overrides, parsed once.
+#[derive(Clone, Copy)]
+pub struct Overrides {
+    pub method: Option<MethodField>,
+    pub tolerance: Option<f64>,
+}
+
+impl Overrides {
+    pub fn parse(method: Option<&str>, tolerance: Option<f64>) -> Result<Self, String> {
+        let method = match method {
+            None => None,
+            Some(m) => {
+                let v: Value = if m.trim_start().starts_with('{') {
+                    serde_json::from_str(m).map_err(|e| format!("--method: {e}"))?
+                } else {
+                    Value::String(m.to_string())
+                };
+                Some(MethodField::deserialize(v).map_err(|e| format!("--method: {e}"))?)
+            }
+        };
+        if let Some(t) = tolerance {
+            if !(t.is_finite() && t > 0.0 && t < 1.0) {
+                return Err(format!("--tolerance: must lie in (0, 1) (got {t})"));
+            }
+        }
+        Ok(Overrides { method, tolerance })
+    }
+}
+
+/// `serde_path_to_error` message: `path: inner`, without repeating a path
+/// the inner message already starts with.
+fn describe(err: serde_path_to_error::Error<serde_json::Error>) -> String {
+    let path = err.path().to_string();
+    let inner = err.into_inner();
+    let msg = inner.to_string();
+    // serde_json appends " at line L column C"; keep the column, drop "line 1"
+    let msg = match msg.rfind(" at line ") {
+        Some(i) => {
+            let pos = &msg[i + 9..];
+            let col = pos.split(" column ").nth(1).unwrap_or("");
+            format!("{} (column {col})", &msg[..i])
+        }
+        None => msg,
+    };
+    if path == "." || msg.starts_with(&path) {
+        msg
+    } else {
+        format!("{path}: {msg}")
+    }
+}
+
+/// Parses one line into a validated query.
+pub fn parse_line(text: &str, ov: &Overrides) -> Result<Parsed, String> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    let q: Query = serde_path_to_error::deserialize(de).map_err(describe)?;
+    let t_max = q.ray.t_max.unwrap_or(f64::INFINITY);
+    let ray = Ray::new(q.ray.origin, q.ray.direction, q.ray.t_min, t_max).map_err(|e| e.to_string())?;
+    if let Some(t) = q.tolerance {
+        if !(t.is_finite() && t > 0.0 && t < 1.0) {
+            return Err(format!("tolerance: must lie in (0, 1) (got {t})"));
+        }
+    }
+    let base = ov.method.or(q.method).unwrap_or(MethodField { method: Method::Auto { tolerance: Method::DEFAULT_TOLERANCE }, has_tolerance: false });
+    let tol = ov.tolerance.or(if base.has_tolerance { None } else { q.tolerance });
+    let method = match tol {
+        Some(t) => base.method.with_tolerance(t),
+        None => base.method,
+    };
+    Ok(Parsed { ray, medium: q.medium, light: q.light, method })
+}
+
+/// The answer for one parsed query: RGB radiance and the first channel's estimate.
+pub fn evaluate(p: &Parsed) -> Result<([f64; 3], Estimate), EvalError> {
+    let m = &p.medium.medium;
+    let i = p.light.intensity;
+    if m.is_grey() {
+        let e = airlight(&p.ray, &m.channel(0), &p.light.light, &p.method)?;
+        return Ok(([e.value * i[0], e.value * i[1], e.value * i[2]], e));
+    }
+    let mut out = [0.0; 3];
+    let mut first = None;
+    for c in 0..3 {
+        let e = airlight(&p.ray, &m.channel(c), &p.light.light, &p.method)?;
+        out[c] = e.value * i[c];
+        first.get_or_insert(e);
+    }
+    Ok((out, first.unwrap()))
+}
+
+fn answer_json(p: &Parsed, rgb: [f64; 3], e: &Estimate) -> Value {
+    let radiance = if p.medium.numbers && p.light.number { json!(rgb[0]) } else { json!(rgb) };
+    json!({
+        "radiance": radiance,
+        "method": e.method,
+        "work": e.work,
+        "error_estimate": e.error_estimate * p.light.intensity.iter().cloned().fold(0.0, f64::max),
+    })
+}
+
+/// One output line for one input line (`line` is 1-based).
+pub fn answer_line(text: &str, line: usize, ov: &Overrides) -> (String, bool) {
+    let res = parse_line(text, ov).and_then(|p| {
+        let (rgb, e) = evaluate(&p).map_err(|e| e.to_string())?;
+        Ok(answer_json(&p, rgb, &e))
+    });
+    match res {
+        Ok(v) => (v.to_string(), true),
+        Err(msg) => (json!({"error": msg, "line": line}).to_string(), false),
+    }
+}
+
+pub fn run(a: EvalArgs) -> ExitCode {
+    let ov = match Overrides::parse(a.method.as_deref(), a.tolerance) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("airlight eval: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let reader: Box<dyn BufRead> = match &a.input {
+        None => Box::new(std::io::stdin().lock()),
+        Some(p) if p.as_os_str() == "-" => Box::new(std::io::stdin().lock()),
+        Some(p) => match std::fs::File::open(p) {
+            Ok(f) => Box::new(std::io::BufReader::new(f)),
+            Err(e) => {
+                eprintln!("airlight eval: {}: {e}", p.display());
+                return ExitCode::from(2);
+            }
+        },
+    };
+    match a.backend.as_str() {
+        "cpu" => run_cpu(reader, &ov),
+        "gpu" => crate::gpu::eval(reader, &ov),
+        other => {
+            eprintln!("airlight eval: --backend: unknown backend {other:?} (expected cpu or gpu)");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Reads `(line number, text)` pairs in chunks, skipping blank lines.
+pub fn read_chunks(reader: Box<dyn BufRead>, mut each: impl FnMut(Vec<(usize, String)>) -> bool) -> Result<(), String> {
+    let mut chunk = Vec::with_capacity(4096);
+    for (i, line) in reader.lines().enumerate() {
+        let line = line.map_err(|e| format!("reading line {}: {e}", i + 1))?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        chunk.push((i + 1, line));
+        if chunk.len() == 4096 && !each(std::mem::take(&mut chunk)) {
+            return Ok(());
+        }
+    }
+    if !chunk.is_empty() {
+        each(chunk);
+    }
+    Ok(())
+}
+
+fn run_cpu(reader: Box<dyn BufRead>, ov: &Overrides) -> ExitCode {
+    let stdout = std::io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    let mut failed = false;
+    let mut io_error = None;
+    let res = read_chunks(reader, |chunk| {
+        let answers: Vec<(String, bool)> = chunk.par_iter().map(|(n, t)| answer_line(t, *n, ov)).collect();
+        for (s, ok) in answers {
+            failed |= !ok;
+            if let Err(e) = writeln!(out, "{s}") {
+                io_error = Some(e);
+                return false;
+            }
+        }
+        true
+    });
+    if let Err(e) = res {
+        eprintln!("airlight eval: {e}");
+        return ExitCode::from(2);
+    }
+    if let Some(e) = io_error.or_else(|| out.flush().err()) {
+        eprintln!("airlight eval: writing the answers: {e}");
+        return ExitCode::from(2);
+    }
+    if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"{"ray": {"origin": [0,0,0], "direction": [0,0,1], "t_min": 0, "t_max": 20}, "medium": {"sigma_s": 0.1, "sigma_t": 0.2, "phase": {"type": "hg", "g": 0.9}}, "light": {"type": "spot", "position": [1,0,5], "direction": [0,0,-1], "intensity": 10, "profile": {"type": "cone", "inner_angle": 20, "outer_angle": 30}}, "method": "auto", "tolerance": 1e-6}"#;
+
+    fn none() -> Overrides {
+        Overrides { method: None, tolerance: None }
+    }
+
+    #[test]
+    fn good_line_gives_a_number() {
+        let (s, ok) = answer_line(GOOD, 1, &none());
+        assert!(ok, "{s}");
+        let v: Value = serde_json::from_str(&s).unwrap();
+        assert!(v["radiance"].as_f64().unwrap() > 0.0);
+    }
+
+    #[test]
+    fn rgb_medium_gives_a_triple() {
+        let q = GOOD.replace(r#""sigma_s": 0.1"#, r#""sigma_s": [0.1, 0.05, 0.02]"#);
+        let (s, ok) = answer_line(&q, 1, &none());
+        assert!(ok, "{s}");
+        let v: Value = serde_json::from_str(&s).unwrap();
+        assert_eq!(v["radiance"].as_array().unwrap().len(), 3);
+    }
+
+    fn error_of(q: &str) -> String {
+        let (s, ok) = answer_line(q, 7, &none());
+        assert!(!ok, "{s}");
+        let v: Value = serde_json::from_str(&s).unwrap();
+        assert_eq!(v["line"], 7);
+        v["error"].as_str().unwrap().to_string()
+    }
+
+    #[test]
+    fn bad_lines_name_the_field() {
+        let cases = [
+            (GOOD.replace(r#""g": 0.9"#, r#""g": 1.5"#), "medium.phase.g"),
+            (GOOD.replace(r#""t_max": 20"#, r#""t_max": 20, "tmax": 3"#), "tmax"),
+            (GOOD.replace(r#""sigma_t": 0.2"#, r#""sigma_t": 0.05"#), "sigma_t"),
+            (GOOD.replace(r#""inner_angle": 20"#, r#""inner_angle": 40"#), "outer_angle"),
+            (GOOD.replace(r#""direction": [0,0,1]"#, r#""direction": [0,0,0]"#), "ray.direction"),
+            (GOOD.replace(r#""method": "auto""#, r#""method": "magic""#), "method"),
+            (GOOD.replace(r#""tolerance": 1e-6"#, r#""tolerance": 2"#), "tolerance"),
+            (GOOD.replace(r#""origin": [0,0,0]"#, r#""origin": [0,0]"#), "ray.origin"),
+            (GOOD[..40].to_string(), "column"),
+            (GOOD.replace(r#""position": [1,0,5]"#, r#""position": [0,0,5]"#), "light.position"),
+        ];
+        for (q, field) in cases {
+            let e = error_of(&q);
+            assert!(e.contains(field), "{field}: {e}");
+        }
+    }
+
+    #[test]
+    fn overrides_win_over_the_line() {
+        let ov = Overrides::parse(Some("reference"), None).unwrap();
+        let (s, _) = answer_line(GOOD, 1, &ov);
+        assert!(s.contains("\"reference\""), "{s}");
+        let ov = Overrides::parse(Some(r#"{"type": "gauss_legendre", "nodes": 8}"#), None).unwrap();
+        let (s, _) = answer_line(GOOD, 1, &ov);
+        assert!(s.contains("gauss_legendre"), "{s}");
+        assert!(Overrides::parse(Some("nope"), None).is_err());
+        assert!(Overrides::parse(None, Some(0.0)).is_err());
+    }
+}
