@@ -443,3 +443,41 @@ fn bad_command_line_values_are_errors() {
         assert!(!out.exists(), "{args:?}");
     }
 }
+
+#[test]
+fn hundred_thousand_triangle_obj_renders() {
+    use std::fmt::Write;
+    let d = scratch("bigmesh");
+    // A 224 x 224 height field: 100,352 triangles.
+    let n = 224;
+    let mut obj = String::new();
+    for a in 0..=n {
+        for b in 0..=n {
+            let (x, z) = (a as f64 / n as f64 * 4.0 - 2.0, b as f64 / n as f64 * 4.0 - 2.0);
+            writeln!(obj, "v {x} {} {z}", 0.1 * (3.0 * x).sin() * (2.0 * z).cos()).unwrap();
+        }
+    }
+    let id = |a: usize, b: usize| a * (n + 1) + b + 1;
+    for a in 0..n {
+        for b in 0..n {
+            writeln!(obj, "f {} {} {}", id(a, b), id(a + 1, b), id(a + 1, b + 1)).unwrap();
+            writeln!(obj, "f {} {} {}", id(a, b), id(a + 1, b + 1), id(a, b + 1)).unwrap();
+        }
+    }
+    fs::write(d.join("terrain.obj"), obj).unwrap();
+    let scene = write_scene(&d, "s.toml", |s| s.replace("tri.obj", "terrain.obj"));
+    let out = d.join("t.exr");
+    let t0 = std::time::Instant::now();
+    let o = render(&[
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "32",
+        "--height",
+        "18",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(read_exr(&out).0, 32);
+    eprintln!("100k-triangle render: {:?}", t0.elapsed());
+}
