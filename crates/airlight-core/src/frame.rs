@@ -269,17 +269,29 @@ impl Frame {
     /// `f = profile(cos_l) phase(mu)` on a piece in regime `regime`.
     #[inline]
     pub fn f<S: Scalar>(&self, side: Side, x: S, regime: Regime) -> S {
+        if regime == Regime::Dark {
+            return S::constant(0.0);
+        }
         let x2 = x * x;
         let inv_d = (x2 + 1.0).recip();
+        let x2_d = x2 * inv_d;
+        // 1 - mu and 1 + mu (the pair swaps between the sides); x^2/D + 1/D = 1
         let (omm, opm) = match side {
-            Side::V => (x2 * inv_d * 2.0, inv_d * 2.0),
-            Side::Nu => (inv_d * 2.0, x2 * inv_d * 2.0),
+            Side::V => (x2_d * 2.0, inv_d * 2.0),
+            Side::Nu => (inv_d * 2.0, x2_d * 2.0),
         };
         let ph = self.phase.eval_split(omm, opm);
         match regime {
-            Regime::Dark => S::constant(0.0),
-            Regime::Full => ph,
-            Regime::Smooth => ph * self.profile.eval_smooth(self.cos_l(side, x)),
+            Regime::Smooth => {
+                // cos_l = (d_el (+-(x^2 - 1)) + 2 d_c x) / D, from the same x^2/D and 1/D
+                let lin = x * inv_d * (2.0 * self.d_c);
+                let c = match side {
+                    Side::V => (x2_d - inv_d) * self.d_el + lin,
+                    Side::Nu => (inv_d - x2_d) * self.d_el + lin,
+                };
+                ph * self.profile.eval_smooth(c)
+            }
+            _ => ph,
         }
     }
 

@@ -119,12 +119,35 @@ pub fn unit_exp_moments(z: f64, out: &mut [f64]) -> f64 {
     }
 }
 
+/// Scratch space for the recurrences, made once per evaluation (so that no
+/// piece pays for zeroing kilobytes of stack).
+pub struct Workspace {
+    ga: [f64; MAX_LEN],
+    gb: [f64; MAX_LEN],
+    p: [f64; MAX_LEN],
+}
+
+impl Workspace {
+    pub fn new() -> Self {
+        Workspace { ga: [0.0; MAX_LEN], gb: [0.0; MAX_LEN], p: [0.0; MAX_LEN] }
+    }
+}
+
+impl Default for Workspace {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 /// `out[n] = e^{-shift} Int_{sa}^{sb} e^{-beta s} s^n ds` for `|sa|, |sb| <= 1`;
 /// returns `shift`.
 pub fn interval_exp_moments(beta: f64, sa: f64, sb: f64, out: &mut [f64]) -> f64 {
+    let mut ws = Workspace::new();
+    interval_exp_moments_ws(&mut ws.ga, &mut ws.gb, beta, sa, sb, out)
+}
+
+fn interval_exp_moments_ws(ga: &mut [f64; MAX_LEN], gb: &mut [f64; MAX_LEN], beta: f64, sa: f64, sb: f64, out: &mut [f64]) -> f64 {
     let len = out.len();
-    let mut ga = [0.0; MAX_LEN];
-    let mut gb = [0.0; MAX_LEN];
     // Int_0^c e^{-beta s} s^n ds = c^{n+1} g_n(beta c)
     let sh_a = if sa != 0.0 { unit_exp_moments(beta * sa, &mut ga[..len]) } else { f64::NEG_INFINITY };
     let sh_b = if sb != 0.0 { unit_exp_moments(beta * sb, &mut gb[..len]) } else { f64::NEG_INFINITY };
@@ -145,15 +168,20 @@ pub fn interval_exp_moments(beta: f64, sa: f64, sb: f64, out: &mut [f64]) -> f64
 /// Needs `r max|s| < sqrt(1 + x0^2)`, true for every piece inside (0, 1].
 /// Returns `shift`.
 pub fn rational_moments(kappa: f64, x0: f64, r: f64, a: f64, b: f64, out: &mut [f64]) -> f64 {
+    rational_moments_ws(&mut Workspace::new(), kappa, x0, r, a, b, out)
+}
+
+/// [`rational_moments`] with caller-provided scratch space.
+pub fn rational_moments_ws(ws: &mut Workspace, kappa: f64, x0: f64, r: f64, a: f64, b: f64, out: &mut [f64]) -> f64 {
     let n = out.len();
     let sa = (a - x0) / r;
     let sb = (b - x0) / r;
     let c = 1.0 + x0 * x0;
     let rho = r * sa.abs().max(sb.abs()) / math::sqrt(c);
-    let extra = if rho <= 1e-30 { 2 } else { (39.2 / -math::ln(rho)).ceil().max(2.0) as usize };
+    let extra = if rho <= 1e-30 { 2 } else { math::ceil(39.2 / -math::ln(rho)).max(2.0) as usize };
     let len = (n + extra + 2).min(MAX_LEN);
-    let mut p = [0.0; MAX_LEN];
-    let shift = interval_exp_moments(kappa * r, sa, sb, &mut p[..len]);
+    let Workspace { ga, gb, p } = ws;
+    let shift = interval_exp_moments_ws(ga, gb, kappa * r, sa, sb, &mut p[..len]);
     let (b1, b2) = (2.0 * x0 * r, r * r);
     let (mut m1, mut m2) = (0.0, 0.0); // m_{k+1}, m_{k+2}
     for k in (0..len).rev() {

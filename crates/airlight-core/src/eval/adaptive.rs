@@ -36,7 +36,7 @@ use crate::eval::Estimate;
 use crate::frame::{Frame, Side};
 use crate::light::Regime;
 use crate::math;
-use crate::moments::{rational_moments, MAX_LEN};
+use crate::moments::{rational_moments_ws, Workspace, MAX_LEN};
 use crate::series::{Scalar, Series};
 use crate::special::en_scaled;
 
@@ -68,7 +68,16 @@ pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
     with_order!(terms, N => run::<N>(f, tolerance, terms))
 }
 
+/// Per-evaluation scratch: the moment recurrences' buffers.
+struct Scratch {
+    ws: Workspace,
+    m: [f64; MAX_LEN],
+    en: [f64; MAX_LEN + 1],
+    en_a: [f64; MAX_LEN + 1],
+}
+
 fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
+    let mut sc = Scratch { ws: Workspace::new(), m: [0.0; MAX_LEN], en: [0.0; MAX_LEN + 1], en_a: [0.0; MAX_LEN + 1] };
     let mut pieces = [Piece { side: Side::V, a: 0.0, b: 0.0, regime: Regime::Dark, value: 0.0, err: 0.0 }; MAX_PIECES];
     let mut len = 0;
     let mut kinks = [0.0; 4];
@@ -80,7 +89,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
                 let regime = f.regime(half.side, 0.5 * (lo + x));
                 if regime != Regime::Dark {
                     let mut p = Piece { side: half.side, a: lo, b: x, regime, value: 0.0, err: 0.0 };
-                    eval_piece::<N>(f, &mut p, terms);
+                    eval_piece::<N>(f, &mut p, terms, &mut sc);
                     pieces[len] = p;
                     len += 1;
                 }
@@ -111,8 +120,8 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
         }
         let mut left = Piece { b: mid, ..p };
         let mut right = Piece { a: mid, ..p };
-        eval_piece::<N>(f, &mut left, terms);
-        eval_piece::<N>(f, &mut right, terms);
+        eval_piece::<N>(f, &mut left, terms, &mut sc);
+        eval_piece::<N>(f, &mut right, terms, &mut sc);
         pieces[worst] = left;
         pieces[len] = right;
         len += 1;
@@ -153,21 +162,21 @@ fn tail_estimate(c: &[f64], m: &[f64]) -> f64 {
 /// function it stands for at both ends of the piece (two plain evaluations):
 /// a function that the polynomial cannot follow (a steep `cos^e` near its
 /// zero, seen only through its first few tiny coefficients) shows there.
-fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize) {
+fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut Scratch) {
     let h = f.big_h;
-    let mut m = [0.0; MAX_LEN];
+    let Scratch { ws, m, en, en_a } = sc;
     let (a, b) = (p.a, p.b);
     let (x0, r) = (0.5 * (a + b), 0.5 * (b - a));
     // (coefficients, log of the front factor, the function at a and b, s at a and b)
     let (coef, log_front, fa, fb, sa, sb): (Series<N>, f64, f64, f64, f64, f64) = match p.side {
         Side::V => {
-            let shift = rational_moments(h, x0, r, a, b, &mut m[..terms]);
+            let shift = rational_moments_ws(ws, h, x0, r, a, b, &mut m[..terms]);
             let g = |x: f64| f.f(Side::V, x, p.regime);
             (f.f_series(Side::V, x0, r, p.regime), f.log_shift - h * x0 + shift, g(a), g(b), -1.0, 1.0)
         }
         Side::Nu if a > NEAR_ZERO * b => {
             let slope = h / (x0 * x0);
-            let shift = rational_moments(-slope, x0, r, a, b, &mut m[..terms]);
+            let shift = rational_moments_ws(ws, -slope, x0, r, a, b, &mut m[..terms]);
             let x = Series::<N>::variable(x0, r);
             let d = x - x0;
             let rest = ((d * d) / x * (-slope)).exp();
@@ -177,17 +186,15 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize) {
         Side::Nu => {
             // [a, b] near 0: expansion at 0, moments
             // b [E_{n+2}(H/b) - (a/b)^{n+1} E_{n+2}(H/a)] (scaled by e^{H/b})
-            let mut en = [0.0; MAX_LEN + 1];
             en_scaled(h / b, &mut en[..terms + 1]);
             let fold_a = if a > 0.0 { math::exp(h / b - h / a) } else { 0.0 };
-            let mut en_a = [0.0; MAX_LEN + 1];
             if fold_a > 0.0 {
                 en_scaled(h / a, &mut en_a[..terms + 1]);
             }
             let ratio = a / b;
             let mut pw = ratio * fold_a;
             for k in 0..terms {
-                m[k] = b * (en[k + 1] - pw * en_a[k + 1]);
+                m[k] = b * (en[k + 1] - if pw > 0.0 { pw * en_a[k + 1] } else { 0.0 });
                 pw *= ratio;
             }
             let x = Series::<N>::variable(0.0, b);
