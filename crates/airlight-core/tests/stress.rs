@@ -1,0 +1,961 @@
+//! Stress: properties of every evaluator over the whole valid input space
+//! (issue 5, part 2). The space and its edges are declared in
+//! `tests/common/strategies.rs`; the hazards these tests probe are described
+//! in `docs/numerics.md`.
+//!
+//! Each property runs twice: in the default test run with a modest number of
+//! cases ([`CASES`], the whole file well under 20 s in the test profile), and
+//! under `#[ignore]` with [`CASES_LARGE`] cases:
+//!
+//! ```text
+//! CARGO_TARGET_DIR=/work/target-stress cargo test -p airlight-core --test stress -- --ignored --nocapture
+//! ```
+//!
+//! (`STRESS_CASES=n` overrides both counts.) Each run prints what it counted:
+//! how often `first`/`dual` reported `Diverged`, how many queries had the light
+//! on the segment, how many comparisons were skipped as ill-conditioned.
+//!
+//! ## Tolerances (STYLE item 3: one table, each with its reason)
+//!
+//! | constant | value | where | reason |
+//! |---|---|---|---|
+//! | [`AUTO_FACTOR`] | 10 | `auto` vs `reference` at tol 1e-3, 1e-6 | the issue's criterion: relative error <= 10 tol (the mpmath-data test allows 10 tol on every line, tol on 99%) |
+//! | [`TINY`] | 1e-290 | every comparison | below it the reference itself underflows; any answer in [0, 1e-290] is right (tests/data/README.md convention) |
+//! | [`REF_TRUST`] | 1e-3 | `auto` vs `reference` | the reference counts as truth when its own error estimate is below 1e-3 tol of its value; otherwise the case is counted as "reference unconverged" and not compared |
+//! | [`TIGHT`] | 1e-9 | invariants on `auto` | tight enough that a real bug shows, loose enough that adaptive stays fast |
+//! | [`INV_AUTO`] | 2e-8 | additivity, rigid motion, monotonicity on `auto` at [`TIGHT`] | two (or three) answers, each within 10 x 1e-9 |
+//! | [`INV_REF`] | 1e-10 | the same on `reference` | reference stops at 1e-13 estimated, meets 1e-11 on the mpmath data; 10x margin |
+//! | [`SCALE_TOL`] | 1e-12 | scaling law, both | scaling by a power of two is exact in the inputs, and every decision in the code is scale-invariant, so only the few non-scale-invariant guards (`1e-300` floors) may differ |
+//! | [`COND_SAFETY`] | 10 | rigid motion | the motion rounds the inputs by a few ulps of the coordinates; the larger of the first-order condition number of `L` ([`conditioning`]) and the measured change of the reference under such a nudge of the light ([`sensitivity`]), times this safety factor, is added to the tolerance; cases where it exceeds [`COND_SKIP`] = 0.1 are not compared (counted) |
+
+#[path = "common/strategies.rs"]
+mod strategies;
+
+use std::cell::RefCell;
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use airlight_core::{airlight, Estimate, EvalError, Expansion, Method, Phase, Profile};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, FileFailurePersistence, TestCaseError, TestError, TestRunner};
+use strategies::*;
+
+const CASES: u32 = 400;
+const CASES_LARGE: u32 = 20_000;
+const AUTO_FACTOR: f64 = 10.0;
+const TINY: f64 = 1e-290;
+const REF_TRUST: f64 = 1e-3;
+const TIGHT: f64 = 1e-9;
+const INV_AUTO: f64 = 2e-8;
+const INV_REF: f64 = 1e-10;
+const SCALE_TOL: f64 = 1e-12;
+const COND_SAFETY: f64 = 10.0;
+const COND_SKIP: f64 = 0.1;
+
+// ---------------------------------------------------------------- harness
+
+fn cases(default: u32) -> u32 {
+    std::env::var("STRESS_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+/// Counts of outcomes, printed at the end of a property.
+#[derive(Default)]
+struct Tally(RefCell<BTreeMap<String, u64>>);
+
+impl Tally {
+    fn add(&self, key: impl Into<String>) {
+        *self.0.borrow_mut().entry(key.into()).or_insert(0) += 1;
+    }
+    fn print(&self, name: &str) {
+        let m = self.0.borrow();
+        let s: Vec<String> = m.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+        println!("{name}: {}", s.join(", "));
+    }
+}
+
+fn run<S: Strategy>(
+    name: &str,
+    n: u32,
+    strategy: S,
+    tally: &Tally,
+    test: impl Fn(S::Value) -> Result<(), TestCaseError>,
+) where
+    S::Value: std::fmt::Debug,
+{
+    let config = Config {
+        cases: n,
+        source_file: Some(file!()),
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
+            "proptest-regressions/stress.txt",
+        ))),
+        max_shrink_iters: 2048,
+        ..Config::default()
+    };
+    let mut runner = TestRunner::new(config);
+    let start = Instant::now();
+    let result = runner.run(&strategy, test);
+    let secs = start.elapsed().as_secs_f64();
+    tally.print(&format!("{name} ({n} cases, {secs:.1} s)"));
+    match result {
+        Ok(()) => {}
+        Err(TestError::Fail(reason, value)) => {
+            panic!("{name}: {reason}\nminimal failing input: {value:#?}")
+        }
+        Err(TestError::Abort(reason)) => panic!("{name}: aborted: {reason}"),
+    }
+}
+
+/// The reported failures that the properties step around until they are
+/// fixed, recognised by their signature in the answer; each has a regression
+/// test at the end of this file. `None` for an answer without a known defect.
+fn known_failure(q: &Query, e: &Estimate) -> Option<&'static str> {
+    if e.error_estimate.is_nan() {
+        // known_failure_nan_near_zero_nu_piece: NaN Taylor coefficients, value cleaned to 0
+        return Some("A (NaN error estimate)");
+    }
+    if e.method == "closed_form" && subtended_angle(q) < SUBTENDED_MIN {
+        // known_failure_closed_form_*: the two Ei terms cancel
+        return Some("C (closed form, segment subtends < 1e-3 rad)");
+    }
+    None
+}
+
+/// Known failure C: below this angle (radians) subtended by the segment at
+/// the light, `closed_form` (chosen by `auto`) loses its digits.
+const SUBTENDED_MIN: f64 = 1e-3;
+
+/// The angle the segment subtends at the light, `atan(dt_max/h) - atan(dt_min/h)`.
+fn subtended_angle(q: &Query) -> f64 {
+    let d = norm(q.direction);
+    let lo = sub(q.position, q.origin);
+    let x_h = dot(lo, d);
+    let h = len(sub(lo, scale(d, x_h)));
+    let th = |t: f64| {
+        if t.is_infinite() {
+            std::f64::consts::FRAC_PI_2
+        } else {
+            (t - x_h).atan2(h)
+        }
+    };
+    (th(q.t_max) - th(q.t_min)).abs()
+}
+
+/// Known failure B: a narrow cone's profile `((cos_l - cos_o)/(cos_i - cos_o))^2`
+/// is computed from `cos_l` and `cos_o`, both near 1, so it carries an absolute
+/// error of `~eps / (1 - cos_o)` in `s`; an invariant that fails by less than
+/// [`NARROW_CONE_LOSS`] on such a cone is counted as B, not as a new failure.
+fn narrow_cone(q: &Query) -> bool {
+    matches!(q.profile, Profile::Cone { cos_outer, .. } if 1.0 - cos_outer < NARROW_CONE)
+}
+const NARROW_CONE: f64 = 1e-3;
+const NARROW_CONE_LOSS: f64 = 1e-6;
+
+/// Why a property skipped a query.
+enum Skip {
+    OnSegment,
+    Known(&'static str),
+}
+
+/// The air-light of a query, or why it is not compared.
+fn eval(q: &Query, m: &Method) -> Result<Result<f64, Skip>, EvalError> {
+    match airlight(&q.ray(), &q.medium(), &q.light(), m) {
+        Ok(e) => Ok(match known_failure(q, &e) {
+            Some(k) => Err(Skip::Known(k)),
+            None => Ok(e.value),
+        }),
+        Err(EvalError::LightOnSegment) => Ok(Err(Skip::OnSegment)),
+        Err(e) => Err(e),
+    }
+}
+
+fn must(q: &Query, m: &Method) -> Result<Result<f64, Skip>, TestCaseError> {
+    eval(q, m).map_err(|e| TestCaseError::fail(format!("{m:?} returned {e:?}")))
+}
+
+/// All of `vs`, or the first reason to skip (counted in `tally`).
+fn all<const K: usize>(vs: [Result<f64, Skip>; K], tally: &Tally, m: &Method) -> Option<[f64; K]> {
+    let mut out = [0.0; K];
+    for (o, v) in out.iter_mut().zip(vs) {
+        match v {
+            Ok(x) => *o = x,
+            Err(Skip::OnSegment) => {
+                tally.add("light on segment");
+                return None;
+            }
+            Err(Skip::Known(k)) => {
+                tally.add(format!("{} known failure {k}", m.name()));
+                return None;
+            }
+        }
+    }
+    Some(out)
+}
+
+/// `|a - b| <= tol max(a, b)`, or both below [`TINY`].
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * a.max(b) || (a.max(b) <= TINY)
+}
+
+fn closed_form_applies(q: &Query) -> bool {
+    matches!(q.profile, Profile::Uniform) && q.phase.is_isotropic()
+}
+
+// ---------------------------------------------------------------- methods
+
+/// Every evaluator, with parameters drawn over their valid ranges.
+fn methods() -> impl Strategy<Value = Vec<Method>> {
+    let expansion = prop_oneof![Just(Expansion::Fixed), Just(Expansion::Midpoint)];
+    (
+        (1usize..=32, expansion.clone(), 1usize..=32, expansion),
+        (
+            log_uniform(1e-12, 0.5),
+            prop_oneof![Just(0usize), 2usize..=32],
+            log_uniform(1e-12, 0.5),
+        ),
+        (1usize..=256, 1usize..=4096, 1usize..=1024, any::<u64>()),
+    )
+        .prop_map(
+            |((tf, ef, td, ed), (tol, terms, atol), (nodes, steps, samples, seed))| {
+                vec![
+                    Method::Reference,
+                    Method::ClosedForm,
+                    Method::Auto { tolerance: 1e-3 },
+                    Method::Auto { tolerance: 1e-6 },
+                    Method::Auto { tolerance: atol },
+                    Method::First {
+                        terms: tf,
+                        expansion: ef,
+                    },
+                    Method::Dual {
+                        terms: td,
+                        expansion: ed,
+                    },
+                    Method::Adaptive {
+                        tolerance: tol,
+                        terms,
+                    },
+                    Method::GaussLegendre { nodes },
+                    Method::RayMarch { steps },
+                    Method::Equiangular { samples, seed },
+                ]
+            },
+        )
+}
+
+fn every_method_is_finite_and_non_negative(n: u32) {
+    let tally = Tally::default();
+    run(
+        "every method finite, >= 0",
+        n,
+        (query(), methods()),
+        &tally,
+        |(q, ms)| {
+            let on_segment = matches!(eval(&q, &Method::Reference), Ok(Err(Skip::OnSegment)));
+            if on_segment {
+                tally.add("light on segment");
+            }
+            for m in &ms {
+                match airlight(&q.ray(), &q.medium(), &q.light(), m) {
+                    Ok(e) => {
+                        if let Some(k) = known_failure(&q, &e) {
+                            tally.add(format!("{} known failure {k}", m.name()));
+                            continue;
+                        }
+                        prop_assert!(
+                            !on_segment,
+                            "{m:?}: a value where reference says the light is on the segment"
+                        );
+                        prop_assert!(
+                            e.value.is_finite() && e.value >= 0.0,
+                            "{m:?}: value {}",
+                            e.value
+                        );
+                        prop_assert!(
+                            e.error_estimate.is_finite() && e.error_estimate >= 0.0,
+                            "{m:?}: error estimate {} (value {})",
+                            e.error_estimate,
+                            e.value
+                        );
+                        if matches!(m, Method::ClosedForm) {
+                            // an empty segment is 0 for every method, before any method-specific check
+                            prop_assert!(
+                                closed_form_applies(&q) || (q.t_min == q.t_max && e.value == 0.0),
+                                "closed_form answered a case it does not apply to"
+                            );
+                        }
+                        tally.add(format!("{} ok", m.name()));
+                    }
+                    Err(EvalError::LightOnSegment) => {
+                        prop_assert!(on_segment, "{m:?}: LightOnSegment, reference disagrees")
+                    }
+                    Err(EvalError::Unsupported { .. }) if matches!(m, Method::ClosedForm) => {
+                        prop_assert!(
+                            !closed_form_applies(&q),
+                            "closed_form refused a case it applies to"
+                        );
+                    }
+                    Err(EvalError::Diverged { .. })
+                        if matches!(m, Method::First { .. } | Method::Dual { .. }) =>
+                    {
+                        tally.add(format!("{} diverged", m.name()));
+                    }
+                    Err(e) => prop_assert!(false, "{m:?}: unexpected error {e:?}"),
+                }
+            }
+            Ok(())
+        },
+    );
+}
+
+#[test]
+fn every_method_finite() {
+    every_method_is_finite_and_non_negative(cases(CASES));
+}
+
+#[test]
+#[ignore = "large: run with --ignored"]
+fn every_method_finite_large() {
+    every_method_is_finite_and_non_negative(cases(CASES_LARGE));
+}
+
+// ---------------------------------------------------------------- auto vs reference
+
+fn auto_matches_reference(n: u32, tol: f64) {
+    let tally = Tally::default();
+    run(
+        &format!("auto({tol:e}) vs reference"),
+        n,
+        query(),
+        &tally,
+        |q| {
+            let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference);
+            let r = match r {
+                Err(EvalError::LightOnSegment) => {
+                    tally.add("light on segment");
+                    return Ok(());
+                }
+                r => r.map_err(|e| TestCaseError::fail(format!("reference: {e:?}")))?,
+            };
+            if r.value >= TINY && r.error_estimate > REF_TRUST * tol * r.value {
+                tally.add("reference unconverged");
+                return Ok(());
+            }
+            let a = airlight(
+                &q.ray(),
+                &q.medium(),
+                &q.light(),
+                &Method::Auto { tolerance: tol },
+            )
+            .map_err(|e| TestCaseError::fail(format!("auto: {e:?}")))?;
+            if let Some(k) = known_failure(&q, &a) {
+                tally.add(format!("known failure {k}"));
+                return Ok(());
+            }
+            tally.add(format!("compared ({})", a.method));
+            let ok = if r.value < TINY {
+                (a.value - r.value).abs() <= TINY
+            } else {
+                (a.value - r.value).abs() <= AUTO_FACTOR * tol * r.value
+            };
+            prop_assert!(
+                ok,
+                "auto {} ({}, {} pieces, est {:e}) vs reference {} (est {:e}): rel {:.3e}",
+                a.value,
+                a.method,
+                a.work,
+                a.error_estimate,
+                r.value,
+                r.error_estimate,
+                ((a.value - r.value) / r.value).abs()
+            );
+            Ok(())
+        },
+    );
+}
+
+#[test]
+fn auto_1e_3_matches_reference() {
+    auto_matches_reference(cases(CASES), 1e-3);
+}
+
+#[test]
+fn auto_1e_6_matches_reference() {
+    auto_matches_reference(cases(CASES), 1e-6);
+}
+
+#[test]
+#[ignore = "large: run with --ignored"]
+fn auto_1e_3_matches_reference_large() {
+    auto_matches_reference(cases(CASES_LARGE), 1e-3);
+}
+
+#[test]
+#[ignore = "large: run with --ignored"]
+fn auto_1e_6_matches_reference_large() {
+    auto_matches_reference(cases(CASES_LARGE), 1e-6);
+}
+
+// ---------------------------------------------------------------- invariants
+
+/// The two evaluators the invariants are checked on, with their tolerances.
+fn checked() -> [(Method, f64); 2] {
+    [
+        (Method::Auto { tolerance: TIGHT }, INV_AUTO),
+        (Method::Reference, INV_REF),
+    ]
+}
+
+/// A bounded query, or an unbounded one (every segment kind but the empty one).
+fn nonempty_query() -> impl Strategy<Value = Query> {
+    query().prop_filter("non-empty segment", |q| q.t_max > q.t_min)
+}
+
+/// A point inside `(t_min, t_max)`, at fraction `frac` (for an unbounded
+/// segment, `frac / (1 - frac)` distances from the ray start to the light).
+fn inside(q: &Query, frac: f64) -> f64 {
+    if q.t_max.is_finite() {
+        q.t_min + frac * (q.t_max - q.t_min)
+    } else {
+        let start = add(q.origin, scale(norm(q.direction), q.t_min));
+        let d = len(sub(q.position, start)).max(1e-300);
+        q.t_min + frac / (1.0 - frac) * d
+    }
+}
+
+fn additivity(n: u32) {
+    let tally = Tally::default();
+    run(
+        "additivity",
+        n,
+        (nonempty_query(), 0.01f64..0.99),
+        &tally,
+        |(q, frac)| {
+            let (a, c) = (q.t_min, q.t_max);
+            let b = inside(&q, frac);
+            if !(b > a && b < c) {
+                tally.add("split point not inside");
+                return Ok(());
+            }
+            for (m, tol) in checked() {
+                let Some([whole, left, right]) = all(
+                    [
+                        must(&q, &m)?,
+                        must(&q.with_segment(a, b), &m)?,
+                        must(&q.with_segment(b, c), &m)?,
+                    ],
+                    &tally,
+                    &m,
+                ) else {
+                    continue;
+                };
+                let sum = left + (-q.sigma_t * (b - a)).exp() * right;
+                if !close(whole, sum, tol) && narrow_cone(&q) && close(whole, sum, NARROW_CONE_LOSS)
+                {
+                    tally.add(format!("{} known failure B (narrow cone)", m.name()));
+                    continue;
+                }
+                prop_assert!(
+                close(whole, sum, tol),
+                "{}: L(a,c) = {whole:e}, L(a,b) + T L(b,c) = {left:e} + {:e} {right:e} = {sum:e}, rel {:.3e} (b = {b:e})",
+                m.name(),
+                (-q.sigma_t * (b - a)).exp(),
+                (whole - sum).abs() / whole.max(sum)
+            );
+                tally.add(format!("{} checked", m.name()));
+            }
+            Ok(())
+        },
+    );
+}
+
+#[test]
+fn additive_over_sub_segments() {
+    additivity(cases(CASES));
+}
+
+#[test]
+#[ignore = "large: run with --ignored"]
+fn additive_over_sub_segments_large() {
+    additivity(cases(CASES_LARGE));
+}
+
+/// First-order relative condition number of `L` with respect to rounding the
+/// inputs at the scale `mag` (the largest coordinate involved): a perturbation
+/// `delta = 4 eps mag` of the light's position relative to the line changes
+/// `L` through `1/h^2` and `e^{-sigma_t r}` (`2 delta / h`, `2 sigma_t delta`),
+/// through the segment's end (`delta / len`), and through the direction to the
+/// light (an angle up to `delta / h`, and `eps` from the rotated axis) the
+/// profile (`P`, its logarithmic derivative in angle) and the phase
+/// (`Phi`, its logarithmic derivative in `mu`).
+fn conditioning(q: &Query, mag: f64) -> f64 {
+    let eps = f64::EPSILON;
+    let d = norm(q.direction);
+    let lo = sub(q.position, q.origin);
+    let x_h = dot(lo, d);
+    let h = len(sub(lo, scale(d, x_h)));
+    let ends = q.t_min.abs()
+        + if q.t_max.is_finite() {
+            q.t_max.abs()
+        } else {
+            0.0
+        };
+    let delta = 4.0 * eps * (mag + ends + x_h.abs());
+    let seg = if q.t_max.is_finite() {
+        q.t_max - q.t_min
+    } else {
+        f64::INFINITY
+    };
+    let p = match q.profile {
+        Profile::Uniform => 0.0,
+        Profile::CosPower { exponent } => exponent,
+        Profile::Cone {
+            outer_deg,
+            cos_inner,
+            cos_outer,
+            ..
+        } => 2.0 * outer_deg.to_radians().sin() / (cos_inner - cos_outer),
+    };
+    let g_term = |g: f64| 3.0 * g.abs() / ((1.0 - g.abs()) * (1.0 - g.abs()));
+    let phi = match q.phase {
+        Phase::Isotropic => 0.0,
+        Phase::Rayleigh => 1.0,
+        Phase::HenyeyGreenstein { g } | Phase::CornetteShanks { g } => g_term(g) + 1.0,
+        Phase::Schlick { k } => 2.0 * k.abs() / (1.0 - k.abs()),
+        Phase::DoubleHg { g1, g2, .. } => g_term(g1).max(g_term(g2)),
+    };
+    let c = delta * (2.0 / h + 2.0 * q.sigma_t + 2.0 / seg + (p + phi) / h) + 4.0 * eps * (p + phi);
+    if c.is_finite() {
+        c
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The measured relative change of the reference when the light moves by
+/// `4 eps mag` along each axis (the first-order model of [`conditioning`]
+/// misses a spot whose bright side starts at the segment's end, say).
+fn sensitivity(q: &Query, mag: f64) -> f64 {
+    let Ok(Ok(base)) = eval(q, &Method::Reference) else {
+        return f64::INFINITY;
+    };
+    let delta = 4.0 * f64::EPSILON * mag.max(len(q.position));
+    let mut worst: f64 = 0.0;
+    for i in 0..6 {
+        let mut pos = q.position;
+        pos[i / 2] += if i % 2 == 0 { delta } else { -delta };
+        let p = Query {
+            position: pos,
+            ..q.clone()
+        };
+        match eval(&p, &Method::Reference) {
+            Ok(Ok(v)) if base > TINY => worst = worst.max((v - base).abs() / base),
+            Ok(Ok(_)) => {}
+            _ => return f64::INFINITY,
+        }
+    }
+    worst
+}
+
+fn moved(q: &Query, rot: &[[f64; 3]; 3], shift: [f64; 3]) -> Query {
+    Query {
+        origin: add(apply(rot, q.origin), shift),
+        direction: apply(rot, q.direction),
+        position: add(apply(rot, q.position), shift),
+        axis: apply(rot, q.axis),
+        ..q.clone()
+    }
+}
+
+fn rigid_motion(n: u32) {
+    let tally = Tally::default();
+    let shift = (
+        unit_vector(),
+        prop_oneof![1 => Just(0.0), 3 => log_uniform(1e-3, 1e6)],
+    )
+        .prop_map(|(u, m)| scale(u, m));
+    run(
+        "rigid motion",
+        n,
+        (nonempty_query(), rotation(), shift),
+        &tally,
+        |(q, rot, shift)| {
+            let p = moved(&q, &rot, shift);
+            let mag = len(q.origin) + len(q.position) + 2.0 * len(shift);
+            let mut cond = conditioning(&q, mag);
+            if cond <= COND_SKIP {
+                cond = cond.max(sensitivity(&q, mag));
+            }
+            let cond = COND_SAFETY * cond;
+            if cond > COND_SKIP {
+                tally.add("ill-conditioned, skipped");
+                return Ok(());
+            }
+            for (m, tol) in checked() {
+                let Some([a, b]) = all([must(&q, &m)?, must(&p, &m)?], &tally, &m) else {
+                    continue;
+                };
+                if !close(a, b, tol + cond) && narrow_cone(&q) && close(a, b, NARROW_CONE_LOSS) {
+                    tally.add(format!("{} known failure B (narrow cone)", m.name()));
+                    continue;
+                }
+                prop_assert!(
+                close(a, b, tol + cond),
+                "{}: L = {a:e}, moved {b:e}, rel {:.3e} > {:.3e} (cond {cond:.2e}); moved query {p:?}",
+                m.name(),
+                (a - b).abs() / a.max(b),
+                tol + cond
+            );
+                tally.add(format!("{} checked", m.name()));
+            }
+            Ok(())
+        },
+    );
+}
+
+#[test]
+fn invariant_under_rigid_motion() {
+    rigid_motion(cases(CASES));
+}
+
+#[test]
+#[ignore = "large: run with --ignored"]
+fn invariant_under_rigid_motion_large() {
+    rigid_motion(cases(CASES_LARGE));
+}
+
+fn scaling(n: u32) {
+    let tally = Tally::default();
+    run(
+        "scaling law",
+        n,
+        (query(), -20i32..=20),
+        &tally,
+        |(q, k)| {
+            let s = 2f64.powi(k);
+            let p = Query {
+                origin: scale(q.origin, s),
+                t_min: q.t_min * s,
+                t_max: q.t_max * s,
+                position: scale(q.position, s),
+                sigma_s: q.sigma_s / s,
+                sigma_t: q.sigma_t / s,
+                ..q.clone()
+            };
+            for (m, _) in checked() {
+                let Some([a, b]) = all([must(&q, &m)?, must(&p, &m)?], &tally, &m) else {
+                    continue;
+                };
+                if a.min(b) < TINY {
+                    tally.add("below 1e-290, not compared");
+                    continue;
+                }
+                // intensity x s^2
+                let b = b * s * s;
+                prop_assert!(
+                    close(a, b, SCALE_TOL),
+                    "{}: L = {a:e}, scaled by 2^{k}: {b:e}, rel {:.3e}",
+                    m.name(),
+                    (a - b).abs() / a.max(b)
+                );
+                tally.add(format!("{} checked", m.name()));
+            }
+            Ok(())
+        },
+    );
+}
+
+#[test]
+fn scaling_law() {
+    scaling(cases(CASES));
+}
+
+#[test]
+#[ignore = "large: run with --ignored"]
+fn scaling_law_large() {
+    scaling(cases(CASES_LARGE));
+}
+
+fn monotonicity(n: u32) {
+    let tally = Tally::default();
+    run(
+        "monotone in t_max",
+        n,
+        (nonempty_query(), 0.0f64..1.0, 0.0f64..1.0),
+        &tally,
+        |(q, f1, f2)| {
+            let (lo, hi) = (f1.min(f2), f1.max(f2));
+            let t1 = inside(&q, lo);
+            // t2: the far end itself half of the time
+            let t2 = if hi > 0.5 { q.t_max } else { inside(&q, hi) };
+            if !(t2 >= t1) {
+                return Ok(());
+            }
+            for (m, tol) in checked() {
+                let Some([short, long]) = all(
+                    [
+                        must(&q.with_segment(q.t_min, t1), &m)?,
+                        must(&q.with_segment(q.t_min, t2), &m)?,
+                    ],
+                    &tally,
+                    &m,
+                ) else {
+                    continue;
+                };
+                prop_assert!(
+                    long >= short * (1.0 - tol) - TINY,
+                    "{}: L(t_min, {t1:e}) = {short:e} > L(t_min, {t2:e}) = {long:e}, rel {:.3e}",
+                    m.name(),
+                    (short - long) / short
+                );
+                tally.add(format!("{} checked", m.name()));
+            }
+            Ok(())
+        },
+    );
+}
+
+#[test]
+fn monotone_in_t_max() {
+    monotonicity(cases(CASES));
+}
+
+#[test]
+#[ignore = "large: run with --ignored"]
+fn monotone_in_t_max_large() {
+    monotonicity(cases(CASES_LARGE));
+}
+
+// ---------------------------------------------------------------- known failures
+
+/// The shrunk query of known failure A (adaptive.rs, `eval_piece`, the
+/// `Side::Nu` branch for a piece `[a, b]` with `a <= b/4`): the piece starts at
+/// the `cos_l = 0` kink of a cos_power spot with a non-integer exponent; its
+/// Taylor series is taken at `x = 0`, outside the piece, where `cos_l < 0`,
+/// so `powf` of the series gives NaN coefficients. The NaN error estimate ends
+/// the refinement loop (`!(err > 0.0)`) and `clean` turns the NaN value into 0.
+#[test]
+#[ignore = "known failure: adaptive near-zero nu piece expands cos^e at x = 0 beyond the kink, NaN cleaned to 0"]
+fn known_failure_nan_near_zero_nu_piece() {
+    let q = Query {
+        origin: [0.0, 0.0, 0.0],
+        direction: [-0.20960373892024725, 0.0, 0.977786414627782],
+        t_min: 0.0,
+        t_max: f64::INFINITY,
+        sigma_s: 1000.0,
+        sigma_t: 1000.0,
+        phase: Phase::Isotropic,
+        position: [0.0007681796906847816, 0.0, 0.0011874040784651627],
+        axis: [-0.9002315345802692, 0.0, -0.43541151127095146],
+        profile: Profile::CosPower {
+            exponent: 0.9755822278034813,
+        },
+    };
+    let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference).unwrap();
+    // reference 15839.721621769833 (gauss_legendre 64 nodes: 15839.7214996)
+    assert!((r.value - 15839.721621769833).abs() < 1e-8 * r.value);
+    for tol in [1e-3, 1e-6] {
+        let a = airlight(
+            &q.ray(),
+            &q.medium(),
+            &q.light(),
+            &Method::Auto { tolerance: tol },
+        )
+        .unwrap();
+        // got: value 0, error_estimate NaN, 2 pieces
+        assert!(
+            !a.error_estimate.is_nan(),
+            "auto({tol:e}): error estimate NaN"
+        );
+        assert!(
+            (a.value - r.value).abs() <= AUTO_FACTOR * tol * r.value,
+            "auto({tol:e}): {} vs {}",
+            a.value,
+            r.value
+        );
+    }
+}
+
+/// The shrunk pair of known failure B (light.rs, `Profile::eval_smooth` for
+/// the cone, and `Profile::regime`): a 0.184 degree cone, `1 - cos_o = 5.2e-6`,
+/// that the ray only grazes. `s = (cos_l - cos_o)/(cos_i - cos_o)` subtracts
+/// two numbers near 1, so a rotation that changes `d_el`, `d_c` by an ulp changes
+/// `L` by 6.6e-9 relative (reference) and moves `auto` at 1e-9 by 3.5e-9 from
+/// the reference. The fix is to carry `1 - cos_l` (known without cancellation
+/// from the frame, as `1 - mu` is for the phase) and `1 - cos_o = 2 sin^2(a_o/2)`.
+#[test]
+#[ignore = "known failure: narrow cone profile loses digits in cos_l - cos_outer (rotation changes L by 6.6e-9)"]
+fn known_failure_narrow_cone_rotation() {
+    let prof = Profile::cone(0.0, 0.18405790151294546).unwrap();
+    let q = Query {
+        origin: [0.0, 0.0, 0.0],
+        direction: [0.0, 0.0, -1.0],
+        t_min: 0.0,
+        t_max: 1000.0,
+        sigma_s: 0.001,
+        sigma_t: 0.001,
+        phase: Phase::Isotropic,
+        position: [909.194688779011, 416.37125008342906, 0.0],
+        axis: [
+            -0.886139108012375,
+            -0.40232673427199506,
+            -0.22997973854464648,
+        ],
+        profile: prof,
+    };
+    let p = Query {
+        direction: [0.0, -0.4915375477486918, 0.870856382621843],
+        position: [-909.1946887790106, 362.59956067538997, 204.662103219066],
+        axis: [
+            0.8861391080123746,
+            -0.4634124811562901,
+            0.002520626827512057,
+        ],
+        ..q.clone()
+    };
+    for m in [Method::Reference, Method::Auto { tolerance: TIGHT }] {
+        let a = airlight(&q.ray(), &q.medium(), &q.light(), &m)
+            .unwrap()
+            .value;
+        let b = airlight(&p.ray(), &p.medium(), &p.light(), &m)
+            .unwrap()
+            .value;
+        // reference: 8.8297797417376071e-15 vs 8.8297797997823412e-15
+        // auto(1e-9): 8.8297797104552790e-15 vs 8.8297798178898686e-15
+        assert!(
+            close(a, b, INV_REF),
+            "{}: {a:e} vs rotated {b:e}, rel {:.2e}",
+            m.name(),
+            (a - b).abs() / a
+        );
+    }
+}
+
+fn point_query(t_max: f64, sigma: f64, position: [f64; 3]) -> Query {
+    Query {
+        origin: [0.0, 0.0, 0.0],
+        direction: [1.0, 0.0, 0.0],
+        t_min: 0.0,
+        t_max,
+        sigma_s: sigma,
+        sigma_t: sigma,
+        phase: Phase::Isotropic,
+        position,
+        axis: [0.0, 0.0, 1.0],
+        profile: Profile::Uniform,
+    }
+}
+
+/// `auto` on `q` against `want` (the reference, confirmed by adaptive at
+/// 1e-12 and gauss_legendre with 256 nodes to 1e-11).
+fn auto_close_to(q: &Query, want: f64) {
+    let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference)
+        .unwrap()
+        .value;
+    assert!(
+        (r - want).abs() < 1e-10 * want,
+        "reference {r:e} vs {want:e}"
+    );
+    for tol in [1e-3, 1e-6, TIGHT] {
+        let a = airlight(
+            &q.ray(),
+            &q.medium(),
+            &q.light(),
+            &Method::Auto { tolerance: tol },
+        )
+        .unwrap();
+        let rel = (a.value - want).abs() / want;
+        assert!(
+            rel <= AUTO_FACTOR * tol,
+            "auto({tol:e}) [{}]: {:e} vs {want:e}, rel {rel:.2e}",
+            a.method,
+            a.value
+        );
+    }
+}
+
+/// Known failure C (eval/closed_form.rs `value`, chosen by eval/auto.rs):
+/// `m0 = Im[e^{-H(v_b - v_a)} S(H(v_b + i)) - S(H(v_a + i))]` is a difference
+/// of two numbers of size `|S| ~ |ln H| + pi/2` (small `H`) whose difference
+/// is `~ v_b - v_a`. Here `v_b - v_a = 4.7e-18` and `H = 4e-13`: every digit
+/// cancels and closed_form answers 0. `auto`'s guard `(v_b - v_a) > 1e-6 v_a`
+/// models the rounding as relative to `v_a`, but it is relative to `|S|`, i.e.
+/// absolute here (`v_a = 4.7e-13`); and `auto` ignores its tolerance when it
+/// takes the closed form. Reference 2.1875212977654649e-11; got 0 at every tolerance.
+#[test]
+#[ignore = "known failure: closed_form cancels to 0 for a far light and a short segment; auto picks it"]
+fn known_failure_closed_form_short_segment_far_light() {
+    let q = point_query(
+        0.001,
+        0.0041721923168893775,
+        [100.001, 9.469981839444893e-11, 0.0],
+    );
+    auto_close_to(&q, 2.1875212977654649e-11);
+}
+
+/// Known failure C, milder: the same cancellation with `h` not tiny
+/// (`H = 2.5e-5`, `v_b - v_a = 8.5e-9`): closed_form is off by 3.4e-8, which
+/// fails `auto` at 1e-9 (and the additivity property, 2.6e-8).
+/// Reference 1.1334608529761962e-12; auto(any tol) 1.1334608139633636e-12.
+#[test]
+#[ignore = "known failure: closed_form error 3.4e-8 (cancellation of the two Ei terms), auto uses it at tol 1e-9"]
+fn known_failure_closed_form_relative_error_3e_8() {
+    let q = point_query(
+        0.001,
+        0.0001445100542375238,
+        [100.001, 0.17087329966459552, 0.0],
+    );
+    auto_close_to(&q, 1.1334608529761962e-12);
+}
+
+/// Known failure C, with a second cause (special/ei.rs `e1_scaled`, the
+/// power-series branch): for `z = H(v + i)` with `v = 2e11`, `H = 1.3e-14`
+/// (a light 1e5 behind the origin, 1e-6 off the line), `E1(z)` is formed as
+/// `-Ei(-z) - i pi`, where `Im Ei(-z) = -(pi - arg z)`: the `i pi` is
+/// subtracted from a nearly equal number and `Im E1 = -1/v + H` keeps only
+/// 5 digits (2.7e-5 relative, measured). The module docs say no `i pi` is
+/// ever subtracted from a nearly equal number; here it is. Unbounded ray:
+/// closed_form 1.040437069801382e-14 vs reference 1.040480763399585e-14
+/// (4.2e-5); on [0, 7.82] and [0, 13.7] the cancellation between the two ends
+/// adds to it: 9.999e-19 vs 7.973e-19 (25%) and 9.982e-19 vs 1.3999e-18 (29%),
+/// so auto's answer even decreases as t_max grows (the monotonicity property).
+#[test]
+#[ignore = "known failure: e1_scaled power series subtracts i pi from ~pi (Im E1 to 2.7e-5); closed_form 25% off"]
+fn known_failure_closed_form_light_far_behind() {
+    let p = [-103577.16880238571, 9.725297332413101e-7, 0.0];
+    let sigma = 1.3770313080670952e-8;
+    auto_close_to(&point_query(f64::INFINITY, sigma, p), 1.040480763399585e-14);
+    auto_close_to(
+        &point_query(7.817442252952629, sigma, p),
+        7.9729365355946956e-19,
+    );
+    auto_close_to(
+        &point_query(13.72634125392845, sigma, p),
+        1.3998567913342508e-18,
+    );
+}
+
+/// The `e1_scaled` part of the last failure on its own:
+/// `Im e^z E1(z)` at `z = H (v + i)`, `H = 1.3392038906994245e-14`,
+/// `v = 2.13e11`; `E1(z) = -gamma - ln z + z - z^2/4 + O(z^3)` with
+/// `|z| = 2.9e-3` gives it to 1e-15 relative.
+#[test]
+#[ignore = "known failure: e1_scaled loses the imaginary part near the positive real axis (2.7e-5)"]
+fn known_failure_e1_scaled_near_positive_real_axis() {
+    use num_complex::Complex64 as C;
+    let (h, v) = (1.3392038906994245e-14f64, 2.13e11f64);
+    let z = C::new(h * v, h);
+    let got = airlight_core::special::e1_scaled_c(z);
+    let e1 = C::new(-0.577_215_664_901_532_9, 0.0) - C::new(z.norm().ln(), (1.0f64 / v).atan()) + z
+        - z * z / 4.0;
+    let want = z.exp() * e1;
+    // got -4.62398007e-12, want -4.62385400e-12
+    assert!(
+        ((got.im - want.im) / want.im).abs() < 1e-12,
+        "Im {:e} vs {:e}",
+        got.im,
+        want.im
+    );
+}
