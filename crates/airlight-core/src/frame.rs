@@ -303,9 +303,51 @@ impl Frame {
 
     /// Taylor coefficients of `f` about `x0` in the scaled variable
     /// `s = (x - x0)/scale`.
+    ///
+    /// The rational parts need no series division: with
+    /// `1/(x - i) = sum_n (-scale s)^n / (x0 - i)^{n+1}`, `1/(1 + x^2)` is its
+    /// imaginary part and `x/(1 + x^2)` its real part, `O(N)` in all, and
+    /// `x^2/(1 + x^2) = x * (x/(1 + x^2))` keeps its small constant term exact.
+    /// Only the phase function's and the profile's powers cost `O(N^2)`.
     #[inline]
     pub fn f_series<const N: usize>(&self, side: Side, x0: f64, scale: f64, regime: Regime) -> Series<N> {
-        self.f(side, Series::<N>::variable(x0, scale), regime)
+        if regime == Regime::Dark {
+            return Series::ZERO;
+        }
+        let mut inv_d = Series::<N>::ZERO;
+        let mut x_d = Series::<N>::ZERO;
+        // powers of 1/(x0 - i) times (-scale)^n
+        let den = 1.0 + x0 * x0;
+        let (mut pr, mut pi) = (x0 / den, 1.0 / den); // 1/(x0 - i) = (x0 + i)/(1 + x0^2)
+        let (qr, qi) = (-scale * pr, -scale * pi);
+        for n in 0..N {
+            x_d.c[n] = pr;
+            inv_d.c[n] = pi;
+            let (nr, ni) = (pr * qr - pi * qi, pr * qi + pi * qr);
+            pr = nr;
+            pi = ni;
+        }
+        let mut x2_d = Series::<N>::ZERO;
+        x2_d.c[0] = x0 * x_d.c[0];
+        for n in 1..N {
+            x2_d.c[n] = x0 * x_d.c[n] + scale * x_d.c[n - 1];
+        }
+        let (omm, opm) = match side {
+            Side::V => (x2_d * 2.0, inv_d * 2.0),
+            Side::Nu => (inv_d * 2.0, x2_d * 2.0),
+        };
+        let ph = self.phase.eval_split(omm, opm);
+        match regime {
+            Regime::Smooth => {
+                let lin = x_d * (2.0 * self.d_c);
+                let c = match side {
+                    Side::V => (x2_d - inv_d) * self.d_el + lin,
+                    Side::Nu => (inv_d - x2_d) * self.d_el + lin,
+                };
+                ph * self.profile.eval_smooth(c)
+            }
+            _ => ph,
+        }
     }
 
     /// The whole integrand of a half in its variable, including the
@@ -450,6 +492,22 @@ mod tests {
             // kernel exponent = -sigma_t ((t - t_min) + r)
             let want = -medium.sigma_t * ((t - ray.t_min) + r);
             assert!((f.log_kernel(side, x) - want).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn fast_series_matches_generic_series() {
+        let (_, _, _, f) = frame();
+        for side in [Side::V, Side::Nu] {
+            for &(x0, r) in &[(0.5, 0.5), (0.03, 0.01), (0.9, 0.1)] {
+                let regime = f.regime(side, x0);
+                let fast: Series<12> = f.f_series(side, x0, r, regime);
+                let slow: Series<12> = f.f(side, Series::<12>::variable(x0, r), regime);
+                for k in 0..12 {
+                    let scale = slow.c.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+                    assert!((fast.c[k] - slow.c[k]).abs() <= 1e-13 * scale, "{side:?} x0={x0} k={k}: {} vs {}", fast.c[k], slow.c[k]);
+                }
+            }
         }
     }
 

@@ -46,6 +46,29 @@ use crate::special::e1_scaled_c;
 /// The longest moment sequence the stable recurrences run (`N + K`).
 pub const MAX_LEN: usize = 256;
 
+/// `RECIP[n] = 1/n` (`RECIP[0] = 0`): the recurrences below divide by `n` at
+/// every step, a serial chain of divisions that dominated their run time;
+/// a multiplication by a correctly rounded reciprocal costs at most one more
+/// rounding per step.
+pub(crate) const RECIP: [f64; 2 * MAX_LEN + 64] = {
+    let mut t = [0.0; 2 * MAX_LEN + 64];
+    let mut n = 1;
+    while n < t.len() {
+        t[n] = 1.0 / n as f64;
+        n += 1;
+    }
+    t
+};
+
+#[inline(always)]
+fn recip(n: usize) -> f64 {
+    if n < RECIP.len() {
+        RECIP[n]
+    } else {
+        1.0 / n as f64
+    }
+}
+
 /// `out[n] = e^{-shift} Int_0^1 e^{-z y} y^n dy`; returns `shift = max(0, -z)`.
 pub fn unit_exp_moments(z: f64, out: &mut [f64]) -> f64 {
     let len = out.len();
@@ -56,23 +79,24 @@ pub fn unit_exp_moments(z: f64, out: &mut [f64]) -> f64 {
     let lf = last as f64;
     if z == 0.0 {
         for (n, o) in out.iter_mut().enumerate() {
-            *o = 1.0 / (n as f64 + 1.0);
+            *o = recip(n + 1);
         }
         return 0.0;
     }
     if z > 0.0 {
         let ez = math::exp(-z);
         if z > lf + 40.0 {
-            out[0] = -math::exp_m1(-z) / z;
+            let iz = 1.0 / z;
+            out[0] = -math::exp_m1(-z) * iz;
             for n in 1..len {
-                out[n] = (n as f64 * out[n - 1] - ez) / z;
+                out[n] = (n as f64 * out[n - 1] - ez) * iz;
             }
         } else {
             // Kummer: g_L = e^{-z} sum_j z^j / ((L+1)(L+2)...(L+1+j))
-            let mut term = 1.0 / (lf + 1.0);
+            let mut term = recip(last + 1);
             let mut sum = term;
             for j in 1..10_000 {
-                term *= z / (lf + 1.0 + j as f64);
+                term *= z * recip(last + 1 + j);
                 sum += term;
                 if term < 1e-17 * sum {
                     break;
@@ -80,7 +104,7 @@ pub fn unit_exp_moments(z: f64, out: &mut [f64]) -> f64 {
             }
             out[last] = ez * sum;
             for n in (1..len).rev() {
-                out[n - 1] = (z * out[n] + ez) / n as f64;
+                out[n - 1] = (z * out[n] + ez) * recip(n);
             }
         }
         0.0
@@ -88,9 +112,10 @@ pub fn unit_exp_moments(z: f64, out: &mut [f64]) -> f64 {
         let a = -z;
         // scaled by e^{-a}: h_n = Int_0^1 e^{-a(1-y)} y^n dy
         let up_to = if a > lf + 40.0 { last } else { (math::floor(a) as usize).min(last) };
-        out[0] = -math::exp_m1(-a) / a;
+        let ia = 1.0 / a;
+        out[0] = -math::exp_m1(-a) * ia;
         for n in 1..=up_to {
-            out[n] = (1.0 - n as f64 * out[n - 1]) / a;
+            out[n] = (1.0 - n as f64 * out[n - 1]) * ia;
         }
         if up_to < last {
             // h_L = e^{-a} sum_j a^j / (j! (L + j + 1))
@@ -98,13 +123,13 @@ pub fn unit_exp_moments(z: f64, out: &mut [f64]) -> f64 {
             let mut sum = 1.0 / (lf + 1.0);
             let mut scale_log = 0.0;
             for j in 1..10_000 {
-                term *= a / j as f64;
+                term *= a * recip(j);
                 if term > 1e250 {
                     term *= 1e-250;
                     sum *= 1e-250;
                     scale_log += 250.0 * core::f64::consts::LN_10;
                 }
-                let add = term / (lf + j as f64 + 1.0);
+                let add = term * recip(last + j + 1);
                 sum += add;
                 if add < 1e-17 * sum && j as f64 > a {
                     break;
@@ -112,7 +137,7 @@ pub fn unit_exp_moments(z: f64, out: &mut [f64]) -> f64 {
             }
             out[last] = sum * math::exp(scale_log - a);
             for n in (up_to + 2..=last).rev() {
-                out[n - 1] = (1.0 - a * out[n]) / n as f64;
+                out[n - 1] = (1.0 - a * out[n]) * recip(n);
             }
         }
         a
@@ -121,19 +146,21 @@ pub fn unit_exp_moments(z: f64, out: &mut [f64]) -> f64 {
 
 /// Scratch space for the recurrences, made once per evaluation (so that no
 /// piece pays for zeroing kilobytes of stack).
-pub struct Workspace {
-    ga: [f64; MAX_LEN],
-    gb: [f64; MAX_LEN],
-    p: [f64; MAX_LEN],
+/// `L` bounds the recurrence length (`N + K`); the adaptive method, whose
+/// pieces have `rho <= 1/2`, needs at most `32 + 60`.
+pub struct Workspace<const L: usize = MAX_LEN> {
+    ga: [f64; L],
+    gb: [f64; L],
+    p: [f64; L],
 }
 
-impl Workspace {
+impl<const L: usize> Workspace<L> {
     pub fn new() -> Self {
-        Workspace { ga: [0.0; MAX_LEN], gb: [0.0; MAX_LEN], p: [0.0; MAX_LEN] }
+        Workspace { ga: [0.0; L], gb: [0.0; L], p: [0.0; L] }
     }
 }
 
-impl Default for Workspace {
+impl<const L: usize> Default for Workspace<L> {
     fn default() -> Self {
         Self::new()
     }
@@ -142,12 +169,16 @@ impl Default for Workspace {
 /// `out[n] = e^{-shift} Int_{sa}^{sb} e^{-beta s} s^n ds` for `|sa|, |sb| <= 1`;
 /// returns `shift`.
 pub fn interval_exp_moments(beta: f64, sa: f64, sb: f64, out: &mut [f64]) -> f64 {
-    let mut ws = Workspace::new();
+    let mut ws = Workspace::<MAX_LEN>::new();
     interval_exp_moments_ws(&mut ws.ga, &mut ws.gb, beta, sa, sb, out)
 }
 
-fn interval_exp_moments_ws(ga: &mut [f64; MAX_LEN], gb: &mut [f64; MAX_LEN], beta: f64, sa: f64, sb: f64, out: &mut [f64]) -> f64 {
+fn interval_exp_moments_ws(ga: &mut [f64], gb: &mut [f64], beta: f64, sa: f64, sb: f64, out: &mut [f64]) -> f64 {
     let len = out.len();
+    if sa == -1.0 && sb == 1.0 && math::abs(beta) <= 1.0 {
+        symmetric_small_beta(beta, out);
+        return 0.0;
+    }
     // Int_0^c e^{-beta s} s^n ds = c^{n+1} g_n(beta c)
     let sh_a = if sa != 0.0 { unit_exp_moments(beta * sa, &mut ga[..len]) } else { f64::NEG_INFINITY };
     let sh_b = if sb != 0.0 { unit_exp_moments(beta * sb, &mut gb[..len]) } else { f64::NEG_INFINITY };
@@ -163,29 +194,54 @@ fn interval_exp_moments_ws(ga: &mut [f64; MAX_LEN], gb: &mut [f64; MAX_LEN], bet
     shift
 }
 
+/// `out[n] = Int_{-1}^{1} e^{-beta s} s^n ds` for `|beta| <= 1` by one
+/// downward recurrence, `J_{n-1} = (beta J_n - ((-1)^n e^beta - e^{-beta}))/n`,
+/// started from 0 twenty steps above the last index: its error factor
+/// `|beta|/n < 1/20` per step makes the start's error invisible (below
+/// `1/20!`), and the subtraction loses at most a factor 2 (tested with the
+/// general path).
+fn symmetric_small_beta(beta: f64, out: &mut [f64]) {
+    let len = out.len();
+    let (ep, em) = (math::exp(beta), math::exp(-beta));
+    let (b_even, b_odd) = (ep - em, -(ep + em));
+    let top = len + 20;
+    let mut j = 0.0; // J_top
+    for n in (1..=top).rev() {
+        let b = if n % 2 == 0 { b_even } else { b_odd };
+        j = (beta * j - b) * recip(n);
+        if n - 1 < len {
+            out[n - 1] = j;
+        }
+    }
+}
+
 /// Miller-recurrence moments of the rational kernel (family 2 of the module
 /// docs): `out[n] = e^{-shift} Int_a^b e^{-kappa (x - x0)} ((x - x0)/r)^n / (1 + x^2) dx`.
 /// Needs `r max|s| < sqrt(1 + x0^2)`, true for every piece inside (0, 1].
 /// Returns `shift`.
 pub fn rational_moments(kappa: f64, x0: f64, r: f64, a: f64, b: f64, out: &mut [f64]) -> f64 {
-    rational_moments_ws(&mut Workspace::new(), kappa, x0, r, a, b, out)
+    rational_moments_ws(&mut Workspace::<MAX_LEN>::new(), kappa, x0, r, a, b, 1e-17, out)
 }
 
-/// [`rational_moments`] with caller-provided scratch space.
-pub fn rational_moments_ws(ws: &mut Workspace, kappa: f64, x0: f64, r: f64, a: f64, b: f64, out: &mut [f64]) -> f64 {
+/// [`rational_moments`] with caller-provided scratch space and the relative
+/// accuracy `eps` wanted of the moments (the Miller start is placed so that
+/// its error is below `eps`; `1e-17` is full f64 accuracy).
+#[allow(clippy::too_many_arguments)]
+pub fn rational_moments_ws<const L: usize>(ws: &mut Workspace<L>, kappa: f64, x0: f64, r: f64, a: f64, b: f64, eps: f64, out: &mut [f64]) -> f64 {
     let n = out.len();
     let sa = (a - x0) / r;
     let sb = (b - x0) / r;
     let c = 1.0 + x0 * x0;
     let rho = r * sa.abs().max(sb.abs()) / math::sqrt(c);
-    let extra = if rho <= 1e-30 { 2 } else { math::ceil(39.2 / -math::ln(rho)).max(2.0) as usize };
-    let len = (n + extra + 2).min(MAX_LEN);
+    let digits = -math::ln(eps.max(1e-17));
+    let extra = if rho <= 1e-30 { 2 } else { math::ceil(digits / -math::ln(rho)).max(2.0) as usize };
+    let len = (n + extra + 2).min(L);
     let Workspace { ga, gb, p } = ws;
-    let shift = interval_exp_moments_ws(ga, gb, kappa * r, sa, sb, &mut p[..len]);
-    let (b1, b2) = (2.0 * x0 * r, r * r);
+    let shift = interval_exp_moments_ws(&mut ga[..], &mut gb[..], kappa * r, sa, sb, &mut p[..len]);
+    let (b1, b2, ic) = (2.0 * x0 * r, r * r, 1.0 / c);
     let (mut m1, mut m2) = (0.0, 0.0); // m_{k+1}, m_{k+2}
     for k in (0..len).rev() {
-        let m = (r * p[k] - b1 * m1 - b2 * m2) / c;
+        let m = (r * p[k] - b1 * m1 - b2 * m2) * ic;
         if k < n {
             out[k] = m;
         }
@@ -222,6 +278,30 @@ mod tests {
             }
         }
         s
+    }
+
+    #[test]
+    fn symmetric_fast_path_matches_general_path() {
+        for &beta in &[0.0f64, 1e-12, 0.3, -0.7, 1.0, -1.0] {
+            let mut fast = [0.0; 40];
+            symmetric_small_beta(beta, &mut fast);
+            let mut ws = Workspace::<MAX_LEN>::new();
+            let mut ga = [0.0; MAX_LEN];
+            let mut gb = [0.0; MAX_LEN];
+            // the general path: split at 0, two unit moments
+            let _ = &mut ws;
+            let mut general = [0.0; 40];
+            let sh_a = unit_exp_moments(-beta, &mut ga[..40]);
+            let sh_b = unit_exp_moments(beta, &mut gb[..40]);
+            for n in 0..40 {
+                let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
+                general[n] = gb[n] * sh_b.exp() + sign * ga[n] * sh_a.exp();
+            }
+            for n in 0..40 {
+                let scale = general[0].abs();
+                assert!((fast[n] - general[n]).abs() <= 4e-16 * scale.max(general[n].abs()) + 1e-300, "beta={beta} n={n}: {} vs {}", fast[n], general[n]);
+            }
+        }
     }
 
     #[test]

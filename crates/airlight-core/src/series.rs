@@ -203,16 +203,16 @@ impl<const N: usize> Div<f64> for Series<N> {
 
 impl<const N: usize> Mul for Series<N> {
     type Output = Self;
-    /// Truncated Cauchy product.
+    /// Truncated Cauchy product, as `N` shifted axpy updates (which
+    /// vectorise, where the textbook double loop over `k` and `j` does not).
     #[inline]
     fn mul(self, o: Self) -> Self {
         let mut c = [0.0; N];
-        for k in 0..N {
-            let mut acc = 0.0;
-            for j in 0..=k {
-                acc += self.c[j] * o.c[k - j];
+        for i in 0..N {
+            let ai = self.c[i];
+            for (ck, bj) in c[i..].iter_mut().zip(o.c.iter()) {
+                *ck += ai * *bj;
             }
-            c[k] = acc;
         }
         Series { c }
     }

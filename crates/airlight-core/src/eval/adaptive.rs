@@ -36,7 +36,7 @@ use crate::eval::Estimate;
 use crate::frame::{Frame, Side};
 use crate::light::Regime;
 use crate::math;
-use crate::moments::{rational_moments_ws, Workspace, MAX_LEN};
+use crate::moments::{rational_moments_ws, Workspace};
 use crate::series::{Scalar, Series};
 use crate::special::en_scaled;
 
@@ -70,16 +70,29 @@ pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
 
 /// Per-evaluation scratch: the moment recurrences' buffers.
 struct Scratch {
-    ws: Workspace,
-    m: [f64; MAX_LEN],
-    en: [f64; MAX_LEN + 1],
-    en_a: [f64; MAX_LEN + 1],
+    /// Relative accuracy asked of the moments: `tolerance / 100`.
+    eps: f64,
+    ws: Workspace<WS_LEN>,
+    m: [f64; 40],
+    en: [f64; 40],
+    en_a: [f64; 40],
 }
 
+/// Recurrence length bound for adaptive pieces (`rho <= 1/2`, <= 32 terms).
+const WS_LEN: usize = 96;
+
 fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
-    let mut sc = Scratch { ws: Workspace::new(), m: [0.0; MAX_LEN], en: [0.0; MAX_LEN + 1], en_a: [0.0; MAX_LEN + 1] };
-    let mut pieces = [Piece { side: Side::V, a: 0.0, b: 0.0, regime: Regime::Dark, value: 0.0, err: 0.0 }; MAX_PIECES];
+    let mut sc = Scratch { eps: (tolerance * 1e-2).clamp(1e-17, 1e-5), ws: Workspace::new(), m: [0.0; 40], en: [0.0; 40], en_a: [0.0; 40] };
+    // Only `pieces[..len]` is ever read, and each is written first: a
+    // MaybeUninit array saves zeroing 18 kB per evaluation.
+    let mut store = [core::mem::MaybeUninit::<Piece>::uninit(); MAX_PIECES];
     let mut len = 0;
+    macro_rules! piece {
+        ($i:expr) => {
+            // SAFETY: indices below `len` have been written.
+            unsafe { store[$i].assume_init_mut() }
+        };
+    }
     let mut kinks = [0.0; 4];
     for half in f.halves() {
         let k = f.kinks(half, &mut kinks);
@@ -90,7 +103,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
                 if regime != Regime::Dark {
                     let mut p = Piece { side: half.side, a: lo, b: x, regime, value: 0.0, err: 0.0 };
                     eval_piece::<N>(f, &mut p, terms, &mut sc);
-                    pieces[len] = p;
+                    store[len].write(p);
                     len += 1;
                 }
                 lo = x;
@@ -101,29 +114,31 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
     let mut evaluations = len as u32;
     loop {
         let (mut total, mut err) = (0.0, 0.0);
-        let mut worst = 0;
-        for (i, p) in pieces[..len].iter().enumerate() {
+        let (mut worst, mut worst_err) = (0, -1.0);
+        for i in 0..len {
+            let p = *piece!(i);
             total += p.value;
             err += p.err;
-            if p.err > pieces[worst].err {
+            if p.err > worst_err {
                 worst = i;
+                worst_err = p.err;
             }
         }
         if len == 0 || err <= target * math::abs(total) || len + 1 > MAX_PIECES || !(err > 0.0) {
             return Estimate::new(total * f.pre, "adaptive", evaluations, err * f.pre);
         }
-        let p = pieces[worst];
+        let p = *piece!(worst);
         let mid = 0.5 * (p.a + p.b);
         if !(mid > p.a && mid < p.b) {
-            pieces[worst].err = 0.0;
+            piece!(worst).err = 0.0;
             continue;
         }
         let mut left = Piece { b: mid, ..p };
         let mut right = Piece { a: mid, ..p };
         eval_piece::<N>(f, &mut left, terms, &mut sc);
         eval_piece::<N>(f, &mut right, terms, &mut sc);
-        pieces[worst] = left;
-        pieces[len] = right;
+        *piece!(worst) = left;
+        store[len].write(right);
         len += 1;
         evaluations += 2;
     }
@@ -164,22 +179,28 @@ fn tail_estimate(c: &[f64], m: &[f64]) -> f64 {
 /// zero, seen only through its first few tiny coefficients) shows there.
 fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut Scratch) {
     let h = f.big_h;
-    let Scratch { ws, m, en, en_a } = sc;
+    let Scratch { ws, m, en, en_a, eps } = sc;
+    let sc_eps = *eps;
     let (a, b) = (p.a, p.b);
     let (x0, r) = (0.5 * (a + b), 0.5 * (b - a));
     // (coefficients, log of the front factor, the function at a and b, s at a and b)
     let (coef, log_front, fa, fb, sa, sb): (Series<N>, f64, f64, f64, f64, f64) = match p.side {
         Side::V => {
-            let shift = rational_moments_ws(ws, h, x0, r, a, b, &mut m[..terms]);
+            let shift = rational_moments_ws(ws, h, x0, r, a, b, sc_eps, &mut m[..terms]);
             let g = |x: f64| f.f(Side::V, x, p.regime);
             (f.f_series(Side::V, x0, r, p.regime), f.log_shift - h * x0 + shift, g(a), g(b), -1.0, 1.0)
         }
         Side::Nu if a > NEAR_ZERO * b => {
             let slope = h / (x0 * x0);
-            let shift = rational_moments_ws(ws, -slope, x0, r, a, b, &mut m[..terms]);
-            let x = Series::<N>::variable(x0, r);
-            let d = x - x0;
-            let rest = ((d * d) / x * (-slope)).exp();
+            let shift = rational_moments_ws(ws, -slope, x0, r, a, b, sc_eps, &mut m[..terms]);
+            // the remainder exponent is at most H R^2 / (x0^2 a) on the piece
+            let rest = if slope * r * r / a > 1e-3 * sc_eps {
+                let x = Series::<N>::variable(x0, r);
+                let d = x - x0;
+                ((d * d) / x * (-slope)).exp()
+            } else {
+                Series::constant(1.0)
+            };
             let g = |x: f64| f.f(Side::Nu, x, p.regime) * math::exp(-slope * (x - x0) * (x - x0) / x);
             (f.f_series::<N>(Side::Nu, x0, r, p.regime) * rest, f.log_shift - h / x0 + shift, g(a), g(b), -1.0, 1.0)
         }
