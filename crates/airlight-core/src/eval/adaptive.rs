@@ -12,10 +12,12 @@
 //!   with `c_n` the scaled Taylor coefficients of `f` ([`Series`]) and `m_n`
 //!   the rational-kernel moments ([`rational_moments`], downward recurrence,
 //!   stable on every piece: the smaller the piece the faster it converges).
-//! - `nu` side, piece not touching 0: the kernel `e^{-H/x}` is split into its
-//!   tangent exponential at `x0`, `e^{-H/x0 + (H/x0^2)(x - x0)}`, which the
-//!   moments integrate exactly, and the smooth remainder
-//!   `e^{-H (x - x0)^2 / (x0^2 x)}`, which joins `f` in the Taylor series.
+//! - `nu` side, piece `[a, b]` not close to 0 (`a > b/4`): integrated as the
+//!   piece `[1/b, 1/a]` of `v = 1/nu > 1`, where the kernel is again the
+//!   linear exponential `e^{-H v}` (and `dnu/(1 + nu^2) = dv/(1 + v^2)`), so the
+//!   same moments apply with `R/x0 <= 0.6`. (A first version split `e^{-H/nu}`
+//!   into its tangent exponential and a Taylor-expanded remainder; in thick
+//!   media the remainder needed small pieces.)
 //! - `nu` side, a piece `[a, b]` close to 0 (`a <= b/4`; `[0, b]` for an
 //!   unbounded ray, `t -> inf`): `e^{-H/x}` has an essential singularity at 0,
 //!   which the tangent split above cannot follow, but `f/(1 + x^2)` is analytic
@@ -40,8 +42,8 @@ use crate::moments::{rational_moments_ws, Workspace};
 use crate::series::{Scalar, Series};
 use crate::special::en_scaled;
 
-/// A `nu` piece `[a, b]` with `a <= NEAR_ZERO b` is expanded at 0 (the
-/// tangent-exponential split would converge with ratio `R/x0 >= 0.6`).
+/// A `nu` piece `[a, b]` with `a <= NEAR_ZERO b` is expanded at 0 (in
+/// `v = 1/nu` it would converge with ratio `R/x0 >= 0.6`, and reach `v = inf`).
 const NEAR_ZERO: f64 = 0.25;
 
 /// The most pieces one evaluation may use.
@@ -57,10 +59,46 @@ struct Piece {
     err: f64,
 }
 
+/// The distance from `x = 0` of the phase function's complex singularities
+/// on a side (`+- i s`; `1 + g^2 - 2 g mu = 0` there), when it is small enough
+/// to call for a mesh graded towards 0 (geometric, starting at `s`), else
+/// `inf`. HG and Cornette-Shanks: `s = (1 - |g|)/(1 + |g|)` on the side the
+/// peak faces (`g > 0`: v, forward; `g < 0`: nu); Schlick:
+/// `s = sqrt((1 - |k|)/(1 + |k|))`.
+fn peak_scale(f: &Frame, side: Side) -> f64 {
+    use crate::phase::Phase;
+    let one = |g: f64, sqrt: bool| -> f64 {
+        let faces = if g > 0.0 { Side::V } else { Side::Nu };
+        if faces != side {
+            return f64::INFINITY;
+        }
+        let s = (1.0 - math::abs(g)) / (1.0 + math::abs(g));
+        let s = if sqrt { math::sqrt(s) } else { s };
+        if s < 0.25 {
+            s
+        } else {
+            f64::INFINITY
+        }
+    };
+    match f.phase {
+        Phase::HenyeyGreenstein { g } | Phase::CornetteShanks { g } => one(g, false),
+        Phase::Schlick { k } => one(k, true),
+        Phase::DoubleHg { g1, g2, weight } => {
+            let a = if weight > 0.0 { one(g1, false) } else { f64::INFINITY };
+            let b = if weight < 1.0 { one(g2, false) } else { f64::INFINITY };
+            a.min(b)
+        }
+        _ => f64::INFINITY,
+    }
+}
+
 /// Taylor terms used when the caller leaves the choice to the tolerance.
+/// Measured (instruction counts over the reference lines, callgrind): at
+/// 1e-3 / 1e-6 / 1e-9 the cheapest fixed orders were 8-12 / 12-16 / 16,
+/// about 30% below the orders 6 / 8 / 11 of a first guess.
 pub fn default_terms(tolerance: f64) -> usize {
     let digits = -math::log10(tolerance);
-    (math::ceil(digits * 0.8) as usize + 3).clamp(4, 16)
+    (math::ceil(digits * 4.0 / 3.0) as usize + 4).clamp(6, 24)
 }
 
 pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
@@ -78,8 +116,8 @@ struct Scratch {
     en_a: [f64; 40],
 }
 
-/// Recurrence length bound for adaptive pieces (`rho <= 1/2`, <= 32 terms).
-const WS_LEN: usize = 96;
+/// Recurrence length bound for adaptive pieces (`rho <= 0.6`, <= 32 terms).
+const WS_LEN: usize = 128;
 
 fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
     let mut sc = Scratch { eps: (tolerance * 1e-2).clamp(1e-17, 1e-5), ws: Workspace::new(), m: [0.0; 40], en: [0.0; 40], en_a: [0.0; 40] };
@@ -101,7 +139,20 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
             if x > lo {
                 let regime = f.regime(half.side, 0.5 * (lo + x));
                 if regime != Regime::Dark {
-                    let mut p = Piece { side: half.side, a: lo, b: x, regime, value: 0.0, err: 0.0 };
+                    // graded towards a forward (or backward) peak at x = 0
+                    let mut a = lo;
+                    let mut edge = peak_scale(f, half.side);
+                    while edge < x && len + 1 < MAX_PIECES {
+                        if edge > a {
+                            let mut p = Piece { side: half.side, a, b: edge, regime, value: 0.0, err: 0.0 };
+                            eval_piece::<N>(f, &mut p, terms, &mut sc);
+                            store[len].write(p);
+                            len += 1;
+                            a = edge;
+                        }
+                        edge *= 2.0;
+                    }
+                    let mut p = Piece { side: half.side, a, b: x, regime, value: 0.0, err: 0.0 };
                     eval_piece::<N>(f, &mut p, terms, &mut sc);
                     store[len].write(p);
                     len += 1;
@@ -191,18 +242,14 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
             (f.f_series(Side::V, x0, r, p.regime), f.log_shift - h * x0 + shift, g(a), g(b), -1.0, 1.0)
         }
         Side::Nu if a > NEAR_ZERO * b => {
-            let slope = h / (x0 * x0);
-            let shift = rational_moments_ws(ws, -slope, x0, r, a, b, sc_eps, &mut m[..terms]);
-            // the remainder exponent is at most H R^2 / (x0^2 a) on the piece
-            let rest = if slope * r * r / a > 1e-3 * sc_eps {
-                let x = Series::<N>::variable(x0, r);
-                let d = x - x0;
-                ((d * d) / x * (-slope)).exp()
-            } else {
-                Series::constant(1.0)
-            };
-            let g = |x: f64| f.f(Side::Nu, x, p.regime) * math::exp(-slope * (x - x0) * (x - x0) / x);
-            (f.f_series::<N>(Side::Nu, x0, r, p.regime) * rest, f.log_shift - h / x0 + shift, g(a), g(b), -1.0, 1.0)
+            // the same points in v = 1/nu > 1, where the kernel is the exact
+            // linear exponential e^{-H v} (dnu/(1 + nu^2) = dv/(1 + v^2), and
+            // the v side's formulas hold for every v > 0)
+            let (va, vb) = (1.0 / b, 1.0 / a);
+            let (x0, r) = (0.5 * (va + vb), 0.5 * (vb - va));
+            let shift = rational_moments_ws(ws, h, x0, r, va, vb, sc_eps, &mut m[..terms]);
+            let g = |x: f64| f.f(Side::V, x, p.regime);
+            (f.f_series(Side::V, x0, r, p.regime), f.log_shift - h * x0 + shift, g(va), g(vb), -1.0, 1.0)
         }
         Side::Nu => {
             // [a, b] near 0: expansion at 0, moments
