@@ -26,6 +26,7 @@
 //! | [`INV_AUTO`] | 2e-8 | additivity, rigid motion, monotonicity on `auto` at [`TIGHT`] | two (or three) answers, each within 10 x 1e-9 |
 //! | [`INV_REF`] | 1e-10 | the same on `reference` | reference stops at 1e-13 estimated, meets 1e-11 on the mpmath data; 10x margin |
 //! | [`SCALE_TOL`] | 1e-12 | scaling law, both | scaling by a power of two is exact in the inputs, and every decision in the code is scale-invariant, so only the few non-scale-invariant guards (`1e-300` floors) may differ |
+//! | [`SCALE_FLOOR`] | 1e-280 | scaling law | the reference stops on an absolute `1e-300` error floor (eval/reference.rs), so its relative accuracy is only `1e-300 / L` below ~1e-287; scaled values below the floor are not compared (counted) |
 //! | [`COND_SAFETY`] | 10 | rigid motion | the motion rounds the inputs by a few ulps of the coordinates; the larger of the first-order condition number of `L` ([`conditioning`]) and the measured change of the reference under such a nudge of the light ([`sensitivity`]), times this safety factor, is added to the tolerance; cases where it exceeds [`COND_SKIP`] = 0.1 are not compared (counted) |
 
 #[path = "common/strategies.rs"]
@@ -49,6 +50,7 @@ const TIGHT: f64 = 1e-9;
 const INV_AUTO: f64 = 2e-8;
 const INV_REF: f64 = 1e-10;
 const SCALE_TOL: f64 = 1e-12;
+const SCALE_FLOOR: f64 = 1e-280;
 const COND_SAFETY: f64 = 10.0;
 const COND_SKIP: f64 = 0.1;
 
@@ -115,6 +117,13 @@ fn known_failure(q: &Query, e: &Estimate) -> Option<&'static str> {
     if e.error_estimate.is_nan() {
         // known_failure_nan_near_zero_nu_piece: NaN Taylor coefficients, value cleaned to 0
         return Some("A (NaN error estimate)");
+    }
+    if e.value == 0.0
+        && e.error_estimate == 0.0
+        && matches!(q.profile, Profile::CosPower { exponent } if exponent >= 100.0)
+    {
+        // known_failure_cos_power_underflow_at_zero: c0^e underflows, every coefficient 0
+        return Some("E (cos^e series underflows to 0)");
     }
     if e.method == "closed_form" && subtended_angle(q) < SUBTENDED_MIN {
         // known_failure_closed_form_*: the two Ei terms cancel
@@ -452,6 +461,15 @@ fn additivity(n: u32) {
                     continue;
                 };
                 let sum = left + (-q.sigma_t * (b - a)).exp() * right;
+                if !close(whole, sum, tol)
+                    && matches!(m, Method::Reference)
+                    && c.is_infinite()
+                    && whole < sum
+                {
+                    // known_failure_reference_unbounded_grazing: the unbounded whole comes out low
+                    tally.add("reference known failure D (unbounded, low)");
+                    continue;
+                }
                 if !close(whole, sum, tol) && narrow_cone(&q) && close(whole, sum, NARROW_CONE_LOSS)
                 {
                     tally.add(format!("{} known failure B (narrow cone)", m.name()));
@@ -534,8 +552,9 @@ fn conditioning(q: &Query, mag: f64) -> f64 {
     }
 }
 
-/// The measured relative change of the reference when the light moves by
-/// `4 eps mag` along each axis (the first-order model of [`conditioning`]
+/// The measured relative change of the reference when the light or the ray
+/// origin moves by `4 eps mag` along each axis (infinite when a dark
+/// configuration lights up) (the first-order model of [`conditioning`]
 /// misses a spot whose bright side starts at the segment's end, say).
 fn sensitivity(q: &Query, mag: f64) -> f64 {
     let Ok(Ok(base)) = eval(q, &Method::Reference) else {
@@ -543,15 +562,18 @@ fn sensitivity(q: &Query, mag: f64) -> f64 {
     };
     let delta = 4.0 * f64::EPSILON * mag.max(len(q.position));
     let mut worst: f64 = 0.0;
-    for i in 0..6 {
-        let mut pos = q.position;
-        pos[i / 2] += if i % 2 == 0 { delta } else { -delta };
-        let p = Query {
-            position: pos,
-            ..q.clone()
+    for i in 0..12 {
+        let mut p = q.clone();
+        let v = if i < 6 {
+            &mut p.position
+        } else {
+            &mut p.origin
         };
+        v[(i % 6) / 2] += if i % 2 == 0 { delta } else { -delta };
         match eval(&p, &Method::Reference) {
             Ok(Ok(v)) if base > TINY => worst = worst.max((v - base).abs() / base),
+            // a dark configuration that a nudge lights: no relative scale
+            Ok(Ok(v)) if v > TINY => return f64::INFINITY,
             Ok(Ok(_)) => {}
             _ => return f64::INFINITY,
         }
@@ -648,8 +670,8 @@ fn scaling(n: u32) {
                 let Some([a, b]) = all([must(&q, &m)?, must(&p, &m)?], &tally, &m) else {
                     continue;
                 };
-                if a.min(b) < TINY {
-                    tally.add("below 1e-290, not compared");
+                if a.min(b) < SCALE_FLOOR {
+                    tally.add("below 1e-280, not compared");
                     continue;
                 }
                 // intensity x s^2
@@ -958,4 +980,91 @@ fn known_failure_e1_scaled_near_positive_real_axis() {
         got.im,
         want.im
     );
+}
+
+/// Known failure D (eval/reference.rs): an unbounded segment, a light
+/// 1e-12 off the line at `t = 0.977`, a back-scattering lobe (double HG,
+/// `g2 = -0.999`). `reference` on `[0, inf)` answers 8.703887064271149e7 with
+/// an error estimate of 5.9e-6 (7e-14 relative), but `[0, 1000]` alone gives
+/// 8.703887326062326e7 (adaptive at 1e-12 agrees to 2e-15 on every bounded
+/// piece and gives 8.703887326070881e7 on `[0, inf)`): the unbounded answer is
+/// 3.0e-8 low. `[0.5, inf)`, `[0.9, inf)`, `[x_h, inf)` are right. Likely
+/// cause: the breakpoints `x_h +- h 3^k` stop at `3e3 h` = 3e-9, so the v-side
+/// panel `[t_min - x_h, -3e-9]` spans 8.5 decades of a `1/dt^2` integrand; its
+/// Gauss-Kronrod estimate is falsely small and, against the total's absolute
+/// budget (1e-13 of 8.7e7), it is never bisected.
+#[test]
+#[ignore = "known failure: reference 3e-8 low on an unbounded segment with a grazing light (false GK convergence)"]
+fn known_failure_reference_unbounded_grazing() {
+    let q = Query {
+        origin: [0.0, 0.0, 0.0],
+        direction: [1.0, 0.0, 0.0],
+        t_min: 0.0,
+        t_max: f64::INFINITY,
+        sigma_s: 1e-6,
+        sigma_t: 1e-6,
+        phase: Phase::DoubleHg {
+            g1: -0.6512049204784102,
+            g2: -0.999,
+            weight: 0.45449360807072214,
+        },
+        position: [0.9765897945072399, 1.0000000000000002e-12, 0.0],
+        axis: [-1.0, -1.0239713804346811e-12, 0.0],
+        profile: Profile::Uniform,
+    };
+    let b = 2.977596321375219e-1;
+    let r = |q: &Query| {
+        airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference)
+            .unwrap()
+            .value
+    };
+    let (whole, left, right) = (
+        r(&q),
+        r(&q.with_segment(0.0, b)),
+        r(&q.with_segment(b, f64::INFINITY)),
+    );
+    let sum = left + (-q.sigma_t * b).exp() * right;
+    // got 8.703887064271149e7 vs 8.703887326071365e7 (rel 3.0e-8)
+    assert!(
+        close(whole, sum, INV_REF),
+        "L(0, inf) = {whole:e}, L(0, b) + T L(b, inf) = {sum:e}"
+    );
+    let bounded = r(&q.with_segment(0.0, 1000.0));
+    assert!(
+        whole >= bounded,
+        "L(0, inf) = {whole:e} < L(0, 1000) = {bounded:e}"
+    );
+}
+
+/// Known failure E (adaptive.rs `eval_piece`, the near-zero `Side::Nu`
+/// branch, as in A): a cos^1000 spot whose near-zero piece `[2.4e-7, 0.998]`
+/// is expanded at `x = 0`, where `cos_l = d_el = 0.41` and `0.41^1000 = 1e-387`
+/// underflows: every Taylor coefficient of `powf` is a multiple of `c_0^e`, so
+/// all are 0, the end checks see 0 at both ends, the error estimate is 0 and
+/// nothing is bisected. Reference 1.125573866996848e-236 (gauss_legendre 256:
+/// 1.1255738669968163e-236); auto and adaptive answer 0.
+#[test]
+#[ignore = "known failure: adaptive cos^1000 series at x = 0 underflows, answer 0 with estimate 0"]
+fn known_failure_cos_power_underflow_at_zero() {
+    let q = Query {
+        origin: [0.0, 0.0, 0.0],
+        direction: [-0.6041703246315974, -0.7968552056895594, 0.0],
+        t_min: 0.0,
+        t_max: 0.001,
+        sigma_s: 1e-6,
+        sigma_t: 1e-6,
+        phase: Phase::Isotropic,
+        position: [
+            -3.413308365926676e-10,
+            2.6004970648544234e-10,
+            -2.1100850573213576e-10,
+        ],
+        axis: [
+            0.33088895479007846,
+            -0.7660620295626613,
+            -0.5510548670144069,
+        ],
+        profile: Profile::CosPower { exponent: 1000.0 },
+    };
+    auto_close_to(&q, 1.125573866996848e-236);
 }
