@@ -24,7 +24,7 @@
 //! | [`REF_TRUST`] | 1e-3 | `auto` vs `reference` | the reference counts as truth when its own error estimate is below 1e-3 tol of its value; otherwise the case is counted as "reference unconverged" and not compared |
 //! | [`TIGHT`] | 1e-9 | invariants on `auto` | tight enough that a real bug shows, loose enough that adaptive stays fast |
 //! | [`INV_AUTO`] | 2e-8 | additivity, rigid motion, monotonicity on `auto` at [`TIGHT`] | two (or three) answers, each within 10 x 1e-9 |
-//! | [`INV_REF`] | 1e-10 | the same on `reference` | reference stops at 1e-13 estimated, meets 1e-11 on the mpmath data; 10x margin |
+//! | [`INV_REF`] | 1e-9 | the same on `reference` | reference stops at 1e-13 estimated and meets 1e-11 on the mpmath data, but its Gauss-Kronrod estimate is optimistic by up to ~100x on unbounded segments (1.4e-10 measured between a query and its rotation, cos^1 spot 100 away, unbounded; see known failure D for a worse case) |
 //! | [`SCALE_TOL`] | 1e-12 | scaling law, both | scaling by a power of two is exact in the inputs, and every decision in the code is scale-invariant, so only the few non-scale-invariant guards (`1e-300` floors) may differ |
 //! | [`SCALE_FLOOR`] | 1e-280 | scaling law | the reference stops on an absolute `1e-300` error floor (eval/reference.rs), so its relative accuracy is only `1e-300 / L` below ~1e-287; scaled values below the floor are not compared (counted) |
 //! | [`COND_SAFETY`] | 10 | rigid motion | the motion rounds the inputs by a few ulps of the coordinates; the larger of the first-order condition number of `L` ([`conditioning`]) and the measured change of the reference under such a nudge of the light ([`sensitivity`]), times this safety factor, is added to the tolerance; cases where it exceeds [`COND_SKIP`] = 0.1 are not compared (counted) |
@@ -48,7 +48,7 @@ const TINY: f64 = 1e-290;
 const REF_TRUST: f64 = 1e-3;
 const TIGHT: f64 = 1e-9;
 const INV_AUTO: f64 = 2e-8;
-const INV_REF: f64 = 1e-10;
+const INV_REF: f64 = 1e-9;
 const SCALE_TOL: f64 = 1e-12;
 const SCALE_FLOOR: f64 = 1e-280;
 const COND_SAFETY: f64 = 10.0;
@@ -118,7 +118,9 @@ fn known_failure(q: &Query, e: &Estimate) -> Option<&'static str> {
         // known_failure_nan_near_zero_nu_piece: NaN Taylor coefficients, value cleaned to 0
         return Some("A (NaN error estimate)");
     }
-    if e.value == 0.0
+    if e.method == "adaptive"
+        && e.work > 0
+        && e.value == 0.0
         && e.error_estimate == 0.0
         && matches!(q.profile, Profile::CosPower { exponent } if exponent >= 100.0)
     {
