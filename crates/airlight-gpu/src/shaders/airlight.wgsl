@@ -155,10 +155,11 @@ fn airlight(j: Job) -> f32 {
     let kind = u32(j.geo1.w);
     let d_el = j.geo1.y;
     let d_c = j.geo1.z;
-    let sv = phase_sing_v(j.phase);
+    let sing = phase_sing(j.phase);
+    let sv = sing.x;
     let wp = profile_weight(kind, j.prof);
     let ks = kinks_v(j);
-    var b_tail = min(0.5, KAPPA * min(1.0 / sv, 1.0 / wp));
+    var b_tail = min(0.5, KAPPA * min(sing.y, 1.0 / wp));
     if (ks.n > 0) {
         b_tail = min(b_tail, 0.999 / ks.x[ks.n - 1]);
     }

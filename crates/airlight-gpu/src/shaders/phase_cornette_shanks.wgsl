@@ -12,6 +12,7 @@ fn phase_value(omm: f32, opm: f32, p: vec4f) -> f32 {
     let m2 = (omm * omm + opm * opm) * 0.5;
     return m2 * pow(base, -1.5) * (3.0 * (1.0 - g * g) / (8.0 * PI_F * (2.0 + g * g)));
 }
-fn phase_sing_v(p: vec4f) -> f32 {
-    return min(hg_sing_v(p.x), 1.0);
+fn phase_sing(p: vec4f) -> vec2f {
+    let s = hg_sing_v(p.x);
+    return vec2f(s, 1.0 / s);
 }

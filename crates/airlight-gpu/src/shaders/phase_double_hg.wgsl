@@ -5,13 +5,15 @@ fn phase_series(omm: S, opm: S, p: vec4f) -> S {
 fn phase_value(omm: f32, opm: f32, p: vec4f) -> f32 {
     return hg_value(p.x, omm) * p.z + hg_value(p.y, omm) * (1.0 - p.z);
 }
-fn phase_sing_v(p: vec4f) -> f32 {
-    var s = 1.0;
+fn phase_sing(p: vec4f) -> vec2f {
+    var s = vec2f(3.0e38);
     if (p.z > 0.0) {
-        s = min(s, hg_sing_v(p.x));
+        let a = hg_sing_v(p.x);
+        s = min(s, vec2f(a, 1.0 / a));
     }
     if (p.z < 1.0) {
-        s = min(s, hg_sing_v(p.y));
+        let b = hg_sing_v(p.y);
+        s = min(s, vec2f(b, 1.0 / b));
     }
     return s;
 }

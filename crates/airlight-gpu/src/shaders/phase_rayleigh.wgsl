@@ -6,6 +6,6 @@ fn phase_series(omm: S, opm: S, p: vec4f) -> S {
 fn phase_value(omm: f32, opm: f32, p: vec4f) -> f32 {
     return (omm * omm + opm * opm) * (3.0 / (32.0 * PI_F));
 }
-fn phase_sing_v(p: vec4f) -> f32 {
-    return 1.0;
+fn phase_sing(p: vec4f) -> vec2f {
+    return vec2f(1.0, 1.0);
 }

@@ -10,6 +10,7 @@ fn phase_value(omm: f32, opm: f32, p: vec4f) -> f32 {
     let d = omm * k + (1.0 - k);
     return (1.0 - k * k) * FRAC_1_4PI_F / (d * d);
 }
-fn phase_sing_v(p: vec4f) -> f32 {
-    return min(sqrt((1.0 - p.x) / (1.0 + p.x)), 1.0);
+fn phase_sing(p: vec4f) -> vec2f {
+    let s = sqrt((1.0 - p.x) / (1.0 + p.x));
+    return vec2f(s, 1.0 / s);
 }
