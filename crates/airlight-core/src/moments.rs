@@ -225,7 +225,8 @@ pub fn rational_moments(kappa: f64, x0: f64, r: f64, a: f64, b: f64, out: &mut [
 
 /// [`rational_moments`] with caller-provided scratch space and the relative
 /// accuracy `eps` wanted of the moments (the Miller start is placed so that
-/// its error is below `eps`; `1e-17` is full f64 accuracy).
+/// its error is below `eps`; `1e-17` is full f64 accuracy). Returns NaN when
+/// the recurrence would need more than `L` steps (`rho` too close to 1).
 #[allow(clippy::too_many_arguments)]
 pub fn rational_moments_ws<const L: usize>(ws: &mut Workspace<L>, kappa: f64, x0: f64, r: f64, a: f64, b: f64, eps: f64, out: &mut [f64]) -> f64 {
     let n = out.len();
@@ -235,7 +236,11 @@ pub fn rational_moments_ws<const L: usize>(ws: &mut Workspace<L>, kappa: f64, x0
     let rho = r * sa.abs().max(sb.abs()) / math::sqrt(c);
     let digits = -math::ln(eps.max(1e-17));
     let extra = if rho <= 1e-30 { 2 } else { math::ceil(digits / -math::ln(rho)).max(2.0) as usize };
-    let len = (n + extra + 2).min(L);
+    let len = n + extra + 2;
+    if len > L {
+        // the start would not be forgotten by index n: report failure
+        return f64::NAN;
+    }
     let Workspace { ga, gb, p } = ws;
     let shift = interval_exp_moments_ws(&mut ga[..], &mut gb[..], kappa * r, sa, sb, &mut p[..len]);
     let (b1, b2, ic) = (2.0 * x0 * r, r * r, 1.0 / c);

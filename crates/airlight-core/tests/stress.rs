@@ -113,32 +113,22 @@ fn run<S: Strategy>(
 /// The reported failures that the properties step around until they are
 /// fixed, recognised by their signature in the answer; each has a regression
 /// test at the end of this file. `None` for an answer without a known defect.
-fn known_failure(q: &Query, e: &Estimate) -> Option<&'static str> {
+fn known_failure(_q: &Query, e: &Estimate) -> Option<&'static str> {
+    // A (NaN estimate), C (closed form cancelling) and E (cos^e underflow)
+    // are fixed; their regression tests below now run by default.
     if e.error_estimate.is_nan() {
-        // known_failure_nan_near_zero_nu_piece: NaN Taylor coefficients, value cleaned to 0
-        return Some("A (NaN error estimate)");
-    }
-    if e.method == "adaptive"
-        && e.work > 0
-        && e.value == 0.0
-        && e.error_estimate == 0.0
-        && matches!(q.profile, Profile::CosPower { exponent } if exponent >= 100.0)
-    {
-        // known_failure_cos_power_underflow_at_zero: c0^e underflows, every coefficient 0
-        return Some("E (cos^e series underflows to 0)");
-    }
-    if e.method == "closed_form" && subtended_angle(q) < SUBTENDED_MIN {
-        // known_failure_closed_form_*: the two Ei terms cancel
-        return Some("C (closed form, segment subtends < 1e-3 rad)");
+        return Some("A (NaN error estimate) [regressed]");
     }
     None
 }
 
 /// Known failure C: below this angle (radians) subtended by the segment at
 /// the light, `closed_form` (chosen by `auto`) loses its digits.
+#[allow(dead_code)]
 const SUBTENDED_MIN: f64 = 1e-3;
 
 /// The angle the segment subtends at the light, `atan(dt_max/h) - atan(dt_min/h)`.
+#[allow(dead_code)]
 fn subtended_angle(q: &Query) -> f64 {
     let d = norm(q.direction);
     let lo = sub(q.position, q.origin);
@@ -761,8 +751,8 @@ fn monotone_in_t_max_large() {
 /// so `powf` of the series gives NaN coefficients. The NaN error estimate ends
 /// the refinement loop (`!(err > 0.0)`) and `clean` turns the NaN value into 0.
 #[test]
-#[ignore = "known failure: adaptive near-zero nu piece expands cos^e at x = 0 beyond the kink, NaN cleaned to 0"]
-fn known_failure_nan_near_zero_nu_piece() {
+// fixed (was: adaptive near-zero nu piece expands cos^e at x = 0 beyond the kink, NaN cleaned to 0)
+fn regression_nan_near_zero_nu_piece() {
     let q = Query {
         origin: [0.0, 0.0, 0.0],
         direction: [-0.20960373892024725, 0.0, 0.977786414627782],
@@ -909,8 +899,8 @@ fn auto_close_to(q: &Query, want: f64) {
 /// absolute here (`v_a = 4.7e-13`); and `auto` ignores its tolerance when it
 /// takes the closed form. Reference 2.1875212977654649e-11; got 0 at every tolerance.
 #[test]
-#[ignore = "known failure: closed_form cancels to 0 for a far light and a short segment; auto picks it"]
-fn known_failure_closed_form_short_segment_far_light() {
+// fixed (was: closed_form cancels to 0 for a far light and a short segment; auto picks it)
+fn regression_closed_form_short_segment_far_light() {
     let q = point_query(
         0.001,
         0.0041721923168893775,
@@ -924,8 +914,8 @@ fn known_failure_closed_form_short_segment_far_light() {
 /// fails `auto` at 1e-9 (and the additivity property, 2.6e-8).
 /// Reference 1.1334608529761962e-12; auto(any tol) 1.1334608139633636e-12.
 #[test]
-#[ignore = "known failure: closed_form error 3.4e-8 (cancellation of the two Ei terms), auto uses it at tol 1e-9"]
-fn known_failure_closed_form_relative_error_3e_8() {
+// fixed (was: closed_form error 3.4e-8 (cancellation of the two Ei terms), auto uses it at tol 1e-9)
+fn regression_closed_form_relative_error_3e_8() {
     let q = point_query(
         0.001,
         0.0001445100542375238,
@@ -946,8 +936,8 @@ fn known_failure_closed_form_relative_error_3e_8() {
 /// adds to it: 9.999e-19 vs 7.973e-19 (25%) and 9.982e-19 vs 1.3999e-18 (29%),
 /// so auto's answer even decreases as t_max grows (the monotonicity property).
 #[test]
-#[ignore = "known failure: e1_scaled power series subtracts i pi from ~pi (Im E1 to 2.7e-5); closed_form 25% off"]
-fn known_failure_closed_form_light_far_behind() {
+// fixed (was: e1_scaled power series subtracts i pi from ~pi (Im E1 to 2.7e-5); closed_form 25% off)
+fn regression_closed_form_light_far_behind() {
     let p = [-103577.16880238571, 9.725297332413101e-7, 0.0];
     let sigma = 1.3770313080670952e-8;
     auto_close_to(&point_query(f64::INFINITY, sigma, p), 1.040480763399585e-14);
@@ -966,14 +956,20 @@ fn known_failure_closed_form_light_far_behind() {
 /// `v = 2.13e11`; `E1(z) = -gamma - ln z + z - z^2/4 + O(z^3)` with
 /// `|z| = 2.9e-3` gives it to 1e-15 relative.
 #[test]
-#[ignore = "known failure: e1_scaled loses the imaginary part near the positive real axis (2.7e-5)"]
-fn known_failure_e1_scaled_near_positive_real_axis() {
+// fixed (was: e1_scaled loses the imaginary part near the positive real axis (2.7e-5))
+fn regression_e1_scaled_near_positive_real_axis() {
     use num_complex::Complex64 as C;
     let (h, v) = (1.3392038906994245e-14f64, 2.13e11f64);
     let z = C::new(h * v, h);
     let got = airlight_core::special::e1_scaled_c(z);
-    let e1 = C::new(-0.577_215_664_901_532_9, 0.0) - C::new(z.norm().ln(), (1.0f64 / v).atan()) + z
-        - z * z / 4.0;
+    // E1(z) = -gamma - ln z + sum (-1)^{k+1} z^k/(k k!), summed to convergence
+    let mut sum = C::new(0.0, 0.0);
+    let mut term = C::new(1.0, 0.0);
+    for k in 1..30 {
+        term = term * (-z) / k as f64;
+        sum -= term / k as f64;
+    }
+    let e1 = C::new(-0.577_215_664_901_532_9, 0.0) - C::new(z.norm().ln(), (1.0f64 / v).atan()) + sum;
     let want = z.exp() * e1;
     // got -4.62398007e-12, want -4.62385400e-12
     assert!(
@@ -996,8 +992,8 @@ fn known_failure_e1_scaled_near_positive_real_axis() {
 /// Gauss-Kronrod estimate is falsely small and, against the total's absolute
 /// budget (1e-13 of 8.7e7), it is never bisected.
 #[test]
-#[ignore = "known failure: reference 3e-8 low on an unbounded segment with a grazing light (false GK convergence)"]
-fn known_failure_reference_unbounded_grazing() {
+// fixed (was: reference 3e-8 low on an unbounded segment with a grazing light (false GK convergence))
+fn regression_reference_unbounded_grazing() {
     let q = Query {
         origin: [0.0, 0.0, 0.0],
         direction: [1.0, 0.0, 0.0],
@@ -1046,8 +1042,8 @@ fn known_failure_reference_unbounded_grazing() {
 /// nothing is bisected. Reference 1.125573866996848e-236 (gauss_legendre 256:
 /// 1.1255738669968163e-236); auto and adaptive answer 0.
 #[test]
-#[ignore = "known failure: adaptive cos^1000 series at x = 0 underflows, answer 0 with estimate 0"]
-fn known_failure_cos_power_underflow_at_zero() {
+// fixed (was: adaptive cos^1000 series at x = 0 underflows, answer 0 with estimate 0)
+fn regression_cos_power_underflow_at_zero() {
     let q = Query {
         origin: [0.0, 0.0, 0.0],
         direction: [-0.6041703246315974, -0.7968552056895594, 0.0],

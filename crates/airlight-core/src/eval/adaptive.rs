@@ -55,6 +55,10 @@ struct Piece {
     a: f64,
     b: f64,
     regime: Regime,
+    /// `nu` side: the profile's branch on this piece extends analytically to
+    /// `nu = 0` (no kink between 0 and the piece), so a piece near 0 may be
+    /// expanded there.
+    zero_ok: bool,
     value: f64,
     err: f64,
 }
@@ -134,17 +138,24 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
     let mut kinks = [0.0; 4];
     for half in f.halves() {
         let k = f.kinks(half, &mut kinks);
+        let kinks_below = if half.side == Side::Nu && half.lo > 0.0 {
+            let mut tmp = [0.0; 4];
+            f.kinks(crate::frame::Half { side: Side::Nu, lo: 0.0, hi: half.lo }, &mut tmp)
+        } else {
+            0
+        };
         let mut lo = half.lo;
         for &x in kinks[..k].iter().chain(core::iter::once(&half.hi)) {
             if x > lo {
                 let regime = f.regime(half.side, 0.5 * (lo + x));
                 if regime != Regime::Dark {
+                    let zero_ok = half.side == Side::Nu && lo == half.lo && kinks_below == 0;
                     // graded towards a forward (or backward) peak at x = 0
                     let mut a = lo;
                     let mut edge = peak_scale(f, half.side);
                     while edge < x && len + 1 < MAX_PIECES {
                         if edge > a {
-                            let mut p = Piece { side: half.side, a, b: edge, regime, value: 0.0, err: 0.0 };
+                            let mut p = Piece { side: half.side, a, b: edge, regime, zero_ok, value: 0.0, err: 0.0 };
                             eval_piece::<N>(f, &mut p, terms, &mut sc);
                             store[len].write(p);
                             len += 1;
@@ -152,7 +163,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
                         }
                         edge *= 2.0;
                     }
-                    let mut p = Piece { side: half.side, a, b: x, regime, value: 0.0, err: 0.0 };
+                    let mut p = Piece { side: half.side, a, b: x, regime, zero_ok, value: 0.0, err: 0.0 };
                     eval_piece::<N>(f, &mut p, terms, &mut sc);
                     store[len].write(p);
                     len += 1;
@@ -241,7 +252,7 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
             let g = |x: f64| f.f(Side::V, x, p.regime);
             (f.f_series(Side::V, x0, r, p.regime), f.log_shift - h * x0 + shift, g(a), g(b), -1.0, 1.0)
         }
-        Side::Nu if a > NEAR_ZERO * b => {
+        Side::Nu if a > NEAR_ZERO * b || !p.zero_ok => {
             // the same points in v = 1/nu > 1, where the kernel is the exact
             // linear exponential e^{-H v} (dnu/(1 + nu^2) = dv/(1 + v^2), and
             // the v side's formulas hold for every v > 0)
@@ -271,6 +282,13 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
             (series, f.log_shift - h / b, g(a), g(b), ratio, 1.0)
         }
     };
+    if log_front.is_nan() {
+        // the moment recurrence could not converge in its workspace (a piece
+        // far too long for its position): no value, and split it
+        p.value = 0.0;
+        p.err = f64::INFINITY;
+        return;
+    }
     let front = math::exp(log_front);
     let mut sum = 0.0;
     for k in 0..terms {
@@ -280,4 +298,30 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
     let end_err = math::abs(poly(sa) - fa).max(math::abs(poly(sb) - fb)) * math::abs(m[0]);
     p.value = front * sum;
     p.err = front * tail_estimate(&coef.c[..terms], &m[..terms]).max(end_err);
+    if p.value == 0.0 && p.err == 0.0 && underflows_inside(f, p) {
+        p.err = f64::INFINITY;
+    }
+}
+
+/// A steep `cos^e` whose value at the midpoint underflows while elsewhere on
+/// the piece it does not: the series (all zero) and the ends check (zero
+/// too) would both miss it, so a piece whose value and estimate are both 0
+/// is split when this says so.
+fn underflows_inside(f: &Frame, p: &Piece) -> bool {
+    let crate::light::Profile::CosPower { exponent } = f.profile else { return false };
+    if p.regime != Regime::Smooth || exponent < 100.0 {
+        return false;
+    }
+    let le = |x: f64| {
+        let c = f.cos_l(p.side, x);
+        if c > 0.0 {
+            exponent * math::ln(c)
+        } else {
+            f64::NEG_INFINITY
+        }
+    };
+    let (la, lm, lb) = (le(p.a), le(0.5 * (p.a + p.b)), le(p.b));
+    let hi = la.max(lm).max(lb);
+    let lo = la.min(lm).min(lb);
+    hi > -700.0 && lo < -700.0
 }

@@ -15,16 +15,18 @@
 //! in a dense medium neither overflows nor underflows.
 //!
 //! Error: a few ulps of the two `e^z E1(z)` values, amplified by the
-//! cancellation between them when the segment is short compared with its
-//! distance to the light (`(v_b - v_a) / v_a` small): the relative error is
-//! about `1e-16 v_a / (v_b - v_a)`. `auto` uses the adaptive method there.
+//! cancellation between them when the segment is short or far from the light
+//! (the difference of the two is then much smaller than each): the estimate
+//! `4 eps (|S_a| + |S_b|) / |S_b - S_a|` is returned as `error_estimate`, and
+//! `auto` uses the adaptive method where it exceeds a tenth of the tolerance.
 
 use crate::error::EvalError;
 use crate::eval::Estimate;
 use crate::frame::Frame;
 use crate::light::Profile;
 use crate::math::{self, FRAC_1_4PI};
-use crate::moments::rational_m0_m1_ei;
+use crate::special::e1_scaled_c;
+use num_complex::Complex64 as C;
 
 /// `(v_a, v_b)`: the first reformulation's variable at `t_min` and `t_max`.
 pub(crate) fn v_range(f: &Frame) -> (f64, f64) {
@@ -54,12 +56,21 @@ pub fn applies(f: &Frame) -> bool {
     matches!(f.profile, Profile::Uniform) && f.phase.is_isotropic()
 }
 
-/// The closed-form value, without checking [`applies`].
-pub(crate) fn value(f: &Frame) -> f64 {
+/// The closed-form value and an estimate of its rounding error (absolute),
+/// without checking [`applies`]. The two `e^z E1(z)` values carry a few ulps
+/// of their own size; their difference can be much smaller (a short segment,
+/// or one far from the light), so the estimate is
+/// `4 eps (|S_a| + |S_b|) / |S_b - S_a|` relative.
+pub(crate) fn value(f: &Frame) -> (f64, f64) {
     let (va, vb) = v_range(f);
-    let (m0, _) = rational_m0_m1_ei(f.big_h, va, vb);
-    let log_front = f.log_shift - f.big_h * va; // = -sigma_t r(t_min)
-    f.pre * FRAC_1_4PI * math::exp(log_front) * m0
+    let h = f.big_h;
+    let wa = e1_scaled_c(C::new(h * va, h));
+    let wb = if vb.is_finite() { e1_scaled_c(C::new(h * vb, h)) * math::exp(-h * (vb - va)) } else { C::new(0.0, 0.0) };
+    let m0 = (wb - wa).im;
+    let log_front = f.log_shift - h * va; // = -sigma_t r(t_min)
+    let v = f.pre * FRAC_1_4PI * math::exp(log_front) * m0;
+    let rel = 4.0 * f64::EPSILON * (wa.norm() + wb.norm()) / math::abs(m0);
+    (v, math::abs(v) * rel)
 }
 
 pub fn evaluate(f: &Frame) -> Result<Estimate, EvalError> {
@@ -69,5 +80,6 @@ pub fn evaluate(f: &Frame) -> Result<Estimate, EvalError> {
             reason: "exact only for a point light in an isotropic medium; use auto or adaptive",
         });
     }
-    Ok(Estimate::new(value(f), "closed_form", 2, 0.0))
+    let (v, err) = value(f);
+    Ok(Estimate::new(v, "closed_form", 2, err))
 }

@@ -3,11 +3,13 @@
 //! `dt = t - x_h` (so that a peak of width `h` far from the origin is resolved).
 //!
 //! The segment is split before integration at the foot of the perpendicular
-//! `x_h`, at `x_h +- h 3^k` (the `1/r^2` peak has width `h`), at the profile's
+//! `x_h`, at `x_h +- h 2^k / 100` over the whole segment (the `1/r^2` peak
+//! has width `h`, its flanks span many decades), at the profile's
 //! kinks (cone boundaries, converted to `t`) and, past the foot, in steps of
 //! one optical depth. An unbounded segment ends in a tail `[x_h + c, inf)`
 //! integrated in `s = c/(t - x_h)` on `(0, 1]`, where the integrand is smooth
-//! and bounded. Then the panel with the largest error estimate is bisected
+//! and bounded, on a geometric grid `s = 2^-k` (a backward peak of a grazing
+//! light can sit at any scale). Then the panel with the largest error estimate is bisected
 //! (QUADPACK's QAG strategy, a fixed-capacity heap: no allocation) until the
 //! summed estimate is below `1e-14` of the total.
 //!
@@ -91,9 +93,9 @@ fn panel(f: &Frame, a: f64, b: f64, tail: bool) -> Panel {
 
 pub fn evaluate(f: &Frame) -> Estimate {
     // breakpoints of the finite part
-    let mut bp = [0.0f64; 160];
+    let mut bp = [0.0f64; 320];
     let mut n = 0;
-    let push = |t: f64, bp: &mut [f64; 160], n: &mut usize| {
+    let push = |t: f64, bp: &mut [f64; 320], n: &mut usize| {
         if *n < bp.len() && t.is_finite() {
             bp[*n] = t;
             *n += 1;
@@ -105,11 +107,18 @@ pub fn evaluate(f: &Frame) -> Estimate {
     push(lo, &mut bp, &mut n);
     push(hi, &mut bp, &mut n);
     push(0.0, &mut bp, &mut n);
+    // geometric around the foot over the whole segment: a panel spanning many
+    // decades of the 1/dt^2 falloff is sampled only at its far end by
+    // Gauss-Kronrod, whose error estimate then misses the rise (stress test D)
     let mut k = f.h * 0.01;
-    while k < 3e3 * f.h {
-        push(-k, &mut bp, &mut n);
-        push(k, &mut bp, &mut n);
-        k *= 3.0;
+    while (-k > lo || k < hi) && n < bp.len() - 48 {
+        if -k > lo {
+            push(-k, &mut bp, &mut n);
+        }
+        if k < hi {
+            push(k, &mut bp, &mut n);
+        }
+        k *= 2.0;
     }
     if f.sigma_t > 0.0 {
         for j in 1..=40 {
@@ -142,10 +151,24 @@ pub fn evaluate(f: &Frame) -> Estimate {
         }
     }
     if f.t_max.is_infinite() {
-        let tk = &mut tail_kinks[..ntk];
-        tk.sort_unstable_by(|a, b| a.partial_cmp(b).unwrap());
+        // the tail in s = c/dt: kinks, and a geometric grid 2^-k (the tail of
+        // a grazing light is scale-free: a backward peak can sit at any s)
+        let mut ts = [0.0f64; 8 + 48];
+        let mut nts = 0;
+        for &s in &tail_kinks[..ntk] {
+            ts[nts] = s;
+            nts += 1;
+        }
+        let mut g = 0.5;
+        for _ in 0..48 {
+            ts[nts] = g;
+            nts += 1;
+            g *= 0.5;
+        }
+        let ts = &mut ts[..nts];
+        ts.sort_unstable_by(|a, b| a.partial_cmp(b).unwrap());
         let mut lo = 0.0;
-        for &s in tk.iter().chain(core::iter::once(&1.0)) {
+        for &s in ts.iter().chain(core::iter::once(&1.0)) {
             if s > lo {
                 heap.push(panel(f, lo, s, true));
                 lo = s;

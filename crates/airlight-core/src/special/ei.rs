@@ -230,17 +230,26 @@ pub fn e1_scaled(z: C) -> C {
         // E1(z) = -Ei(-z) + i pi sgn(Im(-z))... written through Ei of -z:
         // E1(z) = -Ei(-z) - i pi sgn(Im z) for z off the positive real axis,
         // and on the positive real axis E1(x) = -Ei(-x) (real part of either side).
-        Region::PowerSeries | Region::Root => {
-            let w = -z;
-            let ei_w = if region(w) == Region::Root { ei_root(w) } else { ei_power(w) };
-            let e1 = if z.im == 0.0 && z.re > 0.0 {
-                C::new(-ei_w.re, 0.0)
-            } else {
-                -ei_w - C::new(0.0, PI * im_sign(z))
-            };
-            times_exp(e1, z)
-        }
+        Region::PowerSeries | Region::Root => times_exp(e1_near_origin(z), z),
     }
+}
+
+/// `E1(z)` where `-z` is in Ei's series or root region. Away from the root
+/// of `Ei(-z)`: the E1 series `-gamma - ln z - sum (-z)^k/(k k!)` with the
+/// principal `ln z`, which keeps `Im E1 = -arg z + ...` exact; going through
+/// `-Ei(-z) - i pi` instead subtracts `pi` from `pi - arg`, losing every digit
+/// of a small imaginary part near the positive real axis (found by the stress
+/// tests: 2.7e-5 relative error at `z = 0.0029 + 1.3e-14 i`). Near the root
+/// (`z` near -0.3725) the root expansion of `Ei(-z)` gives the real part.
+fn e1_near_origin(z: C) -> C {
+    let w = -z;
+    if region(w) == Region::Root {
+        let ei_w = ei_root(w);
+        return if z.im == 0.0 && z.re > 0.0 { C::new(-ei_w.re, 0.0) } else { -ei_w - C::new(0.0, PI * im_sign(z)) };
+    }
+    let ln = C::new(math::ln(z.norm()), math::atan2(z.im, z.re));
+    // sum_{k>=1} (-1)^{k+1} z^k / (k k!) = -power_sum(-z)
+    C::new(-EULER_GAMMA, 0.0) - ln - power_sum(w)
 }
 
 /// `E1(z)`.
@@ -248,15 +257,7 @@ pub fn e1(z: C) -> C {
     match region(-z) {
         Region::Asymptotic | Region::ContinuedFraction => times_exp(e1_scaled(z), -z),
         // near the origin E1 directly, not through the scaled form
-        _ => {
-            let w = -z;
-            let ei_w = if region(w) == Region::Root { ei_root(w) } else { ei_power(w) };
-            if z.im == 0.0 && z.re > 0.0 {
-                C::new(-ei_w.re, 0.0)
-            } else {
-                -ei_w - C::new(0.0, PI * im_sign(z))
-            }
-        }
+        _ => e1_near_origin(z),
     }
 }
 
@@ -338,6 +339,19 @@ mod tests {
                 assert!((got.re - want.re).abs() <= 1e-13 * want.re.abs(), "{z}: re {} vs {}", got.re, want.re);
             }
         }
+    }
+
+    #[test]
+    fn e1_keeps_a_tiny_imaginary_part() {
+        // stress-test find: E1(H v + i H) with H v = 0.0029, H = 1.3e-14
+        let (h, v) = (1.3392038906994245e-14f64, 2.13e11f64);
+        let z = C::new(h * v, h);
+        // E1(z) = -gamma - ln z + sum (-1)^{k+1} z^k/(k k!); to first order in
+        // Im z, Im z^k = k Re^{k-1} Im, so Im E1 = -arg z + Im z (1 - e^{-Re z})/Re z
+        let arg = (1.0f64 / v).atan();
+        let want_im = -arg + z.im * (-(-z.re).exp_m1()) / z.re;
+        let got = e1(z);
+        assert!(((got.im - want_im) / want_im).abs() < 1e-12, "{} vs {want_im}", got.im);
     }
 
     #[test]
