@@ -73,6 +73,10 @@ pub struct Frame {
     pub big_h: f64,
     pub d_el: f64,
     pub d_c: f64,
+    /// The axis' component out of the plane of the ray and the light,
+    /// `a . (d x e2)` with `e2 = -q/h`: with `d_el`, `d_c` it gives
+    /// `1 - cos_l` as a sum of squares.
+    pub d_out: f64,
     /// `2 sigma_s / h`.
     pub pre: f64,
     /// `sigma_t (t_min - x_h)`.
@@ -158,12 +162,14 @@ impl Geometry {
                 log_shift,
             }));
         }
-        let (d_el, d_c) = match light.profile {
-            Profile::Uniform => (0.0, 0.0),
+        let (d_el, d_c, d_out) = match light.profile {
+            Profile::Uniform => (0.0, 0.0, 0.0),
             _ => {
                 // q = l - o - x_h d = d x ((l - o) x d), free of cancellation
                 let q = math::cross(d, cvec);
-                (math::dot(d, light.axis), -math::dot(q, light.axis) / h)
+                let e2 = math::scale(q, -1.0 / h);
+                let e3 = math::cross(d, e2);
+                (math::dot(d, light.axis), math::dot(e2, light.axis), math::dot(e3, light.axis))
             }
         };
         let v_half = if t_min < x_h {
@@ -188,6 +194,7 @@ impl Geometry {
             big_h: sigma_t * h,
             d_el,
             d_c,
+            d_out,
             pre: 2.0 * medium.sigma_s / h,
             log_shift,
             v_half,
@@ -262,8 +269,33 @@ impl Frame {
     pub fn regime(&self, side: Side, x_mid: f64) -> Regime {
         match self.profile {
             Profile::Uniform => Regime::Full,
+            p @ Profile::Cone { .. } => p.regime_omc(self.omc_l_at(side, x_mid)),
             p => p.regime(self.cos_l(side, x_mid)),
         }
+    }
+
+    /// `1 - cos_l = |p_hat - a|^2 / 2` as a sum of squares, from the
+    /// components of the direction to the point, `u/sqrt(1+u^2) = A` and
+    /// `1/sqrt(1+u^2) = B`, in the frame (d, e2, e3):
+    /// `((A - d_el)^2 + (B - d_c)^2 + d_out^2) / 2`. A narrow cone's edge
+    /// (`1 - cos_o` ~ 1e-6) keeps full relative accuracy, where
+    /// `cos_l - cos_o` would keep only `eps/(1 - cos_o)`.
+    #[inline]
+    fn omc_from<S: Scalar>(&self, a: S, b: S) -> S {
+        let da = a - self.d_el;
+        let db = b - self.d_c;
+        (da * da + db * db + self.d_out * self.d_out) * 0.5
+    }
+
+    /// `1 - cos_l` at a point.
+    pub fn omc_l_at(&self, side: Side, x: f64) -> f64 {
+        let d = 1.0 + x * x;
+        let b = 2.0 * x / d;
+        let a = match side {
+            Side::V => (x * x - 1.0) / d,
+            Side::Nu => (1.0 - x * x) / d,
+        };
+        self.omc_from(a, b)
     }
 
     /// `f = profile(cos_l) phase(mu)` on a piece in regime `regime`.
@@ -283,15 +315,25 @@ impl Frame {
         let ph = self.phase.eval_split(omm, opm);
         match regime {
             Regime::Smooth => {
-                // cos_l = (d_el (+-(x^2 - 1)) + 2 d_c x) / D, from the same x^2/D and 1/D
-                let lin = x * inv_d * (2.0 * self.d_c);
-                let c = match side {
-                    Side::V => (x2_d - inv_d) * self.d_el + lin,
-                    Side::Nu => (inv_d - x2_d) * self.d_el + lin,
+                // u/sqrt(1+u^2) and 1/sqrt(1+u^2) from the same x^2/D and 1/D
+                let b = x * inv_d * 2.0;
+                let a = match side {
+                    Side::V => x2_d - inv_d,
+                    Side::Nu => inv_d - x2_d,
                 };
-                ph * self.profile.eval_smooth(c)
+                ph * self.profile_smooth(a, b)
             }
             _ => ph,
+        }
+    }
+
+    /// The smooth branch of the profile from `A = u/sqrt(1+u^2)`, `B = 1/sqrt(1+u^2)`:
+    /// `cos_l = d_el A + d_c B`; the cone through `1 - cos_l` ([`Self::omc_from`]).
+    #[inline]
+    fn profile_smooth<S: Scalar>(&self, a: S, b: S) -> S {
+        match self.profile {
+            Profile::Cone { .. } => self.profile.eval_cone_omc(self.omc_from(a, b)),
+            p => p.eval_smooth(a * self.d_el + b * self.d_c),
         }
     }
 
@@ -339,12 +381,12 @@ impl Frame {
         let ph = self.phase.eval_split(omm, opm);
         match regime {
             Regime::Smooth => {
-                let lin = x_d * (2.0 * self.d_c);
-                let c = match side {
-                    Side::V => (x2_d - inv_d) * self.d_el + lin,
-                    Side::Nu => (inv_d - x2_d) * self.d_el + lin,
+                let b = x_d * 2.0;
+                let a = match side {
+                    Side::V => x2_d - inv_d,
+                    Side::Nu => inv_d - x2_d,
                 };
-                ph * self.profile.eval_smooth(c)
+                ph * self.profile_smooth(a, b)
             }
             _ => ph,
         }

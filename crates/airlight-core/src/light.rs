@@ -25,7 +25,9 @@ pub enum Profile {
     /// `max(cos_l, 0)^exponent`.
     CosPower { exponent: f64 },
     /// glTF cone; angles in degrees, with their cosines cached.
-    Cone { inner_deg: f64, outer_deg: f64, cos_inner: f64, cos_outer: f64 },
+    /// `omc_* = 1 - cos_*`, computed as `2 sin^2(angle/2)`: a narrow cone's
+    /// falloff is evaluated from `1 - cos_l` without cancellation.
+    Cone { inner_deg: f64, outer_deg: f64, cos_inner: f64, cos_outer: f64, omc_inner: f64, omc_outer: f64 },
 }
 
 /// Which analytic branch of the profile a piece of the domain lies in.
@@ -63,11 +65,17 @@ impl Profile {
             ));
         }
         let rad = math::PI / 180.0;
+        let omc = |deg: f64| {
+            let s = math::sin(0.5 * deg * rad);
+            2.0 * s * s
+        };
         Ok(Profile::Cone {
             inner_deg: i,
             outer_deg: o,
             cos_inner: math::cos(i * rad),
             cos_outer: math::cos(o * rad),
+            omc_inner: omc(i),
+            omc_outer: omc(o),
         })
     }
 
@@ -132,6 +140,36 @@ impl Profile {
                 let s = (c - cos_outer) * (1.0 / (cos_inner - cos_outer));
                 s * s
             }
+        }
+    }
+
+    /// The cone's regime from `omc = 1 - cos_l` (other profiles: from `1 - omc`).
+    pub fn regime_omc(&self, omc: f64) -> Regime {
+        match *self {
+            Profile::Cone { omc_inner, omc_outer, .. } => {
+                if omc >= omc_outer {
+                    Regime::Dark
+                } else if omc <= omc_inner {
+                    Regime::Full
+                } else {
+                    Regime::Smooth
+                }
+            }
+            p => p.regime(1.0 - omc),
+        }
+    }
+
+    /// The cone's falloff `s^2` from `omc = 1 - cos_l`:
+    /// `s = (omc_outer - omc)/(omc_outer - omc_inner)`, with no difference of
+    /// two numbers near 1 (valid where `regime_omc` is `Smooth`).
+    #[inline]
+    pub fn eval_cone_omc<S: Scalar>(&self, omc: S) -> S {
+        match *self {
+            Profile::Cone { omc_inner, omc_outer, .. } => {
+                let s = (-omc + omc_outer) * (1.0 / (omc_outer - omc_inner));
+                s * s
+            }
+            _ => self.eval_smooth(-omc + 1.0),
         }
     }
 

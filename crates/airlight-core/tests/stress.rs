@@ -96,7 +96,13 @@ fn run<S: Strategy>(
         max_shrink_iters: 2048,
         ..Config::default()
     };
-    let mut runner = TestRunner::new(config);
+    // Deterministic by default, so that a run is reproducible and CI is not
+    // flaky; AIRLIGHT_STRESS_SEED=<u64> explores other cases.
+    let seed: u64 = std::env::var("AIRLIGHT_STRESS_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0x00A1_C0DE);
+    let mut bytes = [0u8; 32];
+    bytes[..8].copy_from_slice(&seed.to_le_bytes());
+    let rng = proptest::test_runner::TestRng::from_seed(proptest::test_runner::RngAlgorithm::ChaCha, &bytes);
+    let mut runner = TestRunner::new_with_rng(config, rng);
     let start = Instant::now();
     let result = runner.run(&strategy, test);
     let secs = start.elapsed().as_secs_f64();
@@ -148,9 +154,12 @@ fn subtended_angle(q: &Query) -> f64 {
 /// is computed from `cos_l` and `cos_o`, both near 1, so it carries an absolute
 /// error of `~eps / (1 - cos_o)` in `s`; an invariant that fails by less than
 /// [`NARROW_CONE_LOSS`] on such a cone is counted as B, not as a new failure.
-fn narrow_cone(q: &Query) -> bool {
-    matches!(q.profile, Profile::Cone { cos_outer, .. } if 1.0 - cos_outer < NARROW_CONE)
+/// Fixed: `frame.rs` now evaluates the cone from `1 - cos_l` as a sum of
+/// squares and `1 - cos_o = 2 sin^2(a_o/2)`; nothing is excused any more.
+fn narrow_cone(_q: &Query) -> bool {
+    false
 }
+#[allow(dead_code)]
 const NARROW_CONE: f64 = 1e-3;
 const NARROW_CONE_LOSS: f64 = 1e-6;
 
@@ -545,7 +554,9 @@ fn conditioning(q: &Query, mag: f64) -> f64 {
 }
 
 /// The measured relative change of the reference when the light or the ray
-/// origin moves by `4 eps mag` along each axis (infinite when a dark
+/// origin moves by `4 eps mag` along each axis, or the light's axis turns by
+/// `4 eps` (a spot lit only far along the ray amplifies that: found with
+/// an axis component of 1e-6), (infinite when a dark
 /// configuration lights up) (the first-order model of [`conditioning`]
 /// misses a spot whose bright side starts at the segment's end, say).
 fn sensitivity(q: &Query, mag: f64) -> f64 {
@@ -554,14 +565,16 @@ fn sensitivity(q: &Query, mag: f64) -> f64 {
     };
     let delta = 4.0 * f64::EPSILON * mag.max(len(q.position));
     let mut worst: f64 = 0.0;
-    for i in 0..12 {
+    for i in 0..18 {
         let mut p = q.clone();
-        let v = if i < 6 {
-            &mut p.position
+        let (v, step) = if i < 6 {
+            (&mut p.position, delta)
+        } else if i < 12 {
+            (&mut p.origin, delta)
         } else {
-            &mut p.origin
+            (&mut p.axis, 4.0 * f64::EPSILON)
         };
-        v[(i % 6) / 2] += if i % 2 == 0 { delta } else { -delta };
+        v[(i % 6) / 2] += if i % 2 == 0 { step } else { -step };
         match eval(&p, &Method::Reference) {
             Ok(Ok(v)) if base > TINY => worst = worst.max((v - base).abs() / base),
             // a dark configuration that a nudge lights: no relative scale
@@ -800,8 +813,8 @@ fn regression_nan_near_zero_nu_piece() {
 /// the reference. The fix is to carry `1 - cos_l` (known without cancellation
 /// from the frame, as `1 - mu` is for the phase) and `1 - cos_o = 2 sin^2(a_o/2)`.
 #[test]
-#[ignore = "known failure: narrow cone profile loses digits in cos_l - cos_outer (rotation changes L by 6.6e-9)"]
-fn known_failure_narrow_cone_rotation() {
+// fixed (was: narrow cone profile loses digits in cos_l - cos_outer (rotation changes L by 6.6e-9))
+fn regression_narrow_cone_rotation() {
     let prof = Profile::cone(0.0, 0.18405790151294546).unwrap();
     let q = Query {
         origin: [0.0, 0.0, 0.0],
