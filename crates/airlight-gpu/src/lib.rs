@@ -8,6 +8,8 @@
 //!   their composition into variants specialised to a scene.
 //! - [`device`]: adapter and device setup, kept apart from the work.
 //! - [`eval`]: batch evaluation of eval queries ([`eval_batch`]).
+//! - [`render`](mod@render): scene rendering ([`render()`], [`Renderer`],
+//!   [`render_scene_for_cli`]).
 //!
 //! The method on the GPU mirrors the core's: the dual variables, splits at
 //! the profile's kinks, dark pieces skipped, midpoint Taylor series of
@@ -18,8 +20,13 @@
 pub mod device;
 pub mod error;
 pub mod eval;
+pub mod render;
 pub mod shader;
 
 pub use device::{gpu_or_skip, Gpu};
 pub use error::GpuError;
 pub use eval::{eval_batch, EvalQuery, Evaluator, Job};
+pub use render::{
+    render, render_scene_for_cli, render_with_device, CliRender, Image, RenderOptions, RenderStats,
+    Rendered, Renderer,
+};

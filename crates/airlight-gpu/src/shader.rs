@@ -54,6 +54,8 @@ pub const MODULES: &[Module] = &[
     module!("closed_form", ["job", "ei"]),
     module!("eval_entry", ["job"]),
     module!("ei_entry", ["ei"]),
+    module!("intersect", []),
+    module!("render_entry", ["intersect"]),
 ];
 
 pub fn module(name: &str) -> Option<&'static Module> {
@@ -177,7 +179,8 @@ pub fn profile_params(p: &Profile) -> (u32, [f32; 4]) {
 pub enum Entry {
     /// `eval_main`: one air-light per job.
     Eval,
-    /// `render_main`: camera rays through a scene.
+    /// `render_main`: camera rays through a scene, nearest hits and the
+    /// shaded surfaces (render_entry.wgsl, intersect.wgsl).
     Render,
     /// `ei_main`: the complex Ei (tests).
     EiTest,
@@ -280,7 +283,7 @@ impl Variant {
     /// The generated header: consts and the profile dispatch.
     pub fn header(&self) -> String {
         let mut h = self.series.consts();
-        if self.entry == Entry::EiTest || self.closed_form() {
+        if self.entry != Entry::Eval || self.closed_form() {
             return h;
         }
         // profile dispatch over the kinds present
@@ -321,8 +324,10 @@ impl Variant {
         let mut r: Vec<&'static str> = Vec::new();
         match self.entry {
             Entry::EiTest => return vec!["ei_entry"],
+            // the render pass (intersection and surface shading) carries no
+            // air-light code: the segments go through an `Eval` variant
+            Entry::Render => return vec!["render_entry"],
             Entry::Eval => r.push("eval_entry"),
-            Entry::Render => r.push("render_entry"),
         }
         if self.closed_form() {
             r.push("closed_form");
@@ -343,6 +348,11 @@ impl Variant {
     pub fn source(&self) -> Result<String, GpuError> {
         compose(&self.roots(), &self.header())
     }
+}
+
+/// The WGSL of the render pass (camera rays, intersection, surface shading).
+pub fn render_source() -> Result<String, GpuError> {
+    compose(&["render_entry"], "// render pass: no generated constants\n")
 }
 
 /// Parses and validates WGSL with naga, with exactly the capabilities the

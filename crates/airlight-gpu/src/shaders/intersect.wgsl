@@ -1,0 +1,291 @@
+// intersect: ray-scene intersection in f32 over one packed scene buffer
+// (airlight-core's scene model: planes, spheres, the triangles' BVH), the
+// same tests as scene/shapes.rs and scene/bvh.rs:
+// - plane: t = (p - o).n / (d.n);
+// - sphere: discriminant from the perpendicular distance, roots q and c/q;
+// - triangle: Moeller-Trumbore; BVH: near child first, a fixed stack of
+//   MAX_DEPTH + 2 = 50 entries (the build caps the depth at 48).
+// Layout of `scene` (vec4f each; integers stored as exact f32 values, so no
+// bit patterns travel through float registers):
+//   plane k:    [pl + 2k] = (point, object),  [pl + 2k + 1] = (unit normal, 0)
+//   sphere k:   [sp + 2k] = (center, radius), [sp + 2k + 1] = (object, 0, 0, 0)
+//   node k:     [nd + 2k] = (min, left_first), [nd + 2k + 1] = (max, count)
+//   triangle k: [tr + 3k] = (v0, object), [tr + 3k + 1] = (e1, 0), [tr + 3k + 2] = (e2, 0)
+//   light k:    [li + 3k] = (position, kind), [li + 3k + 1] = (axis, p0),
+//               [li + 3k + 2] = (intensity rgb, p1)
+//   albedo k:   [al + k];  sample offset s: [so + s] = (sx, sy, 0, 0)
+
+struct Params {
+    cam_pos: vec4f,    // position, tan(fov_y / 2)
+    cam_fwd: vec4f,    // forward, 0
+    cam_right: vec4f,  // right, 0
+    cam_up: vec4f,     // up', 0
+    sigma_t: vec4f,    // rgb, shadow-ray offset scale
+    background: vec4f, // rgb, 0
+    counts: vec4u,     // planes, spheres, nodes, triangles
+    counts2: vec4u,    // lights, samples per pixel, width, height
+    offs: vec4u,       // offsets of planes, spheres, nodes, triangles
+    offs2: vec4u,      // offsets of lights, albedos, sample offsets, 0
+}
+
+@group(0) @binding(0) var<storage, read> scene: array<vec4f>;
+@group(0) @binding(2) var<uniform> params: Params;
+
+const T_INF: f32 = 3.0e38;
+const NO_HIT: f32 = -1.0;
+const BVH_STACK: i32 = 50;
+
+struct Hit {
+    t: f32,       // NO_HIT when nothing is hit
+    n: vec3f,     // unit geometric normal (not turned towards the ray)
+    object: u32,
+}
+
+struct RayInv {
+    inv: vec3f,
+    par: vec3<bool>, // d parallel to the slab (component exactly 0)
+}
+
+fn ray_inv(d: vec3f) -> RayInv {
+    var r: RayInv;
+    r.par = d == vec3f(0.0);
+    r.inv = 1.0 / select(d, vec3f(1.0), r.par);
+    return r;
+}
+
+fn hit_plane(o: vec3f, d: vec3f, k: u32, t_min: f32, t_max: f32) -> f32 {
+    let b = params.offs.x + 2u * k;
+    let p = scene[b].xyz;
+    let n = scene[b + 1u].xyz;
+    let dn = dot(d, n);
+    if (dn == 0.0) {
+        return NO_HIT;
+    }
+    let t = dot(p - o, n) / dn;
+    if (t > t_min && t < t_max) {
+        return t;
+    }
+    return NO_HIT;
+}
+
+fn hit_sphere(o: vec3f, d: vec3f, k: u32, t_min: f32, t_max: f32) -> f32 {
+    let s = scene[params.offs.y + 2u * k];
+    let oc = s.xyz - o;
+    let r = s.w;
+    let b = dot(oc, d);
+    let c = dot(oc, oc) - r * r;
+    let perp = oc - d * b;
+    let disc = r * r - dot(perp, perp);
+    if (disc < 0.0) {
+        return NO_HIT;
+    }
+    let q = b + select(-sqrt(disc), sqrt(disc), b >= 0.0);
+    var t0 = 0.0;
+    var t1 = 0.0;
+    if (q != 0.0) {
+        t0 = c / q;
+        t1 = q;
+    }
+    let lo = min(t0, t1);
+    let hi = max(t0, t1);
+    if (lo > t_min && lo < t_max) {
+        return lo;
+    }
+    if (hi > t_min && hi < t_max) {
+        return hi;
+    }
+    return NO_HIT;
+}
+
+fn hit_triangle(o: vec3f, d: vec3f, k: u32, t_min: f32, t_max: f32) -> f32 {
+    let b = params.offs.w + 3u * k;
+    let v0 = scene[b].xyz;
+    let e1 = scene[b + 1u].xyz;
+    let e2 = scene[b + 2u].xyz;
+    let p = cross(d, e2);
+    let det = dot(e1, p);
+    if (det == 0.0) {
+        return NO_HIT;
+    }
+    let inv = 1.0 / det;
+    let s = o - v0;
+    let u = dot(s, p) * inv;
+    if (u < 0.0 || u > 1.0) {
+        return NO_HIT;
+    }
+    let q = cross(s, e1);
+    let v = dot(d, q) * inv;
+    if (v < 0.0 || u + v > 1.0) {
+        return NO_HIT;
+    }
+    let t = dot(e2, q) * inv;
+    if (t > t_min && t < t_max) {
+        return t;
+    }
+    return NO_HIT;
+}
+
+// entry distance into node k's box if the ray enters it before t_max
+fn hit_node(o: vec3f, ri: RayInv, k: u32, t_min: f32, t_max: f32) -> f32 {
+    let b = params.offs.z + 2u * k;
+    let mn = scene[b].xyz;
+    let mx = scene[b + 1u].xyz;
+    var lo = t_min;
+    var hi = t_max;
+    for (var a = 0; a < 3; a++) {
+        if (ri.par[a]) {
+            if (o[a] < mn[a] || o[a] > mx[a]) {
+                return NO_HIT;
+            }
+        } else {
+            let t0 = (mn[a] - o[a]) * ri.inv[a];
+            let t1 = (mx[a] - o[a]) * ri.inv[a];
+            lo = max(lo, min(t0, t1));
+            hi = min(hi, max(t0, t1));
+        }
+    }
+    if (lo <= hi) {
+        return lo;
+    }
+    return NO_HIT;
+}
+
+struct TriHit {
+    t: f32,
+    k: u32,
+}
+
+// nearest triangle hit in (t_min, t_max), or the first one when `any`
+fn bvh_trace(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32, any: bool) -> TriHit {
+    var best: TriHit;
+    best.t = NO_HIT;
+    best.k = 0u;
+    if (params.counts.z == 0u) {
+        return best;
+    }
+    let ri = ray_inv(d);
+    var t_max = t_max_in;
+    if (hit_node(o, ri, 0u, t_min, t_max) < 0.0) {
+        return best;
+    }
+    var stack: array<u32, BVH_STACK>;
+    var sp = 0;
+    var node = 0u;
+    loop {
+        let nb = params.offs.z + 2u * node;
+        let first = u32(scene[nb].w);
+        let count = u32(scene[nb + 1u].w);
+        var descended = false;
+        if (count > 0u) {
+            for (var k = first; k < first + count; k++) {
+                let t = hit_triangle(o, d, k, t_min, t_max);
+                if (t >= 0.0) {
+                    t_max = t;
+                    best.t = t;
+                    best.k = k;
+                    if (any) {
+                        return best;
+                    }
+                }
+            }
+        } else {
+            let a = first;
+            let b = first + 1u;
+            let ta = hit_node(o, ri, a, t_min, t_max);
+            let tb = hit_node(o, ri, b, t_min, t_max);
+            if (ta >= 0.0 && tb >= 0.0) {
+                var near = a;
+                var far = b;
+                if (tb < ta) {
+                    near = b;
+                    far = a;
+                }
+                if (sp < BVH_STACK) {
+                    stack[sp] = far;
+                    sp = sp + 1;
+                }
+                node = near;
+                descended = true;
+            } else if (ta >= 0.0) {
+                node = a;
+                descended = true;
+            } else if (tb >= 0.0) {
+                node = b;
+                descended = true;
+            }
+        }
+        if (descended) {
+            continue;
+        }
+        // pop the next node the ray can still reach before t_max
+        var found = false;
+        loop {
+            if (sp == 0) {
+                break;
+            }
+            sp = sp - 1;
+            let c = stack[sp];
+            if (hit_node(o, ri, c, t_min, t_max) >= 0.0) {
+                node = c;
+                found = true;
+                break;
+            }
+        }
+        if (!found) {
+            return best;
+        }
+    }
+    return best;
+}
+
+// the nearest surface hit in (t_min, t_max)
+fn scene_hit(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32) -> Hit {
+    var h: Hit;
+    h.t = NO_HIT;
+    h.n = vec3f(0.0, 1.0, 0.0);
+    h.object = 0u;
+    var t_max = t_max_in;
+    for (var k = 0u; k < params.counts.x; k++) {
+        let t = hit_plane(o, d, k, t_min, t_max);
+        if (t >= 0.0) {
+            t_max = t;
+            let b = params.offs.x + 2u * k;
+            h.t = t;
+            h.n = scene[b + 1u].xyz;
+            h.object = u32(scene[b].w);
+        }
+    }
+    for (var k = 0u; k < params.counts.y; k++) {
+        let t = hit_sphere(o, d, k, t_min, t_max);
+        if (t >= 0.0) {
+            t_max = t;
+            let s = scene[params.offs.y + 2u * k];
+            h.t = t;
+            h.n = (o + d * t - s.xyz) / s.w;
+            h.object = u32(scene[params.offs.y + 2u * k + 1u].x);
+        }
+    }
+    let th = bvh_trace(o, d, t_min, t_max, false);
+    if (th.t >= 0.0) {
+        let b = params.offs.w + 3u * th.k;
+        h.t = th.t;
+        h.n = normalize(cross(scene[b + 1u].xyz, scene[b + 2u].xyz));
+        h.object = u32(scene[b].w);
+    }
+    return h;
+}
+
+// true when a surface blocks (t_min, t_max)
+fn scene_occluded(o: vec3f, d: vec3f, t_min: f32, t_max: f32) -> bool {
+    for (var k = 0u; k < params.counts.x; k++) {
+        if (hit_plane(o, d, k, t_min, t_max) >= 0.0) {
+            return true;
+        }
+    }
+    for (var k = 0u; k < params.counts.y; k++) {
+        if (hit_sphere(o, d, k, t_min, t_max) >= 0.0) {
+            return true;
+        }
+    }
+    return bvh_trace(o, d, t_min, t_max, true).t >= 0.0;
+}

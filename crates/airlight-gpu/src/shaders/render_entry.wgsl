@@ -1,0 +1,118 @@
+// render_entry: one invocation per camera sample (pixel-major, samples of a
+// pixel adjacent): the camera ray of conventions.md section 6, its nearest
+// hit, and the attenuated Lambertian surface radiance with shadow rays:
+//   out = (e^{-sigma_t t_hit} L_surface, t_hit)   (t_hit = -1: no hit; then
+//   the background, attenuated like a surface at infinity)
+//   L_surface = sum over lights of albedo/pi I(cos_l) max(0, n.w_l)/r^2 e^{-sigma_t r} V.
+// The air-light of the segment [0, t_hit] is evaluated afterwards by the
+// eval kernel (airlight.wgsl / closed_form.wgsl).
+@group(0) @binding(1) var<storage, read_write> out: array<vec4f>;
+
+const R_PI: f32 = 0.31830988618379067;
+
+// the profile towards p: kind 0 uniform, 1 cos^e (p0 = e), 2 cone from
+// omc = 1 - cos_l = |u - axis|^2 / 2 (p0 = omc_inner, p1 = omc_outer), no
+// difference of two numbers near 1
+fn light_profile(k: u32, p: vec3f) -> f32 {
+    let b = params.offs2.x + 3u * k;
+    let kind = u32(scene[b].w);
+    if (kind == 0u) {
+        return 1.0;
+    }
+    let dp = p - scene[b].xyz;
+    let r = length(dp);
+    if (r == 0.0) {
+        return 0.0;
+    }
+    let u = dp / r;
+    let axis = scene[b + 1u].xyz;
+    if (kind == 1u) {
+        let c = dot(u, axis);
+        if (c <= 0.0) {
+            return 0.0;
+        }
+        return pow(c, scene[b + 1u].w);
+    }
+    let w = u - axis;
+    let omc = 0.5 * dot(w, w);
+    let omc_in = scene[b + 1u].w;
+    let omc_out = scene[b + 2u].w;
+    if (omc >= omc_out) {
+        return 0.0;
+    }
+    if (omc <= omc_in) {
+        return 1.0;
+    }
+    let s = (omc_out - omc) / (omc_out - omc_in);
+    return s * s;
+}
+
+fn transmittance(r: f32) -> vec3f {
+    let s = params.sigma_t.xyz;
+    return select(exp(-s * r), vec3f(1.0), s == vec3f(0.0));
+}
+
+@compute @workgroup_size(64)
+fn render_main(@builtin(global_invocation_id) id: vec3u) {
+    let k = id.x + id.y * 65535u * 64u;
+    let spp = params.counts2.y;
+    let w = params.counts2.z;
+    let hgt = params.counts2.w;
+    if (k >= w * hgt * spp) {
+        return;
+    }
+    let px = k / spp;
+    let s = k - px * spp;
+    let i = px % w;
+    let j = px / w;
+    let so = scene[params.offs2.z + s].xy;
+    let wf = f32(w);
+    let hf = f32(hgt);
+    let tan_half = params.cam_pos.w;
+    let x = (2.0 * (f32(i) + so.x) / wf - 1.0) * tan_half * wf / hf;
+    let y = (1.0 - 2.0 * (f32(j) + so.y) / hf) * tan_half;
+    let d = normalize(params.cam_fwd.xyz + x * params.cam_right.xyz + y * params.cam_up.xyz);
+    let o = params.cam_pos.xyz;
+    let hit = scene_hit(o, d, 0.0, T_INF);
+    if (hit.t < 0.0) {
+        let bg = params.background.xyz;
+        let tr = select(vec3f(0.0), vec3f(1.0), params.sigma_t.xyz == vec3f(0.0));
+        out[k] = vec4f(select(bg * tr, vec3f(0.0), bg == vec3f(0.0)), NO_HIT);
+        return;
+    }
+    let p = o + d * hit.t;
+    var n = hit.n;
+    if (dot(n, d) > 0.0) {
+        n = -n;
+    }
+    let ap = abs(p);
+    let eps = params.sigma_t.w * (1.0 + max(ap.x, max(ap.y, ap.z)));
+    let origin = p + n * eps;
+    let albedo = scene[params.offs2.y + hit.object].xyz;
+    var l = vec3f(0.0);
+    for (var lk = 0u; lk < params.counts2.x; lk++) {
+        let b = params.offs2.x + 3u * lk;
+        let inten = scene[b + 2u].xyz;
+        let wv = scene[b].xyz - p;
+        let r = length(wv);
+        if (!(r > 0.0) || all(inten == vec3f(0.0))) {
+            continue;
+        }
+        let wl = wv / r;
+        let cos_n = dot(n, wl);
+        if (cos_n <= 0.0) {
+            continue;
+        }
+        let prof = light_profile(lk, p);
+        if (prof == 0.0) {
+            continue;
+        }
+        if (scene_occluded(origin, wl, 0.0, r - 2.0 * eps)) {
+            continue;
+        }
+        let g = prof * cos_n / (r * r) * R_PI;
+        l = l + albedo * inten * g * transmittance(r);
+    }
+    let tr = transmittance(hit.t);
+    out[k] = vec4f(select(tr * l, vec3f(0.0), l == vec3f(0.0)), hit.t);
+}

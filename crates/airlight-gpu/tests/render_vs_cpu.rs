@@ -1,0 +1,98 @@
+//! The GPU renderer against the CPU renderer (airlight-core's
+//! `Scene::pixel`, method auto, tolerance 1e-4) on the four example scenes at
+//! 64x36, one sample per pixel and, for the stage, 3 stratified samples per
+//! pixel (the lattice path of `sample_offset`).
+//!
+//! Per pixel and channel: `|gpu - cpu| / max(|cpu|, FLOOR)`; the pixel's
+//! error is the largest over its channels. At least `SHARE` of the pixels
+//! must be within `REL`.
+
+mod common;
+#[path = "common/scene_toml.rs"]
+mod scene_toml;
+
+use airlight_core::Method;
+use airlight_gpu::{gpu_or_skip, RenderOptions, Renderer};
+
+/// Relative tolerance per pixel (the CPU and GPU air-light are each within
+/// 1e-4; f32 surfaces and hit distances add ~1e-6).
+const REL: f64 = 1e-3;
+/// Share of pixels that must be within REL (the rest: shadow and silhouette
+/// edges that f32 and f64 ray tests may resolve differently).
+const SHARE: f64 = 0.999;
+/// Absolute floor of the denominator, W/(m^2 sr): radiances below it count
+/// as black (the example scenes' lit pixels are 1e-3 and brighter).
+const FLOOR: f64 = 1e-6;
+
+fn compare(name: &str, spp: u32, r: &mut Renderer, gpu: &airlight_gpu::Gpu) -> (f64, f64) {
+    let mut scene = scene_toml::load(
+        &scene_toml::example(name),
+        64,
+        36,
+        Method::Auto { tolerance: 1e-4 },
+    );
+    scene.settings.samples_per_pixel = spp;
+    let t = std::time::Instant::now();
+    let got = r
+        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
+        .unwrap();
+    let gpu_s = t.elapsed().as_secs_f64();
+    let t = std::time::Instant::now();
+    let (w, h) = (64usize, 36usize);
+    let mut errs = Vec::with_capacity(w * h);
+    let mut worst = (0.0f64, 0usize, [0.0f64; 3], [0.0f32; 3]);
+    let mut peak = 0.0f64;
+    for j in 0..h {
+        for i in 0..w {
+            let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
+            let g = got.image.pixels[j * w + i];
+            let mut e = 0.0f64;
+            for c in 0..3 {
+                assert!(g[c].is_finite(), "{name}: pixel ({i}, {j}) is {g:?}");
+                e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
+                peak = peak.max(want[c]);
+            }
+            if e > worst.0 {
+                worst = (e, j * w + i, want, g);
+            }
+            errs.push(e);
+        }
+    }
+    let cpu_s = t.elapsed().as_secs_f64();
+    let (median, max, n) = common::quantiles(errs.clone());
+    let within = errs.iter().filter(|&&e| e <= REL).count();
+    eprintln!(
+        "{name} spp {spp}: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e} \
+         (pixel ({}, {}): cpu {:?} gpu {:?}); peak {peak:.3e}; gpu {gpu_s:.2} s ({} jobs, eval {:.2} s), cpu {cpu_s:.2} s",
+        worst.1 % w,
+        worst.1 / w,
+        worst.2,
+        worst.3,
+        got.stats.gpu_jobs,
+        got.stats.eval_s,
+    );
+    (within as f64 / n as f64, max)
+}
+
+#[test]
+fn example_scenes_match_the_cpu_renderer() {
+    let Some(gpu) = gpu_or_skip("example_scenes_match_the_cpu_renderer") else {
+        return;
+    };
+    eprintln!("adapter: {}", gpu.adapter_name);
+    let mut r = Renderer::new();
+    let mut failed = Vec::new();
+    for (name, spp) in [
+        ("stage.toml", 1),
+        ("park.toml", 1),
+        ("lighthouse.toml", 1),
+        ("road.toml", 1),
+        ("stage.toml", 3),
+    ] {
+        let (share, _) = compare(name, spp, &mut r, &gpu);
+        if share < SHARE {
+            failed.push(format!("{name} (spp {spp}): {:.4} within {REL:e}", share));
+        }
+    }
+    assert!(failed.is_empty(), "below {SHARE} of pixels: {failed:?}");
+}
