@@ -130,7 +130,7 @@ struct Params {
 
 /// Relative size of the shadow rays' offset from the surface (f32: the CPU
 /// renderer's 1e-7 is below the rounding of a hit point).
-pub const SHADOW_EPS: f32 = 1e-4;
+pub const SHADOW_EPS: f32 = 1e-5;
 
 fn v4(v: [f64; 3], w: f32) -> [f32; 4] {
     [v[0] as f32, v[1] as f32, v[2] as f32, w]

@@ -52,6 +52,9 @@ fn compare(name: &str, spp: u32, r: &mut Renderer, gpu: &airlight_gpu::Gpu) -> (
                 e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
                 peak = peak.max(want[c]);
             }
+            if e > REL {
+                eprintln!("  {name}: pixel ({i}, {j}) error {e:.2e}: cpu {want:?} gpu {g:?}");
+            }
             if e > worst.0 {
                 worst = (e, j * w + i, want, g);
             }
