@@ -107,8 +107,23 @@ pub fn default_terms(tolerance: f64) -> usize {
 
 pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
     let terms = if terms == 0 { default_terms(tolerance) } else { terms };
-    with_order!(terms, N => run::<N>(f, tolerance, terms))
+    with_order!(terms, N => run::<N>(f, tolerance, terms, false))
 }
+
+/// The same piece machinery, but each piece on which the kernel is gentle
+/// (`H R <= GK_BETA_MAX` in `v`) is integrated by one Gauss-Kronrod 7-15
+/// panel instead of the series (15 plain evaluations cost less than one
+/// series piece; both come with an error estimate); steep-kernel pieces and
+/// the pieces next to `nu = 0` stay analytic. Used by `auto`.
+pub fn evaluate_hybrid(f: &Frame, tolerance: f64) -> Estimate {
+    let terms = default_terms(tolerance);
+    let mut e = with_order!(terms, N => run::<N>(f, tolerance, terms, true));
+    e.method = "auto";
+    e
+}
+
+/// Kernel steepness `H R` up to which a piece goes to Gauss-Kronrod in hybrid mode.
+const GK_BETA_MAX: f64 = 2.0;
 
 /// Per-evaluation scratch: the moment recurrences' buffers.
 struct Scratch {
@@ -123,7 +138,7 @@ struct Scratch {
 /// Recurrence length bound for adaptive pieces (`rho <= 0.6`, <= 32 terms).
 const WS_LEN: usize = 128;
 
-fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
+fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) -> Estimate {
     let mut sc = Scratch { eps: (tolerance * 1e-2).clamp(1e-17, 1e-5), ws: Workspace::new(), m: [0.0; 40], en: [0.0; 40], en_a: [0.0; 40] };
     // Only `pieces[..len]` is ever read, and each is written first: a
     // MaybeUninit array saves zeroing 18 kB per evaluation.
@@ -156,7 +171,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
                     while edge < x && len + 1 < MAX_PIECES {
                         if edge > a {
                             let mut p = Piece { side: half.side, a, b: edge, regime, zero_ok, value: 0.0, err: 0.0 };
-                            eval_piece::<N>(f, &mut p, terms, &mut sc);
+                            eval_any::<N>(f, &mut p, terms, &mut sc, hybrid);
                             store[len].write(p);
                             len += 1;
                             a = edge;
@@ -164,7 +179,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
                         edge *= 2.0;
                     }
                     let mut p = Piece { side: half.side, a, b: x, regime, zero_ok, value: 0.0, err: 0.0 };
-                    eval_piece::<N>(f, &mut p, terms, &mut sc);
+                    eval_any::<N>(f, &mut p, terms, &mut sc, hybrid);
                     store[len].write(p);
                     len += 1;
                 }
@@ -197,8 +212,8 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
         }
         let mut left = Piece { b: mid, ..p };
         let mut right = Piece { a: mid, ..p };
-        eval_piece::<N>(f, &mut left, terms, &mut sc);
-        eval_piece::<N>(f, &mut right, terms, &mut sc);
+        eval_any::<N>(f, &mut left, terms, &mut sc, hybrid);
+        eval_any::<N>(f, &mut right, terms, &mut sc, hybrid);
         *piece!(worst) = left;
         store[len].write(right);
         len += 1;
@@ -231,6 +246,28 @@ fn tail_estimate(c: &[f64], m: &[f64]) -> f64 {
     } else {
         bound()
     }
+}
+
+/// One piece by Gauss-Kronrod (hybrid mode, gentle kernel) or by the series.
+fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut Scratch, hybrid: bool) {
+    if hybrid {
+        // the piece in the variable with the linear kernel e^{-H v}
+        let span = match p.side {
+            Side::V => Some((p.a, p.b)),
+            Side::Nu if p.a > NEAR_ZERO * p.b || (!p.zero_ok && p.a > 0.0) => Some((1.0 / p.b, 1.0 / p.a)),
+            Side::Nu => None,
+        };
+        if let Some((va, vb)) = span {
+            if f.big_h * 0.5 * (vb - va) <= GK_BETA_MAX {
+                let g = |x: f64| math::exp(f.log_shift - f.big_h * x) * f.f(Side::V, x, p.regime) / (1.0 + x * x);
+                let (v, e) = crate::quad::gk15(&mut { g }, va, vb);
+                p.value = v;
+                p.err = e;
+                return;
+            }
+        }
+    }
+    eval_piece::<N>(f, p, terms, sc);
 }
 
 /// Value and error estimate of one piece, without the factor `f.pre`.

@@ -6,8 +6,12 @@
 //!    evaluations), exact but for rounding, unless its own rounding estimate
 //!    (the two Ei terms cancel on a short or distant segment) exceeds a tenth
 //!    of the tolerance (then 3).
-//! 3. Everything else: `adaptive` with the number of Taylor terms chosen
-//!    from the tolerance ([`adaptive::default_terms`]); if that ends with an
+//! 3. Everything else: the adaptive method's pieces (kink splits, graded
+//!    mesh, error-driven bisection), each integrated by the analytic series
+//!    where the kernel is steep over it (`H R > 2`) and by one Gauss-Kronrod
+//!    7-15 panel where it is gentle and 15 plain evaluations are cheaper
+//!    ([`adaptive::evaluate_hybrid`]; measured in docs/bench: at loose
+//!    tolerances a baseline rule beat the series pieces in thin media); if that ends with an
 //!    error estimate above 10x the tolerance (out of pieces) or a non-finite
 //!    number, the `reference` quadrature.
 
@@ -23,7 +27,7 @@ pub fn evaluate(f: &Frame, tolerance: f64) -> Estimate {
             return Estimate::new(v, "closed_form", 2, err);
         }
     }
-    let e = adaptive::evaluate(f, tolerance, 0);
+    let e = adaptive::evaluate_hybrid(f, tolerance);
     if e.value.is_finite() && e.error_estimate.is_finite() && e.error_estimate <= 10.0 * tolerance * math::abs(e.value) {
         return e;
     }

@@ -182,6 +182,12 @@ impl Estimate {
 /// ```
 pub fn airlight(ray: &Ray, medium: &Medium, light: &Light, method: &Method) -> Result<Estimate, EvalError> {
     method.validate()?;
+    if *method == Method::ClosedForm && !(matches!(light.profile, crate::light::Profile::Uniform) && medium.phase.is_isotropic()) {
+        return Err(EvalError::Unsupported {
+            method: "closed_form",
+            reason: "exact only for a point light in an isotropic medium; use auto or adaptive",
+        });
+    }
     let geom = Geometry::new(ray, medium, light)?;
     let frame = match geom {
         Geometry::Zero => return Ok(Estimate::new(0.0, method.name(), 0, 0.0)),
