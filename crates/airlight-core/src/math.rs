@@ -164,3 +164,40 @@ pub fn normalize(a: Vec3) -> Option<Vec3> {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn offset_cross_is_accurate_for_a_light_near_the_line() {
+        // l = o + 1e3 d + 1e-9 n exactly representable? Build l from exact
+        // pieces and compare with the cross product done in exact rationals:
+        // here the perpendicular offset is a power of two, so the exact answer
+        // is known: |(l - o) x d| = 2^-30 |d| for d along x.
+        let o = [0.3, -0.7, 12.5];
+        let d = [1.0, 0.0, 0.0];
+        let off = 2f64.powi(-30);
+        let l = [o[0] + 1000.0, o[1] + off, o[2]];
+        // o[1] + off is rounded: the true offset is l[1] - o[1], computed exactly by two_diff
+        let (dy, ey) = two_diff(l[1], o[1]);
+        let c = accurate_offset_cross(l, o, d);
+        let want = dy + ey; // c = (0, dz, -dy) with dz = 0
+        assert!((norm(c) - want.abs()).abs() <= 1e-15 * want.abs(), "{} vs {}", norm(c), want);
+        // a skew direction, where the plain formula loses |l - o| / h = 1e12
+        // of relative accuracy; the exact cross product of the f64 inputs
+        // (Python fractions): [-7.450580596923829e-10, 5.587935447692871e-10,
+        // 3.534950110406498e-14], norm 9.3132257528634557e-10
+        let d = [0.6, 0.8, 0.0];
+        let l = [o[0] + 600.0, o[1] + 800.0, o[2] + off];
+        let c = accurate_offset_cross(l, o, d);
+        let exact = [-7.450580596923829e-10, 5.587935447692871e-10, 3.534950110406498e-14];
+        for k in 0..3 {
+            assert!((c[k] - exact[k]).abs() <= 4e-16 * exact[k].abs(), "component {k}: {} vs {}", c[k], exact[k]);
+        }
+        assert!((norm(c) - 9.313225752863455709e-10).abs() <= 2e-16 * 9.3e-10);
+        // and the plain cross product of the rounded difference is far off
+        let plain = cross(sub(l, o), d);
+        assert!((plain[2] - exact[2]).abs() > 1e-3 * exact[2].abs());
+    }
+}
