@@ -111,7 +111,8 @@ pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
 }
 
 /// The same piece machinery, but each piece on which the kernel is gentle
-/// (`H R <= GK_BETA_MAX` in `v`) is integrated by one Gauss-Kronrod 7-15
+/// (`H R <= GK_BETA_MAX` in `v`) and `f` is smooth (constant profile, mild
+/// phase: [`gentle_f`]) is integrated by one Gauss-Kronrod 7-15
 /// panel instead of the series (15 plain evaluations cost less than one
 /// series piece; both come with an error estimate); steep-kernel pieces and
 /// the pieces next to `nu = 0` stay analytic. Used by `auto`.
@@ -250,7 +251,7 @@ fn tail_estimate(c: &[f64], m: &[f64]) -> f64 {
 
 /// One piece by Gauss-Kronrod (hybrid mode, gentle kernel) or by the series.
 fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut Scratch, hybrid: bool) {
-    if hybrid {
+    if hybrid && gentle_f(f, p) {
         // the piece in the variable with the linear kernel e^{-H v}
         let span = match p.side {
             Side::V => Some((p.a, p.b)),
@@ -268,6 +269,27 @@ fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut Scr
         }
     }
     eval_piece::<N>(f, p, terms, sc);
+}
+
+/// Whether `f` itself is smooth enough on a piece for a 15-point rule whose
+/// error estimate cannot be fooled by a feature between its nodes: the
+/// profile constant on the piece (point light, or inside a cone's inner
+/// angle) and the phase function without a sharp peak (the
+/// stress tests caught Gauss-Kronrod missing a `cos^1000` beam entirely,
+/// with an estimate of 0).
+fn gentle_f(f: &Frame, p: &Piece) -> bool {
+    p.regime == Regime::Full && peak_scale(f, Side::V).is_infinite() && peak_scale(f, Side::Nu).is_infinite() && phase_mild(f)
+}
+
+/// `|g| <= 0.6` for the Henyey-Greenstein family and Schlick.
+fn phase_mild(f: &Frame) -> bool {
+    use crate::phase::Phase;
+    match f.phase {
+        Phase::HenyeyGreenstein { g } | Phase::CornetteShanks { g } => math::abs(g) <= 0.6,
+        Phase::Schlick { k } => math::abs(k) <= 0.6,
+        Phase::DoubleHg { g1, g2, .. } => math::abs(g1) <= 0.6 && math::abs(g2) <= 0.6,
+        _ => true,
+    }
 }
 
 /// Value and error estimate of one piece, without the factor `f.pre`.
