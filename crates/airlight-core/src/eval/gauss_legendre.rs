@@ -11,20 +11,21 @@ use crate::eval::Estimate;
 use crate::frame::Frame;
 use crate::quad;
 
-/// Nodes and weights for `n` points: cached with `std`, recomputed without.
+/// Nodes and weights for `n` points: computed once per `n` into a static
+/// table with `std` (no heap allocation), recomputed on the stack without.
 pub(crate) fn with_rule<R>(n: usize, k: impl FnOnce(&[f64], &[f64]) -> R) -> R {
     #[cfg(feature = "std")]
     {
         use std::sync::OnceLock;
-        static CACHE: [OnceLock<(Vec<f64>, Vec<f64>)>; crate::eval::MAX_NODES + 1] =
-            [const { OnceLock::new() }; crate::eval::MAX_NODES + 1];
+        const M: usize = crate::eval::MAX_NODES;
+        static CACHE: [OnceLock<([f64; M], [f64; M])>; M + 1] = [const { OnceLock::new() }; M + 1];
         let (x, w) = CACHE[n].get_or_init(|| {
-            let mut x = vec![0.0; n];
-            let mut w = vec![0.0; n];
-            quad::gauss_legendre(&mut x, &mut w);
+            let mut x = [0.0; M];
+            let mut w = [0.0; M];
+            quad::gauss_legendre(&mut x[..n], &mut w[..n]);
             (x, w)
         });
-        k(x, w)
+        k(&x[..n], &w[..n])
     }
     #[cfg(not(feature = "std"))]
     {
