@@ -60,6 +60,11 @@ pub struct RenderArgs {
     /// Frame of an animated scene ([animation] table).
     #[arg(long)]
     pub frame: Option<u32>,
+    /// Where to render: cpu (f64, rayon) or gpu (f32 WGSL through wgpu;
+    /// lavapipe where there is no GPU). The GPU plans its series from the
+    /// scene's tolerance; it takes only auto or adaptive.
+    #[arg(long, default_value = "cpu")]
+    pub backend: String,
 }
 
 /// Parses `--method`: a name or a JSON method object.
@@ -94,7 +99,18 @@ fn render(a: RenderArgs) -> Result<(), String> {
         samples_per_pixel: a.spp,
         frame: a.frame,
     };
+    let gpu = match a.backend.as_str() {
+        "cpu" => false,
+        "gpu" => true,
+        other => return Err(format!("--backend: unknown backend {other:?} (expected cpu or gpu)")),
+    };
     let scene = scene_file::load(a.scene.as_deref(), &overrides).map_err(|e| e.to_string())?;
+    if gpu && !matches!(scene.settings.method, airlight_core::Method::Auto { .. } | airlight_core::Method::Adaptive { .. }) {
+        return Err(format!(
+            "--backend gpu: the GPU evaluates the adaptive series only; method {} needs --backend cpu",
+            scene.settings.method.name()
+        ));
+    }
     let exr_out = AtomicFile::create(&a.output)?;
     let png_out = a.png.as_deref().map(AtomicFile::create).transpose()?;
 
@@ -103,20 +119,31 @@ fn render(a: RenderArgs) -> Result<(), String> {
         .build()
         .map_err(|e| format!("--threads: {e}"))?;
     let start = Instant::now();
-    let (img, diverged) = pool.install(|| shade_image(&scene, std::io::stderr().is_terminal()))?;
+    let mut device = None;
+    let (img, diverged) = if gpu {
+        let r = airlight_gpu::render_scene_for_cli(&scene).map_err(|e| format!("--backend gpu: {e}"))?;
+        device = Some(r.adapter_name);
+        (Image { width: r.width, height: r.height, pixels: r.pixels }, r.diverged)
+    } else {
+        pool.install(|| shade_image(&scene, std::io::stderr().is_terminal()))?
+    };
     let secs = start.elapsed().as_secs_f64();
 
     write_outputs(exr_out, png_out, &img, a.exposure)?;
     let rays = img.width as f64 * img.height as f64 * scene.settings.samples_per_pixel as f64;
+    let on = match &device {
+        Some(name) => format!("GPU {name}"),
+        None => format!("{} threads", pool.current_num_threads()),
+    };
     eprintln!(
-        "{}x{} x {} spp in {:.2} s ({}/s camera rays), method {}, {} threads -> {}",
+        "{}x{} x {} spp in {:.2} s ({}/s camera rays), method {}, {} -> {}",
         img.width,
         img.height,
         scene.settings.samples_per_pixel,
         secs,
         si(rays / secs.max(1e-9)),
         method_label(&scene.settings.method),
-        pool.current_num_threads(),
+        on,
         a.output.display()
     );
     if diverged > 0 {

@@ -481,3 +481,42 @@ fn hundred_thousand_triangle_obj_renders() {
     assert_eq!(read_exr(&out).0, 32);
     eprintln!("100k-triangle render: {:?}", t0.elapsed());
 }
+
+#[test]
+fn backend_flag_is_checked_before_rendering() {
+    let dir = scratch("backend");
+    let out = dir.join("x.exr");
+    let o = render(&["--backend", "tpu", "--width", "8", "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--backend"), "{}", stderr(&o));
+    assert!(!out.exists());
+    // the GPU evaluates the adaptive series only: a reference render is refused up front
+    let o = render(&["--backend", "gpu", "--method", "reference", "--width", "8", "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--backend gpu"), "{}", stderr(&o));
+    assert!(!out.exists());
+}
+
+#[test]
+fn eval_answers_every_line_in_order_and_fails_bad_ones() {
+    use std::io::Write;
+    let bin = env!("CARGO_BIN_EXE_airlight");
+    let good = r#"{"ray": {"origin": [0,0,0], "direction": [0,0,1], "t_max": 20}, "medium": {"sigma_s": 0.1, "sigma_t": 0.2}, "light": {"type": "point", "position": [1,0,5], "intensity": 10}}"#;
+    let input = format!("{good}\n\n{{\"ray\": 1}}\n{good}\n");
+    let mut child = std::process::Command::new(bin)
+        .args(["eval", "--tolerance", "1e-9"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let lines: Vec<serde_json::Value> = String::from_utf8(o.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 3);
+    assert!(lines[0]["radiance"].as_f64().unwrap() > 0.0);
+    assert_eq!(lines[1]["line"], 3);
+    assert!(lines[1]["error"].as_str().unwrap().contains("ray"));
+    assert_eq!(lines[0]["radiance"], lines[2]["radiance"]);
+}
