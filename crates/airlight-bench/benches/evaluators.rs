@@ -21,7 +21,13 @@ const QUERIES: usize = 16;
 fn methods() -> Vec<(&'static str, Method)> {
     vec![
         ("auto_1e-6", Method::Auto { tolerance: 1e-6 }),
-        ("adaptive_1e-6", Method::Adaptive { tolerance: 1e-6, terms: 0 }),
+        (
+            "adaptive_1e-6",
+            Method::Adaptive {
+                tolerance: 1e-6,
+                terms: 0,
+            },
+        ),
         ("gauss_legendre_32", Method::GaussLegendre { nodes: 32 }),
         ("ray_march_1024", Method::RayMarch { steps: 1024 }),
         ("equiangular_256", Method::Equiangular { samples: 256, seed: 1 }),
@@ -33,7 +39,12 @@ fn verify(c: &Category, name: &str, m: &Method) {
     if let Some(bound) = claimed_bound(m) {
         let e = errors(m, &c.queries);
         let bad = e.iter().filter(|&&x| !(x <= bound)).count();
-        assert!(bad == 0, "{name} fails its claimed error {bound:e} on {bad}/{} queries of {}: not timing a wrong answer", e.len(), c.name);
+        assert!(
+            bad == 0,
+            "{name} fails its claimed error {bound:e} on {bad}/{} queries of {}: not timing a wrong answer",
+            e.len(),
+            c.name
+        );
     }
 }
 
@@ -41,7 +52,10 @@ fn bench(cr: &mut Criterion) {
     let lines = mpmath::load().expect("tests/data/airlight.jsonl");
     mpmath::assert_reference(&lines);
     let wanted = ["thin-isotropic", "thick-hg0.9", "cone-near", "cos_power-far"];
-    let cats: Vec<Category> = queries::categories(QUERIES, 20240605).into_iter().filter(|c| wanted.contains(&c.name.as_str())).collect();
+    let cats: Vec<Category> = queries::categories(QUERIES, 20240605)
+        .into_iter()
+        .filter(|c| wanted.contains(&c.name.as_str()))
+        .collect();
     for c in &cats {
         let mut g = cr.benchmark_group(c.name.as_str());
         g.throughput(Throughput::Elements(c.queries.len() as u64));
@@ -53,7 +67,12 @@ fn bench(cr: &mut Criterion) {
             g.bench_function(name, |b| {
                 b.iter(|| {
                     for q in &c.queries {
-                        let _ = black_box(airlight(black_box(&q.ray), black_box(&q.medium), black_box(&q.light), black_box(&m)));
+                        let _ = black_box(airlight(
+                            black_box(&q.ray),
+                            black_box(&q.medium),
+                            black_box(&q.light),
+                            black_box(&m),
+                        ));
                     }
                 })
             });
@@ -65,7 +84,10 @@ fn bench(cr: &mut Criterion) {
                 .map(|q| {
                     let (va, vb) = q.v_range;
                     let vb = if vb.is_finite() { vb } else { va };
-                    (Complex64::new(q.big_h * va, q.big_h), Complex64::new(q.big_h * vb, q.big_h))
+                    (
+                        Complex64::new(q.big_h * va, q.big_h),
+                        Complex64::new(q.big_h * vb, q.big_h),
+                    )
                 })
                 .collect();
             g.bench_function("floor_two_e1_scaled_c", |b| {

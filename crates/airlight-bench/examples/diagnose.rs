@@ -16,22 +16,48 @@ fn main() {
     let cats = queries::categories(100, 20240605);
     let c = cats.iter().find(|c| c.name == name).expect("no such category");
     for (k, q) in c.queries.iter().enumerate() {
-        let v = |m: Method| airlight(&q.ray, &q.medium, &q.light, &m).map(|e| (e.value, e.work)).unwrap_or((f64::NAN, 0));
+        let v = |m: Method| {
+            airlight(&q.ray, &q.medium, &q.light, &m)
+                .map(|e| (e.value, e.work))
+                .unwrap_or((f64::NAN, 0))
+        };
         let (auto, work) = v(Method::Auto { tolerance: tol });
         if rel_err(auto, q.reference) <= 10.0 * tol {
             continue;
         }
-        println!("query {k}: {:?}\n  {:?}\n  {:?}\n  H {:.3e}, v range {:?}", q.ray, q.medium, q.light, q.big_h, q.v_range);
+        println!(
+            "query {k}: {:?}\n  {:?}\n  {:?}\n  H {:.3e}, v range {:?}",
+            q.ray, q.medium, q.light, q.big_h, q.v_range
+        );
         println!("  reference         {:.15e}", q.reference);
-        println!("  auto {tol:e}      {:.15e} (rel {:.2e}, {work} pieces)", auto, rel_err(auto, q.reference));
+        println!(
+            "  auto {tol:e}      {:.15e} (rel {:.2e}, {work} pieces)",
+            auto,
+            rel_err(auto, q.reference)
+        );
         for (label, m) in [
-            ("adaptive 1e-11", Method::Adaptive { tolerance: 1e-11, terms: 0 }),
+            (
+                "adaptive 1e-11",
+                Method::Adaptive {
+                    tolerance: 1e-11,
+                    terms: 0,
+                },
+            ),
             ("gauss_legendre 256", Method::GaussLegendre { nodes: 256 }),
             ("ray_march 2^22", Method::RayMarch { steps: 1 << 22 }),
-            ("equiangular 2^20", Method::Equiangular { samples: 1 << 20, seed: 3 }),
+            (
+                "equiangular 2^20",
+                Method::Equiangular {
+                    samples: 1 << 20,
+                    seed: 3,
+                },
+            ),
         ] {
             let (x, _) = v(m);
-            println!("  {label:<18}{x:.15e} (rel to reference {:.2e})", rel_err(x, q.reference));
+            println!(
+                "  {label:<18}{x:.15e} (rel to reference {:.2e})",
+                rel_err(x, q.reference)
+            );
         }
     }
 }

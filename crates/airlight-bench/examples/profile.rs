@@ -15,8 +15,12 @@ fn main() {
     let m = args.next().unwrap_or_else(|| "1e-6".into());
     let secs: f64 = args.next().map(|s| s.parse().unwrap()).unwrap_or(5.0);
     let method = match m.strip_prefix("gl:") {
-        Some(n) => Method::GaussLegendre { nodes: n.parse().unwrap() },
-        None => Method::Auto { tolerance: m.parse().unwrap() },
+        Some(n) => Method::GaussLegendre {
+            nodes: n.parse().unwrap(),
+        },
+        None => Method::Auto {
+            tolerance: m.parse().unwrap(),
+        },
     };
     let cats = queries::categories(100, 20240605);
     let c = cats.iter().find(|c| c.name == name).expect("no such category");
@@ -28,5 +32,8 @@ fn main() {
         }
         n += c.queries.len() as u64;
     }
-    eprintln!("{n} evaluations, {:.0} ns each", t.elapsed().as_nanos() as f64 / n as f64);
+    eprintln!(
+        "{n} evaluations, {:.0} ns each",
+        t.elapsed().as_nanos() as f64 / n as f64
+    );
 }

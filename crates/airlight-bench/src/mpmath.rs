@@ -26,7 +26,11 @@ pub fn data_path() -> std::path::PathBuf {
 
 fn v3(v: &Value) -> Result<[f64; 3], String> {
     let a = v.as_array().ok_or("expected an array")?;
-    let g = |i: usize| a.get(i).and_then(|x| x.as_f64()).ok_or_else(|| "expected 3 numbers".to_string());
+    let g = |i: usize| {
+        a.get(i)
+            .and_then(|x| x.as_f64())
+            .ok_or_else(|| "expected 3 numbers".to_string())
+    };
     Ok([g(0)?, g(1)?, g(2)?])
 }
 
@@ -79,7 +83,14 @@ fn parse(line: usize, q: &Value) -> Result<Line, String> {
         Value::Array(a) => a[0].as_str().ok_or("ref")?.parse().map_err(|_| "ref".to_string())?,
         other => other.as_f64().ok_or("ref")?,
     };
-    Ok(Line { line, ray, medium, light, intensity: colour(&l["intensity"])?, value })
+    Ok(Line {
+        line,
+        ray,
+        medium,
+        light,
+        intensity: colour(&l["intensity"])?,
+        value,
+    })
 }
 
 pub fn load() -> Result<Vec<Line>, String> {
@@ -118,7 +129,11 @@ pub fn check(lines: &[Line], method: &Method, bound: f64) -> Check {
             failing.push((l.line, e));
         }
     }
-    Check { lines: lines.len(), max_err, failing }
+    Check {
+        lines: lines.len(),
+        max_err,
+        failing,
+    }
 }
 
 /// Panics, loudly, when `reference` is off the mpmath data by more than the
@@ -133,11 +148,16 @@ pub fn assert_reference(lines: &[Line]) -> Check {
     );
     // the test of the test: a deliberately poor method must be caught
     let poor = check(lines, &Method::RayMarch { steps: 4 }, REFERENCE_BOUND);
-    assert!(!poor.failing.is_empty(), "the mpmath check let ray_march with 4 steps through");
+    assert!(
+        !poor.failing.is_empty(),
+        "the mpmath check let ray_march with 4 steps through"
+    );
     c
 }
 
 /// The value of one line with one method (used by the smoke test).
 pub fn value(l: &Line, method: &Method) -> Option<f64> {
-    airlight(&l.ray, &l.medium.channel(0), &l.light, method).ok().map(|e| e.value * l.intensity[0])
+    airlight(&l.ray, &l.medium.channel(0), &l.light, method)
+        .ok()
+        .map(|e| e.value * l.intensity[0])
 }

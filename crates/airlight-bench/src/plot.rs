@@ -55,11 +55,22 @@ pub struct Series {
 /// Plots `series` (x: time per evaluation, y: error) to `path`. Errors are
 /// clamped into [1e-17, 10] so that zeros and failures stay visible at the
 /// edges. A dashed line marks `level` (1e-6).
-pub fn plot(path: &std::path::Path, title: &str, x_desc: &str, y_desc: &str, series: &[Series], level: f64, font: bool) -> Result<(), String> {
+pub fn plot(
+    path: &std::path::Path,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[Series],
+    level: f64,
+    font: bool,
+) -> Result<(), String> {
     let (w, h) = (960u32, 640u32);
     let mut buf = vec![0u8; (w * h * 3) as usize];
     let clamp_y = |y: f64| if y.is_nan() { 10.0 } else { y.clamp(1e-17, 10.0) };
-    let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0)).filter(|x| x.is_finite() && *x > 0.0);
+    let xs = series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .filter(|x| x.is_finite() && *x > 0.0);
     let (mut xlo, mut xhi) = xs.fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
     if !(xlo < xhi) {
         xlo = 1.0;
@@ -75,19 +86,27 @@ pub fn plot(path: &std::path::Path, title: &str, x_desc: &str, y_desc: &str, ser
         let mut b = ChartBuilder::on(&root);
         b.margin(20);
         if font {
-            b.caption(title, ("sans-serif", 24)).x_label_area_size(50).y_label_area_size(80);
+            b.caption(title, ("sans-serif", 24))
+                .x_label_area_size(50)
+                .y_label_area_size(80);
         }
-        let mut chart = b.build_cartesian_2d((xlo..xhi).log_scale(), (ylo..yhi).log_scale()).map_err(e)?;
+        let mut chart = b
+            .build_cartesian_2d((xlo..xhi).log_scale(), (ylo..yhi).log_scale())
+            .map_err(e)?;
         // decade grid, drawn by hand so that it needs no font
         let grey = RGBColor(225, 225, 225);
         let mut x = xlo;
         while x <= xhi * 1.0001 {
-            chart.draw_series(LineSeries::new([(x, ylo), (x, yhi)], grey)).map_err(e)?;
+            chart
+                .draw_series(LineSeries::new([(x, ylo), (x, yhi)], grey))
+                .map_err(e)?;
             x *= 10.0;
         }
         for k in -17..=1 {
             let y = 10f64.powi(k);
-            chart.draw_series(LineSeries::new([(xlo, y), (xhi, y)], grey)).map_err(e)?;
+            chart
+                .draw_series(LineSeries::new([(xlo, y), (xhi, y)], grey))
+                .map_err(e)?;
         }
         let mut dash = Vec::new();
         let mut x = xlo;
@@ -96,7 +115,9 @@ pub fn plot(path: &std::path::Path, title: &str, x_desc: &str, y_desc: &str, ser
             x *= 1.6;
         }
         for (a, bb) in dash {
-            chart.draw_series(LineSeries::new([(a, level), (bb.min(xhi), level)], BLACK.mix(0.6))).map_err(e)?;
+            chart
+                .draw_series(LineSeries::new([(a, level), (bb.min(xhi), level)], BLACK.mix(0.6)))
+                .map_err(e)?;
         }
         if font {
             chart
@@ -112,13 +133,28 @@ pub fn plot(path: &std::path::Path, title: &str, x_desc: &str, y_desc: &str, ser
         }
         for s in series {
             let c = colour(&s.family);
-            let pts: Vec<(f64, f64)> = s.points.iter().filter(|p| p.0.is_finite() && p.0 > 0.0).map(|p| (p.0, clamp_y(p.1))).collect();
-            let style = ShapeStyle { color: c.to_rgba(), filled: true, stroke_width: if s.family == "auto" { 3 } else { 2 } };
-            let drawn = chart.draw_series(LineSeries::new(pts.iter().copied(), style)).map_err(e)?;
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .filter(|p| p.0.is_finite() && p.0 > 0.0)
+                .map(|p| (p.0, clamp_y(p.1)))
+                .collect();
+            let style = ShapeStyle {
+                color: c.to_rgba(),
+                filled: true,
+                stroke_width: if s.family == "auto" { 3 } else { 2 },
+            };
+            let drawn = chart
+                .draw_series(LineSeries::new(pts.iter().copied(), style))
+                .map_err(e)?;
             if font {
-                drawn.label(s.family.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                drawn
+                    .label(s.family.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
             }
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, style))).map_err(e)?;
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 4, style)))
+                .map_err(e)?;
         }
         if font {
             chart

@@ -80,7 +80,15 @@ pub struct Category {
     pub queries: Vec<Query>,
 }
 
-pub const PHASES: [&str; 7] = ["isotropic", "rayleigh", "hg0.5", "hg0.9", "hg0.99", "schlick", "double_hg"];
+pub const PHASES: [&str; 7] = [
+    "isotropic",
+    "rayleigh",
+    "hg0.5",
+    "hg0.9",
+    "hg0.99",
+    "schlick",
+    "double_hg",
+];
 pub const LIGHTS: [&str; 3] = ["point", "cos_power", "cone"];
 pub const GEOMETRIES: [&str; 3] = ["far", "near", "grazing"];
 
@@ -92,7 +100,9 @@ pub fn phase(name: &str, rng: &mut Rng) -> Phase {
         "hg0.9" => Phase::hg(0.9).unwrap(),
         "hg0.99" => Phase::hg(0.99).unwrap(),
         "schlick" => Phase::schlick(rng.uniform(-0.9, 0.95)).unwrap(),
-        "double_hg" => Phase::double_hg(rng.uniform(0.5, 0.95), rng.uniform(-0.6, -0.1), rng.uniform(0.5, 0.95)).unwrap(),
+        "double_hg" => {
+            Phase::double_hg(rng.uniform(0.5, 0.95), rng.uniform(-0.6, -0.1), rng.uniform(0.5, 0.95)).unwrap()
+        }
         other => panic!("unknown phase {other}"),
     }
 }
@@ -119,7 +129,11 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 fn norm(a: [f64; 3]) -> [f64; 3] {
     scale(a, 1.0 / dot(a, a).sqrt())
@@ -158,9 +172,17 @@ pub fn draw(spec: &Spec, rng: &mut Rng) -> (Ray, Medium, Light, f64, (f64, f64))
     let along = dist * (1.0 - ratio * ratio).max(0.0).sqrt();
     let x_h = if rng.f() < 0.75 { along } else { -along };
     let lpos = add(add(o, scale(d, x_h)), scale(n, h));
-    let t_min = if rng.f() < 0.75 { 0.0 } else { rng.uniform(0.0, 0.3) * dist };
+    let t_min = if rng.f() < 0.75 {
+        0.0
+    } else {
+        rng.uniform(0.0, 0.3) * dist
+    };
     let finite = spec.finite.unwrap_or_else(|| rng.f() < 0.5);
-    let t_max = if finite { t_min + rng.uniform(0.3, 3.0) * dist } else { f64::INFINITY };
+    let t_max = if finite {
+        t_min + rng.uniform(0.3, 3.0) * dist
+    } else {
+        f64::INFINITY
+    };
     // H, capped where e^{-sigma_t distance} underflows
     let (h_lo, mut h_hi) = spec.big_h;
     h_hi = h_hi.min(600.0 * ratio).max(h_lo);
@@ -199,11 +221,20 @@ pub fn draw_queries(spec: &Spec, n: usize, rng: &mut Rng) -> Vec<Query> {
         tries += 1;
         assert!(tries < 100 * n + 1000, "category {spec:?}: too many rejected draws");
         let (ray, medium, light, big_h, v_range) = draw(spec, rng);
-        let Ok(r) = airlight(&ray, &medium, &light, &Method::Reference) else { continue };
+        let Ok(r) = airlight(&ray, &medium, &light, &Method::Reference) else {
+            continue;
+        };
         if !(r.value.is_finite() && r.value > 1e-280) {
             continue;
         }
-        out.push(Query { ray, medium, light, reference: r.value, big_h, v_range });
+        out.push(Query {
+            ray,
+            medium,
+            light,
+            reference: r.value,
+            big_h,
+            v_range,
+        });
     }
     out
 }
@@ -214,7 +245,13 @@ pub fn categories(n: usize, seed: u64) -> Vec<Category> {
     let mut out = Vec::new();
     for (thick, range) in [(false, (1e-3, 1.0)), (true, (10.0, 100.0))] {
         for p in PHASES {
-            let spec = Spec { phase: Some(p), light: Some("point"), geometry: "far", big_h: range, finite: None };
+            let spec = Spec {
+                phase: Some(p),
+                light: Some("point"),
+                geometry: "far",
+                big_h: range,
+                finite: None,
+            };
             let prefix = if thick { "thick" } else { "thin" };
             out.push(Category {
                 name: format!("{prefix}-{p}"),
@@ -228,7 +265,13 @@ pub fn categories(n: usize, seed: u64) -> Vec<Category> {
     }
     for l in LIGHTS {
         for g in GEOMETRIES {
-            let spec = Spec { phase: None, light: Some(l), geometry: g, big_h: (1e-3, 1e2), finite: None };
+            let spec = Spec {
+                phase: None,
+                light: Some(l),
+                geometry: g,
+                big_h: (1e-3, 1e2),
+                finite: None,
+            };
             out.push(Category {
                 name: format!("{l}-{g}"),
                 group: "light x geometry",
@@ -243,7 +286,13 @@ pub fn categories(n: usize, seed: u64) -> Vec<Category> {
         let mut queries = Vec::with_capacity(n);
         for _ in 0..n {
             let g = GEOMETRIES[rng.below(3)];
-            let spec = Spec { phase: None, light: None, geometry: g, big_h: (1e-3, 1e2), finite: Some(finite) };
+            let spec = Spec {
+                phase: None,
+                light: None,
+                geometry: g,
+                big_h: (1e-3, 1e2),
+                finite: Some(finite),
+            };
             queries.extend(draw_queries(&spec, 1, &mut rng));
         }
         out.push(Category {

@@ -30,7 +30,11 @@ impl Machine {
         let nproc = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
         let cpu = std::fs::read_to_string("/proc/cpuinfo")
             .ok()
-            .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+            .and_then(|s| {
+                s.lines()
+                    .find(|l| l.starts_with("model name"))
+                    .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+            })
             .unwrap_or_else(|| "unknown".to_string());
         let date = std::process::Command::new("date")
             .arg("-u")
@@ -48,7 +52,12 @@ impl Machine {
             .map(|s| s.trim().to_string())
             .filter(|s| !s.is_empty())
             .unwrap_or_else(|| "unknown".to_string());
-        Machine { nproc, cpu, date, revision }
+        Machine {
+            nproc,
+            cpu,
+            date,
+            revision,
+        }
     }
 }
 
@@ -92,7 +101,10 @@ pub fn time_at<'a>(stats: &'a [Stats], family: &str, level: f64) -> Option<&'a S
 
 /// The most expensive point of `family` (a lower bound on its time at a level it never reaches).
 pub fn slowest<'a>(stats: &'a [Stats], family: &str) -> Option<&'a Stats> {
-    stats.iter().filter(|s| s.family == family).max_by(|a, b| a.time_ns.partial_cmp(&b.time_ns).unwrap())
+    stats
+        .iter()
+        .filter(|s| s.family == family)
+        .max_by(|a, b| a.time_ns.partial_cmp(&b.time_ns).unwrap())
 }
 
 pub fn fmt_ns(ns: f64) -> String {
@@ -165,13 +177,30 @@ pub fn pareto(run: &Run) -> Vec<Outcome> {
                 if let Some(bs) = time_at(&c.stats, b, a.err_p99) {
                     let r = a.time_ns / bs.time_ns; // > 1.1: the baseline is more than 10% faster
                     if worst.as_ref().is_none_or(|w| r > w.0) {
-                        worst = Some((r, format!("auto {} ({}, p99 {}) vs {} {} ({})", fmt_param(a), fmt_ns(a.time_ns), fmt_e(a.err_p99), b, fmt_param(bs), fmt_ns(bs.time_ns))));
+                        worst = Some((
+                            r,
+                            format!(
+                                "auto {} ({}, p99 {}) vs {} {} ({})",
+                                fmt_param(a),
+                                fmt_ns(a.time_ns),
+                                fmt_e(a.err_p99),
+                                b,
+                                fmt_param(bs),
+                                fmt_ns(bs.time_ns)
+                            ),
+                        ));
                     }
                 }
             }
         }
         let (r, what) = worst.unwrap_or((0.0, "no baseline reaches any of auto's error levels".into()));
-        out.push(Outcome { target: "pareto".into(), category: c.name.clone(), measured: what, ratio: r, pass: r <= 1.1 });
+        out.push(Outcome {
+            target: "pareto".into(),
+            category: c.name.clone(),
+            measured: what,
+            ratio: r,
+            pass: r <= 1.1,
+        });
     }
     out
 }
@@ -190,7 +219,13 @@ pub fn at_1e6(run: &Run) -> Vec<Outcome> {
         for (b, need) in targets {
             let name = format!("{b} / auto >= {need}x at 1e-6");
             let Some(a) = auto else {
-                out.push(Outcome { target: name, category: c.name.clone(), measured: "auto never reaches p99 1e-6".into(), ratio: 0.0, pass: false });
+                out.push(Outcome {
+                    target: name,
+                    category: c.name.clone(),
+                    measured: "auto never reaches p99 1e-6".into(),
+                    ratio: 0.0,
+                    pass: false,
+                });
                 continue;
             };
             match time_at(&c.stats, b, level) {
@@ -199,7 +234,14 @@ pub fn at_1e6(run: &Run) -> Vec<Outcome> {
                     out.push(Outcome {
                         target: name,
                         category: c.name.clone(),
-                        measured: format!("auto {} {} vs {} {} {}", fmt_param(a), fmt_ns(a.time_ns), b, fmt_param(bs), fmt_ns(bs.time_ns)),
+                        measured: format!(
+                            "auto {} {} vs {} {} {}",
+                            fmt_param(a),
+                            fmt_ns(a.time_ns),
+                            b,
+                            fmt_param(bs),
+                            fmt_ns(bs.time_ns)
+                        ),
                         ratio: r,
                         pass: r >= need,
                     });
@@ -210,20 +252,32 @@ pub fn at_1e6(run: &Run) -> Vec<Outcome> {
                     // so there it cannot reach 1e-6 at all
                     let top = slowest(&c.stats, b);
                     let s = top.map(|s| s.time_ns).unwrap_or(f64::NAN);
-                    let whole_range = b == "gauss_legendre" && top.is_some_and(|t| t.param.1 as usize == airlight_core::eval::MAX_NODES);
+                    let whole_range = b == "gauss_legendre"
+                        && top.is_some_and(|t| t.param.1 as usize == airlight_core::eval::MAX_NODES);
                     let r = s / a.time_ns;
                     let pass = whole_range || r >= need;
                     let why = if whole_range {
                         "cannot reach 1e-6 at all (not even at its maximum of 256 nodes)".to_string()
                     } else if pass {
-                        format!("never reaches 1e-6 in the sweep; its largest point already takes {}", fmt_ns(s))
+                        format!(
+                            "never reaches 1e-6 in the sweep; its largest point already takes {}",
+                            fmt_ns(s)
+                        )
                     } else {
-                        format!("never reaches 1e-6 in the sweep (largest point {}): undetermined, counted as a fail", fmt_ns(s))
+                        format!(
+                            "never reaches 1e-6 in the sweep (largest point {}): undetermined, counted as a fail",
+                            fmt_ns(s)
+                        )
                     };
                     out.push(Outcome {
                         target: name,
                         category: c.name.clone(),
-                        measured: format!("auto {} {}; {b} {why}: ratio > {:.1}", fmt_param(a), fmt_ns(a.time_ns), r),
+                        measured: format!(
+                            "auto {} {}; {b} {why}: ratio > {:.1}",
+                            fmt_param(a),
+                            fmt_ns(a.time_ns),
+                            r
+                        ),
                         ratio: r,
                         pass,
                     });
@@ -239,12 +293,21 @@ pub fn at_1e6(run: &Run) -> Vec<Outcome> {
 pub fn ei_floor(run: &Run) -> Vec<Outcome> {
     let mut out = Vec::new();
     for c in run.categories.iter().filter(|c| c.isotropic) {
-        let (Some(floor), Some(a)) = (c.ei_floor_ns, c.stats.iter().find(|s| s.family == "auto" && s.param.1 == 1e-6)) else { continue };
+        let (Some(floor), Some(a)) = (
+            c.ei_floor_ns,
+            c.stats.iter().find(|s| s.family == "auto" && s.param.1 == 1e-6),
+        ) else {
+            continue;
+        };
         let r = a.time_ns / floor;
         out.push(Outcome {
             target: "auto / (2 complex Ei) <= 2".into(),
             category: c.name.clone(),
-            measured: format!("auto tol 1e-6 {} vs two e1_scaled_c {}", fmt_ns(a.time_ns), fmt_ns(floor)),
+            measured: format!(
+                "auto tol 1e-6 {} vs two e1_scaled_c {}",
+                fmt_ns(a.time_ns),
+                fmt_ns(floor)
+            ),
             ratio: r,
             pass: r <= 2.0,
         });
@@ -265,7 +328,16 @@ pub fn pareto_all(run: &Run) -> Vec<Outcome> {
                         out.push(Outcome {
                             target: "auto vs other".into(),
                             category: c.name.clone(),
-                            measured: format!("auto {} ({}, p99 {}) vs {} {} ({}, p99 {})", fmt_param(a), fmt_ns(a.time_ns), fmt_e(a.err_p99), b, fmt_param(bs), fmt_ns(bs.time_ns), fmt_e(bs.err_p99)),
+                            measured: format!(
+                                "auto {} ({}, p99 {}) vs {} {} ({}, p99 {})",
+                                fmt_param(a),
+                                fmt_ns(a.time_ns),
+                                fmt_e(a.err_p99),
+                                b,
+                                fmt_param(bs),
+                                fmt_ns(bs.time_ns),
+                                fmt_e(bs.err_p99)
+                            ),
                             ratio: r,
                             pass: false,
                         });
@@ -279,8 +351,16 @@ pub fn pareto_all(run: &Run) -> Vec<Outcome> {
 
 fn header(run: &Run) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "Machine: {} ({} logical CPUs as seen by the process, shared with other work), {}.", run.machine.cpu, run.machine.nproc, run.machine.date);
-    let _ = writeln!(s, "Code: working tree at `{}` (the revision at the start of the run; `-dirty`: with uncommitted edits).", run.machine.revision);
+    let _ = writeln!(
+        s,
+        "Machine: {} ({} logical CPUs as seen by the process, shared with other work), {}.",
+        run.machine.cpu, run.machine.nproc, run.machine.date
+    );
+    let _ = writeln!(
+        s,
+        "Code: working tree at `{}` (the revision at the start of the run; `-dirty`: with uncommitted edits).",
+        run.machine.revision
+    );
     let _ = writeln!(
         s,
         "Run: {} mode, seed {}, {} queries a category, each query timed as the fastest of {} batches of >= {:.0} µs; whole run {:.0} s.\n",
@@ -294,7 +374,15 @@ fn header(run: &Run) -> String {
     s
 }
 
-const SUMMARY_FAMILIES: [&str; 7] = ["auto", "adaptive", "dual", "first", "gauss_legendre", "ray_march", "equiangular"];
+const SUMMARY_FAMILIES: [&str; 7] = [
+    "auto",
+    "adaptive",
+    "dual",
+    "first",
+    "gauss_legendre",
+    "ray_march",
+    "equiangular",
+];
 
 pub fn results_md(run: &Run) -> String {
     let mut s = String::from("# Run time against error: results\n\n");
@@ -305,7 +393,11 @@ pub fn results_md(run: &Run) -> String {
         "Reference check: `reference` against the 40-digit mpmath data, {} lines, max relative error {} ({}).\n",
         c.lines,
         fmt_e(c.max_err),
-        if c.failing.is_empty() { "all within 1e-10" } else { "FAILING" }
+        if c.failing.is_empty() {
+            "all within 1e-10"
+        } else {
+            "FAILING"
+        }
     );
     s += "Errors are relative, against `reference`, over the queries of the category; times are the median over the queries of the time per evaluation (single thread). \
           `verified`: a method with a claimed error (auto/adaptive: 10x its tolerance; reference: 1e-10 against mpmath) fails a query beyond it: `NO (failing/total)`.\n\n";
@@ -316,7 +408,14 @@ pub fn results_md(run: &Run) -> String {
     s += &"---|".repeat(SUMMARY_FAMILIES.len());
     s += "\n";
     for c in &run.categories {
-        let _ = write!(s, "| [{}](#{}) | {}..{} |", c.name, c.name.replace('.', ""), fmt_e(c.h_range.0), fmt_e(c.h_range.1));
+        let _ = write!(
+            s,
+            "| [{}](#{}) | {}..{} |",
+            c.name,
+            c.name.replace('.', ""),
+            fmt_e(c.h_range.0),
+            fmt_e(c.h_range.1)
+        );
         for f in SUMMARY_FAMILIES {
             match time_at(&c.stats, f, 1e-6) {
                 Some(p) => {
@@ -329,9 +428,23 @@ pub fn results_md(run: &Run) -> String {
     }
     s += "\n";
     for c in &run.categories {
-        let _ = writeln!(s, "## {}\n\n{} ({} queries, H {}..{}). ![{}](plots/{}.png)\n", c.name, c.description, c.queries, fmt_e(c.h_range.0), fmt_e(c.h_range.1), c.name, c.name);
+        let _ = writeln!(
+            s,
+            "## {}\n\n{} ({} queries, H {}..{}). ![{}](plots/{}.png)\n",
+            c.name,
+            c.description,
+            c.queries,
+            fmt_e(c.h_range.0),
+            fmt_e(c.h_range.1),
+            c.name,
+            c.name
+        );
         if let Some(f) = c.ei_floor_ns {
-            let _ = writeln!(s, "Floor: two complex `e1_scaled_c` evaluations, median {}.\n", fmt_ns(f));
+            let _ = writeln!(
+                s,
+                "Floor: two complex `e1_scaled_c` evaluations, median {}.\n",
+                fmt_ns(f)
+            );
         }
         s += "| method | parameter | time / eval | work (median) | err median | err p99 | err max | verified |\n|---|---|---|---|---|---|---|---|\n";
         for st in &c.stats {
@@ -364,7 +477,15 @@ pub fn images_md(run: &Run, images: &[ImageStats]) -> String {
     );
     s += "| method | parameter | render time | air-light relative RMSE | max pixel relative error |\n|---|---|---|---|---|\n";
     for im in images {
-        let _ = writeln!(s, "| {} | {} | {:.2} s | {} | {} |", im.family, im.param, im.seconds, fmt_e(im.rel_rmse), fmt_e(im.max_rel));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.2} s | {} | {} |",
+            im.family,
+            im.param,
+            im.seconds,
+            fmt_e(im.rel_rmse),
+            fmt_e(im.max_rel)
+        );
     }
     s + "\n"
 }
@@ -372,7 +493,14 @@ pub fn images_md(run: &Run, images: &[ImageStats]) -> String {
 fn outcome_table(s: &mut String, o: &[Outcome], ratio_name: &str) {
     let _ = writeln!(s, "| category | {ratio_name} | pass | measured |\n|---|---|---|---|");
     for x in o {
-        let _ = writeln!(s, "| {} | {:.2} | {} | {} |", x.category, x.ratio, if x.pass { "pass" } else { "**FAIL**" }, x.measured);
+        let _ = writeln!(
+            s,
+            "| {} | {:.2} | {} | {} |",
+            x.category,
+            x.ratio,
+            if x.pass { "pass" } else { "**FAIL**" },
+            x.measured
+        );
     }
     let n = o.iter().filter(|x| x.pass).count();
     let _ = writeln!(s, "\n{} of {} pass.\n", n, o.len());

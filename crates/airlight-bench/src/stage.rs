@@ -28,7 +28,9 @@ pub struct ImageStats {
 }
 
 fn f(v: &Value) -> Result<f64, String> {
-    v.as_float().or_else(|| v.as_integer().map(|i| i as f64)).ok_or_else(|| format!("expected a number, got {v}"))
+    v.as_float()
+        .or_else(|| v.as_integer().map(|i| i as f64))
+        .ok_or_else(|| format!("expected a number, got {v}"))
 }
 fn v3(v: &Value) -> Result<[f64; 3], String> {
     let a = v.as_array().ok_or("expected an array")?;
@@ -68,9 +70,22 @@ pub fn load(path: &Path, width: u32, height: u32, method: Method) -> Result<Scen
     let doc: Value = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     let c = get(&doc, "camera")?;
     let up = c.get("up").map(v3).transpose()?.unwrap_or([0.0, 1.0, 0.0]);
-    let camera = Camera::new(v3(get(c, "position")?)?, v3(get(c, "look_at")?)?, up, f(get(c, "fov_y")?)?, width, height).map_err(|e| e.to_string())?;
+    let camera = Camera::new(
+        v3(get(c, "position")?)?,
+        v3(get(c, "look_at")?)?,
+        up,
+        f(get(c, "fov_y")?)?,
+        width,
+        height,
+    )
+    .map_err(|e| e.to_string())?;
     let m = get(&doc, "medium")?;
-    let medium = MediumRgb::new(colour(get(m, "sigma_s")?)?, colour(get(m, "sigma_t")?)?, phase(m.get("phase"))?).map_err(|e| e.to_string())?;
+    let medium = MediumRgb::new(
+        colour(get(m, "sigma_s")?)?,
+        colour(get(m, "sigma_t")?)?,
+        phase(m.get("phase"))?,
+    )
+    .map_err(|e| e.to_string())?;
     let mut lights = Vec::new();
     for l in doc.get("lights").and_then(|v| v.as_array()).into_iter().flatten() {
         let pos = v3(get(l, "position")?)?;
@@ -95,8 +110,14 @@ pub fn load(path: &Path, width: u32, height: u32, method: Method) -> Result<Scen
     for o in doc.get("objects").and_then(|v| v.as_array()).into_iter().flatten() {
         let albedo = colour(get(o, "albedo")?)?;
         let shape = match get(o, "type")?.as_str() {
-            Some("plane") => Shape::Plane { point: v3(get(o, "point")?)?, normal: v3(get(o, "normal")?)? },
-            Some("sphere") => Shape::Sphere { center: v3(get(o, "center")?)?, radius: f(get(o, "radius")?)? },
+            Some("plane") => Shape::Plane {
+                point: v3(get(o, "point")?)?,
+                normal: v3(get(o, "normal")?)?,
+            },
+            Some("sphere") => Shape::Sphere {
+                center: v3(get(o, "center")?)?,
+                radius: f(get(o, "radius")?)?,
+            },
             Some("box") => {
                 let xf = Transform::new(
                     o.get("translate").map(v3).transpose()?.unwrap_or([0.0; 3]),
@@ -110,8 +131,17 @@ pub fn load(path: &Path, width: u32, height: u32, method: Method) -> Result<Scen
         };
         objects.push(Object { shape, albedo });
     }
-    let background = doc.get("render").and_then(|r| r.get("background")).map(colour).transpose()?.unwrap_or([0.0; 3]);
-    let settings = RenderSettings { method, samples_per_pixel: 1, background };
+    let background = doc
+        .get("render")
+        .and_then(|r| r.get("background"))
+        .map(colour)
+        .transpose()?
+        .unwrap_or([0.0; 3]);
+    let settings = RenderSettings {
+        method,
+        samples_per_pixel: 1,
+        background,
+    };
     Scene::new(camera, medium, lights, objects, settings).map_err(|e| e.to_string())
 }
 
@@ -155,19 +185,41 @@ pub fn compare(img: &[[f64; 3]], reference: &[[f64; 3]]) -> (f64, f64) {
 pub fn image_sweep(quick: bool) -> Vec<(&'static str, String, Method)> {
     use airlight_core::Expansion::Midpoint;
     let mut v: Vec<(&'static str, String, Method)> = Vec::new();
-    let tols: &[f64] = if quick { &[1e-3, 1e-6] } else { &[1e-2, 1e-3, 1e-4, 1e-6] };
+    let tols: &[f64] = if quick {
+        &[1e-3, 1e-6]
+    } else {
+        &[1e-2, 1e-3, 1e-4, 1e-6]
+    };
     for &t in tols {
         v.push(("auto", format!("tol {t:.0e}"), Method::Auto { tolerance: t }));
     }
     // on the stage (spots only) auto is adaptive: one point for the record
-    v.push(("adaptive", "tol 1e-4".into(), Method::Adaptive { tolerance: 1e-4, terms: 0 }));
+    v.push((
+        "adaptive",
+        "tol 1e-4".into(),
+        Method::Adaptive {
+            tolerance: 1e-4,
+            terms: 0,
+        },
+    ));
     let terms: &[usize] = if quick { &[8] } else { &[8, 16] };
     for &n in terms {
-        v.push(("dual", format!("terms {n}"), Method::Dual { terms: n, expansion: Midpoint }));
+        v.push((
+            "dual",
+            format!("terms {n}"),
+            Method::Dual {
+                terms: n,
+                expansion: Midpoint,
+            },
+        ));
     }
     let nodes: &[usize] = if quick { &[8, 32] } else { &[4, 8, 16, 32, 64] };
     for &n in nodes {
-        v.push(("gauss_legendre", format!("nodes {n}"), Method::GaussLegendre { nodes: n }));
+        v.push((
+            "gauss_legendre",
+            format!("nodes {n}"),
+            Method::GaussLegendre { nodes: n },
+        ));
     }
     let steps: &[usize] = if quick { &[64] } else { &[16, 64, 256] };
     for &n in steps {
@@ -175,7 +227,11 @@ pub fn image_sweep(quick: bool) -> Vec<(&'static str, String, Method)> {
     }
     let samples: &[usize] = if quick { &[64] } else { &[16, 64] };
     for &n in samples {
-        v.push(("equiangular", format!("samples {n}"), Method::Equiangular { samples: n, seed: 1 }));
+        v.push((
+            "equiangular",
+            format!("samples {n}"),
+            Method::Equiangular { samples: n, seed: 1 },
+        ));
     }
     v
 }

@@ -42,45 +42,114 @@ pub const BASELINES: [&str; 3] = ["gauss_legendre", "ray_march", "equiangular"];
 /// The sweeps. `quick` keeps a few points of each.
 pub fn sweep(quick: bool) -> Vec<Point> {
     let mut v = Vec::new();
-    let tols: &[f64] = if quick { &[1e-3, 1e-6, 1e-9] } else { &[1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11] };
+    let tols: &[f64] = if quick {
+        &[1e-3, 1e-6, 1e-9]
+    } else {
+        &[1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11]
+    };
     for &t in tols {
-        v.push(Point { family: "auto", param: ("tolerance", t), method: Method::Auto { tolerance: t } });
+        v.push(Point {
+            family: "auto",
+            param: ("tolerance", t),
+            method: Method::Auto { tolerance: t },
+        });
     }
     for &t in tols {
-        v.push(Point { family: "adaptive", param: ("tolerance", t), method: Method::Adaptive { tolerance: t, terms: 0 } });
+        v.push(Point {
+            family: "adaptive",
+            param: ("tolerance", t),
+            method: Method::Adaptive { tolerance: t, terms: 0 },
+        });
     }
     let terms: &[usize] = if quick { &[4, 16] } else { &[2, 4, 8, 12, 16, 24, 32] };
     for &n in terms {
-        v.push(Point { family: "first", param: ("terms", n as f64), method: Method::First { terms: n, expansion: Expansion::Midpoint } });
+        v.push(Point {
+            family: "first",
+            param: ("terms", n as f64),
+            method: Method::First {
+                terms: n,
+                expansion: Expansion::Midpoint,
+            },
+        });
     }
     for &n in terms {
-        v.push(Point { family: "dual", param: ("terms", n as f64), method: Method::Dual { terms: n, expansion: Expansion::Midpoint } });
+        v.push(Point {
+            family: "dual",
+            param: ("terms", n as f64),
+            method: Method::Dual {
+                terms: n,
+                expansion: Expansion::Midpoint,
+            },
+        });
     }
     let fixed: &[usize] = if quick { &[4] } else { &[2, 4, 8, 16] };
     for &n in fixed {
-        v.push(Point { family: "dual_fixed", param: ("terms", n as f64), method: Method::Dual { terms: n, expansion: Expansion::Fixed } });
+        v.push(Point {
+            family: "dual_fixed",
+            param: ("terms", n as f64),
+            method: Method::Dual {
+                terms: n,
+                expansion: Expansion::Fixed,
+            },
+        });
     }
-    let nodes: &[usize] = if quick { &[8, 64] } else { &[2, 4, 8, 16, 32, 64, 128, 256] };
+    let nodes: &[usize] = if quick {
+        &[8, 64]
+    } else {
+        &[2, 4, 8, 16, 32, 64, 128, 256]
+    };
     for &n in nodes {
-        v.push(Point { family: "gauss_legendre", param: ("nodes", n as f64), method: Method::GaussLegendre { nodes: n } });
+        v.push(Point {
+            family: "gauss_legendre",
+            param: ("nodes", n as f64),
+            method: Method::GaussLegendre { nodes: n },
+        });
     }
-    let steps: &[usize] = if quick { &[64, 1024] } else { &[16, 64, 256, 1024, 4096, 16384, 65536] };
+    let steps: &[usize] = if quick {
+        &[64, 1024]
+    } else {
+        &[16, 64, 256, 1024, 4096, 16384, 65536]
+    };
     for &n in steps {
-        v.push(Point { family: "ray_march", param: ("steps", n as f64), method: Method::RayMarch { steps: n } });
+        v.push(Point {
+            family: "ray_march",
+            param: ("steps", n as f64),
+            method: Method::RayMarch { steps: n },
+        });
     }
-    let samples: &[usize] = if quick { &[64, 1024] } else { &[16, 64, 256, 1024, 4096, 16384] };
+    let samples: &[usize] = if quick {
+        &[64, 1024]
+    } else {
+        &[16, 64, 256, 1024, 4096, 16384]
+    };
     for &n in samples {
-        v.push(Point { family: "equiangular", param: ("samples", n as f64), method: Method::Equiangular { samples: n, seed: 1 } });
+        v.push(Point {
+            family: "equiangular",
+            param: ("samples", n as f64),
+            method: Method::Equiangular { samples: n, seed: 1 },
+        });
     }
-    v.push(Point { family: "reference", param: ("-", 0.0), method: Method::Reference });
-    v.push(Point { family: "closed_form", param: ("-", 0.0), method: Method::ClosedForm });
+    v.push(Point {
+        family: "reference",
+        param: ("-", 0.0),
+        method: Method::Reference,
+    });
+    v.push(Point {
+        family: "closed_form",
+        param: ("-", 0.0),
+        method: Method::ClosedForm,
+    });
     v
 }
 
 /// Relative error with tests/data/README.md's convention below 1e-290.
 pub fn rel_err(got: f64, reference: f64) -> f64 {
     if reference < 1e-290 {
-        return if (0.0..=1e-290).contains(&got) { 0.0 } else { f64::INFINITY };
+        return if (0.0..=1e-290).contains(&got) {
+            0.0
+        } else {
+            f64::INFINITY
+        };
     }
     ((got - reference) / reference).abs()
 }
@@ -152,13 +221,21 @@ pub fn errors(method: &Method, queries: &[Query]) -> Vec<f64> {
 pub fn measure(p: &Point, cat: &Category, s: &Settings) -> Stats {
     let q = &cat.queries;
     let mut err = errors(&p.method, q);
-    let mut work: Vec<f64> = q.iter().map(|q| airlight(&q.ray, &q.medium, &q.light, &p.method).map_or(0.0, |e| e.work as f64)).collect();
+    let mut work: Vec<f64> = q
+        .iter()
+        .map(|q| airlight(&q.ray, &q.medium, &q.light, &p.method).map_or(0.0, |e| e.work as f64))
+        .collect();
     let failing = claimed_bound(&p.method).map(|b| err.iter().filter(|&&e| !(e <= b)).count());
     let mut times: Vec<f64> = q
         .iter()
         .map(|q| {
             time_ns(s, || {
-                let _ = black_box(airlight(black_box(&q.ray), black_box(&q.medium), black_box(&q.light), black_box(&p.method)));
+                let _ = black_box(airlight(
+                    black_box(&q.ray),
+                    black_box(&q.medium),
+                    black_box(&q.light),
+                    black_box(&p.method),
+                ));
             })
         })
         .collect();

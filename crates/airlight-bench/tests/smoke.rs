@@ -35,17 +35,40 @@ fn queries_are_deterministic_and_verified_claims_hold() {
     // auto holds its claim on these queries; a 2-node rule reported as if it claimed 1e-6 would not
     let tol = 1e-6;
     let e = errors(&Method::Auto { tolerance: tol }, &thick.queries);
-    assert!(e.iter().all(|&x| x <= claimed_bound(&Method::Auto { tolerance: tol }).unwrap()));
-    let s = Settings { batch_ns: 1e3, batches: 1 };
-    let p = Point { family: "ray_march", param: ("steps", 2.0), method: Method::RayMarch { steps: 2 } };
+    assert!(e
+        .iter()
+        .all(|&x| x <= claimed_bound(&Method::Auto { tolerance: tol }).unwrap()));
+    let s = Settings {
+        batch_ns: 1e3,
+        batches: 1,
+    };
+    let p = Point {
+        family: "ray_march",
+        param: ("steps", 2.0),
+        method: Method::RayMarch { steps: 2 },
+    };
     let st = sweep::measure(&p, thick, &s);
     assert!(st.failing.is_none() && st.err_max > 1e-3 && st.time_ns > 0.0);
-    let p = Point { family: "auto", param: ("tolerance", tol), method: Method::Auto { tolerance: tol } };
+    let p = Point {
+        family: "auto",
+        param: ("tolerance", tol),
+        method: Method::Auto { tolerance: tol },
+    };
     assert_eq!(sweep::measure(&p, thick, &s).failing, Some(0));
 }
 
 fn st(family: &'static str, t: f64, e: f64) -> Stats {
-    Stats { family, param: ("x", t), time_ns: t, err_median: e, err_p99: e, err_max: e, failing: None, queries: 1, work_median: 0 }
+    Stats {
+        family,
+        param: ("x", t),
+        time_ns: t,
+        err_median: e,
+        err_p99: e,
+        err_max: e,
+        failing: None,
+        queries: 1,
+        work_median: 0,
+    }
 }
 
 #[test]

@@ -129,13 +129,23 @@ pub fn parse_line(text: &str, ov: &Overrides) -> Result<Parsed, String> {
             return Err(format!("tolerance: must lie in (0, 1) (got {t})"));
         }
     }
-    let base = ov.method.or(q.method).unwrap_or(MethodField { method: Method::Auto { tolerance: Method::DEFAULT_TOLERANCE }, has_tolerance: false });
+    let base = ov.method.or(q.method).unwrap_or(MethodField {
+        method: Method::Auto {
+            tolerance: Method::DEFAULT_TOLERANCE,
+        },
+        has_tolerance: false,
+    });
     let tol = ov.tolerance.or(if base.has_tolerance { None } else { q.tolerance });
     let method = match tol {
         Some(t) => base.method.with_tolerance(t),
         None => base.method,
     };
-    Ok(Parsed { ray, medium: q.medium, light: q.light, method })
+    Ok(Parsed {
+        ray,
+        medium: q.medium,
+        light: q.light,
+        method,
+    })
 }
 
 /// The answer for one parsed query: RGB radiance and the first channel's estimate.
@@ -157,7 +167,11 @@ pub fn evaluate(p: &Parsed) -> Result<([f64; 3], Estimate), EvalError> {
 }
 
 fn answer_json(p: &Parsed, rgb: [f64; 3], e: &Estimate) -> Value {
-    let radiance = if p.medium.numbers && p.light.number { json!(rgb[0]) } else { json!(rgb) };
+    let radiance = if p.medium.numbers && p.light.number {
+        json!(rgb[0])
+    } else {
+        json!(rgb)
+    };
     json!({
         "radiance": radiance,
         "method": e.method,
@@ -264,7 +278,10 @@ mod tests {
     const GOOD: &str = r#"{"ray": {"origin": [0,0,0], "direction": [0,0,1], "t_min": 0, "t_max": 20}, "medium": {"sigma_s": 0.1, "sigma_t": 0.2, "phase": {"type": "hg", "g": 0.9}}, "light": {"type": "spot", "position": [1,0,5], "direction": [0,0,-1], "intensity": 10, "profile": {"type": "cone", "inner_angle": 20, "outer_angle": 30}}, "method": "auto", "tolerance": 1e-6}"#;
 
     fn none() -> Overrides {
-        Overrides { method: None, tolerance: None }
+        Overrides {
+            method: None,
+            tolerance: None,
+        }
     }
 
     #[test]
@@ -298,13 +315,22 @@ mod tests {
             (GOOD.replace(r#""g": 0.9"#, r#""g": 1.5"#), "medium.phase.g"),
             (GOOD.replace(r#""t_max": 20"#, r#""t_max": 20, "tmax": 3"#), "tmax"),
             (GOOD.replace(r#""sigma_t": 0.2"#, r#""sigma_t": 0.05"#), "sigma_t"),
-            (GOOD.replace(r#""inner_angle": 20"#, r#""inner_angle": 40"#), "outer_angle"),
-            (GOOD.replace(r#""direction": [0,0,1]"#, r#""direction": [0,0,0]"#), "ray.direction"),
+            (
+                GOOD.replace(r#""inner_angle": 20"#, r#""inner_angle": 40"#),
+                "outer_angle",
+            ),
+            (
+                GOOD.replace(r#""direction": [0,0,1]"#, r#""direction": [0,0,0]"#),
+                "ray.direction",
+            ),
             (GOOD.replace(r#""method": "auto""#, r#""method": "magic""#), "method"),
             (GOOD.replace(r#""tolerance": 1e-6"#, r#""tolerance": 2"#), "tolerance"),
             (GOOD.replace(r#""origin": [0,0,0]"#, r#""origin": [0,0]"#), "ray.origin"),
             (GOOD[..40].to_string(), "column"),
-            (GOOD.replace(r#""position": [1,0,5]"#, r#""position": [0,0,5]"#), "light.position"),
+            (
+                GOOD.replace(r#""position": [1,0,5]"#, r#""position": [0,0,5]"#),
+                "light.position",
+            ),
         ];
         for (q, field) in cases {
             let e = error_of(&q);

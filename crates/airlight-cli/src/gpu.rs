@@ -61,7 +61,11 @@ pub fn eval(reader: Box<dyn BufRead>, ov: &Overrides) -> ExitCode {
             }
             Ok(p) => match results.next() {
                 Some(Ok(rgb)) => {
-                    let radiance = if p.medium.numbers && p.light.number { json!(rgb[0]) } else { json!(rgb) };
+                    let radiance = if p.medium.numbers && p.light.number {
+                        json!(rgb[0])
+                    } else {
+                        json!(rgb)
+                    };
                     json!({"radiance": radiance, "method": "gpu_adaptive_f32", "backend": adapter})
                 }
                 Some(Err(e)) => {

@@ -105,7 +105,12 @@ fn render(a: RenderArgs) -> Result<(), String> {
         other => return Err(format!("--backend: unknown backend {other:?} (expected cpu or gpu)")),
     };
     let scene = scene_file::load(a.scene.as_deref(), &overrides).map_err(|e| e.to_string())?;
-    if gpu && !matches!(scene.settings.method, airlight_core::Method::Auto { .. } | airlight_core::Method::Adaptive { .. }) {
+    if gpu
+        && !matches!(
+            scene.settings.method,
+            airlight_core::Method::Auto { .. } | airlight_core::Method::Adaptive { .. }
+        )
+    {
         return Err(format!(
             "--backend gpu: the GPU evaluates the adaptive series only; method {} needs --backend cpu",
             scene.settings.method.name()
@@ -123,7 +128,14 @@ fn render(a: RenderArgs) -> Result<(), String> {
     let (img, diverged) = if gpu {
         let r = airlight_gpu::render_scene_for_cli(&scene).map_err(|e| format!("--backend gpu: {e}"))?;
         device = Some(r.adapter_name);
-        (Image { width: r.width, height: r.height, pixels: r.pixels }, r.diverged)
+        (
+            Image {
+                width: r.width,
+                height: r.height,
+                pixels: r.pixels,
+            },
+            r.diverged,
+        )
     } else {
         pool.install(|| shade_image(&scene, std::io::stderr().is_terminal()))?
     };

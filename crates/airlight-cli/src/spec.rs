@@ -79,7 +79,10 @@ impl TryFrom<MediumSpec> for MediumField {
     fn try_from(m: MediumSpec) -> Result<Self, String> {
         let phase = m.phase.map(|p| p.0).unwrap_or(Phase::Isotropic);
         let medium = MediumRgb::new(m.sigma_s.rgb(), m.sigma_t.rgb(), phase).map_err(|e| e.to_string())?;
-        Ok(MediumField { medium, numbers: m.sigma_s.is_grey_number() && m.sigma_t.is_grey_number() })
+        Ok(MediumField {
+            medium,
+            numbers: m.sigma_s.is_grey_number() && m.sigma_t.is_grey_number(),
+        })
     }
 }
 
@@ -93,8 +96,16 @@ enum ProfileSpec {
 #[derive(Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 enum LightSpec {
-    Point { position: [f64; 3], intensity: Colour },
-    Spot { position: [f64; 3], direction: [f64; 3], intensity: Colour, profile: ProfileSpec },
+    Point {
+        position: [f64; 3],
+        intensity: Colour,
+    },
+    Spot {
+        position: [f64; 3],
+        direction: [f64; 3],
+        intensity: Colour,
+        profile: ProfileSpec,
+    },
 }
 
 /// A validated light with its colour.
@@ -125,10 +136,18 @@ impl TryFrom<LightSpec> for LightField {
                 intensity: check_intensity(intensity)?,
                 number: intensity.is_grey_number(),
             }),
-            LightSpec::Spot { position, direction, intensity, profile } => {
+            LightSpec::Spot {
+                position,
+                direction,
+                intensity,
+                profile,
+            } => {
                 let profile = match profile {
                     ProfileSpec::CosPower { exponent } => Profile::cos_power(exponent),
-                    ProfileSpec::Cone { inner_angle, outer_angle } => Profile::cone(inner_angle, outer_angle),
+                    ProfileSpec::Cone {
+                        inner_angle,
+                        outer_angle,
+                    } => Profile::cone(inner_angle, outer_angle),
                 }
                 .map_err(|e| e.to_string())?;
                 Ok(LightField {
@@ -151,15 +170,33 @@ enum ExpansionSpec {
 #[derive(Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 enum MethodObject {
-    Auto { tolerance: Option<f64> },
+    Auto {
+        tolerance: Option<f64>,
+    },
     Reference,
     ClosedForm,
-    First { terms: Option<usize>, expansion: Option<ExpansionSpec> },
-    Dual { terms: Option<usize>, expansion: Option<ExpansionSpec> },
-    Adaptive { tolerance: Option<f64>, terms: Option<usize> },
-    GaussLegendre { nodes: Option<usize> },
-    RayMarch { steps: Option<usize> },
-    Equiangular { samples: Option<usize>, seed: Option<u64> },
+    First {
+        terms: Option<usize>,
+        expansion: Option<ExpansionSpec>,
+    },
+    Dual {
+        terms: Option<usize>,
+        expansion: Option<ExpansionSpec>,
+    },
+    Adaptive {
+        tolerance: Option<f64>,
+        terms: Option<usize>,
+    },
+    GaussLegendre {
+        nodes: Option<usize>,
+    },
+    RayMarch {
+        steps: Option<usize>,
+    },
+    Equiangular {
+        samples: Option<usize>,
+        seed: Option<u64>,
+    },
 }
 
 #[derive(Deserialize)]

@@ -491,7 +491,16 @@ fn backend_flag_is_checked_before_rendering() {
     assert!(stderr(&o).contains("--backend"), "{}", stderr(&o));
     assert!(!out.exists());
     // the GPU evaluates the adaptive series only: a reference render is refused up front
-    let o = render(&["--backend", "gpu", "--method", "reference", "--width", "8", "-o", out.to_str().unwrap()]);
+    let o = render(&[
+        "--backend",
+        "gpu",
+        "--method",
+        "reference",
+        "--width",
+        "8",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--backend gpu"), "{}", stderr(&o));
     assert!(!out.exists());
@@ -513,7 +522,11 @@ fn eval_answers_every_line_in_order_and_fails_bad_ones() {
     child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
     let o = child.wait_with_output().unwrap();
     assert_eq!(o.status.code(), Some(1));
-    let lines: Vec<serde_json::Value> = String::from_utf8(o.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let lines: Vec<serde_json::Value> = String::from_utf8(o.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert_eq!(lines.len(), 3);
     assert!(lines[0]["radiance"].as_f64().unwrap() > 0.0);
     assert_eq!(lines[1]["line"], 3);

@@ -9,12 +9,24 @@ fn main() {
         Method::Auto { tolerance: 1e-3 },
         Method::Auto { tolerance: 1e-6 },
         Method::Auto { tolerance: 1e-9 },
-        Method::Adaptive { tolerance: 1e-6, terms: 6 },
-        Method::Adaptive { tolerance: 1e-6, terms: 10 },
-        Method::Adaptive { tolerance: 1e-6, terms: 14 },
+        Method::Adaptive {
+            tolerance: 1e-6,
+            terms: 6,
+        },
+        Method::Adaptive {
+            tolerance: 1e-6,
+            terms: 10,
+        },
+        Method::Adaptive {
+            tolerance: 1e-6,
+            terms: 14,
+        },
         Method::GaussLegendre { nodes: 16 },
         Method::GaussLegendre { nodes: 64 },
-        Method::Dual { terms: 16, expansion: Expansion::Midpoint },
+        Method::Dual {
+            terms: 16,
+            expansion: Expansion::Midpoint,
+        },
         Method::RayMarch { steps: 1024 },
         Method::Reference,
     ];
@@ -31,6 +43,12 @@ fn main() {
             }
         }
         let dt = t.elapsed().as_secs_f64() / (reps * cases.len()) as f64;
-        println!("{:<50} {:>9.2} us/eval  max err {:.1e}  mean work {:.1}", format!("{m:?}"), dt * 1e6, maxe, work as f64 / (reps * cases.len()) as f64);
+        println!(
+            "{:<50} {:>9.2} us/eval  max err {:.1e}  mean work {:.1}",
+            format!("{m:?}"),
+            dt * 1e6,
+            maxe,
+            work as f64 / (reps * cases.len()) as f64
+        );
     }
 }

@@ -16,11 +16,16 @@ fn main() {
                     work += e.work;
                     let r = common::rel_err(e.value * c.intensity[0], c.reference);
                     maxe = maxe.max(r);
-                    if r > tol { over += 1; }
+                    if r > tol {
+                        over += 1;
+                    }
                 }
             }
             let us = t.elapsed().as_secs_f64() * 1e6 / (10 * cases.len()) as f64;
-            println!("tol {tol:.0e} terms {terms:>2}: {us:6.2} us, mean work {:5.1}, max err {maxe:.1e}, over {over}", work as f64 / (10 * cases.len()) as f64);
+            println!(
+                "tol {tol:.0e} terms {terms:>2}: {us:6.2} us, mean work {:5.1}, max err {maxe:.1e}, over {over}",
+                work as f64 / (10 * cases.len()) as f64
+            );
         }
     }
 }

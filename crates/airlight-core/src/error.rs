@@ -15,10 +15,18 @@ pub struct ParamError {
 
 impl ParamError {
     pub const fn new(field: &'static str, reason: &'static str) -> Self {
-        ParamError { field, reason, value: None }
+        ParamError {
+            field,
+            reason,
+            value: None,
+        }
     }
     pub const fn with_value(field: &'static str, reason: &'static str, value: f64) -> Self {
-        ParamError { field, reason, value: Some(value) }
+        ParamError {
+            field,
+            reason,
+            value: Some(value),
+        }
     }
 }
 
@@ -61,7 +69,10 @@ impl fmt::Display for EvalError {
             ),
             EvalError::Unsupported { method, reason } => write!(f, "method {method}: {reason}"),
             EvalError::Diverged { method } => {
-                write!(f, "method {method}: the series diverged (non-finite result); use adaptive or auto")
+                write!(
+                    f,
+                    "method {method}: the series diverged (non-finite result); use adaptive or auto"
+                )
             }
         }
     }

@@ -135,7 +135,10 @@ impl Geometry {
         // (l - o) x d / |d_raw|: the vector from the line to the light, turned
         // by 90 degrees; its length is h, computed without cancellation.
         let raw = ray.direction_raw;
-        let cvec = math::scale(math::accurate_offset_cross(light.position, ray.origin, raw), 1.0 / math::norm(raw));
+        let cvec = math::scale(
+            math::accurate_offset_cross(light.position, ray.origin, raw),
+            1.0 / math::norm(raw),
+        );
         let h = math::norm(cvec);
         let (t_min, t_max) = (ray.t_min, ray.t_max);
         let sigma_t = medium.sigma_t;
@@ -146,12 +149,24 @@ impl Geometry {
                 return Err(EvalError::LightOnSegment);
             }
             let before = t_max < x_h;
-            let (y_near, y_far) = if before { (x_h - t_max, x_h - t_min) } else { (t_min - x_h, t_max - x_h) };
+            let (y_near, y_far) = if before {
+                (x_h - t_max, x_h - t_min)
+            } else {
+                (t_min - x_h, t_max - x_h)
+            };
             // direction from light to the points: -d before, +d after
-            let cos_l = if before { -math::dot(d, light.axis) } else { math::dot(d, light.axis) };
+            let cos_l = if before {
+                -math::dot(d, light.axis)
+            } else {
+                math::dot(d, light.axis)
+            };
             let prof = light.profile.eval(cos_l);
             // mu = (p - l).(-d)/r = +1 before the light, -1 after
-            let ph = if before { medium.phase.eval_split(0.0, 2.0) } else { medium.phase.eval_split(2.0, 0.0) };
+            let ph = if before {
+                medium.phase.eval_split(0.0, 2.0)
+            } else {
+                medium.phase.eval_split(2.0, 0.0)
+            };
             return Ok(Geometry::OnLine(OnLine {
                 sigma_s: medium.sigma_s,
                 sigma_t,
@@ -169,16 +184,28 @@ impl Geometry {
                 let q = math::cross(d, cvec);
                 let e2 = math::scale(q, -1.0 / h);
                 let e3 = math::cross(d, e2);
-                (math::dot(d, light.axis), math::dot(e2, light.axis), math::dot(e3, light.axis))
+                (
+                    math::dot(d, light.axis),
+                    math::dot(e2, light.axis),
+                    math::dot(e3, light.axis),
+                )
             }
         };
         let v_half = if t_min < x_h {
-            Some(Half { side: Side::V, lo: var_at(h, t_min - x_h), hi: var_at(h, t_max.min(x_h) - x_h) })
+            Some(Half {
+                side: Side::V,
+                lo: var_at(h, t_min - x_h),
+                hi: var_at(h, t_max.min(x_h) - x_h),
+            })
         } else {
             None
         };
         let nu_half = if t_max > x_h {
-            Some(Half { side: Side::Nu, lo: var_at(h, t_max - x_h), hi: var_at(h, t_min.max(x_h) - x_h) })
+            Some(Half {
+                side: Side::Nu,
+                lo: var_at(h, t_max - x_h),
+                hi: var_at(h, t_min.max(x_h) - x_h),
+            })
         } else {
             None
         };
@@ -223,7 +250,11 @@ impl OnLine {
                     return 0.0;
                 }
                 let e = math::exp(self.log_shift - c * y);
-                let e1 = if c == 0.0 { 0.0 } else { c * crate::special::e1_scaled(c * y) * e };
+                let e1 = if c == 0.0 {
+                    0.0
+                } else {
+                    c * crate::special::e1_scaled(c * y) * e
+                };
                 e / y - e1
             };
             base * (anti(self.y_near) - anti(self.y_far))
@@ -455,7 +486,11 @@ impl Frame {
     /// `t - x_h` at variable `x` of a side.
     pub fn dt_at(&self, side: Side, x: f64) -> f64 {
         if x <= 0.0 {
-            return if side == Side::Nu { f64::INFINITY } else { f64::NEG_INFINITY };
+            return if side == Side::Nu {
+                f64::INFINITY
+            } else {
+                f64::NEG_INFINITY
+            };
         }
         let u = 0.5 * (x - 1.0 / x);
         match side {
@@ -467,7 +502,11 @@ impl Frame {
     /// The ray parameter `t` at variable `x` of a side.
     pub fn t_at(&self, side: Side, x: f64) -> f64 {
         if x <= 0.0 {
-            return if side == Side::Nu { f64::INFINITY } else { f64::NEG_INFINITY };
+            return if side == Side::Nu {
+                f64::INFINITY
+            } else {
+                f64::NEG_INFINITY
+            };
         }
         // u = (x - 1/x)/2 on the v side, (1/x - x)/2 on the nu side
         let u = 0.5 * (x - 1.0 / x);
@@ -511,7 +550,9 @@ mod tests {
         let ray = Ray::new([0.1, -3.0, 0.0], [0.05, 0.0, 1.0], 0.5, 20.0).unwrap();
         let medium = Medium::new(0.1, 0.2, Phase::HenyeyGreenstein { g: 0.6 }).unwrap();
         let light = Light::spot([1.0, 0.5, 6.0], [0.2, -1.0, 0.1], Profile::cone(20.0, 40.0).unwrap()).unwrap();
-        let Geometry::Frame(f) = Geometry::new(&ray, &medium, &light).unwrap() else { panic!() };
+        let Geometry::Frame(f) = Geometry::new(&ray, &medium, &light).unwrap() else {
+            panic!()
+        };
         (ray, medium, light, f)
     }
 
@@ -547,7 +588,12 @@ mod tests {
                 let slow: Series<12> = f.f(side, Series::<12>::variable(x0, r), regime);
                 for k in 0..12 {
                     let scale = slow.c.iter().fold(0.0f64, |m, c| m.max(c.abs()));
-                    assert!((fast.c[k] - slow.c[k]).abs() <= 1e-13 * scale, "{side:?} x0={x0} k={k}: {} vs {}", fast.c[k], slow.c[k]);
+                    assert!(
+                        (fast.c[k] - slow.c[k]).abs() <= 1e-13 * scale,
+                        "{side:?} x0={x0} k={k}: {} vs {}",
+                        fast.c[k],
+                        slow.c[k]
+                    );
                 }
             }
         }
@@ -556,7 +602,12 @@ mod tests {
     #[test]
     fn kinks_are_cone_boundaries() {
         let (_, _, light, f) = frame();
-        let Profile::Cone { cos_inner, cos_outer, .. } = light.profile else { panic!() };
+        let Profile::Cone {
+            cos_inner, cos_outer, ..
+        } = light.profile
+        else {
+            panic!()
+        };
         let mut ks = [0.0; 4];
         let mut found = 0;
         for half in f.halves() {

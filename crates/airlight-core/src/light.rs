@@ -27,7 +27,14 @@ pub enum Profile {
     /// glTF cone; angles in degrees, with their cosines cached.
     /// `omc_* = 1 - cos_*`, computed as `2 sin^2(angle/2)`: a narrow cone's
     /// falloff is evaluated from `1 - cos_l` without cancellation.
-    Cone { inner_deg: f64, outer_deg: f64, cos_inner: f64, cos_outer: f64, omc_inner: f64, omc_outer: f64 },
+    Cone {
+        inner_deg: f64,
+        outer_deg: f64,
+        cos_inner: f64,
+        cos_outer: f64,
+        omc_inner: f64,
+        omc_outer: f64,
+    },
 }
 
 /// Which analytic branch of the profile a piece of the domain lies in.
@@ -55,7 +62,11 @@ impl Profile {
         let i = finite("light.profile.inner_angle", inner_deg)?;
         let o = finite("light.profile.outer_angle", outer_deg)?;
         if !(0.0..90.0).contains(&i) {
-            return Err(ParamError::with_value("light.profile.inner_angle", "must lie in [0, 90) degrees", i));
+            return Err(ParamError::with_value(
+                "light.profile.inner_angle",
+                "must lie in [0, 90) degrees",
+                i,
+            ));
         }
         if !(o > i && o <= 90.0) {
             return Err(ParamError::with_value(
@@ -83,7 +94,9 @@ impl Profile {
         match *self {
             Profile::Uniform => Ok(()),
             Profile::CosPower { exponent } => Profile::cos_power(exponent).map(|_| ()),
-            Profile::Cone { inner_deg, outer_deg, .. } => Profile::cone(inner_deg, outer_deg).map(|_| ()),
+            Profile::Cone {
+                inner_deg, outer_deg, ..
+            } => Profile::cone(inner_deg, outer_deg).map(|_| ()),
         }
     }
 
@@ -92,7 +105,9 @@ impl Profile {
         match *self {
             Profile::Uniform => ([0.0; 2], 0),
             Profile::CosPower { .. } => ([0.0, 0.0], 1),
-            Profile::Cone { cos_inner, cos_outer, .. } => ([cos_outer, cos_inner], 2),
+            Profile::Cone {
+                cos_inner, cos_outer, ..
+            } => ([cos_outer, cos_inner], 2),
         }
     }
 
@@ -108,7 +123,9 @@ impl Profile {
                     Regime::Dark
                 }
             }
-            Profile::Cone { cos_inner, cos_outer, .. } => {
+            Profile::Cone {
+                cos_inner, cos_outer, ..
+            } => {
                 if c <= cos_outer {
                     Regime::Dark
                 } else if c >= cos_inner {
@@ -136,7 +153,9 @@ impl Profile {
         match *self {
             Profile::Uniform => S::constant(1.0),
             Profile::CosPower { exponent } => c.powf(exponent),
-            Profile::Cone { cos_inner, cos_outer, .. } => {
+            Profile::Cone {
+                cos_inner, cos_outer, ..
+            } => {
                 let s = (c - cos_outer) * (1.0 / (cos_inner - cos_outer));
                 s * s
             }
@@ -146,7 +165,9 @@ impl Profile {
     /// The cone's regime from `omc = 1 - cos_l` (other profiles: from `1 - omc`).
     pub fn regime_omc(&self, omc: f64) -> Regime {
         match *self {
-            Profile::Cone { omc_inner, omc_outer, .. } => {
+            Profile::Cone {
+                omc_inner, omc_outer, ..
+            } => {
                 if omc >= omc_outer {
                     Regime::Dark
                 } else if omc <= omc_inner {
@@ -165,7 +186,9 @@ impl Profile {
     #[inline]
     pub fn eval_cone_omc<S: Scalar>(&self, omc: S) -> S {
         match *self {
-            Profile::Cone { omc_inner, omc_outer, .. } => {
+            Profile::Cone {
+                omc_inner, omc_outer, ..
+            } => {
                 let s = (-omc + omc_outer) * (1.0 / (omc_outer - omc_inner));
                 s * s
             }
@@ -197,7 +220,11 @@ impl Light {
     /// A point light.
     pub fn point(position: Vec3) -> Result<Self, ParamError> {
         check_vec("light.position", position)?;
-        Ok(Light { position, axis: [0.0, 0.0, 1.0], profile: Profile::Uniform })
+        Ok(Light {
+            position,
+            axis: [0.0, 0.0, 1.0],
+            profile: Profile::Uniform,
+        })
     }
 
     /// A spot light; `direction` is normalised here.
@@ -205,9 +232,12 @@ impl Light {
         check_vec("light.position", position)?;
         check_vec("light.direction", direction)?;
         profile.validate()?;
-        let axis = math::normalize(direction)
-            .ok_or(ParamError::new("light.direction", "must be a non-zero vector"))?;
-        Ok(Light { position, axis, profile })
+        let axis = math::normalize(direction).ok_or(ParamError::new("light.direction", "must be a non-zero vector"))?;
+        Ok(Light {
+            position,
+            axis,
+            profile,
+        })
     }
 
     /// The profile towards point `p` (1 for a point light).
@@ -256,9 +286,18 @@ mod tests {
 
     #[test]
     fn validation_names_the_field() {
-        assert_eq!(Profile::cone(30.0, 20.0).unwrap_err().field, "light.profile.outer_angle");
-        assert_eq!(Profile::cone(-1.0, 20.0).unwrap_err().field, "light.profile.inner_angle");
-        assert_eq!(Profile::cone(10.0, 91.0).unwrap_err().field, "light.profile.outer_angle");
+        assert_eq!(
+            Profile::cone(30.0, 20.0).unwrap_err().field,
+            "light.profile.outer_angle"
+        );
+        assert_eq!(
+            Profile::cone(-1.0, 20.0).unwrap_err().field,
+            "light.profile.inner_angle"
+        );
+        assert_eq!(
+            Profile::cone(10.0, 91.0).unwrap_err().field,
+            "light.profile.outer_angle"
+        );
         assert_eq!(Profile::cos_power(0.0).unwrap_err().field, "light.profile.exponent");
         assert_eq!(
             Light::spot([0.0; 3], [0.0; 3], Profile::Uniform).unwrap_err().field,

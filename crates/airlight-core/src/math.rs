@@ -148,7 +148,11 @@ pub fn scale(a: Vec3, s: f64) -> Vec3 {
 }
 #[inline]
 pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 #[inline]
 pub fn norm(a: Vec3) -> f64 {
@@ -183,7 +187,12 @@ mod tests {
         let (dy, ey) = two_diff(l[1], o[1]);
         let c = accurate_offset_cross(l, o, d);
         let want = dy + ey; // c = (0, dz, -dy) with dz = 0
-        assert!((norm(c) - want.abs()).abs() <= 1e-15 * want.abs(), "{} vs {}", norm(c), want);
+        assert!(
+            (norm(c) - want.abs()).abs() <= 1e-15 * want.abs(),
+            "{} vs {}",
+            norm(c),
+            want
+        );
         // a skew direction, where the plain formula loses |l - o| / h = 1e12
         // of relative accuracy; the exact cross product of the f64 inputs
         // (Python fractions): [-7.450580596923829e-10, 5.587935447692871e-10,
@@ -193,7 +202,12 @@ mod tests {
         let c = accurate_offset_cross(l, o, d);
         let exact = [-7.450580596923829e-10, 5.587935447692871e-10, 3.534950110406498e-14];
         for k in 0..3 {
-            assert!((c[k] - exact[k]).abs() <= 4e-16 * exact[k].abs(), "component {k}: {} vs {}", c[k], exact[k]);
+            assert!(
+                (c[k] - exact[k]).abs() <= 4e-16 * exact[k].abs(),
+                "component {k}: {} vs {}",
+                c[k],
+                exact[k]
+            );
         }
         assert!((norm(c) - 9.313225752863455709e-10).abs() <= 2e-16 * 9.3e-10);
         // and the plain cross product of the rounded difference is far off

@@ -19,7 +19,11 @@ impl Medium {
     pub fn new(sigma_s: f64, sigma_t: f64, phase: Phase) -> Result<Self, ParamError> {
         check_sigma(sigma_s, sigma_t)?;
         phase.validate()?;
-        Ok(Medium { sigma_s, sigma_t, phase })
+        Ok(Medium {
+            sigma_s,
+            sigma_t,
+            phase,
+        })
     }
 }
 
@@ -49,7 +53,11 @@ impl MediumRgb {
             check_sigma(sigma_s[c], sigma_t[c])?;
         }
         phase.validate()?;
-        Ok(MediumRgb { sigma_s, sigma_t, phase })
+        Ok(MediumRgb {
+            sigma_s,
+            sigma_t,
+            phase,
+        })
     }
     pub fn grey(sigma_s: f64, sigma_t: f64, phase: Phase) -> Result<Self, ParamError> {
         Self::new([sigma_s; 3], [sigma_t; 3], phase)
@@ -63,7 +71,11 @@ impl MediumRgb {
             && self.sigma_t[1] == self.sigma_t[2]
     }
     pub fn channel(&self, c: usize) -> Medium {
-        Medium { sigma_s: self.sigma_s[c], sigma_t: self.sigma_t[c], phase: self.phase }
+        Medium {
+            sigma_s: self.sigma_s[c],
+            sigma_t: self.sigma_t[c],
+            phase: self.phase,
+        }
     }
 }
 
@@ -91,12 +103,22 @@ impl Ray {
             math::normalize(direction).ok_or(ParamError::new("ray.direction", "must be a non-zero vector"))?;
         let t_min = finite("ray.t_min", t_min)?;
         if t_max.is_nan() || t_max == f64::NEG_INFINITY {
-            return Err(ParamError::with_value("ray.t_max", "must be a number or null (unbounded)", t_max));
+            return Err(ParamError::with_value(
+                "ray.t_max",
+                "must be a number or null (unbounded)",
+                t_max,
+            ));
         }
         if t_max < t_min {
             return Err(ParamError::with_value("ray.t_max", "must be >= t_min", t_max));
         }
-        Ok(Ray { origin, direction, direction_raw, t_min, t_max })
+        Ok(Ray {
+            origin,
+            direction,
+            direction_raw,
+            t_min,
+            t_max,
+        })
     }
 
     pub fn at(&self, t: f64) -> Vec3 {

@@ -111,7 +111,11 @@ pub fn unit_exp_moments(z: f64, out: &mut [f64]) -> f64 {
     } else {
         let a = -z;
         // scaled by e^{-a}: h_n = Int_0^1 e^{-a(1-y)} y^n dy
-        let up_to = if a > lf + 40.0 { last } else { (math::floor(a) as usize).min(last) };
+        let up_to = if a > lf + 40.0 {
+            last
+        } else {
+            (math::floor(a) as usize).min(last)
+        };
         let ia = 1.0 / a;
         out[0] = -math::exp_m1(-a) * ia;
         for n in 1..=up_to {
@@ -156,7 +160,11 @@ pub struct Workspace<const L: usize = MAX_LEN> {
 
 impl<const L: usize> Workspace<L> {
     pub fn new() -> Self {
-        Workspace { ga: [0.0; L], gb: [0.0; L], p: [0.0; L] }
+        Workspace {
+            ga: [0.0; L],
+            gb: [0.0; L],
+            p: [0.0; L],
+        }
     }
 }
 
@@ -180,8 +188,16 @@ fn interval_exp_moments_ws(ga: &mut [f64], gb: &mut [f64], beta: f64, sa: f64, s
         return 0.0;
     }
     // Int_0^c e^{-beta s} s^n ds = c^{n+1} g_n(beta c)
-    let sh_a = if sa != 0.0 { unit_exp_moments(beta * sa, &mut ga[..len]) } else { f64::NEG_INFINITY };
-    let sh_b = if sb != 0.0 { unit_exp_moments(beta * sb, &mut gb[..len]) } else { f64::NEG_INFINITY };
+    let sh_a = if sa != 0.0 {
+        unit_exp_moments(beta * sa, &mut ga[..len])
+    } else {
+        f64::NEG_INFINITY
+    };
+    let sh_b = if sb != 0.0 {
+        unit_exp_moments(beta * sb, &mut gb[..len])
+    } else {
+        f64::NEG_INFINITY
+    };
     let shift = sh_a.max(sh_b);
     let fa = if sa != 0.0 { math::exp(sh_a - shift) } else { 0.0 };
     let fb = if sb != 0.0 { math::exp(sh_b - shift) } else { 0.0 };
@@ -228,14 +244,27 @@ pub fn rational_moments(kappa: f64, x0: f64, r: f64, a: f64, b: f64, out: &mut [
 /// its error is below `eps`; `1e-17` is full f64 accuracy). Returns NaN when
 /// the recurrence would need more than `L` steps (`rho` too close to 1).
 #[allow(clippy::too_many_arguments)]
-pub fn rational_moments_ws<const L: usize>(ws: &mut Workspace<L>, kappa: f64, x0: f64, r: f64, a: f64, b: f64, eps: f64, out: &mut [f64]) -> f64 {
+pub fn rational_moments_ws<const L: usize>(
+    ws: &mut Workspace<L>,
+    kappa: f64,
+    x0: f64,
+    r: f64,
+    a: f64,
+    b: f64,
+    eps: f64,
+    out: &mut [f64],
+) -> f64 {
     let n = out.len();
     let sa = (a - x0) / r;
     let sb = (b - x0) / r;
     let c = 1.0 + x0 * x0;
     let rho = r * sa.abs().max(sb.abs()) / math::sqrt(c);
     let digits = -math::ln(eps.max(1e-17));
-    let extra = if rho <= 1e-30 { 2 } else { math::ceil(digits / -math::ln(rho)).max(2.0) as usize };
+    let extra = if rho <= 1e-30 {
+        2
+    } else {
+        math::ceil(digits / -math::ln(rho)).max(2.0) as usize
+    };
     let len = n + extra + 2;
     if len > L {
         // the start would not be forgotten by index n: report failure
@@ -261,7 +290,11 @@ pub fn rational_moments_ws<const L: usize>(ws: &mut Workspace<L>, kappa: f64, x0
 pub fn rational_m0_m1_ei(big_h: f64, a: f64, b: f64) -> (f64, f64) {
     let at = |v: f64| -> C { e1_scaled_c(C::new(big_h * v, big_h)) };
     let wa = at(a);
-    let wb = if b.is_finite() { at(b) * math::exp(-big_h * (b - a)) } else { C::new(0.0, 0.0) };
+    let wb = if b.is_finite() {
+        at(b) * math::exp(-big_h * (b - a))
+    } else {
+        C::new(0.0, 0.0)
+    };
     let d = wb - wa;
     (d.im, -d.re)
 }
@@ -304,14 +337,21 @@ mod tests {
             }
             for n in 0..40 {
                 let scale = general[0].abs();
-                assert!((fast[n] - general[n]).abs() <= 4e-16 * scale.max(general[n].abs()) + 1e-300, "beta={beta} n={n}: {} vs {}", fast[n], general[n]);
+                assert!(
+                    (fast[n] - general[n]).abs() <= 4e-16 * scale.max(general[n].abs()) + 1e-300,
+                    "beta={beta} n={n}: {} vs {}",
+                    fast[n],
+                    general[n]
+                );
             }
         }
     }
 
     #[test]
     fn unit_moments_every_regime() {
-        for &z in &[0.0, 1e-9, 1e-3, 0.5, 3.0, 17.0, 60.0, 300.0, -1e-9, -0.7, -5.0, -33.0, -90.0, -400.0] {
+        for &z in &[
+            0.0, 1e-9, 1e-3, 0.5, 3.0, 17.0, 60.0, 300.0, -1e-9, -0.7, -5.0, -33.0, -90.0, -400.0,
+        ] {
             let mut out = [0.0; 41];
             let shift = unit_exp_moments(z, &mut out);
             for n in [0usize, 1, 2, 7, 20, 40] {
@@ -324,15 +364,29 @@ mod tests {
 
     #[test]
     fn rational_moments_match_quadrature_on_small_and_large_pieces() {
-        for &(kappa, x0, r) in &[(1e-9f64, 0.5f64, 0.5f64), (2.0, 0.9, 0.1), (300.0, 0.2, 0.01), (-40.0, 0.6, 0.05), (0.0, 0.95, 0.001), (5.0, 1.0, 1.0)] {
+        for &(kappa, x0, r) in &[
+            (1e-9f64, 0.5f64, 0.5f64),
+            (2.0, 0.9, 0.1),
+            (300.0, 0.2, 0.01),
+            (-40.0, 0.6, 0.05),
+            (0.0, 0.95, 0.001),
+            (5.0, 1.0, 1.0),
+        ] {
             let (a, b) = (x0 - r, (x0 + r).min(1.0));
             let mut out = [0.0; 24];
             let shift = rational_moments(kappa, x0, r, a, b, &mut out);
             for n in [0usize, 1, 5, 12, 23] {
-                let want = quad(|x: f64| (-kappa * (x - x0) - shift).exp() * ((x - x0) / r).powi(n as i32) / (1.0 + x * x), a, b);
+                let want = quad(
+                    |x: f64| (-kappa * (x - x0) - shift).exp() * ((x - x0) / r).powi(n as i32) / (1.0 + x * x),
+                    a,
+                    b,
+                );
                 let got = out[n];
                 let scale = out[0].abs();
-                assert!((got - want).abs() < 1e-14 * scale, "kappa={kappa} x0={x0} r={r} n={n}: {got} vs {want}");
+                assert!(
+                    (got - want).abs() < 1e-14 * scale,
+                    "kappa={kappa} x0={x0} r={r} n={n}: {got} vs {want}"
+                );
             }
         }
     }
@@ -348,9 +402,17 @@ mod tests {
                 let shift = rational_moments(h, x0, r, a, b, &mut out);
                 let scale = out.iter().fold(0.0f64, |m, v| m.max(v.abs()));
                 for n in [0usize, 1, 2, 8, 16, 31] {
-                    let want = quad(|x: f64| (-h * (x - x0) - shift).exp() * ((x - x0) / r).powi(n as i32) / (1.0 + x * x), a, b);
+                    let want = quad(
+                        |x: f64| (-h * (x - x0) - shift).exp() * ((x - x0) / r).powi(n as i32) / (1.0 + x * x),
+                        a,
+                        b,
+                    );
                     // measured worst: 3e-14 of the largest moment (H = 1e3 on a small piece)
-                    assert!((out[n] - want).abs() <= 5e-14 * scale, "H={h} x0={x0} r={r} n={n}: {} vs {want}", out[n]);
+                    assert!(
+                        (out[n] - want).abs() <= 5e-14 * scale,
+                        "H={h} x0={x0} r={r} n={n}: {} vs {want}",
+                        out[n]
+                    );
                 }
             }
         }
@@ -358,7 +420,12 @@ mod tests {
 
     #[test]
     fn miller_m0_equals_paper_closed_form() {
-        for &(h, a, b) in &[(1e-6, 0.1, 0.9), (0.3, 0.0001, 1.0), (7.0, 0.5, 0.55), (250.0, 0.2, 0.4)] {
+        for &(h, a, b) in &[
+            (1e-6, 0.1, 0.9),
+            (0.3, 0.0001, 1.0),
+            (7.0, 0.5, 0.55),
+            (250.0, 0.2, 0.4),
+        ] {
             let (x0, r) = (0.5 * (a + b), 0.5 * (b - a));
             let mut out = [0.0; 4];
             let shift = rational_moments(h, x0, r, a, b, &mut out);
@@ -366,8 +433,14 @@ mod tests {
             let (m0, m1) = rational_m0_m1_ei(h, a, b);
             let miller0 = out[0] * (shift - h * (x0 - a)).exp();
             let miller1 = (out[1] * r + x0 * out[0]) * (shift - h * (x0 - a)).exp();
-            assert!(((miller0 - m0) / m0).abs() < 1e-13, "H={h} [{a},{b}]: {miller0} vs {m0}");
-            assert!(((miller1 - m1) / m1).abs() < 1e-12, "H={h} [{a},{b}]: {miller1} vs {m1}");
+            assert!(
+                ((miller0 - m0) / m0).abs() < 1e-13,
+                "H={h} [{a},{b}]: {miller0} vs {m0}"
+            );
+            assert!(
+                ((miller1 - m1) / m1).abs() < 1e-12,
+                "H={h} [{a},{b}]: {miller1} vs {m1}"
+            );
         }
     }
 }

@@ -46,10 +46,14 @@ fn asymmetry(field: &'static str, g: f64) -> Result<f64, ParamError> {
 impl Phase {
     /// Henyey-Greenstein, validated.
     pub fn hg(g: f64) -> Result<Self, ParamError> {
-        Ok(Phase::HenyeyGreenstein { g: asymmetry("medium.phase.g", g)? })
+        Ok(Phase::HenyeyGreenstein {
+            g: asymmetry("medium.phase.g", g)?,
+        })
     }
     pub fn schlick(k: f64) -> Result<Self, ParamError> {
-        Ok(Phase::Schlick { k: asymmetry("medium.phase.k", k)? })
+        Ok(Phase::Schlick {
+            k: asymmetry("medium.phase.k", k)?,
+        })
     }
     pub fn double_hg(g1: f64, g2: f64, weight: f64) -> Result<Self, ParamError> {
         let g1 = asymmetry("medium.phase.g1", g1)?;
@@ -61,7 +65,9 @@ impl Phase {
         Ok(Phase::DoubleHg { g1, g2, weight: w })
     }
     pub fn cornette_shanks(g: f64) -> Result<Self, ParamError> {
-        Ok(Phase::CornetteShanks { g: asymmetry("medium.phase.g", g)? })
+        Ok(Phase::CornetteShanks {
+            g: asymmetry("medium.phase.g", g)?,
+        })
     }
 
     /// Checks the parameters of a phase built directly from the enum.
@@ -93,9 +99,7 @@ impl Phase {
             Phase::Isotropic => true,
             Phase::HenyeyGreenstein { g } => g == 0.0,
             Phase::Schlick { k } => k == 0.0,
-            Phase::DoubleHg { g1, g2, weight } => {
-                (g1 == 0.0 || weight == 0.0) && (g2 == 0.0 || weight == 1.0)
-            }
+            Phase::DoubleHg { g1, g2, weight } => (g1 == 0.0 || weight == 0.0) && (g2 == 0.0 || weight == 1.0),
             Phase::Rayleigh | Phase::CornetteShanks { .. } => false,
         }
     }
@@ -119,7 +123,11 @@ impl Phase {
             Phase::HenyeyGreenstein { g } => hg_split(g, omm, opm),
             Phase::Schlick { k } => {
                 // 1 - k mu = (1 - k) + k (1 - mu) = (1 + k) - k (1 + mu)
-                let d = if k >= 0.0 { omm * k + (1.0 - k) } else { opm * (-k) + (1.0 + k) };
+                let d = if k >= 0.0 {
+                    omm * k + (1.0 - k)
+                } else {
+                    opm * (-k) + (1.0 + k)
+                };
                 (d * d).recip() * ((1.0 - k * k) * FRAC_1_4PI)
             }
             Phase::DoubleHg { g1, g2, weight } => {
@@ -128,8 +136,7 @@ impl Phase {
             Phase::CornetteShanks { g } => {
                 let base = hg_base(g, omm, opm);
                 let one_plus_mu2 = (omm * omm + opm * opm) * 0.5;
-                one_plus_mu2 * base.powf(-1.5)
-                    * (3.0 * (1.0 - g * g) / (8.0 * math::PI * (2.0 + g * g)))
+                one_plus_mu2 * base.powf(-1.5) * (3.0 * (1.0 - g * g) / (8.0 * math::PI * (2.0 + g * g)))
             }
         }
     }
@@ -218,7 +225,10 @@ mod tests {
     fn validation_names_the_field() {
         assert_eq!(Phase::hg(1.0).unwrap_err().field, "medium.phase.g");
         assert_eq!(Phase::schlick(f64::NAN).unwrap_err().field, "medium.phase.k");
-        assert_eq!(Phase::double_hg(0.5, 0.2, 1.5).unwrap_err().field, "medium.phase.weight");
+        assert_eq!(
+            Phase::double_hg(0.5, 0.2, 1.5).unwrap_err().field,
+            "medium.phase.weight"
+        );
         assert!(Phase::double_hg(0.5, -0.99, 0.0).is_ok());
     }
 

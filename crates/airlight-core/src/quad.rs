@@ -24,7 +24,13 @@ pub fn gauss_legendre(x: &mut [f64], w: &mut [f64]) {
                 p0 = p1;
                 p1 = p2;
             }
-            let pn = if n == 0 { 1.0 } else if n == 1 { z } else { p1 };
+            let pn = if n == 0 {
+                1.0
+            } else if n == 1 {
+                z
+            } else {
+                p1
+            };
             let pn1 = if n == 1 { 1.0 } else { p0 };
             dp = nf * (z * pn - pn1) / (z * z - 1.0);
             let dz = pn / dp;

@@ -21,7 +21,13 @@ fn report(name: &str, errs: &[(usize, String, f64, f64, f64)]) -> (f64, f64) {
     e.sort_by(|a, b| a.partial_cmp(b).unwrap());
     let p99 = e[((e.len() as f64) * 0.99).ceil() as usize - 1];
     let max = *e.last().unwrap();
-    println!("{name}: median {:.2e}, p99 {:.2e}, max {:.2e} over {} lines", e[e.len() / 2], p99, max, e.len());
+    println!(
+        "{name}: median {:.2e}, p99 {:.2e}, max {:.2e} over {} lines",
+        e[e.len() / 2],
+        p99,
+        max,
+        e.len()
+    );
     for x in errs.iter().filter(|x| x.4 > 1e-12) {
         println!("  line {} ({}): got {:e} ref {:e} rel {:.2e}", x.0, x.1, x.2, x.3, x.4);
     }
@@ -38,11 +44,25 @@ fn reference_meets_1e_11_on_every_line() {
 #[test]
 fn nothing_is_nan_negative_or_infinite() {
     for c in load_airlight() {
-        for m in ["reference", "gauss_legendre", "ray_march", "equiangular", "dual", "first", "adaptive", "auto"] {
+        for m in [
+            "reference",
+            "gauss_legendre",
+            "ray_march",
+            "equiangular",
+            "dual",
+            "first",
+            "adaptive",
+            "auto",
+        ] {
             let method = Method::by_name(m).unwrap();
             let v = airlight(&c.ray, &c.medium.channel(0), &c.light, &method);
             if let Ok(e) = v {
-                assert!(e.value.is_finite() && e.value >= 0.0, "{m} line {}: {}", c.line, e.value);
+                assert!(
+                    e.value.is_finite() && e.value >= 0.0,
+                    "{m} line {}: {}",
+                    c.line,
+                    e.value
+                );
             }
         }
     }
@@ -52,13 +72,22 @@ fn nothing_is_nan_negative_or_infinite() {
 fn meets(method: Method, tol: f64) {
     let errs = errors(method);
     let (p99, max) = report(&format!("{method:?}"), &errs);
-    assert!(p99 <= tol && max <= 10.0 * tol, "{method:?}: p99 {p99:.2e}, max {max:.2e}");
+    assert!(
+        p99 <= tol && max <= 10.0 * tol,
+        "{method:?}: p99 {p99:.2e}, max {max:.2e}"
+    );
 }
 
 #[test]
 fn adaptive_meets_its_tolerance() {
     for tol in [1e-3, 1e-6, 1e-9] {
-        meets(Method::Adaptive { tolerance: tol, terms: 0 }, tol);
+        meets(
+            Method::Adaptive {
+                tolerance: tol,
+                terms: 0,
+            },
+            tol,
+        );
     }
 }
 
@@ -76,7 +105,12 @@ fn closed_form_is_exact_where_it_applies() {
         let m = c.medium.channel(0);
         if let Ok(e) = airlight(&c.ray, &m, &c.light, &Method::ClosedForm) {
             let v = e.value * c.intensity[0];
-            assert!(rel_err(v, c.reference) < 1e-12, "line {}: {v} vs {}", c.line, c.reference);
+            assert!(
+                rel_err(v, c.reference) < 1e-12,
+                "line {}: {v} vs {}",
+                c.line,
+                c.reference
+            );
             n += 1;
         }
     }
@@ -90,12 +124,48 @@ fn closed_form_is_exact_where_it_applies() {
 fn paper_methods_error_table() {
     use airlight_core::Expansion::*;
     for (name, m) in [
-        ("first fixed 8", Method::First { terms: 8, expansion: Fixed }),
-        ("first mid 8", Method::First { terms: 8, expansion: Midpoint }),
-        ("dual fixed 8", Method::Dual { terms: 8, expansion: Fixed }),
-        ("dual mid 8", Method::Dual { terms: 8, expansion: Midpoint }),
-        ("dual mid 16", Method::Dual { terms: 16, expansion: Midpoint }),
-        ("dual mid 24", Method::Dual { terms: 24, expansion: Midpoint }),
+        (
+            "first fixed 8",
+            Method::First {
+                terms: 8,
+                expansion: Fixed,
+            },
+        ),
+        (
+            "first mid 8",
+            Method::First {
+                terms: 8,
+                expansion: Midpoint,
+            },
+        ),
+        (
+            "dual fixed 8",
+            Method::Dual {
+                terms: 8,
+                expansion: Fixed,
+            },
+        ),
+        (
+            "dual mid 8",
+            Method::Dual {
+                terms: 8,
+                expansion: Midpoint,
+            },
+        ),
+        (
+            "dual mid 16",
+            Method::Dual {
+                terms: 16,
+                expansion: Midpoint,
+            },
+        ),
+        (
+            "dual mid 24",
+            Method::Dual {
+                terms: 24,
+                expansion: Midpoint,
+            },
+        ),
         ("gauss_legendre 16", Method::GaussLegendre { nodes: 16 }),
         ("gauss_legendre 64", Method::GaussLegendre { nodes: 64 }),
         ("ray_march 256", Method::RayMarch { steps: 256 }),
@@ -110,6 +180,11 @@ fn paper_methods_error_table() {
             })
             .collect();
         e.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        println!("{name:>20}: median {:.2e} p90 {:.2e} max {:.2e}", e[e.len() / 2], e[e.len() * 9 / 10], e[e.len() - 1]);
+        println!(
+            "{name:>20}: median {:.2e} p90 {:.2e} max {:.2e}",
+            e[e.len() / 2],
+            e[e.len() * 9 / 10],
+            e[e.len() - 1]
+        );
     }
 }

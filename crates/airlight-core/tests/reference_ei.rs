@@ -21,7 +21,11 @@ fn load() -> Vec<Point> {
             let v: serde_json::Value = serde_json::from_str(l).unwrap();
             let z = C::new(v["z"][0].as_f64().unwrap(), v["z"][1].as_f64().unwrap());
             let p = |s: &serde_json::Value| s.as_str().unwrap().parse::<f64>().unwrap();
-            Point { category: v["category"].as_str().unwrap().into(), z, want: C::new(p(&v["ei"][0]), p(&v["ei"][1])) }
+            Point {
+                category: v["category"].as_str().unwrap().into(),
+                z,
+                want: C::new(p(&v["ei"][0]), p(&v["ei"][1])),
+            }
         })
         .collect()
 }
@@ -38,10 +42,15 @@ fn stats(mut e: Vec<f64>) -> (f64, f64, usize) {
 fn ei_matches_reference() {
     let pts = load();
     let mut all = vec![];
-    let mut by_region: Vec<(Region, Vec<f64>)> = [Region::Root, Region::PowerSeries, Region::ContinuedFraction, Region::Asymptotic]
-        .into_iter()
-        .map(|r| (r, vec![]))
-        .collect();
+    let mut by_region: Vec<(Region, Vec<f64>)> = [
+        Region::Root,
+        Region::PowerSeries,
+        Region::ContinuedFraction,
+        Region::Asymptotic,
+    ]
+    .into_iter()
+    .map(|r| (r, vec![]))
+    .collect();
     let mut by_cat: std::collections::BTreeMap<String, Vec<f64>> = Default::default();
     let mut worst = vec![];
     for p in &pts {
@@ -55,10 +64,23 @@ fn ei_matches_reference() {
         let got = ei(p.z);
         let err = (got - p.want).norm() / n;
         all.push(err);
-        by_region.iter_mut().find(|(r, _)| *r == region(p.z)).unwrap().1.push(err);
+        by_region
+            .iter_mut()
+            .find(|(r, _)| *r == region(p.z))
+            .unwrap()
+            .1
+            .push(err);
         by_cat.entry(p.category.clone()).or_default().push(err);
         if err > 1e-14 {
-            worst.push(format!("{} {:?} z={} got {} want {} rel {:.2e}", p.category, region(p.z), p.z, got, p.want, err));
+            worst.push(format!(
+                "{} {:?} z={} got {} want {} rel {:.2e}",
+                p.category,
+                region(p.z),
+                p.z,
+                got,
+                p.want,
+                err
+            ));
         }
     }
     for (r, e) in by_region {

@@ -98,7 +98,10 @@ fn run<S: Strategy>(
     };
     // Deterministic by default, so that a run is reproducible and CI is not
     // flaky; AIRLIGHT_STRESS_SEED=<u64> explores other cases.
-    let seed: u64 = std::env::var("AIRLIGHT_STRESS_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0x00A1_C0DE);
+    let seed: u64 = std::env::var("AIRLIGHT_STRESS_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0x00A1_C0DE);
     let mut bytes = [0u8; 32];
     bytes[..8].copy_from_slice(&seed.to_le_bytes());
     let rng = proptest::test_runner::TestRng::from_seed(proptest::test_runner::RngAlgorithm::ChaCha, &bytes);
@@ -243,10 +246,7 @@ fn methods() -> impl Strategy<Value = Vec<Method>> {
                         terms: td,
                         expansion: ed,
                     },
-                    Method::Adaptive {
-                        tolerance: tol,
-                        terms,
-                    },
+                    Method::Adaptive { tolerance: tol, terms },
                     Method::GaussLegendre { nodes },
                     Method::RayMarch { steps },
                     Method::Equiangular { samples, seed },
@@ -278,11 +278,7 @@ fn every_method_is_finite_and_non_negative(n: u32) {
                             !on_segment,
                             "{m:?}: a value where reference says the light is on the segment"
                         );
-                        prop_assert!(
-                            e.value.is_finite() && e.value >= 0.0,
-                            "{m:?}: value {}",
-                            e.value
-                        );
+                        prop_assert!(e.value.is_finite() && e.value >= 0.0, "{m:?}: value {}", e.value);
                         prop_assert!(
                             e.error_estimate.is_finite() && e.error_estimate >= 0.0,
                             "{m:?}: error estimate {} (value {})",
@@ -302,14 +298,9 @@ fn every_method_is_finite_and_non_negative(n: u32) {
                         prop_assert!(on_segment, "{m:?}: LightOnSegment, reference disagrees")
                     }
                     Err(EvalError::Unsupported { .. }) if matches!(m, Method::ClosedForm) => {
-                        prop_assert!(
-                            !closed_form_applies(&q),
-                            "closed_form refused a case it applies to"
-                        );
+                        prop_assert!(!closed_form_applies(&q), "closed_form refused a case it applies to");
                     }
-                    Err(EvalError::Diverged { .. })
-                        if matches!(m, Method::First { .. } | Method::Dual { .. }) =>
-                    {
+                    Err(EvalError::Diverged { .. }) if matches!(m, Method::First { .. } | Method::Dual { .. }) => {
                         tally.add(format!("{} diverged", m.name()));
                     }
                     Err(e) => prop_assert!(false, "{m:?}: unexpected error {e:?}"),
@@ -335,55 +326,44 @@ fn every_method_finite_large() {
 
 fn auto_matches_reference(n: u32, tol: f64) {
     let tally = Tally::default();
-    run(
-        &format!("auto({tol:e}) vs reference"),
-        n,
-        query(),
-        &tally,
-        |q| {
-            let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference);
-            let r = match r {
-                Err(EvalError::LightOnSegment) => {
-                    tally.add("light on segment");
-                    return Ok(());
-                }
-                r => r.map_err(|e| TestCaseError::fail(format!("reference: {e:?}")))?,
-            };
-            if r.value >= TINY && r.error_estimate > REF_TRUST * tol * r.value {
-                tally.add("reference unconverged");
+    run(&format!("auto({tol:e}) vs reference"), n, query(), &tally, |q| {
+        let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference);
+        let r = match r {
+            Err(EvalError::LightOnSegment) => {
+                tally.add("light on segment");
                 return Ok(());
             }
-            let a = airlight(
-                &q.ray(),
-                &q.medium(),
-                &q.light(),
-                &Method::Auto { tolerance: tol },
-            )
+            r => r.map_err(|e| TestCaseError::fail(format!("reference: {e:?}")))?,
+        };
+        if r.value >= TINY && r.error_estimate > REF_TRUST * tol * r.value {
+            tally.add("reference unconverged");
+            return Ok(());
+        }
+        let a = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Auto { tolerance: tol })
             .map_err(|e| TestCaseError::fail(format!("auto: {e:?}")))?;
-            if let Some(k) = known_failure(&q, &a) {
-                tally.add(format!("known failure {k}"));
-                return Ok(());
-            }
-            tally.add(format!("compared ({})", a.method));
-            let ok = if r.value < TINY {
-                (a.value - r.value).abs() <= TINY
-            } else {
-                (a.value - r.value).abs() <= AUTO_FACTOR * tol * r.value
-            };
-            prop_assert!(
-                ok,
-                "auto {} ({}, {} pieces, est {:e}) vs reference {} (est {:e}): rel {:.3e}",
-                a.value,
-                a.method,
-                a.work,
-                a.error_estimate,
-                r.value,
-                r.error_estimate,
-                ((a.value - r.value) / r.value).abs()
-            );
-            Ok(())
-        },
-    );
+        if let Some(k) = known_failure(&q, &a) {
+            tally.add(format!("known failure {k}"));
+            return Ok(());
+        }
+        tally.add(format!("compared ({})", a.method));
+        let ok = if r.value < TINY {
+            (a.value - r.value).abs() <= TINY
+        } else {
+            (a.value - r.value).abs() <= AUTO_FACTOR * tol * r.value
+        };
+        prop_assert!(
+            ok,
+            "auto {} ({}, {} pieces, est {:e}) vs reference {} (est {:e}): rel {:.3e}",
+            a.value,
+            a.method,
+            a.work,
+            a.error_estimate,
+            r.value,
+            r.error_estimate,
+            ((a.value - r.value) / r.value).abs()
+        );
+        Ok(())
+    });
 }
 
 #[test]
@@ -462,17 +442,12 @@ fn additivity(n: u32) {
                     continue;
                 };
                 let sum = left + (-q.sigma_t * (b - a)).exp() * right;
-                if !close(whole, sum, tol)
-                    && matches!(m, Method::Reference)
-                    && c.is_infinite()
-                    && whole < sum
-                {
+                if !close(whole, sum, tol) && matches!(m, Method::Reference) && c.is_infinite() && whole < sum {
                     // known_failure_reference_unbounded_grazing: the unbounded whole comes out low
                     tally.add("reference known failure D (unbounded, low)");
                     continue;
                 }
-                if !close(whole, sum, tol) && narrow_cone(&q) && close(whole, sum, NARROW_CONE_LOSS)
-                {
+                if !close(whole, sum, tol) && narrow_cone(&q) && close(whole, sum, NARROW_CONE_LOSS) {
                     tally.add(format!("{} known failure B (narrow cone)", m.name()));
                     continue;
                 }
@@ -515,12 +490,7 @@ fn conditioning(q: &Query, mag: f64) -> f64 {
     let lo = sub(q.position, q.origin);
     let x_h = dot(lo, d);
     let h = len(sub(lo, scale(d, x_h)));
-    let ends = q.t_min.abs()
-        + if q.t_max.is_finite() {
-            q.t_max.abs()
-        } else {
-            0.0
-        };
+    let ends = q.t_min.abs() + if q.t_max.is_finite() { q.t_max.abs() } else { 0.0 };
     let delta = 4.0 * eps * (mag + ends + x_h.abs());
     let seg = if q.t_max.is_finite() {
         q.t_max - q.t_min
@@ -598,11 +568,8 @@ fn moved(q: &Query, rot: &[[f64; 3]; 3], shift: [f64; 3]) -> Query {
 
 fn rigid_motion(n: u32) {
     let tally = Tally::default();
-    let shift = (
-        unit_vector(),
-        prop_oneof![1 => Just(0.0), 3 => log_uniform(1e-3, 1e6)],
-    )
-        .prop_map(|(u, m)| scale(u, m));
+    let shift =
+        (unit_vector(), prop_oneof![1 => Just(0.0), 3 => log_uniform(1e-3, 1e6)]).prop_map(|(u, m)| scale(u, m));
     run(
         "rigid motion",
         n,
@@ -629,12 +596,12 @@ fn rigid_motion(n: u32) {
                     continue;
                 }
                 prop_assert!(
-                close(a, b, tol + cond),
-                "{}: L = {a:e}, moved {b:e}, rel {:.3e} > {:.3e} (cond {cond:.2e}); moved query {p:?}",
-                m.name(),
-                (a - b).abs() / a.max(b),
-                tol + cond
-            );
+                    close(a, b, tol + cond),
+                    "{}: L = {a:e}, moved {b:e}, rel {:.3e} > {:.3e} (cond {cond:.2e}); moved query {p:?}",
+                    m.name(),
+                    (a - b).abs() / a.max(b),
+                    tol + cond
+                );
                 tally.add(format!("{} checked", m.name()));
             }
             Ok(())
@@ -655,43 +622,37 @@ fn invariant_under_rigid_motion_large() {
 
 fn scaling(n: u32) {
     let tally = Tally::default();
-    run(
-        "scaling law",
-        n,
-        (query(), -20i32..=20),
-        &tally,
-        |(q, k)| {
-            let s = 2f64.powi(k);
-            let p = Query {
-                origin: scale(q.origin, s),
-                t_min: q.t_min * s,
-                t_max: q.t_max * s,
-                position: scale(q.position, s),
-                sigma_s: q.sigma_s / s,
-                sigma_t: q.sigma_t / s,
-                ..q.clone()
+    run("scaling law", n, (query(), -20i32..=20), &tally, |(q, k)| {
+        let s = 2f64.powi(k);
+        let p = Query {
+            origin: scale(q.origin, s),
+            t_min: q.t_min * s,
+            t_max: q.t_max * s,
+            position: scale(q.position, s),
+            sigma_s: q.sigma_s / s,
+            sigma_t: q.sigma_t / s,
+            ..q.clone()
+        };
+        for (m, _) in checked() {
+            let Some([a, b]) = all([must(&q, &m)?, must(&p, &m)?], &tally, &m) else {
+                continue;
             };
-            for (m, _) in checked() {
-                let Some([a, b]) = all([must(&q, &m)?, must(&p, &m)?], &tally, &m) else {
-                    continue;
-                };
-                if a.min(b) < SCALE_FLOOR {
-                    tally.add("below 1e-280, not compared");
-                    continue;
-                }
-                // intensity x s^2
-                let b = b * s * s;
-                prop_assert!(
-                    close(a, b, SCALE_TOL),
-                    "{}: L = {a:e}, scaled by 2^{k}: {b:e}, rel {:.3e}",
-                    m.name(),
-                    (a - b).abs() / a.max(b)
-                );
-                tally.add(format!("{} checked", m.name()));
+            if a.min(b) < SCALE_FLOOR {
+                tally.add("below 1e-280, not compared");
+                continue;
             }
-            Ok(())
-        },
-    );
+            // intensity x s^2
+            let b = b * s * s;
+            prop_assert!(
+                close(a, b, SCALE_TOL),
+                "{}: L = {a:e}, scaled by 2^{k}: {b:e}, rel {:.3e}",
+                m.name(),
+                (a - b).abs() / a.max(b)
+            );
+            tally.add(format!("{} checked", m.name()));
+        }
+        Ok(())
+    });
 }
 
 #[test]
@@ -784,18 +745,9 @@ fn regression_nan_near_zero_nu_piece() {
     // reference 15839.721621769833 (gauss_legendre 64 nodes: 15839.7214996)
     assert!((r.value - 15839.721621769833).abs() < 1e-8 * r.value);
     for tol in [1e-3, 1e-6] {
-        let a = airlight(
-            &q.ray(),
-            &q.medium(),
-            &q.light(),
-            &Method::Auto { tolerance: tol },
-        )
-        .unwrap();
+        let a = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Auto { tolerance: tol }).unwrap();
         // got: value 0, error_estimate NaN, 2 pieces
-        assert!(
-            !a.error_estimate.is_nan(),
-            "auto({tol:e}): error estimate NaN"
-        );
+        assert!(!a.error_estimate.is_nan(), "auto({tol:e}): error estimate NaN");
         assert!(
             (a.value - r.value).abs() <= AUTO_FACTOR * tol * r.value,
             "auto({tol:e}): {} vs {}",
@@ -825,30 +777,18 @@ fn regression_narrow_cone_rotation() {
         sigma_t: 0.001,
         phase: Phase::Isotropic,
         position: [909.194688779011, 416.37125008342906, 0.0],
-        axis: [
-            -0.886139108012375,
-            -0.40232673427199506,
-            -0.22997973854464648,
-        ],
+        axis: [-0.886139108012375, -0.40232673427199506, -0.22997973854464648],
         profile: prof,
     };
     let p = Query {
         direction: [0.0, -0.4915375477486918, 0.870856382621843],
         position: [-909.1946887790106, 362.59956067538997, 204.662103219066],
-        axis: [
-            0.8861391080123746,
-            -0.4634124811562901,
-            0.002520626827512057,
-        ],
+        axis: [0.8861391080123746, -0.4634124811562901, 0.002520626827512057],
         ..q.clone()
     };
     for m in [Method::Reference, Method::Auto { tolerance: TIGHT }] {
-        let a = airlight(&q.ray(), &q.medium(), &q.light(), &m)
-            .unwrap()
-            .value;
-        let b = airlight(&p.ray(), &p.medium(), &p.light(), &m)
-            .unwrap()
-            .value;
+        let a = airlight(&q.ray(), &q.medium(), &q.light(), &m).unwrap().value;
+        let b = airlight(&p.ray(), &p.medium(), &p.light(), &m).unwrap().value;
         // reference: 8.8297797417376071e-15 vs 8.8297797997823412e-15
         // auto(1e-9): 8.8297797104552790e-15 vs 8.8297798178898686e-15
         assert!(
@@ -881,18 +821,9 @@ fn auto_close_to(q: &Query, want: f64) {
     let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference)
         .unwrap()
         .value;
-    assert!(
-        (r - want).abs() < 1e-10 * want,
-        "reference {r:e} vs {want:e}"
-    );
+    assert!((r - want).abs() < 1e-10 * want, "reference {r:e} vs {want:e}");
     for tol in [1e-3, 1e-6, TIGHT] {
-        let a = airlight(
-            &q.ray(),
-            &q.medium(),
-            &q.light(),
-            &Method::Auto { tolerance: tol },
-        )
-        .unwrap();
+        let a = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Auto { tolerance: tol }).unwrap();
         let rel = (a.value - want).abs() / want;
         assert!(
             rel <= AUTO_FACTOR * tol,
@@ -914,11 +845,7 @@ fn auto_close_to(q: &Query, want: f64) {
 #[test]
 // fixed (was: closed_form cancels to 0 for a far light and a short segment; auto picks it)
 fn regression_closed_form_short_segment_far_light() {
-    let q = point_query(
-        0.001,
-        0.0041721923168893775,
-        [100.001, 9.469981839444893e-11, 0.0],
-    );
+    let q = point_query(0.001, 0.0041721923168893775, [100.001, 9.469981839444893e-11, 0.0]);
     auto_close_to(&q, 2.1875212977654649e-11);
 }
 
@@ -929,11 +856,7 @@ fn regression_closed_form_short_segment_far_light() {
 #[test]
 // fixed (was: closed_form error 3.4e-8 (cancellation of the two Ei terms), auto uses it at tol 1e-9)
 fn regression_closed_form_relative_error_3e_8() {
-    let q = point_query(
-        0.001,
-        0.0001445100542375238,
-        [100.001, 0.17087329966459552, 0.0],
-    );
+    let q = point_query(0.001, 0.0001445100542375238, [100.001, 0.17087329966459552, 0.0]);
     auto_close_to(&q, 1.1334608529761962e-12);
 }
 
@@ -954,14 +877,8 @@ fn regression_closed_form_light_far_behind() {
     let p = [-103577.16880238571, 9.725297332413101e-7, 0.0];
     let sigma = 1.3770313080670952e-8;
     auto_close_to(&point_query(f64::INFINITY, sigma, p), 1.040480763399585e-14);
-    auto_close_to(
-        &point_query(7.817442252952629, sigma, p),
-        7.9729365355946956e-19,
-    );
-    auto_close_to(
-        &point_query(13.72634125392845, sigma, p),
-        1.3998567913342508e-18,
-    );
+    auto_close_to(&point_query(7.817442252952629, sigma, p), 7.9729365355946956e-19);
+    auto_close_to(&point_query(13.72634125392845, sigma, p), 1.3998567913342508e-18);
 }
 
 /// The `e1_scaled` part of the last failure on its own:
@@ -1029,11 +946,7 @@ fn regression_reference_unbounded_grazing() {
             .unwrap()
             .value
     };
-    let (whole, left, right) = (
-        r(&q),
-        r(&q.with_segment(0.0, b)),
-        r(&q.with_segment(b, f64::INFINITY)),
-    );
+    let (whole, left, right) = (r(&q), r(&q.with_segment(0.0, b)), r(&q.with_segment(b, f64::INFINITY)));
     let sum = left + (-q.sigma_t * b).exp() * right;
     // got 8.703887064271149e7 vs 8.703887326071365e7 (rel 3.0e-8)
     assert!(
@@ -1041,10 +954,7 @@ fn regression_reference_unbounded_grazing() {
         "L(0, inf) = {whole:e}, L(0, b) + T L(b, inf) = {sum:e}"
     );
     let bounded = r(&q.with_segment(0.0, 1000.0));
-    assert!(
-        whole >= bounded,
-        "L(0, inf) = {whole:e} < L(0, 1000) = {bounded:e}"
-    );
+    assert!(whole >= bounded, "L(0, inf) = {whole:e} < L(0, 1000) = {bounded:e}");
 }
 
 /// Known failure E (adaptive.rs `eval_piece`, the near-zero `Side::Nu`
@@ -1065,16 +975,8 @@ fn regression_cos_power_underflow_at_zero() {
         sigma_s: 1e-6,
         sigma_t: 1e-6,
         phase: Phase::Isotropic,
-        position: [
-            -3.413308365926676e-10,
-            2.6004970648544234e-10,
-            -2.1100850573213576e-10,
-        ],
-        axis: [
-            0.33088895479007846,
-            -0.7660620295626613,
-            -0.5510548670144069,
-        ],
+        position: [-3.413308365926676e-10, 2.6004970648544234e-10, -2.1100850573213576e-10],
+        axis: [0.33088895479007846, -0.7660620295626613, -0.5510548670144069],
         profile: Profile::CosPower { exponent: 1000.0 },
     };
     auto_close_to(&q, 1.125573866996848e-236);

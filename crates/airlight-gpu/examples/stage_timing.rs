@@ -19,8 +19,15 @@ use airlight_core::Method;
 use airlight_gpu::{Gpu, RenderOptions, Renderer};
 
 fn main() {
-    let args: Vec<u32> = std::env::args().skip(1).map(|a| a.parse().expect("WIDTH HEIGHT")).collect();
-    let (w, h) = if args.len() == 2 { (args[0], args[1]) } else { (960, 540) };
+    let args: Vec<u32> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse().expect("WIDTH HEIGHT"))
+        .collect();
+    let (w, h) = if args.len() == 2 {
+        (args[0], args[1])
+    } else {
+        (960, 540)
+    };
     let path = scene_toml::example("stage.toml");
     let method = Method::Auto { tolerance: 1e-4 };
     let scene = scene_toml::load(&path, w, h, method);
@@ -29,10 +36,13 @@ fn main() {
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
     let mut r = Renderer::new();
     let t = Instant::now();
-    r.render(&gpu.device, &gpu.queue, &small, &RenderOptions::default()).unwrap();
+    r.render(&gpu.device, &gpu.queue, &small, &RenderOptions::default())
+        .unwrap();
     let warm_s = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let g = r.render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default()).unwrap();
+    let g = r
+        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
+        .unwrap();
     let gpu_s = t.elapsed().as_secs_f64();
     let st = g.stats;
 

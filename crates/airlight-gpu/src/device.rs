@@ -28,9 +28,7 @@ impl Gpu {
     /// are honoured), with no optional features: the shaders need none.
     pub fn new() -> Result<Gpu, GpuError> {
         pollster::block_on(async {
-            let instance = wgpu::Instance::new(
-                wgpu::InstanceDescriptor::new_without_display_handle_from_env(),
-            );
+            let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
             let adapter = instance
                 .request_adapter(&wgpu::RequestAdapterOptions {
                     power_preference: wgpu::PowerPreference::HighPerformance,
@@ -65,10 +63,7 @@ pub fn gpu_or_skip(test: &str) -> Option<Gpu> {
     match Gpu::new() {
         Ok(g) => Some(g),
         Err(e) => {
-            if std::env::var("AIRLIGHT_REQUIRE_GPU")
-                .map(|v| v == "1")
-                .unwrap_or(false)
-            {
+            if std::env::var("AIRLIGHT_REQUIRE_GPU").map(|v| v == "1").unwrap_or(false) {
                 panic!("{test}: AIRLIGHT_REQUIRE_GPU=1 but {e}");
             }
             eprintln!("{test}: SKIPPED, {e}");
@@ -79,27 +74,20 @@ pub fn gpu_or_skip(test: &str) -> Option<Gpu> {
 
 /// Compiles a validated WGSL source into a compute pipeline with an
 /// automatic layout.
-pub fn pipeline(
-    device: &wgpu::Device,
-    src: &str,
-    entry: &str,
-    label: &str,
-) -> Result<wgpu::ComputePipeline, GpuError> {
+pub fn pipeline(device: &wgpu::Device, src: &str, entry: &str, label: &str) -> Result<wgpu::ComputePipeline, GpuError> {
     crate::shader::validate(src)?;
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
         source: wgpu::ShaderSource::Wgsl(src.into()),
     });
-    Ok(
-        device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some(label),
-            layout: None,
-            module: &module,
-            entry_point: Some(entry),
-            compilation_options: Default::default(),
-            cache: None,
-        }),
-    )
+    Ok(device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(label),
+        layout: None,
+        module: &module,
+        entry_point: Some(entry),
+        compilation_options: Default::default(),
+        cache: None,
+    }))
 }
 
 /// Runs `pipeline` over `n` invocations (workgroups of 64, folded into two
@@ -123,13 +111,11 @@ pub fn run_compute(
         } else {
             bytes.to_vec()
         };
-        buffers.push(
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(&format!("input {i}")),
-                contents: &data,
-                usage: wgpu::BufferUsages::STORAGE,
-            }),
-        );
+        buffers.push(device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&format!("input {i}")),
+            contents: &data,
+            usage: wgpu::BufferUsages::STORAGE,
+        }));
     }
     let out_size = out_bytes.max(16);
     let out = device.create_buffer(&wgpu::BufferDescriptor {

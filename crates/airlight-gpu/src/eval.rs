@@ -97,12 +97,7 @@ pub fn eval_variant(phase: &airlight_core::Phase, light: &Light, series: SeriesP
 }
 
 /// Plans one channel.
-pub fn plan(
-    ray: &Ray,
-    medium: &Medium,
-    light: &Light,
-    tolerance: f64,
-) -> Result<Planned, EvalError> {
+pub fn plan(ray: &Ray, medium: &Medium, light: &Light, tolerance: f64) -> Result<Planned, EvalError> {
     let series = SeriesParams::for_tolerance(tolerance);
     match Geometry::new(ray, medium, light)? {
         Geometry::Zero => Ok(Planned::Host(0.0)),
@@ -125,11 +120,7 @@ impl Evaluator {
         Self::default()
     }
 
-    fn pipeline(
-        &mut self,
-        device: &wgpu::Device,
-        v: Variant,
-    ) -> Result<&wgpu::ComputePipeline, GpuError> {
+    fn pipeline(&mut self, device: &wgpu::Device, v: Variant) -> Result<&wgpu::ComputePipeline, GpuError> {
         if !self.pipelines.contains_key(&v) {
             let p = pipeline(device, &v.source()?, v.entry_point(), "airlight eval")?;
             self.pipelines.insert(v, p);
@@ -239,9 +230,7 @@ impl Evaluator {
 /// Evaluates a batch on a device of the crate's choosing (what
 /// `airlight eval --backend gpu` calls). `Err(GpuError::NoAdapter)` when
 /// there is no GPU.
-pub fn eval_batch(
-    queries: &[EvalQuery],
-) -> Result<(Vec<Result<[f32; 3], EvalError>>, String), GpuError> {
+pub fn eval_batch(queries: &[EvalQuery]) -> Result<(Vec<Result<[f32; 3], EvalError>>, String), GpuError> {
     let gpu = Gpu::new()?;
     let r = Evaluator::new().eval_batch(&gpu.device, &gpu.queue, queries)?;
     Ok((r, gpu.adapter_name))

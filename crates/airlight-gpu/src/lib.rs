@@ -27,6 +27,5 @@ pub use device::{gpu_or_skip, Gpu};
 pub use error::GpuError;
 pub use eval::{eval_batch, EvalQuery, Evaluator, Job};
 pub use render::{
-    render, render_scene_for_cli, render_with_device, CliRender, Image, RenderOptions, RenderStats,
-    Rendered, Renderer,
+    render, render_scene_for_cli, render_with_device, CliRender, Image, RenderOptions, RenderStats, Rendered, Renderer,
 };

@@ -182,9 +182,7 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
             Profile::Uniform => (0.0, 0.0, 0.0),
             Profile::CosPower { exponent } => (1.0, exponent as f32, 0.0),
             Profile::Cone {
-                omc_inner,
-                omc_outer,
-                ..
+                omc_inner, omc_outer, ..
             } => (2.0, omc_inner as f32, omc_outer as f32),
         };
         buf.push(v4(l.position, kind));
@@ -239,9 +237,7 @@ impl Renderer {
             .tolerance
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
         if !(tol > 0.0 && tol < 1.0) {
-            return Err(GpuError::Input(format!(
-                "tolerance: must lie in (0, 1) (got {tol})"
-            )));
+            return Err(GpuError::Input(format!("tolerance: must lie in (0, 1) (got {tol})")));
         }
         if scene.lights.len() > u16::MAX as usize {
             return Err(GpuError::Input("too many lights for the GPU path".into()));
@@ -285,8 +281,7 @@ impl Renderer {
             let variant = scene_variant(scene, tol);
             let grey = medium.is_grey();
             let channels: Vec<_> = (0..3).map(|c| medium.channel(c)).collect();
-            let offsets: Vec<(f64, f64)> =
-                (0..spp as u32).map(|s| sample_offset(s, spp as u32)).collect();
+            let offsets: Vec<(f64, f64)> = (0..spp as u32).map(|s| sample_offset(s, spp as u32)).collect();
             let cap = opts.max_jobs_per_dispatch.max(1);
             let mut jobs: Vec<Job> = Vec::with_capacity(cap.min(n_samples * 4));
             let mut slots: Vec<Slot> = Vec::with_capacity(jobs.capacity());
@@ -326,12 +321,9 @@ impl Renderer {
                 let (sx, sy) = offsets[k % spp];
                 let d = cam.direction(i, j, sx, sy);
                 let t_hit = if s[3] < 0.0 { f64::INFINITY } else { s[3] as f64 };
-                let ray = Ray::new(o, d, 0.0, t_hit)
-                    .map_err(|e| GpuError::Input(format!("pixel ({i}, {j}): {e}")))?;
+                let ray = Ray::new(o, d, 0.0, t_hit).map_err(|e| GpuError::Input(format!("pixel ({i}, {j}): {e}")))?;
                 for (li, (light, inten)) in scene.lights.iter().enumerate() {
-                    if inten.iter().all(|&x| x == 0.0)
-                        || !cone::segment_may_be_lit(light, o, d, 0.0, t_hit)
-                    {
+                    if inten.iter().all(|&x| x == 0.0) || !cone::segment_may_be_lit(light, o, d, 0.0, t_hit) {
                         continue;
                     }
                     let nch = if grey { 1 } else { 3 };
@@ -363,9 +355,7 @@ impl Renderer {
                                 stats.diverged += 1;
                                 break;
                             }
-                            Err(e) => {
-                                return Err(GpuError::Input(format!("pixel ({i}, {j}): {e}")))
-                            }
+                            Err(e) => return Err(GpuError::Input(format!("pixel ({i}, {j}): {e}"))),
                         }
                     }
                 }
@@ -378,10 +368,7 @@ impl Renderer {
             stats.build_s += tb.elapsed().as_secs_f64();
             flush(&mut jobs, &mut slots, &mut acc, &mut stats)?;
         }
-        let pixels = acc
-            .iter()
-            .map(|a| [a[0] as f32, a[1] as f32, a[2] as f32])
-            .collect();
+        let pixels = acc.iter().map(|a| [a[0] as f32, a[1] as f32, a[2] as f32]).collect();
         Ok(Rendered {
             image: Image {
                 width: w,

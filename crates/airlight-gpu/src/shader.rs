@@ -71,8 +71,7 @@ pub fn compose(roots: &[&str], header: &str) -> Result<String, GpuError> {
         active: &mut Vec<&'static str>,
         order: &mut Vec<&'static Module>,
     ) -> Result<(), GpuError> {
-        let m = module(name)
-            .ok_or_else(|| GpuError::Shader(format!("unknown WGSL module {name:?}")))?;
+        let m = module(name).ok_or_else(|| GpuError::Shader(format!("unknown WGSL module {name:?}")))?;
         if seen.contains(m.name) {
             return Ok(());
         }
@@ -135,10 +134,7 @@ impl PhaseKind {
             Phase::Isotropic => (PhaseKind::Isotropic, [0.0; 4]),
             Phase::Rayleigh => (PhaseKind::Rayleigh, [0.0; 4]),
             Phase::HenyeyGreenstein { g } => (PhaseKind::Hg, [g as f32, 0.0, 0.0, 0.0]),
-            Phase::DoubleHg { g1, g2, weight } => (
-                PhaseKind::DoubleHg,
-                [g1 as f32, g2 as f32, weight as f32, 0.0],
-            ),
+            Phase::DoubleHg { g1, g2, weight } => (PhaseKind::DoubleHg, [g1 as f32, g2 as f32, weight as f32, 0.0]),
             Phase::Schlick { k } => (PhaseKind::Schlick, [k as f32, 0.0, 0.0, 0.0]),
             Phase::CornetteShanks { g } => (PhaseKind::CornetteShanks, [g as f32, 0.0, 0.0, 0.0]),
         }
@@ -167,9 +163,7 @@ pub fn profile_params(p: &Profile) -> (u32, [f32; 4]) {
         Profile::Uniform => (LIGHT_POINT, [0.0; 4]),
         Profile::CosPower { exponent } => (LIGHT_COS_POWER, [exponent as f32, 0.0, 0.0, 0.0]),
         Profile::Cone {
-            cos_inner,
-            cos_outer,
-            ..
+            cos_inner, cos_outer, ..
         } => (LIGHT_CONE, [cos_inner as f32, cos_outer as f32, 0.0, 0.0]),
     }
 }
@@ -202,11 +196,7 @@ impl SeriesParams {
         let _ = writeln!(h, "const NT: i32 = {};", self.terms);
         let _ = writeln!(h, "const MJ: i32 = {};", self.terms + 24);
         let _ = writeln!(h, "const MJ2: i32 = {};", self.terms + 26);
-        let _ = writeln!(
-            h,
-            "const KAPPA: f32 = {:.3};",
-            self.kappa_milli as f64 / 1000.0
-        );
+        let _ = writeln!(h, "const KAPPA: f32 = {:.3};", self.kappa_milli as f64 / 1000.0);
         let _ = writeln!(h, "const MAXP: i32 = {};", self.max_pieces);
         h
     }
@@ -264,9 +254,7 @@ impl Variant {
         }];
         for entry in [Entry::Eval] {
             for phase in PhaseKind::ALL {
-                for (cos_power, cone) in
-                    [(false, false), (true, false), (false, true), (true, true)]
-                {
+                for (cos_power, cone) in [(false, false), (true, false), (false, true), (true, true)] {
                     v.push(Variant {
                         entry,
                         phase,
@@ -295,13 +283,9 @@ impl Variant {
             kinds.push(("cone", LIGHT_CONE));
         }
         let sw = |name: &str, args: &str, ret: &str, default: &str| -> String {
-            let mut f =
-                format!("fn profile_{name}(kind: u32, {args}) -> {ret} {{\n    switch kind {{\n");
+            let mut f = format!("fn profile_{name}(kind: u32, {args}) -> {ret} {{\n    switch kind {{\n");
             for (k, id) in &kinds {
-                let call_args: Vec<&str> = args
-                    .split(", ")
-                    .map(|a| a.split(':').next().unwrap())
-                    .collect();
+                let call_args: Vec<&str> = args.split(", ").map(|a| a.split(':').next().unwrap()).collect();
                 let _ = writeln!(
                     f,
                     "        case {id}u: {{ return {k}_{name}({}); }}",
@@ -359,8 +343,7 @@ pub fn render_source() -> Result<String, GpuError> {
 /// device is created with (no f64, no extensions): what the tests and
 /// [`crate::device`] both use.
 pub fn validate(src: &str) -> Result<(naga::Module, naga::valid::ModuleInfo), GpuError> {
-    let module =
-        naga::front::wgsl::parse_str(src).map_err(|e| GpuError::Shader(e.emit_to_string(src)))?;
+    let module = naga::front::wgsl::parse_str(src).map_err(|e| GpuError::Shader(e.emit_to_string(src)))?;
     let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities())
         .validate(&module)
         .map_err(|e| GpuError::Shader(e.emit_to_string(src)))?;
@@ -380,11 +363,7 @@ mod tests {
     fn compose_orders_dependencies_once() {
         let src = compose(&["closed_form", "ei"], "").unwrap();
         let pos = |m: &str| src.find(&format!("// ---- module {m} ----")).unwrap();
-        assert!(
-            pos("mathf") < pos("complex")
-                && pos("complex") < pos("ei")
-                && pos("ei") < pos("closed_form")
-        );
+        assert!(pos("mathf") < pos("complex") && pos("complex") < pos("ei") && pos("ei") < pos("closed_form"));
         assert_eq!(src.matches("// ---- module ei ----").count(), 1);
         assert!(compose(&["nope"], "").is_err());
     }
@@ -400,11 +379,7 @@ mod tests {
         };
         let src = v.source().unwrap();
         assert!(src.contains("module closed_form"));
-        assert!(
-            !src.contains("module series")
-                && !src.contains("module moments")
-                && !src.contains("profile_")
-        );
+        assert!(!src.contains("module series") && !src.contains("module moments") && !src.contains("profile_"));
         let v2 = Variant {
             phase: PhaseKind::Hg,
             cone: true,
@@ -412,9 +387,7 @@ mod tests {
         };
         let src2 = v2.source().unwrap();
         assert!(src2.contains("module phase_hg") && src2.contains("module profile_cone"));
-        assert!(
-            !src2.contains("module profile_cos_power") && !src2.contains("module phase_schlick")
-        );
+        assert!(!src2.contains("module profile_cos_power") && !src2.contains("module phase_schlick"));
         assert!(!src2.contains("cos_power_series"));
     }
 }

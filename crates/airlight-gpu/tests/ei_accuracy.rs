@@ -58,13 +58,7 @@ fn ei_f32_matches_reference() {
         cone: false,
         series: SeriesParams::for_tolerance(1e-6),
     };
-    let p = pipeline(
-        &gpu.device,
-        &v.source().unwrap(),
-        v.entry_point(),
-        "ei test",
-    )
-    .unwrap();
+    let p = pipeline(&gpu.device, &v.source().unwrap(), v.entry_point(), "ei test").unwrap();
     let out = run_compute(
         &gpu.device,
         &gpu.queue,
@@ -94,11 +88,7 @@ fn ei_f32_matches_reference() {
         if !in_range {
             continue;
         }
-        assert!(
-            got.re.is_finite() && got.im.is_finite(),
-            "z = {}: {got}",
-            zs[i]
-        );
+        assert!(got.re.is_finite() && got.im.is_finite(), "z = {}: {got}", zs[i]);
         let e_ref = (got - r).norm() / r.norm();
         let e_alg = (got - exact_at_rounded).norm() / exact_at_rounded.norm();
         let c = by_cat.entry(cats[i].clone()).or_default();
@@ -111,14 +101,8 @@ fn ei_f32_matches_reference() {
             worst = (e_alg, zs[i]);
         }
     }
-    println!(
-        "f32 Ei on {}: relative error, median / max (n)",
-        gpu.adapter_name
-    );
-    println!(
-        "{:<12} {:>24} {:>24}",
-        "", "vs mpmath at exact z", "vs f64 Ei at f32 z"
-    );
+    println!("f32 Ei on {}: relative error, median / max (n)", gpu.adapter_name);
+    println!("{:<12} {:>24} {:>24}", "", "vs mpmath at exact z", "vs f64 Ei at f32 z");
     for (name, (a, b)) in by_cat
         .iter()
         .map(|(k, v)| (k.as_str(), v))

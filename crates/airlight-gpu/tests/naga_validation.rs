@@ -38,16 +38,9 @@ fn every_module_file_is_registered_and_validates() {
             files.insert(p.file_stem().unwrap().to_string_lossy().into_owned());
         }
     }
-    assert!(
-        !files.is_empty(),
-        "no .wgsl file found in {}",
-        dir.display()
-    );
+    assert!(!files.is_empty(), "no .wgsl file found in {}", dir.display());
     let registered: BTreeSet<String> = MODULES.iter().map(|m| m.name.to_string()).collect();
-    assert_eq!(
-        files, registered,
-        "src/shaders and shader::MODULES disagree"
-    );
+    assert_eq!(files, registered, "src/shaders and shader::MODULES disagree");
     let h = header();
     for m in MODULES {
         // the file on disk is the one compiled in
@@ -68,30 +61,15 @@ fn every_module_file_is_registered_and_validates() {
     eprintln!("validated {} modules", MODULES.len());
 }
 
-fn write_all_backends(
-    name: &str,
-    entry: &str,
-    module: &naga::Module,
-    info: &naga::valid::ModuleInfo,
-) {
+fn write_all_backends(name: &str, entry: &str, module: &naga::Module, info: &naga::valid::ModuleInfo) {
     use naga::back::{glsl, hlsl, msl, spv};
-    spv::write_vec(module, info, &spv::Options::default(), None)
-        .unwrap_or_else(|e| panic!("{name}: SPIR-V: {e}"));
-    msl::write_string(
-        module,
-        info,
-        &msl::Options::default(),
-        &msl::PipelineOptions::default(),
-    )
-    .unwrap_or_else(|e| panic!("{name}: MSL: {e}"));
+    spv::write_vec(module, info, &spv::Options::default(), None).unwrap_or_else(|e| panic!("{name}: SPIR-V: {e}"));
+    msl::write_string(module, info, &msl::Options::default(), &msl::PipelineOptions::default())
+        .unwrap_or_else(|e| panic!("{name}: MSL: {e}"));
     let mut s = String::new();
-    hlsl::Writer::new(
-        &mut s,
-        &hlsl::Options::default(),
-        &hlsl::PipelineOptions::default(),
-    )
-    .write(module, info, None)
-    .unwrap_or_else(|e| panic!("{name}: HLSL: {e}"));
+    hlsl::Writer::new(&mut s, &hlsl::Options::default(), &hlsl::PipelineOptions::default())
+        .write(module, info, None)
+        .unwrap_or_else(|e| panic!("{name}: HLSL: {e}"));
     let mut g = String::new();
     let opts = glsl::Options {
         version: glsl::Version::Desktop(430),
@@ -121,13 +99,7 @@ fn every_variant_validates_and_translates() {
         for v in Variant::all(SeriesParams::for_tolerance(tol)) {
             let src = v.source().unwrap();
             let (module, info) = shader::validate(&src).unwrap_or_else(|e| panic!("{v:?}: {e}"));
-            assert!(
-                module
-                    .entry_points
-                    .iter()
-                    .any(|e| e.name == v.entry_point()),
-                "{v:?}"
-            );
+            assert!(module.entry_points.iter().any(|e| e.name == v.entry_point()), "{v:?}");
             write_all_backends(&format!("{v:?}"), v.entry_point(), &module, &info);
             n += 1;
         }

@@ -140,7 +140,13 @@ struct Scratch {
 const WS_LEN: usize = 128;
 
 fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) -> Estimate {
-    let mut sc = Scratch { eps: (tolerance * 1e-2).clamp(1e-17, 1e-5), ws: Workspace::new(), m: [0.0; 40], en: [0.0; 40], en_a: [0.0; 40] };
+    let mut sc = Scratch {
+        eps: (tolerance * 1e-2).clamp(1e-17, 1e-5),
+        ws: Workspace::new(),
+        m: [0.0; 40],
+        en: [0.0; 40],
+        en_a: [0.0; 40],
+    };
     // Only `pieces[..len]` is ever read, and each is written first: a
     // MaybeUninit array saves zeroing 18 kB per evaluation.
     let mut store = [core::mem::MaybeUninit::<Piece>::uninit(); MAX_PIECES];
@@ -156,7 +162,14 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
         let k = f.kinks(half, &mut kinks);
         let kinks_below = if half.side == Side::Nu && half.lo > 0.0 {
             let mut tmp = [0.0; 4];
-            f.kinks(crate::frame::Half { side: Side::Nu, lo: 0.0, hi: half.lo }, &mut tmp)
+            f.kinks(
+                crate::frame::Half {
+                    side: Side::Nu,
+                    lo: 0.0,
+                    hi: half.lo,
+                },
+                &mut tmp,
+            )
         } else {
             0
         };
@@ -171,7 +184,15 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                     let mut edge = peak_scale(f, half.side);
                     while edge < x && len + 1 < MAX_PIECES {
                         if edge > a {
-                            let mut p = Piece { side: half.side, a, b: edge, regime, zero_ok, value: 0.0, err: 0.0 };
+                            let mut p = Piece {
+                                side: half.side,
+                                a,
+                                b: edge,
+                                regime,
+                                zero_ok,
+                                value: 0.0,
+                                err: 0.0,
+                            };
                             eval_any::<N>(f, &mut p, terms, &mut sc, hybrid);
                             store[len].write(p);
                             len += 1;
@@ -179,7 +200,15 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                         }
                         edge *= 2.0;
                     }
-                    let mut p = Piece { side: half.side, a, b: x, regime, zero_ok, value: 0.0, err: 0.0 };
+                    let mut p = Piece {
+                        side: half.side,
+                        a,
+                        b: x,
+                        regime,
+                        zero_ok,
+                        value: 0.0,
+                        err: 0.0,
+                    };
                     eval_any::<N>(f, &mut p, terms, &mut sc, hybrid);
                     store[len].write(p);
                     len += 1;
@@ -278,7 +307,10 @@ fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut Scr
 /// stress tests caught Gauss-Kronrod missing a `cos^1000` beam entirely,
 /// with an estimate of 0).
 fn gentle_f(f: &Frame, p: &Piece) -> bool {
-    p.regime == Regime::Full && peak_scale(f, Side::V).is_infinite() && peak_scale(f, Side::Nu).is_infinite() && phase_mild(f)
+    p.regime == Regime::Full
+        && peak_scale(f, Side::V).is_infinite()
+        && peak_scale(f, Side::Nu).is_infinite()
+        && phase_mild(f)
 }
 
 /// `|g| <= 0.6` for the Henyey-Greenstein family and Schlick.
@@ -309,7 +341,14 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
         Side::V => {
             let shift = rational_moments_ws(ws, h, x0, r, a, b, sc_eps, &mut m[..terms]);
             let g = |x: f64| f.f(Side::V, x, p.regime);
-            (f.f_series(Side::V, x0, r, p.regime), f.log_shift - h * x0 + shift, g(a), g(b), -1.0, 1.0)
+            (
+                f.f_series(Side::V, x0, r, p.regime),
+                f.log_shift - h * x0 + shift,
+                g(a),
+                g(b),
+                -1.0,
+                1.0,
+            )
         }
         Side::Nu if a > NEAR_ZERO * b || !p.zero_ok => {
             // the same points in v = 1/nu > 1, where the kernel is the exact
@@ -319,7 +358,14 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
             let (x0, r) = (0.5 * (va + vb), 0.5 * (vb - va));
             let shift = rational_moments_ws(ws, h, x0, r, va, vb, sc_eps, &mut m[..terms]);
             let g = |x: f64| f.f(Side::V, x, p.regime);
-            (f.f_series(Side::V, x0, r, p.regime), f.log_shift - h * x0 + shift, g(va), g(vb), -1.0, 1.0)
+            (
+                f.f_series(Side::V, x0, r, p.regime),
+                f.log_shift - h * x0 + shift,
+                g(va),
+                g(vb),
+                -1.0,
+                1.0,
+            )
         }
         Side::Nu => {
             // [a, b] near 0: expansion at 0, moments
@@ -367,7 +413,9 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
 /// too) would both miss it, so a piece whose value and estimate are both 0
 /// is split when this says so.
 fn underflows_inside(f: &Frame, p: &Piece) -> bool {
-    let crate::light::Profile::CosPower { exponent } = f.profile else { return false };
+    let crate::light::Profile::CosPower { exponent } = f.profile else {
+        return false;
+    };
     if p.regime != Regime::Smooth || exponent < 100.0 {
         return false;
     }

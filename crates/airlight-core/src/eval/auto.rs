@@ -16,9 +16,9 @@
 //!    number, the `reference` quadrature.
 
 use crate::eval::closed_form;
-use crate::math;
 use crate::eval::{adaptive, Estimate};
 use crate::frame::Frame;
+use crate::math;
 
 pub fn evaluate(f: &Frame, tolerance: f64) -> Estimate {
     if closed_form::applies(f) {
@@ -28,12 +28,16 @@ pub fn evaluate(f: &Frame, tolerance: f64) -> Estimate {
         }
     }
     let e = adaptive::evaluate_hybrid(f, tolerance);
-    if e.value.is_finite() && e.error_estimate.is_finite() && e.error_estimate <= 10.0 * tolerance * math::abs(e.value) {
+    if e.value.is_finite() && e.error_estimate.is_finite() && e.error_estimate <= 10.0 * tolerance * math::abs(e.value)
+    {
         return e;
     }
     // the adaptive method ran out of pieces or met a non-finite number: the
     // reference quadrature answers instead (never seen on the stress tests
     // since their fixes; kept so that auto cannot return a wrong number quietly)
     let r = crate::eval::reference::evaluate(f);
-    Estimate { work: r.work + e.work, ..r }
+    Estimate {
+        work: r.work + e.work,
+        ..r
+    }
 }

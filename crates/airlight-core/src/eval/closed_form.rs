@@ -65,7 +65,11 @@ pub(crate) fn value(f: &Frame) -> (f64, f64) {
     let (va, vb) = v_range(f);
     let h = f.big_h;
     let wa = e1_scaled_c(C::new(h * va, h));
-    let wb = if vb.is_finite() { e1_scaled_c(C::new(h * vb, h)) * math::exp(-h * (vb - va)) } else { C::new(0.0, 0.0) };
+    let wb = if vb.is_finite() {
+        e1_scaled_c(C::new(h * vb, h)) * math::exp(-h * (vb - va))
+    } else {
+        C::new(0.0, 0.0)
+    };
     let m0 = (wb - wa).im;
     let log_front = f.log_shift - h * va; // = -sigma_t r(t_min)
     let v = f.pre * FRAC_1_4PI * math::exp(log_front) * m0;

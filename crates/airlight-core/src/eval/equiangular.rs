@@ -32,7 +32,11 @@ impl SplitMix {
 
 pub fn evaluate(f: &Frame, _ray: &Ray, _light: &Light, samples: usize, seed: u64) -> Estimate {
     let theta_a = math::atan2(f.t_min - f.x_h, f.h);
-    let theta_b = if f.t_max.is_finite() { math::atan2(f.t_max - f.x_h, f.h) } else { 0.5 * math::PI };
+    let theta_b = if f.t_max.is_finite() {
+        math::atan2(f.t_max - f.x_h, f.h)
+    } else {
+        0.5 * math::PI
+    };
     let span = theta_b - theta_a;
     let mut rng = SplitMix(seed ^ 0x5DEE_CE66_D1CE_4E5B);
     let (mut sum, mut sum2) = (0.0, 0.0);

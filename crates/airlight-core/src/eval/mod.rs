@@ -77,12 +77,23 @@ impl Method {
     /// The method with its default parameters, by name.
     pub fn by_name(name: &str) -> Option<Method> {
         Some(match name {
-            "auto" => Method::Auto { tolerance: Self::DEFAULT_TOLERANCE },
+            "auto" => Method::Auto {
+                tolerance: Self::DEFAULT_TOLERANCE,
+            },
             "reference" => Method::Reference,
             "closed_form" => Method::ClosedForm,
-            "first" => Method::First { terms: 8, expansion: Expansion::Midpoint },
-            "dual" => Method::Dual { terms: 8, expansion: Expansion::Midpoint },
-            "adaptive" => Method::Adaptive { tolerance: Self::DEFAULT_TOLERANCE, terms: 0 },
+            "first" => Method::First {
+                terms: 8,
+                expansion: Expansion::Midpoint,
+            },
+            "dual" => Method::Dual {
+                terms: 8,
+                expansion: Expansion::Midpoint,
+            },
+            "adaptive" => Method::Adaptive {
+                tolerance: Self::DEFAULT_TOLERANCE,
+                terms: 0,
+            },
             "gauss_legendre" => Method::GaussLegendre { nodes: 16 },
             "ray_march" => Method::RayMarch { steps: 256 },
             "equiangular" => Method::Equiangular { samples: 256, seed: 1 },
@@ -113,7 +124,11 @@ impl Method {
             Method::Adaptive { tolerance, terms } => {
                 tol(tolerance)?;
                 if terms != 0 && !(2..=MAX_TERMS).contains(&terms) {
-                    return Err(ParamError::with_value("method.terms", "must lie in 2..=32 (0: chosen from the tolerance)", terms as f64));
+                    return Err(ParamError::with_value(
+                        "method.terms",
+                        "must lie in 2..=32 (0: chosen from the tolerance)",
+                        terms as f64,
+                    ));
                 }
                 Ok(())
             }
@@ -121,28 +136,44 @@ impl Method {
                 if (1..=MAX_TERMS).contains(&terms) {
                     Ok(())
                 } else {
-                    Err(ParamError::with_value("method.terms", "must lie in 1..=32", terms as f64))
+                    Err(ParamError::with_value(
+                        "method.terms",
+                        "must lie in 1..=32",
+                        terms as f64,
+                    ))
                 }
             }
             Method::GaussLegendre { nodes } => {
                 if (1..=MAX_NODES).contains(&nodes) {
                     Ok(())
                 } else {
-                    Err(ParamError::with_value("method.nodes", "must lie in 1..=256", nodes as f64))
+                    Err(ParamError::with_value(
+                        "method.nodes",
+                        "must lie in 1..=256",
+                        nodes as f64,
+                    ))
                 }
             }
             Method::RayMarch { steps } => {
                 if (1..=1 << 24).contains(&steps) {
                     Ok(())
                 } else {
-                    Err(ParamError::with_value("method.steps", "must lie in 1..=16777216", steps as f64))
+                    Err(ParamError::with_value(
+                        "method.steps",
+                        "must lie in 1..=16777216",
+                        steps as f64,
+                    ))
                 }
             }
             Method::Equiangular { samples, .. } => {
                 if (1..=1 << 24).contains(&samples) {
                     Ok(())
                 } else {
-                    Err(ParamError::with_value("method.samples", "must lie in 1..=16777216", samples as f64))
+                    Err(ParamError::with_value(
+                        "method.samples",
+                        "must lie in 1..=16777216",
+                        samples as f64,
+                    ))
                 }
             }
             Method::Reference | Method::ClosedForm => Ok(()),
@@ -165,7 +196,12 @@ pub struct Estimate {
 
 impl Estimate {
     pub(crate) fn new(value: f64, method: &'static str, work: u32, error_estimate: f64) -> Self {
-        Estimate { value, method, work, error_estimate }
+        Estimate {
+            value,
+            method,
+            work,
+            error_estimate,
+        }
     }
 }
 
@@ -182,7 +218,9 @@ impl Estimate {
 /// ```
 pub fn airlight(ray: &Ray, medium: &Medium, light: &Light, method: &Method) -> Result<Estimate, EvalError> {
     method.validate()?;
-    if *method == Method::ClosedForm && !(matches!(light.profile, crate::light::Profile::Uniform) && medium.phase.is_isotropic()) {
+    if *method == Method::ClosedForm
+        && !(matches!(light.profile, crate::light::Profile::Uniform) && medium.phase.is_isotropic())
+    {
         return Err(EvalError::Unsupported {
             method: "closed_form",
             reason: "exact only for a point light in an isotropic medium; use auto or adaptive",
@@ -205,7 +243,10 @@ pub fn airlight(ray: &Ray, medium: &Medium, light: &Light, method: &Method) -> R
         Method::Equiangular { samples, seed } => equiangular::evaluate(&frame, ray, light, samples, seed),
         Method::Auto { tolerance } => auto::evaluate(&frame, tolerance),
     };
-    Ok(Estimate { value: clean(est.value), ..est })
+    Ok(Estimate {
+        value: clean(est.value),
+        ..est
+    })
 }
 
 /// Never NaN, infinite or negative: a series method whose truncation gave a

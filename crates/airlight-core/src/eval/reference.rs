@@ -84,7 +84,17 @@ fn tail_scale(f: &Frame) -> f64 {
 fn panel(f: &Frame, a: f64, b: f64, tail: bool) -> Panel {
     let (val, err) = if tail {
         let c = tail_scale(f);
-        gk15(&mut |s: f64| if s <= 0.0 { 0.0 } else { f.integrand_dt(c / s) * c / (s * s) }, a, b)
+        gk15(
+            &mut |s: f64| {
+                if s <= 0.0 {
+                    0.0
+                } else {
+                    f.integrand_dt(c / s) * c / (s * s)
+                }
+            },
+            a,
+            b,
+        )
     } else {
         gk15(&mut |dt| f.integrand_dt(dt), a, b)
     };
@@ -103,7 +113,11 @@ pub fn evaluate(f: &Frame) -> Estimate {
     };
     // everything below is in dt = t - x_h
     let lo = f.t_min - f.x_h;
-    let hi = if f.t_max.is_finite() { f.t_max - f.x_h } else { tail_scale(f) };
+    let hi = if f.t_max.is_finite() {
+        f.t_max - f.x_h
+    } else {
+        tail_scale(f)
+    };
     push(lo, &mut bp, &mut n);
     push(hi, &mut bp, &mut n);
     push(0.0, &mut bp, &mut n);
@@ -143,7 +157,16 @@ pub fn evaluate(f: &Frame) -> Estimate {
     let bp = &mut bp[..n];
     bp.sort_unstable_by(|a, b| a.partial_cmp(b).unwrap());
 
-    let mut heap = Heap { items: [Panel { a: 0.0, b: 0.0, val: 0.0, err: 0.0, tail: false }; CAP], len: 0 };
+    let mut heap = Heap {
+        items: [Panel {
+            a: 0.0,
+            b: 0.0,
+            val: 0.0,
+            err: 0.0,
+            tail: false,
+        }; CAP],
+        len: 0,
+    };
     for w in bp.windows(2) {
         let (a, b) = (w[0].max(lo), w[1].min(hi));
         if b > a {

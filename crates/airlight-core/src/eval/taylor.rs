@@ -189,7 +189,12 @@ fn dual_nu(f: &Frame, lo: f64, hi: f64, x0: f64, terms: usize, regime: crate::li
     let mut mu = [0.0; MAX_LEN + 2];
     mu[0] = i0;
     // Int_a^b e^{-H (v - a)} / v dv = e1s(Ha) - e^{-H (b - a)} e1s(Hb)
-    let e1_part = e1_real_scaled(h * a) - if b.is_finite() { math::exp(-h * (b - a)) * e1_real_scaled(h * b) } else { 0.0 };
+    let e1_part = e1_real_scaled(h * a)
+        - if b.is_finite() {
+            math::exp(-h * (b - a)) * e1_real_scaled(h * b)
+        } else {
+            0.0
+        };
     mu[1] = e1_part - i1;
     let mut en_hi = [0.0; MAX_LEN + 2];
     let mut en_lo = [0.0; MAX_LEN + 2];

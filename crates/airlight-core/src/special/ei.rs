@@ -245,7 +245,11 @@ fn e1_near_origin(z: C) -> C {
     let w = -z;
     if region(w) == Region::Root {
         let ei_w = ei_root(w);
-        return if z.im == 0.0 && z.re > 0.0 { C::new(-ei_w.re, 0.0) } else { -ei_w - C::new(0.0, PI * im_sign(z)) };
+        return if z.im == 0.0 && z.re > 0.0 {
+            C::new(-ei_w.re, 0.0)
+        } else {
+            -ei_w - C::new(0.0, PI * im_sign(z))
+        };
     }
     let ln = C::new(math::ln(z.norm()), math::atan2(z.im, z.re));
     // sum_{k>=1} (-1)^{k+1} z^k / (k k!) = -power_sum(-z)
@@ -274,7 +278,11 @@ pub fn ei(z: C) -> C {
         Region::PowerSeries => ei_power(z),
         Region::ContinuedFraction | Region::Asymptotic => {
             // Ei(z) = -e^{z} [e^{-z} E1(-z)] + i pi sgn(Im z)
-            let s = if region(z) == Region::Asymptotic { e1s_asymptotic(-z) } else { e1s_cf(-z) };
+            let s = if region(z) == Region::Asymptotic {
+                e1s_asymptotic(-z)
+            } else {
+                e1s_cf(-z)
+            };
             -times_exp(s, z) + i_pi_term(z)
         }
     }
@@ -284,7 +292,11 @@ pub fn ei(z: C) -> C {
 pub fn ei_scaled(z: C) -> C {
     match region(z) {
         Region::ContinuedFraction | Region::Asymptotic => {
-            let s = if region(z) == Region::Asymptotic { e1s_asymptotic(-z) } else { e1s_cf(-z) };
+            let s = if region(z) == Region::Asymptotic {
+                e1s_asymptotic(-z)
+            } else {
+                e1s_cf(-z)
+            };
             let ipi = i_pi_term(z);
             if ipi.im == 0.0 {
                 -s
@@ -333,10 +345,19 @@ mod tests {
             let z = C::new(re, im);
             let got = ei(z);
             let want = C::new(wr, wi);
-            assert!((got - want).norm() <= 4e-15 * want.norm(), "{z} ({:?}): {got} vs {want}", region(z));
+            assert!(
+                (got - want).norm() <= 4e-15 * want.norm(),
+                "{z} ({:?}): {got} vs {want}",
+                region(z)
+            );
             // and the real part alone where it is not swamped by i pi
             if want.re.abs() > 1e-3 * want.norm() {
-                assert!((got.re - want.re).abs() <= 1e-13 * want.re.abs(), "{z}: re {} vs {}", got.re, want.re);
+                assert!(
+                    (got.re - want.re).abs() <= 1e-13 * want.re.abs(),
+                    "{z}: re {} vs {}",
+                    got.re,
+                    want.re
+                );
             }
         }
     }

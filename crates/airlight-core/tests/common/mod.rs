@@ -29,7 +29,9 @@ fn colour(v: &Value) -> [f64; 3] {
 }
 
 pub fn data_path(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data").join(name)
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data")
+        .join(name)
 }
 
 pub fn load_airlight() -> Vec<Case> {
@@ -91,7 +93,11 @@ pub fn parse(line: usize, q: &Value) -> Case {
 /// reference is below 1e-290 any non-negative answer up to 1e-290 is right.
 pub fn rel_err(got: f64, reference: f64) -> f64 {
     if reference < 1e-290 {
-        return if (0.0..=1e-290).contains(&got) { 0.0 } else { f64::INFINITY };
+        return if (0.0..=1e-290).contains(&got) {
+            0.0
+        } else {
+            f64::INFINITY
+        };
     }
     ((got - reference) / reference).abs()
 }

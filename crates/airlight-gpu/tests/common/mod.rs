@@ -36,11 +36,7 @@ use serde_json::Value;
 
 fn v3(v: &Value) -> [f64; 3] {
     let a = v.as_array().expect("a 3-vector");
-    [
-        a[0].as_f64().unwrap(),
-        a[1].as_f64().unwrap(),
-        a[2].as_f64().unwrap(),
-    ]
+    [a[0].as_f64().unwrap(), a[1].as_f64().unwrap(), a[2].as_f64().unwrap()]
 }
 
 fn colour(v: &Value) -> [f64; 3] {
@@ -68,18 +64,10 @@ fn phase(v: Option<&Value>) -> Phase {
 pub fn query(v: &Value) -> EvalQuery {
     let r = &v["ray"];
     let t_min = r.get("t_min").and_then(|x| x.as_f64()).unwrap_or(0.0);
-    let t_max = r
-        .get("t_max")
-        .and_then(|x| x.as_f64())
-        .unwrap_or(f64::INFINITY);
+    let t_max = r.get("t_max").and_then(|x| x.as_f64()).unwrap_or(f64::INFINITY);
     let ray = Ray::new(v3(&r["origin"]), v3(&r["direction"]), t_min, t_max).unwrap();
     let m = &v["medium"];
-    let medium = MediumRgb::new(
-        colour(&m["sigma_s"]),
-        colour(&m["sigma_t"]),
-        phase(m.get("phase")),
-    )
-    .unwrap();
+    let medium = MediumRgb::new(colour(&m["sigma_s"]), colour(&m["sigma_t"]), phase(m.get("phase"))).unwrap();
     let l = &v["light"];
     let light = match l["type"].as_str().unwrap() {
         "point" => Light::point(v3(&l["position"])).unwrap(),
@@ -87,11 +75,9 @@ pub fn query(v: &Value) -> EvalQuery {
             let p = &l["profile"];
             let prof = match p["type"].as_str().unwrap() {
                 "cos_power" => Profile::cos_power(p["exponent"].as_f64().unwrap()).unwrap(),
-                "cone" => Profile::cone(
-                    p["inner_angle"].as_f64().unwrap(),
-                    p["outer_angle"].as_f64().unwrap(),
-                )
-                .unwrap(),
+                "cone" => {
+                    Profile::cone(p["inner_angle"].as_f64().unwrap(), p["outer_angle"].as_f64().unwrap()).unwrap()
+                }
                 t => panic!("profile {t}"),
             };
             Light::spot(v3(&l["position"]), v3(&l["direction"]), prof).unwrap()

@@ -79,11 +79,7 @@ fn obj_triangles(path: &Path, xf: &Transform) -> Vec<[[f64; 3]; 3]> {
                     })
                     .collect();
                 for k in 1..idx.len() - 1 {
-                    out.push([
-                        xf.apply(vs[idx[0]]),
-                        xf.apply(vs[idx[k]]),
-                        xf.apply(vs[idx[k + 1]]),
-                    ]);
+                    out.push([xf.apply(vs[idx[0]]), xf.apply(vs[idx[k]]), xf.apply(vs[idx[k + 1]])]);
                 }
             }
             _ => {}
