@@ -338,6 +338,68 @@ mod tests {
         }
     }
 
+    use proptest::prelude::*;
+
+    /// Every byte string, and every single-character mutation of a valid
+    /// query, answers one line of JSON (a value or an error) without panicking.
+    fn no_panic(text: &str) -> Result<(), TestCaseError> {
+        let (s, ok) = answer_line(text, 1, &none());
+        let v: Value = serde_json::from_str(&s).map_err(|e| TestCaseError::fail(format!("{e}: {s}")))?;
+        if ok {
+            let r = &v["radiance"];
+            let finite = |x: &Value| x.as_f64().is_some_and(|f| f.is_finite() && f >= 0.0);
+            prop_assert!(finite(r) || r.as_array().is_some_and(|a| a.iter().all(finite)), "{s}");
+        } else {
+            prop_assert!(v["error"].is_string(), "{s}");
+        }
+        Ok(())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+        #[test]
+        fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
+            no_panic(&String::from_utf8_lossy(&bytes))?;
+        }
+
+        #[test]
+        fn mutated_queries_never_panic(pos in 0usize..GOOD.len(), c in prop_oneof![Just('0'), Just('-'), Just('9'), Just('e'), Just('"'), Just('}'), Just(','), Just('.'), Just('1'), any::<char>()]) {
+            let mut q: Vec<char> = GOOD.chars().collect();
+            let i = pos % q.len();
+            q[i] = c;
+            no_panic(&q.into_iter().collect::<String>())?;
+        }
+
+        #[test]
+        fn numbers_anywhere_never_panic(x in prop_oneof![any::<f64>(), Just(0.0), Just(-1.0), Just(1e308), Just(-1e-308), Just(1e-320)]) {
+            // every numeric field replaced by x in turn
+            for field in [r#""sigma_s": 0.1"#, r#""sigma_t": 0.2"#, r#""g": 0.9"#, r#""t_max": 20"#, r#""intensity": 10"#, r#""inner_angle": 20"#, r#""outer_angle": 30"#, r#""tolerance": 1e-6"#] {
+                let key = field.split(':').next().unwrap();
+                let num = if x.is_finite() { format!("{x:e}") } else { "1e999".to_string() };
+                no_panic(&GOOD.replace(field, &format!("{key}: {num}")))?;
+            }
+        }
+    }
+
+    /// The long run (`cargo test -p airlight-cli -- --ignored`): 20 000 cases.
+    #[test]
+    #[ignore]
+    fn arbitrary_lines_never_panic_long() {
+        let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig::with_cases(20_000));
+        runner
+            .run(&proptest::collection::vec(any::<u8>(), 0..400), |b| {
+                no_panic(&String::from_utf8_lossy(&b))
+            })
+            .unwrap();
+        runner
+            .run(&(0usize..GOOD.len(), any::<char>()), |(pos, c)| {
+                let mut q: Vec<char> = GOOD.chars().collect();
+                q[pos % GOOD.chars().count()] = c;
+                no_panic(&q.into_iter().collect::<String>())
+            })
+            .unwrap();
+    }
+
     #[test]
     fn overrides_win_over_the_line() {
         let ov = Overrides::parse(Some("reference"), None).unwrap();
