@@ -176,7 +176,7 @@ pub fn query() -> BoxedStrategy<Query> {
         unit_vector(),
         prop_oneof![
             3 => Just(0.0),
-            2 => (-10.0f64..10.0),
+            2 => -10.0f64..10.0,
             1 => Just(1e6),
             1 => Just(-1e6),
         ],
