@@ -337,8 +337,14 @@ impl Frame {
         }
         let x2 = x * x;
         let inv_d = (x2 + 1.0).recip();
-        let x2_d = x2 * inv_d;
-        // 1 - mu and 1 + mu (the pair swaps between the sides); x^2/D + 1/D = 1
+        self.f_from_parts(side, x2 * inv_d, inv_d, x * inv_d, regime)
+    }
+
+    /// `f` from `x^2/D`, `1/D` and `x/D` (`D = 1 + x^2`), for values and
+    /// series alike: `1 -+ mu` are `2 x^2/D` and `2/D` (the pair swaps
+    /// between the sides), `u/sqrt(1+u^2) = +-(x^2 - 1)/D`, `1/sqrt(1+u^2) = 2x/D`.
+    #[inline]
+    fn f_from_parts<S: Scalar>(&self, side: Side, x2_d: S, inv_d: S, x_d: S, regime: Regime) -> S {
         let (omm, opm) = match side {
             Side::V => (x2_d * 2.0, inv_d * 2.0),
             Side::Nu => (inv_d * 2.0, x2_d * 2.0),
@@ -346,13 +352,11 @@ impl Frame {
         let ph = self.phase.eval_split(omm, opm);
         match regime {
             Regime::Smooth => {
-                // u/sqrt(1+u^2) and 1/sqrt(1+u^2) from the same x^2/D and 1/D
-                let b = x * inv_d * 2.0;
                 let a = match side {
                     Side::V => x2_d - inv_d,
                     Side::Nu => inv_d - x2_d,
                 };
-                ph * self.profile_smooth(a, b)
+                ph * self.profile_smooth(a, x_d * 2.0)
             }
             _ => ph,
         }
@@ -405,22 +409,7 @@ impl Frame {
         for n in 1..N {
             x2_d.c[n] = x0 * x_d.c[n] + scale * x_d.c[n - 1];
         }
-        let (omm, opm) = match side {
-            Side::V => (x2_d * 2.0, inv_d * 2.0),
-            Side::Nu => (inv_d * 2.0, x2_d * 2.0),
-        };
-        let ph = self.phase.eval_split(omm, opm);
-        match regime {
-            Regime::Smooth => {
-                let b = x_d * 2.0;
-                let a = match side {
-                    Side::V => x2_d - inv_d,
-                    Side::Nu => inv_d - x2_d,
-                };
-                ph * self.profile_smooth(a, b)
-            }
-            _ => ph,
-        }
+        self.f_from_parts(side, x2_d, inv_d, x_d, regime)
     }
 
     /// The whole integrand of a half in its variable, including the

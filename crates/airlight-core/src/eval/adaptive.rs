@@ -182,12 +182,14 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                     // graded towards a forward (or backward) peak at x = 0
                     let mut a = lo;
                     let mut edge = peak_scale(f, half.side);
-                    while edge < x && len + 1 < MAX_PIECES {
-                        if edge > a {
+                    while len < MAX_PIECES {
+                        // the last free slot takes the rest of the interval
+                        let b = if len + 1 == MAX_PIECES { x } else { edge.min(x) };
+                        if b > a {
                             let mut p = Piece {
                                 side: half.side,
                                 a,
-                                b: edge,
+                                b,
                                 regime,
                                 zero_ok,
                                 value: 0.0,
@@ -196,22 +198,13 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                             eval_any::<N>(f, &mut p, terms, &mut sc, hybrid);
                             store[len].write(p);
                             len += 1;
-                            a = edge;
+                            a = b;
+                        }
+                        if b >= x {
+                            break;
                         }
                         edge *= 2.0;
                     }
-                    let mut p = Piece {
-                        side: half.side,
-                        a,
-                        b: x,
-                        regime,
-                        zero_ok,
-                        value: 0.0,
-                        err: 0.0,
-                    };
-                    eval_any::<N>(f, &mut p, terms, &mut sc, hybrid);
-                    store[len].write(p);
-                    len += 1;
                 }
                 lo = x;
             }
