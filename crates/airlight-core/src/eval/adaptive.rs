@@ -157,6 +157,11 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
             unsafe { store[$i].assume_init_mut() }
         };
     }
+    // A piece [a, k a] next to singularities at +- i s, s <= a, converges at
+    // a ratio below (k - 1)/(k + 1); with q = (tolerance/10)^(1/terms) that is
+    // k = (1 + q)/(1 - q): 3.5 at 1e-2 with 8 terms, 1.9 at 1e-6 with 12.
+    let q = math::powf(0.1 * tolerance, 1.0 / terms as f64);
+    let grade = ((1.0 + q) / (1.0 - q)).clamp(1.5, 4.0);
     let mut kinks = [0.0; 4];
     for half in f.halves() {
         let k = f.kinks(half, &mut kinks);
@@ -179,7 +184,8 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                 let regime = f.regime(half.side, 0.5 * (lo + x));
                 if regime != Regime::Dark {
                     let zero_ok = half.side == Side::Nu && lo == half.lo && kinks_below == 0;
-                    // graded towards a forward (or backward) peak at x = 0
+                    // graded towards a forward (or backward) peak at x = 0,
+                    // by the ratio `grade` that the tolerance allows
                     let mut a = lo;
                     let mut edge = peak_scale(f, half.side);
                     while len < MAX_PIECES {
@@ -203,7 +209,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                         if b >= x {
                             break;
                         }
-                        edge *= 2.0;
+                        edge *= grade;
                     }
                 }
                 lo = x;
