@@ -1,4 +1,4 @@
-// scratch: evaluate one line of the reference data with several methods
+// measurement tool (not a test): evaluate one line of the reference data with several methods
 #[path = "../tests/common/mod.rs"]
 mod common;
 use airlight_core::{airlight, Method};

@@ -1,4 +1,4 @@
-// scratch: run one method over the reference lines (for callgrind / perf)
+// measurement tool (not a test): run one method over the reference lines (for callgrind / perf)
 #[path = "../tests/common/mod.rs"]
 mod common;
 use airlight_core::{airlight, Method};

@@ -1,4 +1,4 @@
-// scratch timing over the reference lines: mean time per evaluation and max error
+// measurement tool (not a test): timing over the reference lines: mean time per evaluation and max error
 #[path = "../tests/common/mod.rs"]
 mod common;
 use airlight_core::{airlight, Expansion, Method};

@@ -1,4 +1,4 @@
-// scratch: work per reference line
+// measurement tool (not a test): work per reference line
 #[path = "../tests/common/mod.rs"]
 mod common;
 use airlight_core::{airlight, frame::Geometry, Method};

@@ -1,4 +1,4 @@
-// scratch: mean work, time and worst error of adaptive over the reference lines, per tolerance and terms
+// measurement tool (not a test): mean work, time and worst error of adaptive over the reference lines, per tolerance and terms
 #[path = "../tests/common/mod.rs"]
 mod common;
 use airlight_core::{airlight, Method};
