@@ -490,19 +490,7 @@ impl Frame {
 
     /// The ray parameter `t` at variable `x` of a side.
     pub fn t_at(&self, side: Side, x: f64) -> f64 {
-        if x <= 0.0 {
-            return if side == Side::Nu {
-                f64::INFINITY
-            } else {
-                f64::NEG_INFINITY
-            };
-        }
-        // u = (x - 1/x)/2 on the v side, (1/x - x)/2 on the nu side
-        let u = 0.5 * (x - 1.0 / x);
-        match side {
-            Side::V => self.x_h + self.h * u,
-            Side::Nu => self.x_h - self.h * u,
-        }
+        self.x_h + self.dt_at(side, x)
     }
 
     /// The ray point's position `p(t)` for diagnostics.

@@ -277,16 +277,23 @@ fn tail_estimate(c: &[f64], m: &[f64]) -> f64 {
     }
 }
 
+/// A piece's span in `v`, where the kernel is the linear exponential
+/// `e^{-H v}`: the v side itself, or a `nu` piece away from 0 (or whose
+/// profile branch does not reach 0) as `[1/b, 1/a]`; `None` for a `nu` piece
+/// that is expanded at `nu = 0` instead.
+fn v_span(p: &Piece) -> Option<(f64, f64)> {
+    match p.side {
+        Side::V => Some((p.a, p.b)),
+        Side::Nu if p.a > NEAR_ZERO * p.b || (!p.zero_ok && p.a > 0.0) => Some((1.0 / p.b, 1.0 / p.a)),
+        Side::Nu => None,
+    }
+}
+
 /// One piece by Gauss-Kronrod (hybrid mode, gentle kernel) or by the series.
 fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut Scratch, hybrid: bool) {
     if hybrid && gentle_f(f, p) {
         // the piece in the variable with the linear kernel e^{-H v}
-        let span = match p.side {
-            Side::V => Some((p.a, p.b)),
-            Side::Nu if p.a > NEAR_ZERO * p.b || (!p.zero_ok && p.a > 0.0) => Some((1.0 / p.b, 1.0 / p.a)),
-            Side::Nu => None,
-        };
-        if let Some((va, vb)) = span {
+        if let Some((va, vb)) = v_span(p) {
             if f.big_h * 0.5 * (vb - va) <= GK_BETA_MAX {
                 let g = |x: f64| math::exp(f.log_shift - f.big_h * x) * f.f(Side::V, x, p.regime) / (1.0 + x * x);
                 let (v, e) = crate::quad::gk15(&mut { g }, va, vb);
@@ -334,57 +341,41 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
     let Scratch { ws, m, en, en_a, eps } = sc;
     let sc_eps = *eps;
     let (a, b) = (p.a, p.b);
-    let (x0, r) = (0.5 * (a + b), 0.5 * (b - a));
     // (coefficients, log of the front factor, the function at a and b, s at a and b)
-    let (coef, log_front, fa, fb, sa, sb): (Series<N>, f64, f64, f64, f64, f64) = match p.side {
-        Side::V => {
-            let shift = rational_moments_ws(ws, h, x0, r, a, b, sc_eps, &mut m[..terms]);
-            let g = |x: f64| f.f(Side::V, x, p.regime);
-            (
-                f.f_series(Side::V, x0, r, p.regime),
-                f.log_shift - h * x0 + shift,
-                g(a),
-                g(b),
-                -1.0,
-                1.0,
-            )
+    let (coef, log_front, fa, fb, sa, sb): (Series<N>, f64, f64, f64, f64, f64) = if let Some((va, vb)) = v_span(p) {
+        // the v side, or a nu piece away from 0 taken as the same points in
+        // v = 1/nu > 1, where the kernel is the exact linear exponential
+        // e^{-H v} (dnu/(1 + nu^2) = dv/(1 + v^2), and the v side's formulas
+        // hold for every v > 0)
+        let (x0, r) = (0.5 * (va + vb), 0.5 * (vb - va));
+        let shift = rational_moments_ws(ws, h, x0, r, va, vb, sc_eps, &mut m[..terms]);
+        let g = |x: f64| f.f(Side::V, x, p.regime);
+        (
+            f.f_series(Side::V, x0, r, p.regime),
+            f.log_shift - h * x0 + shift,
+            g(va),
+            g(vb),
+            -1.0,
+            1.0,
+        )
+    } else {
+        // [a, b] near 0: expansion at 0, moments
+        // b [E_{n+2}(H/b) - (a/b)^{n+1} E_{n+2}(H/a)] (scaled by e^{H/b})
+        en_scaled(h / b, &mut en[..terms + 1]);
+        let fold_a = if a > 0.0 { math::exp(h / b - h / a) } else { 0.0 };
+        if fold_a > 0.0 {
+            en_scaled(h / a, &mut en_a[..terms + 1]);
         }
-        Side::Nu if a > NEAR_ZERO * b || !p.zero_ok => {
-            // the same points in v = 1/nu > 1, where the kernel is the exact
-            // linear exponential e^{-H v} (dnu/(1 + nu^2) = dv/(1 + v^2), and
-            // the v side's formulas hold for every v > 0)
-            let (va, vb) = (1.0 / b, 1.0 / a);
-            let (x0, r) = (0.5 * (va + vb), 0.5 * (vb - va));
-            let shift = rational_moments_ws(ws, h, x0, r, va, vb, sc_eps, &mut m[..terms]);
-            let g = |x: f64| f.f(Side::V, x, p.regime);
-            (
-                f.f_series(Side::V, x0, r, p.regime),
-                f.log_shift - h * x0 + shift,
-                g(va),
-                g(vb),
-                -1.0,
-                1.0,
-            )
+        let ratio = a / b;
+        let mut pw = ratio * fold_a;
+        for k in 0..terms {
+            m[k] = b * (en[k + 1] - if pw > 0.0 { pw * en_a[k + 1] } else { 0.0 });
+            pw *= ratio;
         }
-        Side::Nu => {
-            // [a, b] near 0: expansion at 0, moments
-            // b [E_{n+2}(H/b) - (a/b)^{n+1} E_{n+2}(H/a)] (scaled by e^{H/b})
-            en_scaled(h / b, &mut en[..terms + 1]);
-            let fold_a = if a > 0.0 { math::exp(h / b - h / a) } else { 0.0 };
-            if fold_a > 0.0 {
-                en_scaled(h / a, &mut en_a[..terms + 1]);
-            }
-            let ratio = a / b;
-            let mut pw = ratio * fold_a;
-            for k in 0..terms {
-                m[k] = b * (en[k + 1] - if pw > 0.0 { pw * en_a[k + 1] } else { 0.0 });
-                pw *= ratio;
-            }
-            let x = Series::<N>::variable(0.0, b);
-            let series = f.f_series::<N>(Side::Nu, 0.0, b, p.regime) * (x * x + 1.0).recip();
-            let g = |x: f64| f.f(Side::Nu, x, p.regime) / (1.0 + x * x);
-            (series, f.log_shift - h / b, g(a), g(b), ratio, 1.0)
-        }
+        let x = Series::<N>::variable(0.0, b);
+        let series = f.f_series::<N>(Side::Nu, 0.0, b, p.regime) * (x * x + 1.0).recip();
+        let g = |x: f64| f.f(Side::Nu, x, p.regime) / (1.0 + x * x);
+        (series, f.log_shift - h / b, g(a), g(b), ratio, 1.0)
     };
     if log_front.is_nan() {
         // the moment recurrence could not converge in its workspace (a piece
