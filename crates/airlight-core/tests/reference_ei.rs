@@ -45,6 +45,8 @@ fn ei_matches_reference() {
     let mut by_region: Vec<(Region, Vec<f64>)> = [
         Region::Root,
         Region::PowerSeries,
+        Region::Table,
+        Region::FixedFraction,
         Region::ContinuedFraction,
         Region::Asymptotic,
     ]
@@ -121,4 +123,73 @@ fn real_e1_matches_reference_grid() {
     }
     println!("real E1: max rel {max:.2e}; e^x E1: max rel {max_s:.2e}");
     assert!(max <= 4.0 * f64::EPSILON && max_s <= 4.0 * f64::EPSILON);
+}
+
+/// Every region of `special/ei.rs` at and around its edges, and the method's
+/// lines, against `tests/data/ei_regions.jsonl` (40-digit mpmath, generator
+/// `tests/data/generators/ei_regions.py`): `Ei(z)` and the scaled
+/// `e^u E1(u)` at `u = -z` ([`e1_scaled_c`], what the evaluators call), both
+/// within `1e-14` relative (`|computed - ref| / |ref|`) at every point. The
+/// per-region and per-set max / median are printed (quoted in `special/ei.rs`).
+#[test]
+fn ei_regions_match_reference() {
+    use airlight_core::special::e1_scaled_c;
+    let text = std::fs::read_to_string(common::data_path("ei_regions.jsonl")).unwrap();
+    let pair = |v: &serde_json::Value| -> C {
+        let p = |s: &serde_json::Value| s.as_str().unwrap().parse::<f64>().unwrap();
+        C::new(p(&v[0]), p(&v[1]))
+    };
+    let mut by_region: std::collections::BTreeMap<String, (Vec<f64>, Vec<f64>)> = Default::default();
+    let mut by_set: std::collections::BTreeMap<String, Vec<f64>> = Default::default();
+    let mut worst = vec![];
+    let mut n = 0;
+    for l in text.lines().filter(|l| !l.trim().is_empty()) {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        let z = C::new(v["z"][0].as_f64().unwrap(), v["z"][1].as_f64().unwrap());
+        let set = v["set"].as_str().unwrap().to_string();
+        let reg = format!("{:?}", region(z));
+        let entry = by_region.entry(reg.clone()).or_default();
+        // mpmath's E1 on the cut is the value from above: a zero imaginary part is +0 there
+        let u = C::new(-z.re, if z.im == 0.0 { 0.0 } else { -z.im });
+        let want_s = pair(&v["e1s"]);
+        let mut errs = vec![];
+        if (1e-290..=1e300).contains(&want_s.norm()) {
+            let got = e1_scaled_c(u);
+            let e = (got - want_s).norm() / want_s.norm();
+            entry.1.push(e);
+            errs.push(("e1_scaled_c(-z)", got, want_s, e));
+        }
+        if !v["ei"].is_null() {
+            let want = pair(&v["ei"]);
+            let got = ei(z);
+            if (1e-290..=1e300).contains(&want.norm()) {
+                let e = (got - want).norm() / want.norm();
+                entry.0.push(e);
+                errs.push(("ei(z)", got, want, e));
+            } else {
+                assert!(!got.re.is_nan() && !got.im.is_nan(), "NaN at {z}");
+            }
+        }
+        for (what, got, want, e) in errs {
+            by_set.entry(set.clone()).or_default().push(e);
+            n += 1;
+            if !(e <= 1e-14) {
+                worst.push(format!("{set} {reg} {what} z={z}: got {got} want {want} rel {e:.2e}"));
+            }
+        }
+    }
+    println!("{n} comparisons");
+    for (r, (a, b)) in by_region {
+        let (ma, xa, na) = stats(a);
+        let (mb, xb, nb) = stats(b);
+        println!("region {r}: Ei n={na} median {ma:.2e} max {xa:.2e}; e^u E1(u) n={nb} median {mb:.2e} max {xb:.2e}");
+    }
+    for (s, e) in by_set {
+        let (med, max, n) = stats(e);
+        println!("set {s}: n={n} median {med:.2e} max {max:.2e}");
+    }
+    for w in &worst {
+        println!("  {w}");
+    }
+    assert!(worst.is_empty(), "{} comparisons above 1e-14", worst.len());
 }

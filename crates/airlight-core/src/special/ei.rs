@@ -4,42 +4,75 @@
 //! `E1(z) = Int_z^inf e^{-t}/t dt` (cut on the negative real axis). On the
 //! negative real axis the sign of a zero imaginary part picks the side:
 //! `Ei(x + 0i) = -E1(|x|) + i pi`, `Ei(x - 0i) = -E1(|x|) - i pi`. For real
-//! `x > 0` it is the real principal value `Ei(x)`.
+//! `x > 0` it is the real principal value `Ei(x)`. Below, `u = -z` is the
+//! argument of `E1` and `S(u) = e^u E1(u)` its scaled form ([`e1_scaled`],
+//! exported as `special::e1_scaled_c`), the function the evaluators call at
+//! `u = H (v + i)`, `v > 0`.
 //!
-//! **Accuracy** (relative, against the 25-digit mpmath values of
-//! `tests/data/ei.jsonl`, measured by `special_ei_matches_reference` in
-//! `tests/reference_ei.rs`; the figures are printed there):
+//! **Regions and formulas** ([`region`]; constants in `ei_table.rs`, generated
+//! by `tests/data/generators/ei_tables.py` with mpmath):
 //!
-//! | region | where | peak | median |
+//! | region | where (`z`) | formula | bound on the formula's truncation |
 //! |---|---|---|---|
-//! | root | `|z - 0.3725...| < 0.08` | 1.8e-16 | 6.8e-22 |
-//! | power series | `|z| <= 2`, or `Im(z)^2 <= 5 Re z` (near the positive real axis) | 5.4e-16 | 3.9e-17 |
-//! | continued fraction | the rest of `|z| < 40` | 3.4e-16 | 5.5e-19 |
-//! | asymptotic | `|z| >= 40` | 5.3e-16 | 0 |
+//! | `PowerSeries` | `|z| <= 1` | `gamma + ln z + sum_{k=1}^n z^k/(k k!)`, `n` a priori from `|z|` (5 to 19 terms) | tail `< 4e-19` |
+//! | `Table` | `Re z <= 0`, `1 < |z| <= e^2.25 = 9.49` | `S(u) = sum_{k<22} c_k (u - u_c)^k` about the centre `u_c` of a log-polar cell (9 cells in `ln|u|`, 10 in `t = |Im u|/(Re u + |Im u|)`) | `3.6e-18` (measured at cell corners and edges) |
+//! | `FixedFraction` | `Re z <= 0`, `|z| > 9.49` | continued fraction `S(u) = 1/(u+1- 1/(u+3- 4/(u+5- ...)))`, `n` terms (26 at `|u| = 9.49` down to 4 at `|u| >= 2500`) from a table in `|u|` and `arg u`, forward recurrence of numerator and denominator; from `|u| = 2^20` `(1/u)(1 - 1/u + 2/u^2 - 6/u^3 + 24/u^4)` | `1e-17` (measured on a grid of each bin); `120/|u|^5` |
+//! | `Root` | `|z - x0| < 0.08`, `x0 = 0.3725...` | Taylor series of Ei about its root (28 terms, `x0` split hi + lo) | `< 1e-17` |
+//! | `PowerSeries` | `Re z > 0`, `|z| <= 2` or the wedge `Im(z)^2 <= 5 Re z` out to 40 | the same series, summed until the terms fall below `1e-17` of the sum | idem |
+//! | `ContinuedFraction` | `Re z > 0`, the rest of `|z| < 40` | the same continued fraction, its length found by modified Lentz, evaluated backward | `2.3e-16` |
+//! | `Asymptotic` | `Re z > 0`, `|z| >= 40` | `S(u) ~ (1/u) sum (-1)^k k!/u^k`, truncated at its smallest term | `< e^{-|z|}` |
 //!
-//! (609 points, median over all 1.1e-21 because most values are dominated by
-//! an exact `+- i pi`; the error is `|computed - ref| / |ref|`.)
+//! The first three are the fast path: the whole closed right half-plane of
+//! `u` (`Re z <= 0`), where the method's arguments lie (math-notes: `z = -H (v + i)`,
+//! `v` in (0, 1], and `z = H/w + i H`, `w` in [-1, 0)); no loop there has a
+//! convergence test. The series is not used beyond `|z| = 1` on that side
+//! because its terms cancel there (`e^{|u|}` summing to `e^{-|u|}`: a factor 75
+//! at `u = 2`); the table replaces it out to where the fraction needs at most
+//! 26 terms. The right half-plane of `z` keeps the wedge series (the
+//! fraction crawls near the cut of `E1`), the Lentz fraction and the
+//! asymptotic series.
 //!
-//! **Implementation.**
-//! - Power series `Ei(z) = gamma + ln z + sum_{k>=1} z^k/(k k!)`. In the left
-//!   half-plane its terms (size `e^|z|`) cancel to `e^{-|z|}`, so it is used
-//!   only for `|z| <= 2`, and in the wedge `Im(z)^2 <= 5 Re(z)` around the
-//!   positive real axis (where its terms share a sign up to a factor `e^{2.5}`)
-//!   out to `|z| < 40`.
-//! - Near the real root `x0 = 0.372507410781366634...` the sum
-//!   `gamma + ln x + ...` cancels; there the Taylor series about `x0` (28
-//!   coefficients from mpmath, `x0` split hi + lo) gives full relative accuracy.
-//! - Continued fraction for `e^z E1(z)` (the even form, `1/(z+1- 1/(z+3- 4/(z+5- ...)))`,
-//!   modified Lentz), as in Pegoraro and Slusallek (JGT 2011) and QuantLib.
-//! - Asymptotic series `e^z E1(z) ~ (1/z) sum (-1)^k k!/z^k` for `|z| >= 40`
-//!   (the paper's switching radius, `2 - 1.035 ln(eps)` = 39.3 in f64),
-//!   truncated at its smallest term; the error is below `e^{-|z|}`.
-//! - The `+- i pi` term is kept apart from the scaled part: [`e1_scaled`]
-//!   (`e^z E1(z)`) is what the evaluators use, so nothing overflows and no
-//!   `i pi` is ever subtracted from a nearly equal number.
+//! **Cancellation and the `i pi`.** In the series regions the imaginary part of
+//! `ln z` (or of `ln u` for [`e1`]) is `atan2`, so no `i pi` is added to a sum
+//! that nearly cancels it; elsewhere `Ei(z) = -e^z S(-z) + i pi sgn(Im z)` with
+//! `|Im S|` well below `pi`. `e^z` multiplies by rotating first and scaling last
+//! ([`times_exp`]), so nothing overflows into NaN; [`e1_scaled`] and [`ei_scaled`]
+//! never form `e^{|z|}`.
+//!
+//! **Accuracy** (relative, `|computed - ref| / |ref|`, against 40-digit mpmath):
+//! `tests/reference_ei.rs::ei_regions_match_reference` on 4182 points at and
+//! around every region boundary above (series bins, table cell edges and
+//! corners, the imaginary axis of `u`, the fraction's bins and angle classes,
+//! `|z|` from 300 to 1e7, the root disc and within 5e-4 of the root, the
+//! method's two lines; `tests/data/ei_regions.jsonl`, generator
+//! `tests/data/generators/ei_regions.py`), asserting `<= 1e-14` for `Ei(z)` and
+//! for `S(-z)` at every point:
+//!
+//! | region | `Ei(z)` peak | median | `S(u)` peak | median |
+//! |---|---|---|---|---|
+//! | `PowerSeries` | 9.3e-16 | 2.3e-17 | 1.6e-15 | 1.2e-16 |
+//! | `Table` | 1.8e-16 | 2.2e-18 | 2.2e-16 | 2.1e-18 |
+//! | `FixedFraction` | 1.4e-16 | 3.5e-68 | 1.5e-15 | 2.3e-16 |
+//! | `Root` | 2.2e-16 | 0 | 2.3e-16 | 5.0e-20 |
+//! | `ContinuedFraction` | 3.4e-16 | 7.4e-17 | 3.6e-16 | 1.2e-16 |
+//! | `Asymptotic` | 9.9e-16 | 1.7e-16 | 1.0e-15 | 1.5e-16 |
+//!
+//! (Medians near 0 where an exact `+- i pi` dominates `Ei`.) Also
+//! `ei_matches_reference` on the 609 points of `tests/data/ei.jsonl`: peak
+//! 5.4e-16.
+//!
+//! **Speed** (`cargo run --release -p airlight-bench --example ei_speed`, which
+//! times scipy's complex `exp1` / `expi` on the same points in the same run;
+//! 1000 points on the method's lines, `H` from 1e-9 to 1e3): median 32 ns per
+//! [`e1_scaled`] call (62 in the table, 29 in the fraction), scipy's `exp1` 94 ns;
+//! figures and the "before" run in `docs/numerics.md`, section 4.
 
 use num_complex::Complex64 as C;
 
+use super::ei_table::{
+    CF_RMAX, CF_TERMS, SERIES_COEF, SERIES_TERMS, TAYLOR_CENTRE, TAYLOR_COEF, TAYLOR_DRHO, TAYLOR_RHO_CELLS,
+    TAYLOR_RMAX, TAYLOR_TERMS, TAYLOR_T_CELLS,
+};
 use crate::math::{self, EULER_GAMMA, PI};
 
 /// The real root of Ei, split so that `X0_HI + X0_LO` is it to 1e-33.
@@ -77,30 +110,59 @@ const ROOT_TAYLOR: [f64; 28] = [
     14_060_263_909.955_85,
 ];
 const ROOT_RADIUS: f64 = 0.08;
+/// `|z|` up to which the power series has an a-priori term count (every side).
+const SMALL_RADIUS: f64 = 1.0;
 const SERIES_RADIUS: f64 = 2.0;
-/// `|z|` from which the asymptotic series is used (f64).
+/// `|z|` from which the asymptotic series is used in the right half-plane of
+/// `z` (f64).
 pub const ASYMPTOTIC_RADIUS: f64 = 40.0;
 
-/// Which algorithm [`ei`] uses at `z`.
+/// Which algorithm [`ei`] uses at `z` (and [`e1`], [`e1_scaled`] at `-z`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Region {
+    /// Taylor series about the real root of Ei, `|z - 0.3725...| < 0.08`.
     Root,
+    /// `gamma + ln z + sum z^k/(k k!)`: `|z| <= 1` (a-priori term count), and
+    /// for `Re z > 0` also `|z| <= 2` or the wedge `Im(z)^2 <= 5 Re z` out to 40.
     PowerSeries,
+    /// `Re z <= 0`, `1 < |z| <= 9.49`: Taylor polynomials of `e^u E1(u)`,
+    /// `u = -z`, about the centres of a log-polar table (22 terms).
+    Table,
+    /// `Re z <= 0`, `|z| > 9.49`: the continued fraction for `e^u E1(u)` with a
+    /// tabulated number of terms (26 down to 4), and beyond `|z| = 2^20` its
+    /// asymptotic series to `24/u^5`.
+    FixedFraction,
+    /// `Re z > 0`, the rest of `|z| < 40`: the continued fraction, terms found
+    /// by modified Lentz.
     ContinuedFraction,
+    /// `Re z > 0`, `|z| >= 40`: the asymptotic series, truncated at its smallest term.
     Asymptotic,
 }
 
 /// The region [`ei`] evaluates `z` in.
+#[inline]
 pub fn region(z: C) -> Region {
-    let az = z.norm();
-    if (z - C::new(X0_HI, 0.0)).norm() < ROOT_RADIUS {
-        Region::Root
-    } else if az >= ASYMPTOTIC_RADIUS {
-        Region::Asymptotic
-    } else if az <= SERIES_RADIUS || (z.re > 0.0 && z.im * z.im <= 5.0 * z.re) {
-        Region::PowerSeries
+    let r2 = z.re * z.re + z.im * z.im;
+    if z.re <= 0.0 {
+        // u = -z in the closed right half-plane: the fast path
+        if r2 <= SMALL_RADIUS * SMALL_RADIUS {
+            Region::PowerSeries
+        } else if r2 <= TAYLOR_RMAX * TAYLOR_RMAX {
+            Region::Table
+        } else {
+            Region::FixedFraction
+        }
     } else {
-        Region::ContinuedFraction
+        let dr = z.re - X0_HI;
+        if dr * dr + z.im * z.im < ROOT_RADIUS * ROOT_RADIUS {
+            Region::Root
+        } else if r2 >= ASYMPTOTIC_RADIUS * ASYMPTOTIC_RADIUS {
+            Region::Asymptotic
+        } else if r2 <= SERIES_RADIUS * SERIES_RADIUS || z.im * z.im <= 5.0 * z.re {
+            Region::PowerSeries
+        } else {
+            Region::ContinuedFraction
+        }
     }
 }
 
@@ -135,8 +197,39 @@ fn times_exp(w: C, z: C) -> C {
     C::new(m(rot.re), m(rot.im))
 }
 
-/// `sum_{k>=1} z^k/(k k!)`.
+/// `1/u` by Smith's algorithm: no overflow of `|u|^2`, and `1/(inf + i y) = 0`.
+#[inline]
+fn recip(u: C) -> C {
+    if math::abs(u.re) >= math::abs(u.im) {
+        let r = u.im / u.re;
+        let d = u.re + u.im * r;
+        C::new(1.0 / d, -r / d)
+    } else {
+        let r = u.re / u.im;
+        let d = u.re * r + u.im;
+        C::new(r / d, -1.0 / d)
+    }
+}
+
+/// `sum_{k>=1} z^k/(k k!)`: for `|z| <= 1` with the tabulated term count
+/// (Horner on the correctly rounded `1/(k k!)`), beyond it summed until the
+/// terms fall below `1e-17` of the sum.
 fn power_sum(z: C) -> C {
+    let r2 = z.re * z.re + z.im * z.im;
+    if r2 <= SMALL_RADIUS * SMALL_RADIUS {
+        let mut n = SERIES_TERMS[SERIES_TERMS.len() - 1].1;
+        for &(r, k) in SERIES_TERMS.iter() {
+            if r2 <= r * r {
+                n = k;
+                break;
+            }
+        }
+        let mut acc = C::new(SERIES_COEF[n - 1], 0.0);
+        for k in (0..n - 1).rev() {
+            acc = acc * z + SERIES_COEF[k];
+        }
+        return acc * z;
+    }
     let mut term = z;
     let mut sum = z;
     for k in 2..200 {
@@ -150,10 +243,22 @@ fn power_sum(z: C) -> C {
     sum
 }
 
+/// `ln z` with `Im ln z = arg z` (the side of the cut from the sign of a zero).
+#[inline]
+fn ln_c(z: C) -> C {
+    let r2 = z.re * z.re + z.im * z.im;
+    // 0.5 ln(|z|^2) is exact enough where |z|^2 neither under- nor overflows
+    let ln_r = if r2 > 1e-300 && r2 < 1e300 {
+        0.5 * math::ln(r2)
+    } else {
+        math::ln(math::hypot(z.re, z.im))
+    };
+    C::new(ln_r, math::atan2(z.im, z.re))
+}
+
 /// `gamma + ln z + sum`; the imaginary part of `ln z` keeps the side of the cut.
 fn ei_power(z: C) -> C {
-    let ln = C::new(math::ln(z.norm()), math::atan2(z.im, z.re));
-    C::new(EULER_GAMMA, 0.0) + ln + power_sum(z)
+    C::new(EULER_GAMMA, 0.0) + ln_c(z) + power_sum(z)
 }
 
 fn ei_root(z: C) -> C {
@@ -165,10 +270,81 @@ fn ei_root(z: C) -> C {
     acc
 }
 
+/// `e^u E1(u)` for `Re u >= 0`, `1 < |u| <= TAYLOR_RMAX`: the Taylor polynomial
+/// of the log-polar cell holding `u` (its upper-half-plane mirror for
+/// `Im u < 0`, then conjugated). Cells: `ln|u|` in steps of 0.25, the angle
+/// through `t = |Im u| / (Re u + |Im u|)` in tenths; every point is within
+/// `0.17 |u_c|` of its centre `u_c`, so 22 terms leave a truncation error below
+/// `3.6e-18` (measured by the generator at the cells' corners and edges).
+fn e1s_table(u: C) -> C {
+    let (x, y) = (u.re, math::abs(u.im));
+    let r2 = x * x + y * y;
+    let i = ((0.5 * math::ln(r2) * (1.0 / TAYLOR_DRHO)) as usize).min(TAYLOR_RHO_CELLS - 1);
+    let t = y / (x + y);
+    let j = ((t * TAYLOR_T_CELLS as f64) as usize).min(TAYLOR_T_CELLS - 1);
+    let cell = i * TAYLOR_T_CELLS + j;
+    let c = &TAYLOR_COEF[cell];
+    let d = C::new(x - TAYLOR_CENTRE[cell][0], y - TAYLOR_CENTRE[cell][1]);
+    let last = TAYLOR_TERMS - 1;
+    let mut acc = C::new(c[last][0], c[last][1]);
+    for k in (0..last).rev() {
+        acc = acc * d + C::new(c[k][0], c[k][1]);
+    }
+    if u.im == 0.0 {
+        C::new(acc.re, 0.0)
+    } else if u.im < 0.0 {
+        acc.conj()
+    } else {
+        acc
+    }
+}
+
+/// `e^u E1(u)` for `Re u >= 0`, `|u| > TAYLOR_RMAX`: the continued fraction
+/// `1/(u+1 - 1/(u+3 - 4/(u+5 - ...)))` to the tabulated number of terms
+/// (`CF_TERMS`: truncation error below `1e-17` relative, measured by the
+/// generator), evaluated by the forward three-term recurrence of its
+/// numerator and denominator (multiplications only, one division); from
+/// `|u| = 2^20` the asymptotic series `(1/u)(1 - 1/u + 2/u^2 - 6/u^3 + 24/u^4)`.
+fn e1s_fixed_cf(u: C) -> C {
+    let r2 = u.re * u.re + u.im * u.im;
+    if !(r2 < CF_RMAX * CF_RMAX) {
+        let w = recip(u);
+        return w * (((((w * 24.0) - 6.0) * w + 2.0) * w - 1.0) * w + 1.0);
+    }
+    let wide = math::abs(u.im) > u.re;
+    let mut n = 0;
+    for &(r, n0, n1) in CF_TERMS.iter().rev() {
+        if r2 >= r * r {
+            n = if wide { n1 } else { n0 };
+            break;
+        }
+    }
+    // A_1 = 1, B_1 = u + 1; A_k = b_k A_{k-1} + a_k A_{k-2}, b_k = u + 2k - 1, a_k = -(k-1)^2
+    let (mut pa, mut a) = (C::new(0.0, 0.0), C::new(1.0, 0.0));
+    let (mut pb, mut b) = (C::new(1.0, 0.0), u + 1.0);
+    for k in 2..=n {
+        let bk = u + (2 * k - 1) as f64;
+        let ak = -(((k - 1) * (k - 1)) as f64);
+        let na = bk * a + pa * ak;
+        let nb = bk * b + pb * ak;
+        pa = a;
+        a = na;
+        pb = b;
+        b = nb;
+    }
+    let s = a * recip(b);
+    if u.im == 0.0 {
+        C::new(s.re, 0.0)
+    } else {
+        s
+    }
+}
+
 /// `e^z E1(z)` by the continued fraction `1/(z+1 - 1/(z+3 - 4/(z+5 - ...)))`:
 /// modified Lentz finds the number of terms, then the fraction is evaluated
 /// backward over them (stable; no accumulated product rounding).
-/// Converges for `|arg z| < pi`; fast where `Re z` is large.
+/// Converges for `|arg z| < pi`; used here for `Re z < 0`, where no fixed
+/// term count fits (it grows without bound towards the cut).
 fn e1s_cf(z: C) -> C {
     let tiny = 1e-300;
     let mut b = z + 1.0;
@@ -200,7 +376,7 @@ fn e1s_cf(z: C) -> C {
 
 /// `e^z E1(z) ~ (1/z) sum_k (-1)^k k!/z^k`, truncated at the smallest term.
 fn e1s_asymptotic(z: C) -> C {
-    let inv = C::new(1.0, 0.0) / z;
+    let inv = recip(z);
     let mut term = C::new(1.0, 0.0);
     let mut sum = term;
     let mut prev = f64::INFINITY;
@@ -224,7 +400,12 @@ fn e1s_asymptotic(z: C) -> C {
 /// real axis, side chosen by the sign of a zero imaginary part). This is the
 /// function the evaluators call: it is `O(1/|z|)` for large `|z|`.
 pub fn e1_scaled(z: C) -> C {
+    if z.re.is_nan() || z.im.is_nan() {
+        return C::new(f64::NAN, f64::NAN);
+    }
     match region(-z) {
+        Region::Table => e1s_table(z),
+        Region::FixedFraction => e1s_fixed_cf(z),
         Region::Asymptotic => e1s_asymptotic(z),
         Region::ContinuedFraction => e1s_cf(z),
         // E1(z) = -Ei(-z) + i pi sgn(Im(-z))... written through Ei of -z:
@@ -251,17 +432,32 @@ fn e1_near_origin(z: C) -> C {
             -ei_w - C::new(0.0, PI * im_sign(z))
         };
     }
-    let ln = C::new(math::ln(z.norm()), math::atan2(z.im, z.re));
     // sum_{k>=1} (-1)^{k+1} z^k / (k k!) = -power_sum(-z)
-    C::new(-EULER_GAMMA, 0.0) - ln - power_sum(w)
+    C::new(-EULER_GAMMA, 0.0) - ln_c(z) - power_sum(w)
 }
 
 /// `E1(z)`.
 pub fn e1(z: C) -> C {
+    if z.re.is_nan() || z.im.is_nan() {
+        return C::new(f64::NAN, f64::NAN);
+    }
     match region(-z) {
-        Region::Asymptotic | Region::ContinuedFraction => times_exp(e1_scaled(z), -z),
         // near the origin E1 directly, not through the scaled form
-        _ => e1_near_origin(z),
+        Region::PowerSeries | Region::Root => e1_near_origin(z),
+        _ => times_exp(e1_scaled(z), -z),
+    }
+}
+
+/// `e^{-u} E1(u)`'s scaled part `e^u E1(u)` at `u = -z` for the regions that
+/// compute it directly (not the series or root regions).
+#[inline]
+fn scaled_at_minus(z: C, reg: Region) -> C {
+    let u = -z;
+    match reg {
+        Region::Table => e1s_table(u),
+        Region::FixedFraction => e1s_fixed_cf(u),
+        Region::Asymptotic => e1s_asymptotic(u),
+        _ => e1s_cf(u),
     }
 }
 
@@ -276,27 +472,17 @@ pub fn ei(z: C) -> C {
     match region(z) {
         Region::Root => ei_root(z),
         Region::PowerSeries => ei_power(z),
-        Region::ContinuedFraction | Region::Asymptotic => {
-            // Ei(z) = -e^{z} [e^{-z} E1(-z)] + i pi sgn(Im z)
-            let s = if region(z) == Region::Asymptotic {
-                e1s_asymptotic(-z)
-            } else {
-                e1s_cf(-z)
-            };
-            -times_exp(s, z) + i_pi_term(z)
-        }
+        // Ei(z) = -e^{z} [e^{-z} E1(-z)] + i pi sgn(Im z)
+        reg => -times_exp(scaled_at_minus(z, reg), z) + i_pi_term(z),
     }
 }
 
 /// `e^{-z} Ei(z)`: bounded by `O(1/|z|)` plus the `i pi e^{-z}` term.
 pub fn ei_scaled(z: C) -> C {
     match region(z) {
-        Region::ContinuedFraction | Region::Asymptotic => {
-            let s = if region(z) == Region::Asymptotic {
-                e1s_asymptotic(-z)
-            } else {
-                e1s_cf(-z)
-            };
+        Region::Root | Region::PowerSeries => times_exp(ei(z), -z),
+        reg => {
+            let s = scaled_at_minus(z, reg);
             let ipi = i_pi_term(z);
             if ipi.im == 0.0 {
                 -s
@@ -304,7 +490,6 @@ pub fn ei_scaled(z: C) -> C {
                 -s + times_exp(ipi, -z)
             }
         }
-        _ => times_exp(ei(z), -z),
     }
 }
 
