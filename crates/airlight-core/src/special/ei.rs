@@ -236,7 +236,8 @@ fn power_sum(z: C) -> C {
         term = term * z / k as f64;
         let add = term / k as f64;
         sum += add;
-        if add.norm() <= 1e-17 * sum.norm() {
+        // |add| <= 1e-17 |sum|, compared squared (no hypot per term)
+        if add.norm_sqr() <= 1e-34 * sum.norm_sqr() {
             break;
         }
     }
@@ -356,11 +357,12 @@ fn e1s_cf(z: C) -> C {
         b += 2.0;
         d = C::new(1.0, 0.0) / (d * an + b);
         c = b + C::new(an, 0.0) / c;
-        if c.norm() < tiny {
+        if math::abs(c.re) + math::abs(c.im) < tiny {
             c = C::new(tiny, 0.0);
         }
         let del = c * d;
-        if (del - 1.0).norm() < 2.3e-16 {
+        // |del - 1| < 2.3e-16, compared squared
+        if (del - 1.0).norm_sqr() < 2.3e-16 * 2.3e-16 {
             terms = i;
             break;
         }
@@ -382,14 +384,15 @@ fn e1s_asymptotic(z: C) -> C {
     let mut prev = f64::INFINITY;
     for k in 1..200 {
         let next = -term * inv * k as f64;
-        let n = next.norm();
+        // |next| against the previous term and 1e-17 |sum|, compared squared
+        let n = next.norm_sqr();
         if n >= prev {
             break;
         }
         prev = n;
         term = next;
         sum += term;
-        if n <= 1e-17 * sum.norm() {
+        if n <= 1e-34 * sum.norm_sqr() {
             break;
         }
     }
@@ -558,6 +561,27 @@ mod tests {
         let want_im = -arg + z.im * (-(-z.re).exp_m1()) / z.re;
         let got = e1(z);
         assert!(((got.im - want_im) / want_im).abs() < 1e-12, "{} vs {want_im}", got.im);
+    }
+
+    #[test]
+    fn fast_path_extremes() {
+        // u = H v + i H with v = f64::MAX (the closed form's far end at x = 0): 0, not NaN
+        for u in [C::new(f64::INFINITY, 2.0), C::new(1e300, 1e3), C::new(f64::MAX, 1e-9)] {
+            let s = e1_scaled(u);
+            assert!(s.re == 0.0 || (s.re > 0.0 && s.re <= 1e-299), "{u}: {s}");
+            assert!(!s.im.is_nan(), "{u}: {s}");
+        }
+        // just inside and outside 2^20: 1/u (1 - 1/u + ...) either side
+        for r in [1048575.9, 1048576.1] {
+            let u = C::new(r * 0.6, r * 0.8);
+            let w = C::new(1.0, 0.0) / u;
+            let want = w * (C::new(1.0, 0.0) - w + w * w * 2.0);
+            assert!((e1_scaled(u) - want).norm() <= 2e-16 * want.norm(), "{u}");
+        }
+        // conjugate symmetry, exact in the table and the fraction
+        for u in [C::new(2.0, 3.0), C::new(20.0, 7.0), C::new(0.5, 0.25)] {
+            assert_eq!(e1_scaled(u.conj()), e1_scaled(u).conj());
+        }
     }
 
     #[test]
