@@ -64,8 +64,10 @@
 //! **Speed** (`cargo run --release -p airlight-bench --example ei_speed`, which
 //! times scipy's complex `exp1` / `expi` on the same points in the same run;
 //! 1000 points on the method's lines, `H` from 1e-9 to 1e3): median 32 ns per
-//! [`e1_scaled`] call (62 in the table, 29 in the fraction), scipy's `exp1` 94 ns;
-//! figures and the "before" run in `docs/numerics.md`, section 4.
+//! [`e1_scaled`] call (32 in the series, 63 in the table, 29 in the fraction;
+//! 111 before), scipy's `exp1` 91 ns; [`ei`] 22 ns, scipy's `expi` 123. The
+//! table of figures, with the run before and the disc `|u| <= 50`, is in
+//! `docs/numerics.md`, section 4.
 
 use num_complex::Complex64 as C;
 
