@@ -18,7 +18,7 @@ fn main() {
     for (k, q) in c.queries.iter().enumerate() {
         let v = |m: Method| {
             airlight(&q.ray, &q.medium, &q.light, &m)
-                .map(|e| (e.value, e.work))
+                .map(|e| (e.value, e.work.total()))
                 .unwrap_or((f64::NAN, 0))
         };
         let (auto, work) = v(Method::Auto { tolerance: tol });

@@ -223,7 +223,7 @@ pub fn measure(p: &Point, cat: &Category, s: &Settings) -> Stats {
     let mut err = errors(&p.method, q);
     let mut work: Vec<f64> = q
         .iter()
-        .map(|q| airlight(&q.ray, &q.medium, &q.light, &p.method).map_or(0.0, |e| e.work as f64))
+        .map(|q| airlight(&q.ray, &q.medium, &q.light, &p.method).map_or(0.0, |e| e.work.total() as f64))
         .collect();
     let failing = claimed_bound(&p.method).map(|b| err.iter().filter(|&&e| !(e <= b)).count());
     let mut times: Vec<f64> = q

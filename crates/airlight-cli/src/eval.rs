@@ -174,8 +174,8 @@ fn answer_json(p: &Parsed, rgb: [f64; 3], e: &Estimate) -> Value {
     };
     json!({
         "radiance": radiance,
-        "method": e.method,
-        "work": e.work,
+        "method": e.method.name(),
+        "work": e.work.total(),
         "error_estimate": e.error_estimate * p.light.intensity.iter().cloned().fold(0.0, f64::max),
     })
 }

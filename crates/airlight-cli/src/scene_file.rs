@@ -525,7 +525,8 @@ pub fn build(file: SceneFile, dir: Option<&Path>, name: &str, o: &Overrides) -> 
         })?;
         let turn = (k % a.frames) as f64 / a.frames as f64 * 360.0;
         for &i in &a.lights {
-            lights[i].0 = spin(&lights[i].0, a.pivot, turn);
+            lights[i].0 =
+                spin(&lights[i].0, a.pivot, turn).map_err(|e| err(name, Some("--frame".into()), e.to_string()))?;
         }
     }
 
@@ -554,25 +555,25 @@ pub fn build(file: SceneFile, dir: Option<&Path>, name: &str, o: &Overrides) -> 
     scene::Scene::new(camera, file.medium.medium, lights, objects, settings).map_err(|e| err(name, None, e.to_string()))
 }
 
-/// A light turned by `deg` degrees about the vertical axis through `pivot`.
-fn spin(l: &Light, pivot: [f64; 3], deg: f64) -> Light {
+/// A light turned by `deg` degrees about the vertical axis through `pivot`
+/// (an error only where the turned position overflows).
+fn spin(l: &Light, pivot: [f64; 3], deg: f64) -> Result<Light, airlight_core::ParamError> {
     let xf = Transform {
         translate: [0.0; 3],
         rotate_y_deg: deg,
         scale: [1.0; 3],
     };
     let rel = [
-        l.position[0] - pivot[0],
-        l.position[1] - pivot[1],
-        l.position[2] - pivot[2],
+        l.position()[0] - pivot[0],
+        l.position()[1] - pivot[1],
+        l.position()[2] - pivot[2],
     ];
     let p = xf.apply(rel);
     let position = [p[0] + pivot[0], p[1] + pivot[1], p[2] + pivot[2]];
-    let axis = xf.apply(l.axis);
-    Light {
-        position,
-        axis,
-        profile: l.profile,
+    let axis = xf.apply(l.axis());
+    match l.profile() {
+        airlight_core::Profile::Uniform => Light::point(position),
+        profile => Light::spot(position, axis, profile),
     }
 }
 
@@ -884,7 +885,7 @@ background = [0.0, 0.0, 0.0]
             },
         )
         .unwrap();
-        let p = sc.lights[0].0.position;
+        let p = sc.lights[0].0.position();
         // (0, 4, 0) relative (0, 4, -1) turned 90 degrees: (-1, 4, 0) + pivot.
         assert!(
             (p[0] + 1.0).abs() < 1e-12 && (p[1] - 4.0).abs() < 1e-12 && (p[2] - 1.0).abs() < 1e-12,

@@ -126,22 +126,22 @@ pub fn var_at(h: f64, dt: f64) -> f64 {
 
 impl Geometry {
     pub fn new(ray: &Ray, medium: &Medium, light: &Light) -> Result<Geometry, EvalError> {
-        if medium.sigma_s == 0.0 || ray.t_min == ray.t_max {
+        if medium.sigma_s() == 0.0 || ray.t_min() == ray.t_max() {
             return Ok(Geometry::Zero);
         }
-        let d = ray.direction;
-        let lo = math::sub(light.position, ray.origin);
+        let d = ray.direction();
+        let lo = math::sub(light.position(), ray.origin());
         let x_h = math::dot(lo, d);
         // (l - o) x d / |d_raw|: the vector from the line to the light, turned
         // by 90 degrees; its length is h, computed without cancellation.
-        let raw = ray.direction_raw;
+        let raw = ray.direction_raw();
         let cvec = math::scale(
-            math::accurate_offset_cross(light.position, ray.origin, raw),
+            math::accurate_offset_cross(light.position(), ray.origin(), raw),
             1.0 / math::norm(raw),
         );
         let h = math::norm(cvec);
-        let (t_min, t_max) = (ray.t_min, ray.t_max);
-        let sigma_t = medium.sigma_t;
+        let (t_min, t_max) = (ray.t_min(), ray.t_max());
+        let sigma_t = medium.sigma_t();
         let log_shift = sigma_t * (t_min - x_h);
         if !(h > 0.0) || h < 1e-300 * math::abs(x_h).max(1.0) {
             // light on the ray's line
@@ -156,19 +156,19 @@ impl Geometry {
             };
             // direction from light to the points: -d before, +d after
             let cos_l = if before {
-                -math::dot(d, light.axis)
+                -math::dot(d, light.axis())
             } else {
-                math::dot(d, light.axis)
+                math::dot(d, light.axis())
             };
-            let prof = light.profile.eval(cos_l);
+            let prof = light.profile().eval(cos_l);
             // mu = (p - l).(-d)/r = +1 before the light, -1 after
             let ph = if before {
-                medium.phase.eval_split(0.0, 2.0)
+                medium.phase().eval_split(0.0, 2.0)
             } else {
-                medium.phase.eval_split(2.0, 0.0)
+                medium.phase().eval_split(2.0, 0.0)
             };
             return Ok(Geometry::OnLine(OnLine {
-                sigma_s: medium.sigma_s,
+                sigma_s: medium.sigma_s(),
                 sigma_t,
                 f: prof * ph,
                 y_near,
@@ -177,7 +177,7 @@ impl Geometry {
                 log_shift,
             }));
         }
-        let (d_el, d_c, d_out) = match light.profile {
+        let (d_el, d_c, d_out) = match light.profile() {
             Profile::Uniform => (0.0, 0.0, 0.0),
             _ => {
                 // q = l - o - x_h d = d x ((l - o) x d), free of cancellation
@@ -185,9 +185,9 @@ impl Geometry {
                 let e2 = math::scale(q, -1.0 / h);
                 let e3 = math::cross(d, e2);
                 (
-                    math::dot(d, light.axis),
-                    math::dot(e2, light.axis),
-                    math::dot(e3, light.axis),
+                    math::dot(d, light.axis()),
+                    math::dot(e2, light.axis()),
+                    math::dot(e3, light.axis()),
                 )
             }
         };
@@ -210,10 +210,10 @@ impl Geometry {
             None
         };
         Ok(Geometry::Frame(Frame {
-            sigma_s: medium.sigma_s,
+            sigma_s: medium.sigma_s(),
             sigma_t,
-            phase: medium.phase,
-            profile: light.profile,
+            phase: medium.phase(),
+            profile: light.profile(),
             t_min,
             t_max,
             x_h,
@@ -222,7 +222,7 @@ impl Geometry {
             d_el,
             d_c,
             d_out,
-            pre: 2.0 * medium.sigma_s / h,
+            pre: 2.0 * medium.sigma_s() / h,
             log_shift,
             v_half,
             nu_half,
@@ -367,7 +367,7 @@ impl Frame {
     #[inline]
     fn profile_smooth<S: Scalar>(&self, a: S, b: S) -> S {
         match self.profile {
-            Profile::Cone { .. } => self.profile.eval_cone_omc(self.omc_from(a, b)),
+            Profile::Cone(_) => self.profile.eval_cone_omc(self.omc_from(a, b)),
             p => p.eval_smooth(a * self.d_el + b * self.d_c),
         }
     }
@@ -539,18 +539,18 @@ mod tests {
         for (side, x) in [(Side::V, 0.3), (Side::V, 0.97), (Side::Nu, 0.5), (Side::Nu, 0.05)] {
             let t = f.t_at(side, x);
             let p = ray.at(t);
-            let dl = math::sub(p, light.position);
+            let dl = math::sub(p, light.position());
             let r = math::norm(dl);
-            let cos_l = math::dot(dl, light.axis) / r;
-            let mu = -math::dot(dl, ray.direction) / r;
+            let cos_l = math::dot(dl, light.axis()) / r;
+            let mu = -math::dot(dl, ray.direction()) / r;
             assert!((f.cos_l(side, x) - cos_l).abs() < 1e-13, "{side:?} {x}");
-            let ph = medium.phase.eval(mu) * light.profile.eval(cos_l);
+            let ph = medium.phase().eval(mu) * light.profile().eval(cos_l);
             assert!((f.f_at(side, x) - ph).abs() < 1e-12 * ph.max(1e-300), "{side:?} {x}");
             // x back from t
             let back = var_at(f.h, t - f.x_h);
             assert!((back - x).abs() < 1e-14);
             // kernel exponent = -sigma_t ((t - t_min) + r)
-            let want = -medium.sigma_t * ((t - ray.t_min) + r);
+            let want = -medium.sigma_t() * ((t - ray.t_min()) + r);
             assert!((f.log_kernel(side, x) - want).abs() < 1e-12);
         }
     }
@@ -579,12 +579,8 @@ mod tests {
     #[test]
     fn kinks_are_cone_boundaries() {
         let (_, _, light, f) = frame();
-        let Profile::Cone {
-            cos_inner, cos_outer, ..
-        } = light.profile
-        else {
-            panic!()
-        };
+        let Profile::Cone(cone) = light.profile() else { panic!() };
+        let (cos_inner, cos_outer) = (cone.cos_inner(), cone.cos_outer());
         let mut ks = [0.0; 4];
         let mut found = 0;
         for half in f.halves() {

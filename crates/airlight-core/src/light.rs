@@ -22,19 +22,62 @@ use crate::series::Scalar;
 pub enum Profile {
     /// A point light: the same intensity in every direction.
     Uniform,
-    /// `max(cos_l, 0)^exponent`.
-    CosPower { exponent: f64 },
-    /// glTF cone; angles in degrees, with their cosines cached.
-    /// `omc_* = 1 - cos_*`, computed as `2 sin^2(angle/2)`: a narrow cone's
-    /// falloff is evaluated from `1 - cos_l` without cancellation.
-    Cone {
-        inner_deg: f64,
-        outer_deg: f64,
-        cos_inner: f64,
-        cos_outer: f64,
-        omc_inner: f64,
-        omc_outer: f64,
+    /// `max(cos_l, 0)^exponent`, `exponent > 0` (built by [`Profile::cos_power`]).
+    CosPower {
+        /// The exponent `e > 0`.
+        exponent: f64,
     },
+    /// glTF cone (built by [`Profile::cone`], which caches its cosines).
+    Cone(Cone),
+}
+
+/// A glTF `KHR_lights_punctual` cone: angles in degrees, with their cosines
+/// cached. `omc_* = 1 - cos_*`, computed as `2 sin^2(angle/2)`: a narrow
+/// cone's falloff is evaluated from `1 - cos_l` without cancellation. The
+/// fields are private so that the cache cannot disagree with the angles;
+/// build one with [`Profile::cone`].
+///
+/// ```
+/// use airlight_core::Profile;
+/// let Profile::Cone(c) = Profile::cone(20.0, 30.0).unwrap() else { unreachable!() };
+/// assert_eq!((c.inner_deg(), c.outer_deg()), (20.0, 30.0));
+/// assert!((c.cos_outer() - 30f64.to_radians().cos()).abs() < 1e-16);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cone {
+    inner_deg: f64,
+    outer_deg: f64,
+    cos_inner: f64,
+    cos_outer: f64,
+    omc_inner: f64,
+    omc_outer: f64,
+}
+
+impl Cone {
+    /// Inner angle, degrees, in `[0, 90)`: full intensity inside it.
+    pub fn inner_deg(&self) -> f64 {
+        self.inner_deg
+    }
+    /// Outer angle, degrees, in `(inner, 90]`: dark outside it.
+    pub fn outer_deg(&self) -> f64 {
+        self.outer_deg
+    }
+    /// `cos(inner angle)`.
+    pub fn cos_inner(&self) -> f64 {
+        self.cos_inner
+    }
+    /// `cos(outer angle)`.
+    pub fn cos_outer(&self) -> f64 {
+        self.cos_outer
+    }
+    /// `1 - cos(inner angle)`, computed as `2 sin^2(inner/2)`.
+    pub fn omc_inner(&self) -> f64 {
+        self.omc_inner
+    }
+    /// `1 - cos(outer angle)`, computed as `2 sin^2(outer/2)`.
+    pub fn omc_outer(&self) -> f64 {
+        self.omc_outer
+    }
 }
 
 /// Which analytic branch of the profile a piece of the domain lies in.
@@ -49,6 +92,13 @@ pub enum Regime {
 }
 
 impl Profile {
+    /// `max(cos_l, 0)^exponent`; the exponent must be finite and `> 0`.
+    ///
+    /// ```
+    /// use airlight_core::Profile;
+    /// assert_eq!(Profile::cos_power(2.0).unwrap().eval(0.5), 0.25);
+    /// assert!(Profile::cos_power(0.0).is_err());
+    /// ```
     pub fn cos_power(exponent: f64) -> Result<Self, ParamError> {
         let e = finite("light.profile.exponent", exponent)?;
         if e > 0.0 {
@@ -58,6 +108,15 @@ impl Profile {
         }
     }
 
+    /// The glTF cone of inner and outer angles in degrees,
+    /// `0 <= inner < outer <= 90`.
+    ///
+    /// ```
+    /// use airlight_core::Profile;
+    /// let p = Profile::cone(20.0, 30.0).unwrap();
+    /// assert_eq!(p.eval(1.0), 1.0);
+    /// assert!(Profile::cone(30.0, 20.0).is_err());
+    /// ```
     pub fn cone(inner_deg: f64, outer_deg: f64) -> Result<Self, ParamError> {
         let i = finite("light.profile.inner_angle", inner_deg)?;
         let o = finite("light.profile.outer_angle", outer_deg)?;
@@ -80,34 +139,32 @@ impl Profile {
             let s = math::sin(0.5 * deg * rad);
             2.0 * s * s
         };
-        Ok(Profile::Cone {
+        Ok(Profile::Cone(Cone {
             inner_deg: i,
             outer_deg: o,
             cos_inner: math::cos(i * rad),
             cos_outer: math::cos(o * rad),
             omc_inner: omc(i),
             omc_outer: omc(o),
-        })
+        }))
     }
 
+    /// Checks the parameters (a `CosPower` can be written literally).
     pub fn validate(&self) -> Result<(), ParamError> {
         match *self {
             Profile::Uniform => Ok(()),
             Profile::CosPower { exponent } => Profile::cos_power(exponent).map(|_| ()),
-            Profile::Cone {
-                inner_deg, outer_deg, ..
-            } => Profile::cone(inner_deg, outer_deg).map(|_| ()),
+            Profile::Cone(c) => Profile::cone(c.inner_deg, c.outer_deg).map(|_| ()),
         }
     }
 
-    /// The cosines at which the profile has a kink (at most two).
+    /// The cosines at which the profile has a kink (at most two): the array
+    /// and how many of its entries are used.
     pub fn kinks(&self) -> ([f64; 2], usize) {
         match *self {
             Profile::Uniform => ([0.0; 2], 0),
             Profile::CosPower { .. } => ([0.0, 0.0], 1),
-            Profile::Cone {
-                cos_inner, cos_outer, ..
-            } => ([cos_outer, cos_inner], 2),
+            Profile::Cone(c) => ([c.cos_outer, c.cos_inner], 2),
         }
     }
 
@@ -123,12 +180,10 @@ impl Profile {
                     Regime::Dark
                 }
             }
-            Profile::Cone {
-                cos_inner, cos_outer, ..
-            } => {
-                if c <= cos_outer {
+            Profile::Cone(k) => {
+                if c <= k.cos_outer {
                     Regime::Dark
-                } else if c >= cos_inner {
+                } else if c >= k.cos_inner {
                     Regime::Full
                 } else {
                     Regime::Smooth
@@ -153,10 +208,8 @@ impl Profile {
         match *self {
             Profile::Uniform => S::constant(1.0),
             Profile::CosPower { exponent } => c.powf(exponent),
-            Profile::Cone {
-                cos_inner, cos_outer, ..
-            } => {
-                let s = (c - cos_outer) * (1.0 / (cos_inner - cos_outer));
+            Profile::Cone(k) => {
+                let s = (c - k.cos_outer) * (1.0 / (k.cos_inner - k.cos_outer));
                 s * s
             }
         }
@@ -165,12 +218,10 @@ impl Profile {
     /// The cone's regime from `omc = 1 - cos_l` (other profiles: from `1 - omc`).
     pub fn regime_omc(&self, omc: f64) -> Regime {
         match *self {
-            Profile::Cone {
-                omc_inner, omc_outer, ..
-            } => {
-                if omc >= omc_outer {
+            Profile::Cone(k) => {
+                if omc >= k.omc_outer {
                     Regime::Dark
-                } else if omc <= omc_inner {
+                } else if omc <= k.omc_inner {
                     Regime::Full
                 } else {
                     Regime::Smooth
@@ -186,21 +237,20 @@ impl Profile {
     #[inline]
     pub fn eval_cone_omc<S: Scalar>(&self, omc: S) -> S {
         match *self {
-            Profile::Cone {
-                omc_inner, omc_outer, ..
-            } => {
-                let s = (-omc + omc_outer) * (1.0 / (omc_outer - omc_inner));
+            Profile::Cone(k) => {
+                let s = (-omc + k.omc_outer) * (1.0 / (k.omc_outer - k.omc_inner));
                 s * s
             }
             _ => self.eval_smooth(-omc + 1.0),
         }
     }
 
+    /// The profile's name in the query format (`uniform`, `cos_power`, `cone`).
     pub fn name(&self) -> &'static str {
         match self {
             Profile::Uniform => "uniform",
             Profile::CosPower { .. } => "cos_power",
-            Profile::Cone { .. } => "cone",
+            Profile::Cone(_) => "cone",
         }
     }
 }
@@ -208,12 +258,18 @@ impl Profile {
 /// A light of unit intensity: position, axis and profile. The intensity
 /// (a colour) multiplies the air-light outside, so that a grey medium is
 /// integrated once for all three channels.
+///
+/// ```
+/// use airlight_core::{Light, Profile};
+/// let l = Light::spot([0.0; 3], [0.0, 0.0, -2.0], Profile::cone(10.0, 20.0).unwrap()).unwrap();
+/// assert_eq!(l.axis(), [0.0, 0.0, -1.0]);
+/// assert_eq!(l.profile_towards([0.0, 0.0, -5.0]), 1.0);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Light {
-    pub position: Vec3,
-    /// Unit axis (ignored by `Profile::Uniform`).
-    pub axis: Vec3,
-    pub profile: Profile,
+    position: Vec3,
+    axis: Vec3,
+    profile: Profile,
 }
 
 impl Light {
@@ -238,6 +294,19 @@ impl Light {
             axis,
             profile,
         })
+    }
+
+    /// The position (length units).
+    pub fn position(&self) -> Vec3 {
+        self.position
+    }
+    /// The unit axis (`[0, 0, 1]`, unused, for a point light).
+    pub fn axis(&self) -> Vec3 {
+        self.axis
+    }
+    /// The emission profile.
+    pub fn profile(&self) -> Profile {
+        self.profile
     }
 
     /// The profile towards point `p` (1 for a point light).

@@ -131,41 +131,6 @@ fn known_failure(_q: &Query, e: &Estimate) -> Option<&'static str> {
     None
 }
 
-/// Known failure C: below this angle (radians) subtended by the segment at
-/// the light, `closed_form` (chosen by `auto`) loses its digits.
-#[allow(dead_code)]
-const SUBTENDED_MIN: f64 = 1e-3;
-
-/// The angle the segment subtends at the light, `atan(dt_max/h) - atan(dt_min/h)`.
-#[allow(dead_code)]
-fn subtended_angle(q: &Query) -> f64 {
-    let d = norm(q.direction);
-    let lo = sub(q.position, q.origin);
-    let x_h = dot(lo, d);
-    let h = len(sub(lo, scale(d, x_h)));
-    let th = |t: f64| {
-        if t.is_infinite() {
-            std::f64::consts::FRAC_PI_2
-        } else {
-            (t - x_h).atan2(h)
-        }
-    };
-    (th(q.t_max) - th(q.t_min)).abs()
-}
-
-/// Known failure B: a narrow cone's profile `((cos_l - cos_o)/(cos_i - cos_o))^2`
-/// is computed from `cos_l` and `cos_o`, both near 1, so it carries an absolute
-/// error of `~eps / (1 - cos_o)` in `s`; an invariant that fails by less than
-/// [`NARROW_CONE_LOSS`] on such a cone is counted as B, not as a new failure.
-/// Fixed: `frame.rs` now evaluates the cone from `1 - cos_l` as a sum of
-/// squares and `1 - cos_o = 2 sin^2(a_o/2)`; nothing is excused any more.
-fn narrow_cone(_q: &Query) -> bool {
-    false
-}
-#[allow(dead_code)]
-const NARROW_CONE: f64 = 1e-3;
-const NARROW_CONE_LOSS: f64 = 1e-6;
-
 /// Why a property skipped a query.
 enum Skip {
     OnSegment,
@@ -345,7 +310,7 @@ fn auto_matches_reference(n: u32, tol: f64) {
             tally.add(format!("known failure {k}"));
             return Ok(());
         }
-        tally.add(format!("compared ({})", a.method));
+        tally.add(format!("compared ({})", a.method.name()));
         let ok = if r.value < TINY {
             (a.value - r.value).abs() <= TINY
         } else {
@@ -355,8 +320,8 @@ fn auto_matches_reference(n: u32, tol: f64) {
             ok,
             "auto {} ({}, {} pieces, est {:e}) vs reference {} (est {:e}): rel {:.3e}",
             a.value,
-            a.method,
-            a.work,
+            a.method.name(),
+            a.work.total(),
             a.error_estimate,
             r.value,
             r.error_estimate,
@@ -447,10 +412,6 @@ fn additivity(n: u32) {
                     tally.add("reference known failure D (unbounded, low)");
                     continue;
                 }
-                if !close(whole, sum, tol) && narrow_cone(&q) && close(whole, sum, NARROW_CONE_LOSS) {
-                    tally.add(format!("{} known failure B (narrow cone)", m.name()));
-                    continue;
-                }
                 prop_assert!(
                 close(whole, sum, tol),
                 "{}: L(a,c) = {whole:e}, L(a,b) + T L(b,c) = {left:e} + {:e} {right:e} = {sum:e}, rel {:.3e} (b = {b:e})",
@@ -500,12 +461,7 @@ fn conditioning(q: &Query, mag: f64) -> f64 {
     let p = match q.profile {
         Profile::Uniform => 0.0,
         Profile::CosPower { exponent } => exponent,
-        Profile::Cone {
-            outer_deg,
-            cos_inner,
-            cos_outer,
-            ..
-        } => 2.0 * outer_deg.to_radians().sin() / (cos_inner - cos_outer),
+        Profile::Cone(c) => 2.0 * c.outer_deg().to_radians().sin() / (c.cos_inner() - c.cos_outer()),
     };
     let g_term = |g: f64| 3.0 * g.abs() / ((1.0 - g.abs()) * (1.0 - g.abs()));
     let phi = match q.phase {
@@ -591,10 +547,6 @@ fn rigid_motion(n: u32) {
                 let Some([a, b]) = all([must(&q, &m)?, must(&p, &m)?], &tally, &m) else {
                     continue;
                 };
-                if !close(a, b, tol + cond) && narrow_cone(&q) && close(a, b, NARROW_CONE_LOSS) {
-                    tally.add(format!("{} known failure B (narrow cone)", m.name()));
-                    continue;
-                }
                 prop_assert!(
                     close(a, b, tol + cond),
                     "{}: L = {a:e}, moved {b:e}, rel {:.3e} > {:.3e} (cond {cond:.2e}); moved query {p:?}",
@@ -828,7 +780,7 @@ fn auto_close_to(q: &Query, want: f64) {
         assert!(
             rel <= AUTO_FACTOR * tol,
             "auto({tol:e}) [{}]: {:e} vs {want:e}, rel {rel:.2e}",
-            a.method,
+            a.method.name(),
             a.value
         );
     }

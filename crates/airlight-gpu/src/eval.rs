@@ -65,7 +65,7 @@ pub fn job_of(f: &Frame, light: &Light) -> Job {
     let e_lo = -f.sigma_t * f.h.hypot(dt_lo);
     let ln_pre = (2.0 * f.sigma_s / f.h).ln();
     let (_, phase) = PhaseKind::of(&f.phase);
-    let (kind, prof) = profile_params(&light.profile);
+    let (kind, prof) = profile_params(&light.profile());
     Job {
         geo0: [v_lo as f32, v_hi as f32, f.big_h as f32, e_lo as f32],
         geo1: [ln_pre as f32, f.d_el as f32, f.d_c as f32, kind as f32],
@@ -86,7 +86,7 @@ pub enum Planned {
 /// The variant that evaluates `medium`'s phase with `light`'s profile.
 pub fn eval_variant(phase: &airlight_core::Phase, light: &Light, series: SeriesParams) -> Variant {
     let (phase, _) = PhaseKind::of(phase);
-    let (kind, _) = profile_params(&light.profile);
+    let (kind, _) = profile_params(&light.profile());
     Variant {
         entry: Entry::Eval,
         phase,
@@ -103,7 +103,7 @@ pub fn plan(ray: &Ray, medium: &Medium, light: &Light, tolerance: f64) -> Result
         Geometry::Zero => Ok(Planned::Host(0.0)),
         Geometry::OnLine(l) => Ok(Planned::Host(l.value())),
         Geometry::Frame(f) => Ok(Planned::Gpu(
-            eval_variant(&medium.phase, light, series),
+            eval_variant(&medium.phase(), light, series),
             job_of(&f, light),
         )),
     }

@@ -93,11 +93,11 @@ pub fn scene_tolerance(m: &Method) -> f64 {
 
 /// The eval variant of a scene: its phase function and the profiles present.
 pub fn scene_variant(scene: &Scene, tolerance: f64) -> Variant {
-    let (phase, _) = PhaseKind::of(&scene.medium.phase);
+    let (phase, _) = PhaseKind::of(&scene.medium.phase());
     let mut cos_power = false;
     let mut cone = false;
     for (l, _) in &scene.lights {
-        match l.profile {
+        match l.profile() {
             Profile::Uniform => {}
             Profile::CosPower { .. } => cos_power = true,
             Profile::Cone { .. } => cone = true,
@@ -145,7 +145,7 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     p.cam_fwd = v4(c.forward, 0.0);
     p.cam_right = v4(c.right, 0.0);
     p.cam_up = v4(c.up, 0.0);
-    p.sigma_t = v4(scene.medium.sigma_t, SHADOW_EPS);
+    p.sigma_t = v4(scene.medium.sigma_t(), SHADOW_EPS);
     p.background = v4(scene.settings.background, 0.0);
     let spp = scene.settings.samples_per_pixel.max(1);
     p.counts = [
@@ -178,15 +178,13 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     }
     p.offs2[0] = buf.len() as u32;
     for (l, i) in &scene.lights {
-        let (kind, p0, p1) = match l.profile {
+        let (kind, p0, p1) = match l.profile() {
             Profile::Uniform => (0.0, 0.0, 0.0),
             Profile::CosPower { exponent } => (1.0, exponent as f32, 0.0),
-            Profile::Cone {
-                omc_inner, omc_outer, ..
-            } => (2.0, omc_inner as f32, omc_outer as f32),
+            Profile::Cone(c) => (2.0, c.omc_inner() as f32, c.omc_outer() as f32),
         };
-        buf.push(v4(l.position, kind));
-        buf.push(v4(l.axis, p0));
+        buf.push(v4(l.position(), kind));
+        buf.push(v4(l.axis(), p0));
         buf.push(v4(*i, p1));
     }
     p.offs2[1] = buf.len() as u32;
@@ -277,7 +275,7 @@ impl Renderer {
 
         // pass 2: the air-light of each camera segment per light
         let medium = &scene.medium;
-        if medium.sigma_s.iter().any(|&x| x != 0.0) && !scene.lights.is_empty() {
+        if medium.sigma_s().iter().any(|&x| x != 0.0) && !scene.lights.is_empty() {
             let variant = scene_variant(scene, tol);
             let grey = medium.is_grey();
             let channels: Vec<_> = (0..3).map(|c| medium.channel(c)).collect();

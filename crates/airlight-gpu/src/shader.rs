@@ -162,9 +162,7 @@ pub fn profile_params(p: &Profile) -> (u32, [f32; 4]) {
     match *p {
         Profile::Uniform => (LIGHT_POINT, [0.0; 4]),
         Profile::CosPower { exponent } => (LIGHT_COS_POWER, [exponent as f32, 0.0, 0.0, 0.0]),
-        Profile::Cone {
-            cos_inner, cos_outer, ..
-        } => (LIGHT_CONE, [cos_inner as f32, cos_outer as f32, 0.0, 0.0]),
+        Profile::Cone(c) => (LIGHT_CONE, [c.cos_inner() as f32, c.cos_outer() as f32, 0.0, 0.0]),
     }
 }
 

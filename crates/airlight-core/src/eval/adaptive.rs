@@ -34,7 +34,7 @@
 //! relative error below the tolerance on every line for 1e-3, 1e-6, 1e-9.
 
 use crate::eval::taylor::with_order;
-use crate::eval::Estimate;
+use crate::eval::{Estimate, Method, Work};
 use crate::frame::{Frame, Side};
 use crate::light::Regime;
 use crate::math;
@@ -119,7 +119,7 @@ pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
 pub fn evaluate_hybrid(f: &Frame, tolerance: f64) -> Estimate {
     let terms = default_terms(tolerance);
     let mut e = with_order!(terms, N => run::<N>(f, tolerance, terms, true));
-    e.method = "auto";
+    e.method = Method::Auto { tolerance };
     e
 }
 
@@ -231,7 +231,12 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
             }
         }
         if len == 0 || err <= target * math::abs(total) || len + 1 > MAX_PIECES || !(err > 0.0) {
-            return Estimate::new(total * f.pre, "adaptive", evaluations, err * f.pre);
+            return Estimate::new(
+                total * f.pre,
+                Method::Adaptive { tolerance, terms },
+                Work::pieces(evaluations),
+                err * f.pre,
+            );
         }
         let p = *piece!(worst);
         let mid = 0.5 * (p.a + p.b);

@@ -16,7 +16,7 @@
 //!    number, the `reference` quadrature.
 
 use crate::eval::closed_form;
-use crate::eval::{adaptive, Estimate};
+use crate::eval::{adaptive, Estimate, Method, Work};
 use crate::frame::Frame;
 use crate::math;
 
@@ -24,7 +24,7 @@ pub fn evaluate(f: &Frame, tolerance: f64) -> Estimate {
     if closed_form::applies(f) {
         let (v, err) = closed_form::value(f);
         if err <= 0.1 * tolerance * math::abs(v) {
-            return Estimate::new(v, "closed_form", 2, err);
+            return Estimate::new(v, Method::ClosedForm, Work::ei(2), err);
         }
     }
     let e = adaptive::evaluate_hybrid(f, tolerance);

@@ -21,7 +21,7 @@
 //! `auto` uses the adaptive method where it exceeds a tenth of the tolerance.
 
 use crate::error::EvalError;
-use crate::eval::Estimate;
+use crate::eval::{Estimate, Method, Work};
 use crate::frame::Frame;
 use crate::light::Profile;
 use crate::math::{self, FRAC_1_4PI};
@@ -85,5 +85,5 @@ pub fn evaluate(f: &Frame) -> Result<Estimate, EvalError> {
         });
     }
     let (v, err) = value(f);
-    Ok(Estimate::new(v, "closed_form", 2, err))
+    Ok(Estimate::new(v, Method::ClosedForm, Work::ei(2), err))
 }

@@ -10,11 +10,9 @@
 //! Error: unbiased, standard error `O(samples^{-1/2})` (better with
 //! stratification for smooth integrands); the estimate of it is returned.
 
-use crate::eval::Estimate;
+use crate::eval::{Estimate, Method, Work};
 use crate::frame::Frame;
-use crate::light::Light;
 use crate::math;
-use crate::medium::Ray;
 
 /// SplitMix64 (Steele, Lea and Flood 2014): a small, well-mixed generator.
 pub(crate) struct SplitMix(pub u64);
@@ -30,7 +28,7 @@ impl SplitMix {
     }
 }
 
-pub fn evaluate(f: &Frame, _ray: &Ray, _light: &Light, samples: usize, seed: u64) -> Estimate {
+pub fn evaluate(f: &Frame, samples: usize, seed: u64) -> Estimate {
     let theta_a = math::atan2(f.t_min - f.x_h, f.h);
     let theta_b = if f.t_max.is_finite() {
         math::atan2(f.t_max - f.x_h, f.h)
@@ -56,5 +54,10 @@ pub fn evaluate(f: &Frame, _ray: &Ray, _light: &Light, samples: usize, seed: u64
     }
     let mean = sum / n;
     let var = (sum2 / n - mean * mean).max(0.0);
-    Estimate::new(mean * span, "equiangular", samples as u32, span * math::sqrt(var / n))
+    Estimate::new(
+        mean * span,
+        Method::Equiangular { samples, seed },
+        Work::evaluations(samples as u32),
+        span * math::sqrt(var / n),
+    )
 }

@@ -7,7 +7,7 @@
 //! phase function close to the real axis) and across profile kinks, which
 //! it does not split at (that is what a user of a plain rule gets).
 
-use crate::eval::Estimate;
+use crate::eval::{Estimate, Method, Work};
 use crate::frame::Frame;
 use crate::quad;
 
@@ -50,5 +50,10 @@ pub fn evaluate(f: &Frame, nodes: usize) -> Estimate {
         }
         total
     });
-    Estimate::new(total, "gauss_legendre", 2 * nodes as u32, 0.0)
+    Estimate::new(
+        total,
+        Method::GaussLegendre { nodes },
+        Work::evaluations(2 * nodes as u32),
+        0.0,
+    )
 }

@@ -181,21 +181,103 @@ impl Method {
     }
 }
 
+/// What an evaluation spent, counted in three units that are kept apart.
+///
+/// The `work` number of an `airlight eval` answer is [`Work::total`]:
+/// pieces for the series methods, integrand evaluations for the
+/// quadratures, ray march and Monte Carlo, complex Ei evaluations for the
+/// closed form (and their sum for `auto` when it falls back from the
+/// adaptive pieces to the reference quadrature).
+///
+/// ```
+/// use airlight_core::{airlight, Light, Medium, Method, Phase, Ray};
+/// let ray = Ray::new([0.0; 3], [0.0, 0.0, 1.0], 0.0, 10.0).unwrap();
+/// let medium = Medium::new(0.1, 0.1, Phase::Isotropic).unwrap();
+/// let light = Light::point([1.0, 0.0, 5.0]).unwrap();
+/// let e = airlight(&ray, &medium, &light, &Method::GaussLegendre { nodes: 16 }).unwrap();
+/// assert_eq!((e.work.evaluations, e.work.pieces, e.work.total()), (32, 0, 32));
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct Work {
+    /// Pieces of the domain each integrated as one unit: a truncated Taylor
+    /// series against closed-form moments (`first`: 1, `dual`: 2, `adaptive`:
+    /// one per piece), or, in `auto`'s hybrid mode, one Gauss-Kronrod 7-15
+    /// panel on a gentle piece.
+    pub pieces: u32,
+    /// Evaluations of the integrand: quadrature nodes (`reference`: 15 per
+    /// Gauss-Kronrod panel, `gauss_legendre`: `2 nodes`), `ray_march` steps,
+    /// `equiangular` samples.
+    pub evaluations: u32,
+    /// Complex exponential-integral evaluations (`closed_form`: 2).
+    pub ei_evaluations: u32,
+}
+
+impl Work {
+    /// No work: a degenerate configuration answered without integrating.
+    pub const NONE: Work = Work {
+        pieces: 0,
+        evaluations: 0,
+        ei_evaluations: 0,
+    };
+    pub(crate) const fn pieces(n: u32) -> Work {
+        Work {
+            pieces: n,
+            ..Work::NONE
+        }
+    }
+    pub(crate) const fn evaluations(n: u32) -> Work {
+        Work {
+            evaluations: n,
+            ..Work::NONE
+        }
+    }
+    pub(crate) const fn ei(n: u32) -> Work {
+        Work {
+            ei_evaluations: n,
+            ..Work::NONE
+        }
+    }
+    /// The sum of the three counts (saturating): the single `work` number of
+    /// the CLI's answers.
+    pub fn total(&self) -> u32 {
+        self.pieces
+            .saturating_add(self.evaluations)
+            .saturating_add(self.ei_evaluations)
+    }
+}
+
+impl core::ops::Add for Work {
+    type Output = Work;
+    fn add(self, o: Work) -> Work {
+        Work {
+            pieces: self.pieces.saturating_add(o.pieces),
+            evaluations: self.evaluations.saturating_add(o.evaluations),
+            ei_evaluations: self.ei_evaluations.saturating_add(o.ei_evaluations),
+        }
+    }
+}
+
 /// An air-light value and how it was obtained.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Estimate {
-    /// The air-light for unit intensity.
+    /// The air-light for unit intensity (1/length^2 times length: the
+    /// radiance of conventions.md section 1 per unit intensity).
     pub value: f64,
-    /// The evaluator that produced it (for `auto`, the one it chose).
-    pub method: &'static str,
-    /// Pieces (series methods), nodes, steps or samples used.
-    pub work: u32,
+    /// The evaluator that produced it, with its parameters: for `auto`, the
+    /// one it chose ([`Method::ClosedForm`], [`Method::Reference`] when it fell
+    /// back, or `Method::Auto` itself for its hybrid adaptive pieces); for
+    /// `adaptive` with `terms: 0`, the number of terms it chose. Its
+    /// [`Method::name`] is the `method` of the CLI's answers.
+    pub method: Method,
+    /// What it spent ([`Work`]).
+    pub work: Work,
     /// The method's own estimate of its absolute error (0 where it has none).
     pub error_estimate: f64,
 }
 
 impl Estimate {
-    pub(crate) fn new(value: f64, method: &'static str, work: u32, error_estimate: f64) -> Self {
+    pub(crate) fn new(value: f64, method: Method, work: Work, error_estimate: f64) -> Self {
         Estimate {
             value,
             method,
@@ -219,7 +301,7 @@ impl Estimate {
 pub fn airlight(ray: &Ray, medium: &Medium, light: &Light, method: &Method) -> Result<Estimate, EvalError> {
     method.validate()?;
     if *method == Method::ClosedForm
-        && !(matches!(light.profile, crate::light::Profile::Uniform) && medium.phase.is_isotropic())
+        && !(matches!(light.profile(), crate::light::Profile::Uniform) && medium.phase().is_isotropic())
     {
         return Err(EvalError::Unsupported {
             method: "closed_form",
@@ -228,8 +310,8 @@ pub fn airlight(ray: &Ray, medium: &Medium, light: &Light, method: &Method) -> R
     }
     let geom = Geometry::new(ray, medium, light)?;
     let frame = match geom {
-        Geometry::Zero => return Ok(Estimate::new(0.0, method.name(), 0, 0.0)),
-        Geometry::OnLine(l) => return Ok(Estimate::new(l.value(), method.name(), 0, 0.0)),
+        Geometry::Zero => return Ok(Estimate::new(0.0, *method, Work::NONE, 0.0)),
+        Geometry::OnLine(l) => return Ok(Estimate::new(l.value(), *method, Work::NONE, 0.0)),
         Geometry::Frame(f) => f,
     };
     let est = match *method {
@@ -240,7 +322,7 @@ pub fn airlight(ray: &Ray, medium: &Medium, light: &Light, method: &Method) -> R
         Method::Adaptive { tolerance, terms } => adaptive::evaluate(&frame, tolerance, terms),
         Method::GaussLegendre { nodes } => gauss_legendre::evaluate(&frame, nodes),
         Method::RayMarch { steps } => ray_march::evaluate(&frame, steps),
-        Method::Equiangular { samples, seed } => equiangular::evaluate(&frame, ray, light, samples, seed),
+        Method::Equiangular { samples, seed } => equiangular::evaluate(&frame, samples, seed),
         Method::Auto { tolerance } => auto::evaluate(&frame, tolerance),
     };
     Ok(Estimate {
@@ -279,9 +361,4 @@ pub fn airlight_rgb(
         }
     }
     Ok(out)
-}
-
-/// Unused-but-public helper so that callers can check a medium without evaluating.
-pub fn check(medium: &Medium) -> Result<(), ParamError> {
-    Medium::new(medium.sigma_s, medium.sigma_t, medium.phase).map(|_| ())
 }

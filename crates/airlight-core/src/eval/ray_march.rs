@@ -7,7 +7,7 @@
 //! remain; a real-time marcher must stop somewhere too). Error: `O(dt^2)`
 //! for a smooth integrand, `O(dt)` across a profile kink; no error estimate.
 
-use crate::eval::Estimate;
+use crate::eval::{Estimate, Method, Work};
 use crate::frame::Frame;
 
 /// The end of the marched (or sampled) range.
@@ -26,5 +26,10 @@ pub fn evaluate(f: &Frame, steps: usize) -> Estimate {
     for i in 0..steps {
         sum += f.integrand_t(f.t_min + (i as f64 + 0.5) * dt);
     }
-    Estimate::new(sum * dt, "ray_march", steps as u32, 0.0)
+    Estimate::new(
+        sum * dt,
+        Method::RayMarch { steps },
+        Work::evaluations(steps as u32),
+        0.0,
+    )
 }

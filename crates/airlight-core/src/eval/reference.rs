@@ -16,7 +16,7 @@
 //! Error: relative `<= 1e-11` on every line of `tests/data/airlight.jsonl`
 //! (the 40-digit mpmath data), measured in `tests/reference_airlight.rs`.
 
-use crate::eval::Estimate;
+use crate::eval::{Estimate, Method, Work};
 use crate::frame::{Frame, Side};
 use crate::math;
 use crate::quad::gk15;
@@ -206,7 +206,7 @@ pub fn evaluate(f: &Frame) -> Estimate {
             err += p.err;
         }
         if err <= REL_TOL * math::abs(total) || heap.len + 2 > CAP || err <= 1e-300 {
-            return Estimate::new(total, "reference", evaluations * 15, err);
+            return Estimate::new(total, Method::Reference, Work::evaluations(evaluations * 15), err);
         }
         let p = heap.pop();
         let mid = 0.5 * (p.a + p.b);

@@ -31,7 +31,7 @@
 
 use crate::error::EvalError;
 use crate::eval::closed_form::v_range;
-use crate::eval::{Estimate, Expansion};
+use crate::eval::{Estimate, Expansion, Method, Work};
 use crate::frame::{Frame, Side};
 use crate::math;
 use crate::moments::{interval_exp_moments, rational_m0_m1_ei, rational_moments, MAX_LEN};
@@ -133,7 +133,12 @@ pub fn first(f: &Frame, terms: usize, expansion: Expansion) -> Result<Estimate, 
     if !value.is_finite() {
         return Err(EvalError::Diverged { method: "first" });
     }
-    Ok(Estimate::new(value, "first", 1, (front * last).abs()))
+    Ok(Estimate::new(
+        value,
+        Method::First { terms, expansion },
+        Work::pieces(1),
+        (front * last).abs(),
+    ))
 }
 
 /// `(sum c_k m_k, c_{n-1} m_{n-1})`.
@@ -162,7 +167,12 @@ pub fn dual(f: &Frame, terms: usize, expansion: Expansion) -> Result<Estimate, E
     if !total.is_finite() {
         return Err(EvalError::Diverged { method: "dual" });
     }
-    Ok(Estimate::new(total, "dual", 2, last_total))
+    Ok(Estimate::new(
+        total,
+        Method::Dual { terms, expansion },
+        Work::pieces(2),
+        last_total,
+    ))
 }
 
 fn dual_v(f: &Frame, lo: f64, hi: f64, x0: f64, terms: usize, regime: crate::light::Regime) -> (f64, f64) {

@@ -301,7 +301,7 @@ impl Scene {
 
     /// `e^{-sigma_t r}` per channel (1 in vacuum, also for infinite `r`).
     fn transmittance(&self, r: f64) -> [f64; 3] {
-        let s = self.medium.sigma_t;
+        let s = self.medium.sigma_t();
         let f = |s: f64| if s == 0.0 { 1.0 } else { math::exp(-s * r) };
         [f(s[0]), f(s[1]), f(s[2])]
     }
@@ -313,7 +313,7 @@ impl Scene {
         let origin = math::add(p, math::scale(n, eps));
         let mut out = [0.0; 3];
         for (light, intensity) in &self.lights {
-            let w = math::sub(light.position, p);
+            let w = math::sub(light.position(), p);
             let r = math::norm(w);
             if !(r > 0.0) || intensity.iter().all(|&i| i == 0.0) {
                 continue;
@@ -355,7 +355,7 @@ impl Scene {
         for c in 0..3 {
             s.surface[c] = if l_surface[c] == 0.0 { 0.0 } else { tr[c] * l_surface[c] };
         }
-        if self.medium.sigma_s.iter().all(|&x| x == 0.0) {
+        if self.medium.sigma_s().iter().all(|&x| x == 0.0) {
             return Ok(s);
         }
         let ray = Ray::new(o, d, 0.0, t_hit)?;

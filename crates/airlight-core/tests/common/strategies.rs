@@ -234,7 +234,7 @@ pub fn query() -> BoxedStrategy<Query> {
                 let position = add(add(origin, scale(d, x_h)), scale(n, h * ell));
                 let sigma_t = tau / ell;
                 let angle = match profile {
-                    Profile::Cone { outer_deg, .. } => outer_deg.to_radians(),
+                    Profile::Cone(c) => c.outer_deg().to_radians(),
                     Profile::CosPower { exponent } => (1.0 / exponent.max(1.0)).sqrt(),
                     Profile::Uniform => 0.0,
                 };
