@@ -4,6 +4,7 @@ use core::fmt;
 
 /// An invalid parameter, naming the field (as in the JSON query) and why.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct ParamError {
     /// The field's path in the query, e.g. `"medium.phase.g"`.
     pub field: &'static str,
@@ -14,6 +15,7 @@ pub struct ParamError {
 }
 
 impl ParamError {
+    /// An error without a value to show.
     pub const fn new(field: &'static str, reason: &'static str) -> Self {
         ParamError {
             field,
@@ -21,6 +23,7 @@ impl ParamError {
             value: None,
         }
     }
+    /// An error showing the offending value.
     pub const fn with_value(field: &'static str, reason: &'static str, value: f64) -> Self {
         ParamError {
             field,
@@ -39,8 +42,10 @@ impl fmt::Display for ParamError {
     }
 }
 
-/// Why an evaluation produced no number.
+/// Why an evaluation produced no number. Non-exhaustive: match it with a
+/// wildcard arm, new reasons may be added.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum EvalError {
     /// An input is invalid.
     Param(ParamError),
@@ -48,9 +53,17 @@ pub enum EvalError {
     LightOnSegment,
     /// The method cannot evaluate this configuration (e.g. `closed_form`
     /// for an anisotropic case).
-    Unsupported { method: &'static str, reason: &'static str },
+    Unsupported {
+        /// The method's name ([`crate::Method::name`]).
+        method: &'static str,
+        /// Why, and what to use instead.
+        reason: &'static str,
+    },
     /// The method's series diverged to a non-finite value.
-    Diverged { method: &'static str },
+    Diverged {
+        /// The method's name ([`crate::Method::name`]).
+        method: &'static str,
+    },
 }
 
 impl From<ParamError> for EvalError {

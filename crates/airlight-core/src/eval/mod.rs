@@ -18,11 +18,13 @@
 pub mod adaptive;
 pub mod auto;
 pub mod closed_form;
+pub mod dual;
 pub mod equiangular;
+pub mod first;
 pub mod gauss_legendre;
 pub mod ray_march;
 pub mod reference;
-pub mod taylor;
+pub(crate) mod taylor;
 
 use crate::error::{EvalError, ParamError};
 use crate::frame::Geometry;
@@ -317,8 +319,8 @@ pub fn airlight(ray: &Ray, medium: &Medium, light: &Light, method: &Method) -> R
     let est = match *method {
         Method::Reference => reference::evaluate(&frame),
         Method::ClosedForm => closed_form::evaluate(&frame)?,
-        Method::First { terms, expansion } => taylor::first(&frame, terms, expansion)?,
-        Method::Dual { terms, expansion } => taylor::dual(&frame, terms, expansion)?,
+        Method::First { terms, expansion } => first::evaluate(&frame, terms, expansion)?,
+        Method::Dual { terms, expansion } => dual::evaluate(&frame, terms, expansion)?,
         Method::Adaptive { tolerance, terms } => adaptive::evaluate(&frame, tolerance, terms),
         Method::GaussLegendre { nodes } => gauss_legendre::evaluate(&frame, nodes),
         Method::RayMarch { steps } => ray_march::evaluate(&frame, steps),

@@ -1,0 +1,116 @@
+//! The frame of one ray, one light and one medium channel
+//! ([`Geometry::new`]): the foot of the perpendicular, `h` from a compensated
+//! cross product, the light's axis in the frame, the two halves; or the
+//! degenerate configurations ([`Geometry::OnLine`], [`Geometry::Zero`]).
+
+use super::{var_at, Frame, Geometry, Half, OnLine, Side};
+use crate::error::EvalError;
+use crate::light::{Light, Profile};
+use crate::math;
+use crate::medium::{Medium, Ray};
+
+impl Geometry {
+    pub fn new(ray: &Ray, medium: &Medium, light: &Light) -> Result<Geometry, EvalError> {
+        if medium.sigma_s() == 0.0 || ray.t_min() == ray.t_max() {
+            return Ok(Geometry::Zero);
+        }
+        let d = ray.direction();
+        let lo = math::sub(light.position(), ray.origin());
+        let x_h = math::dot(lo, d);
+        // (l - o) x d / |d_raw|: the vector from the line to the light, turned
+        // by 90 degrees; its length is h, computed without cancellation.
+        let raw = ray.direction_raw();
+        let cvec = math::scale(
+            math::accurate_offset_cross(light.position(), ray.origin(), raw),
+            1.0 / math::norm(raw),
+        );
+        let h = math::norm(cvec);
+        let (t_min, t_max) = (ray.t_min(), ray.t_max());
+        let sigma_t = medium.sigma_t();
+        let log_shift = sigma_t * (t_min - x_h);
+        if !(h > 0.0) || h < 1e-300 * math::abs(x_h).max(1.0) {
+            // light on the ray's line
+            if x_h >= t_min && x_h <= t_max {
+                return Err(EvalError::LightOnSegment);
+            }
+            let before = t_max < x_h;
+            let (y_near, y_far) = if before {
+                (x_h - t_max, x_h - t_min)
+            } else {
+                (t_min - x_h, t_max - x_h)
+            };
+            // direction from light to the points: -d before, +d after
+            let cos_l = if before {
+                -math::dot(d, light.axis())
+            } else {
+                math::dot(d, light.axis())
+            };
+            let prof = light.profile().eval(cos_l);
+            // mu = (p - l).(-d)/r = +1 before the light, -1 after
+            let ph = if before {
+                medium.phase().eval_split(0.0, 2.0)
+            } else {
+                medium.phase().eval_split(2.0, 0.0)
+            };
+            return Ok(Geometry::OnLine(OnLine {
+                sigma_s: medium.sigma_s(),
+                sigma_t,
+                f: prof * ph,
+                y_near,
+                y_far,
+                before,
+                log_shift,
+            }));
+        }
+        let (d_el, d_c, d_out) = match light.profile() {
+            Profile::Uniform => (0.0, 0.0, 0.0),
+            _ => {
+                // q = l - o - x_h d = d x ((l - o) x d), free of cancellation
+                let q = math::cross(d, cvec);
+                let e2 = math::scale(q, -1.0 / h);
+                let e3 = math::cross(d, e2);
+                (
+                    math::dot(d, light.axis()),
+                    math::dot(e2, light.axis()),
+                    math::dot(e3, light.axis()),
+                )
+            }
+        };
+        let v_half = if t_min < x_h {
+            Some(Half {
+                side: Side::V,
+                lo: var_at(h, t_min - x_h),
+                hi: var_at(h, t_max.min(x_h) - x_h),
+            })
+        } else {
+            None
+        };
+        let nu_half = if t_max > x_h {
+            Some(Half {
+                side: Side::Nu,
+                lo: var_at(h, t_max - x_h),
+                hi: var_at(h, t_min.max(x_h) - x_h),
+            })
+        } else {
+            None
+        };
+        Ok(Geometry::Frame(Frame {
+            sigma_s: medium.sigma_s(),
+            sigma_t,
+            phase: medium.phase(),
+            profile: light.profile(),
+            t_min,
+            t_max,
+            x_h,
+            h,
+            big_h: sigma_t * h,
+            d_el,
+            d_c,
+            d_out,
+            pre: 2.0 * medium.sigma_s() / h,
+            log_shift,
+            v_half,
+            nu_half,
+        }))
+    }
+}

@@ -1,0 +1,54 @@
+//! The profile's kinks on a half (cone boundaries and the `cos_l = 0` of a
+//! `cos_power` spot): roots of a quadratic in the half variable,
+//! `(d_el - c) x^2 + 2 d_c x - (d_el + c)` (v side) or
+//! `(d_el + c) x^2 - 2 d_c x - (d_el - c)` (nu side), found by
+//! [`quadratic_roots`].
+
+use super::{Frame, Half, Side};
+use crate::math;
+
+impl Frame {
+    /// The kink positions of the profile inside `(lo, hi)` on a side, sorted.
+    /// Returns the count (at most 4: two cosines, two roots each).
+    pub fn kinks(&self, half: Half, out: &mut [f64; 4]) -> usize {
+        let (cs, nc) = self.profile.kinks();
+        let mut n = 0;
+        for &c in &cs[..nc] {
+            // v side: (d_el - c) x^2 + 2 d_c x - (d_el + c) = 0
+            // nu side: (d_el + c) x^2 - 2 d_c x - (d_el - c) = 0
+            let (a, b, cc) = match half.side {
+                Side::V => (self.d_el - c, 2.0 * self.d_c, -(self.d_el + c)),
+                Side::Nu => (self.d_el + c, -2.0 * self.d_c, -(self.d_el - c)),
+            };
+            let (roots, k) = quadratic_roots(a, b, cc);
+            for &x in &roots[..k] {
+                if x > half.lo && x < half.hi && n < 4 {
+                    out[n] = x;
+                    n += 1;
+                }
+            }
+        }
+        out[..n].sort_unstable_by(|a, b| a.partial_cmp(b).unwrap());
+        n
+    }
+}
+
+/// Real roots of `a x^2 + b x + c` by the cancellation-free formula.
+pub fn quadratic_roots(a: f64, b: f64, c: f64) -> ([f64; 2], usize) {
+    if a == 0.0 {
+        if b == 0.0 {
+            return ([0.0; 2], 0);
+        }
+        return ([-c / b, 0.0], 1);
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return ([0.0; 2], 0);
+    }
+    let sq = math::sqrt(disc);
+    let q = -0.5 * (b + if b >= 0.0 { sq } else { -sq });
+    if q == 0.0 {
+        return ([0.0, 0.0], 1);
+    }
+    ([q / a, c / q], 2)
+}
