@@ -117,19 +117,32 @@ fn closed_form_is_exact_where_it_applies() {
     assert!(n >= 5, "only {n} isotropic lines");
 }
 
-/// The paper's methods are not held to a tolerance (math-notes: they fail on
-/// forward peaks and kinks); this prints their error for the record and
-/// checks only that they are finite where they answer.
+/// The factor by which a measured error may exceed its documented figure in
+/// [`paper_methods_error_table`] before the test fails.
+const DOCUMENTED_FACTOR: f64 = 3.0;
+
+/// The paper's methods and the baselines are not held to a tolerance
+/// (math-notes: the series fail on forward peaks and kinks), but their
+/// errors on this data are documented (README.md, "Accuracy"): this prints
+/// them and fails when a median or maximum exceeds its documented figure by
+/// more than [`DOCUMENTED_FACTOR`], so that a regression shows.
 #[test]
 fn paper_methods_error_table() {
     use airlight_core::Expansion::*;
-    for (name, m) in [
+    let dual = |terms| Method::Dual {
+        terms,
+        expansion: Midpoint,
+    };
+    // (label, method, documented median, documented max)
+    let table = [
         (
             "first fixed 8",
             Method::First {
                 terms: 8,
                 expansion: Fixed,
             },
+            1.0,
+            3.3e44,
         ),
         (
             "first mid 8",
@@ -137,6 +150,8 @@ fn paper_methods_error_table() {
                 terms: 8,
                 expansion: Midpoint,
             },
+            6.6e-1,
+            9.7e27,
         ),
         (
             "dual fixed 8",
@@ -144,33 +159,29 @@ fn paper_methods_error_table() {
                 terms: 8,
                 expansion: Fixed,
             },
+            4.6e-1,
+            8.1e1,
         ),
+        ("dual mid 8", dual(8), 8.4e-3, 1.0),
+        ("dual mid 16", dual(16), 2.3e-4, 2.0),
+        ("dual mid 24", dual(24), 1.4e-5, 2.3),
+        ("gauss_legendre 16", Method::GaussLegendre { nodes: 16 }, 2.3e-8, 6.0e-2),
         (
-            "dual mid 8",
-            Method::Dual {
-                terms: 8,
-                expansion: Midpoint,
-            },
+            "gauss_legendre 64",
+            Method::GaussLegendre { nodes: 64 },
+            2.8e-15,
+            2.5e-3,
         ),
+        ("ray_march 256", Method::RayMarch { steps: 256 }, 3.9e-4, 1.2),
         (
-            "dual mid 16",
-            Method::Dual {
-                terms: 16,
-                expansion: Midpoint,
-            },
+            "equiangular 256",
+            Method::Equiangular { samples: 256, seed: 7 },
+            5.7e-4,
+            4.8e-2,
         ),
-        (
-            "dual mid 24",
-            Method::Dual {
-                terms: 24,
-                expansion: Midpoint,
-            },
-        ),
-        ("gauss_legendre 16", Method::GaussLegendre { nodes: 16 }),
-        ("gauss_legendre 64", Method::GaussLegendre { nodes: 64 }),
-        ("ray_march 256", Method::RayMarch { steps: 256 }),
-        ("equiangular 256", Method::Equiangular { samples: 256, seed: 7 }),
-    ] {
+    ];
+    let mut failures = Vec::new();
+    for (name, m, doc_median, doc_max) in table {
         let mut e: Vec<f64> = load_airlight()
             .iter()
             .filter_map(|c| {
@@ -180,11 +191,22 @@ fn paper_methods_error_table() {
             })
             .collect();
         e.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let (median, max) = (e[e.len() / 2], e[e.len() - 1]);
         println!(
             "{name:>20}: median {:.2e} p90 {:.2e} max {:.2e}",
-            e[e.len() / 2],
+            median,
             e[e.len() * 9 / 10],
-            e[e.len() - 1]
+            max
         );
+        if !(median <= DOCUMENTED_FACTOR * doc_median && max <= DOCUMENTED_FACTOR * doc_max) {
+            failures.push(format!(
+                "{name}: median {median:.2e} (documented {doc_median:.1e}), max {max:.2e} (documented {doc_max:.1e})"
+            ));
+        }
     }
+    assert!(
+        failures.is_empty(),
+        "errors above {DOCUMENTED_FACTOR}x their documented figures:\n{}",
+        failures.join("\n")
+    );
 }
