@@ -28,6 +28,13 @@
 //! `libm` instead) and allocates nothing on the evaluation path.
 
 #![cfg_attr(not(feature = "std"), no_std)]
+#![warn(missing_docs)]
+// `!(x > 0.0)` and the like are deliberate: they are true for NaN, which the
+// evaluators must route to their fallback branch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Index loops over several parallel arrays (moments, coefficients, nodes)
+// follow the formulas' subscripts; iterator chains would hide them.
+#![allow(clippy::needless_range_loop)]
 
 #[cfg(feature = "alloc")]
 extern crate alloc;

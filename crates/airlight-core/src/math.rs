@@ -8,6 +8,7 @@ compile_error!("airlight-core needs either the `std` or the `libm` feature for i
 macro_rules! unary {
     ($($name:ident => $libm:ident),* $(,)?) => {$(
         #[inline(always)]
+        /// The `f64` function of the same name (`std`, or its `libm` namesake).
         pub fn $name(x: f64) -> f64 {
             #[cfg(feature = "std")]
             { x.$name() }
@@ -24,6 +25,7 @@ unary!(
 );
 
 #[inline(always)]
+/// `x^y` (`std` or `libm::pow`).
 pub fn powf(x: f64, y: f64) -> f64 {
     #[cfg(feature = "std")]
     {
@@ -36,6 +38,7 @@ pub fn powf(x: f64, y: f64) -> f64 {
 }
 
 #[inline(always)]
+/// `x^n` for an integer `n`.
 pub fn powi(x: f64, n: i32) -> f64 {
     #[cfg(feature = "std")]
     {
@@ -93,6 +96,7 @@ pub fn accurate_offset_cross(l: Vec3, o: Vec3, d: Vec3) -> Vec3 {
 }
 
 #[inline(always)]
+/// `sqrt(x^2 + y^2)` without overflow or underflow.
 pub fn hypot(x: f64, y: f64) -> f64 {
     #[cfg(feature = "std")]
     {
@@ -105,6 +109,7 @@ pub fn hypot(x: f64, y: f64) -> f64 {
 }
 
 #[inline(always)]
+/// The angle of `(x, y)` in `(-pi, pi]`.
 pub fn atan2(y: f64, x: f64) -> f64 {
     #[cfg(feature = "std")]
     {
@@ -122,31 +127,39 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     (sin(x), cos(x))
 }
 
+/// `pi`.
 pub const PI: f64 = core::f64::consts::PI;
+/// `1 / (4 pi)`: the isotropic phase function.
 pub const FRAC_1_4PI: f64 = 1.0 / (4.0 * core::f64::consts::PI);
 /// Euler-Mascheroni constant.
+#[allow(clippy::excessive_precision)] // the digits as published (rounded to f64 by the compiler)
 pub const EULER_GAMMA: f64 = 0.577_215_664_901_532_860_6;
 
 /// 3-vector helpers on plain arrays (the core has no vector dependency).
 pub type Vec3 = [f64; 3];
 
 #[inline]
+/// `a . b`.
 pub fn dot(a: Vec3, b: Vec3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 #[inline]
+/// `a - b`.
 pub fn sub(a: Vec3, b: Vec3) -> Vec3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 #[inline]
+/// `a + b`.
 pub fn add(a: Vec3, b: Vec3) -> Vec3 {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 #[inline]
+/// `s a`.
 pub fn scale(a: Vec3, s: f64) -> Vec3 {
     [a[0] * s, a[1] * s, a[2] * s]
 }
 #[inline]
+/// `a x b`.
 pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
     [
         a[1] * b[2] - a[2] * b[1],
@@ -155,6 +168,7 @@ pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
     ]
 }
 #[inline]
+/// `|a|`.
 pub fn norm(a: Vec3) -> f64 {
     hypot(hypot(a[0], a[1]), a[2])
 }
@@ -170,6 +184,7 @@ pub fn normalize(a: Vec3) -> Option<Vec3> {
 }
 
 #[cfg(test)]
+#[allow(clippy::excessive_precision)] // reference values as printed
 mod tests {
     use super::*;
 

@@ -16,6 +16,7 @@
 //!      upward while `n <= a` (error factor `n/a <= 1`), downward
 //!      `h_{n-1} = (1 - a h_n)/n` above (factor `a/n < 1`) from the positive
 //!      series `h_L = e^{-a} sum_j a^j/(j! (L+j+1))`.
+//!
 //!    Relative error a few ulps for every `z` and `n <= 255` (tested).
 //! 2. [`rational_moments`]: `m_n = Int_a^b e^{-kappa (x - x0)} s^n / (1 + x^2) dx`
 //!    with `s = (x - x0)/R`, the moments the Taylor pieces need. Multiplying
@@ -159,6 +160,7 @@ pub struct Workspace<const L: usize = MAX_LEN> {
 }
 
 impl<const L: usize> Workspace<L> {
+    /// Zeroed buffers.
     pub fn new() -> Self {
         Workspace {
             ga: [0.0; L],

@@ -26,12 +26,34 @@ use crate::series::Scalar;
 /// A phase function (conventions.md section 2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Phase {
+    /// `1 / (4 pi)`.
     Isotropic,
+    /// `3 (1 + mu^2) / (16 pi)`.
     Rayleigh,
-    HenyeyGreenstein { g: f64 },
-    Schlick { k: f64 },
-    DoubleHg { g1: f64, g2: f64, weight: f64 },
-    CornetteShanks { g: f64 },
+    /// Henyey-Greenstein ([`Phase::hg`]).
+    HenyeyGreenstein {
+        /// Asymmetry, in (-1, 1).
+        g: f64,
+    },
+    /// Schlick's approximation of Henyey-Greenstein ([`Phase::schlick`]).
+    Schlick {
+        /// Asymmetry parameter, in (-1, 1).
+        k: f64,
+    },
+    /// Two Henyey-Greenstein lobes ([`Phase::double_hg`]).
+    DoubleHg {
+        /// First lobe's asymmetry, in (-1, 1).
+        g1: f64,
+        /// Second lobe's asymmetry, in (-1, 1).
+        g2: f64,
+        /// First lobe's weight, in [0, 1].
+        weight: f64,
+    },
+    /// Cornette-Shanks ([`Phase::cornette_shanks`]).
+    CornetteShanks {
+        /// Asymmetry, in (-1, 1).
+        g: f64,
+    },
 }
 
 fn asymmetry(field: &'static str, g: f64) -> Result<f64, ParamError> {
@@ -50,11 +72,14 @@ impl Phase {
             g: asymmetry("medium.phase.g", g)?,
         })
     }
+    /// Schlick's approximation of Henyey-Greenstein, `k` in (-1, 1), validated.
     pub fn schlick(k: f64) -> Result<Self, ParamError> {
         Ok(Phase::Schlick {
             k: asymmetry("medium.phase.k", k)?,
         })
     }
+    /// `weight hg(g1) + (1 - weight) hg(g2)`, `g1`, `g2` in (-1, 1), `weight` in
+    /// [0, 1], validated.
     pub fn double_hg(g1: f64, g2: f64, weight: f64) -> Result<Self, ParamError> {
         let g1 = asymmetry("medium.phase.g1", g1)?;
         let g2 = asymmetry("medium.phase.g2", g2)?;
@@ -64,6 +89,7 @@ impl Phase {
         }
         Ok(Phase::DoubleHg { g1, g2, weight: w })
     }
+    /// Cornette-Shanks, `g` in (-1, 1), validated.
     pub fn cornette_shanks(g: f64) -> Result<Self, ParamError> {
         Ok(Phase::CornetteShanks {
             g: asymmetry("medium.phase.g", g)?,

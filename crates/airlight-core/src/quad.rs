@@ -60,6 +60,7 @@ pub fn gauss_legendre_32() -> ([f64; 32], [f64; 32]) {
 
 /// Kronrod 15-point abscissae (non-negative half, descending from 1) and
 /// weights, and the embedded 7-point Gauss weights (QUADPACK `qk15`).
+#[allow(clippy::excessive_precision)] // QUADPACK's table as published (33 digits, rounded to f64 by the compiler)
 pub const XGK15: [f64; 8] = [
     0.991_455_371_120_812_639_206_854_697_526_329,
     0.949_107_912_342_758_524_526_189_684_047_851,
@@ -70,6 +71,8 @@ pub const XGK15: [f64; 8] = [
     0.207_784_955_007_898_467_600_689_403_773_245,
     0.000_000_000_000_000_000_000_000_000_000_000,
 ];
+#[allow(clippy::excessive_precision)] // QUADPACK's table as published (33 digits, rounded to f64 by the compiler)
+/// Kronrod 15-point weights, in the order of [`XGK15`].
 pub const WGK15: [f64; 8] = [
     0.022_935_322_010_529_224_963_732_008_058_970,
     0.063_092_092_629_978_553_290_700_663_189_204,
@@ -80,6 +83,8 @@ pub const WGK15: [f64; 8] = [
     0.204_432_940_075_298_892_414_161_999_234_649,
     0.209_482_141_084_727_828_012_999_174_891_714,
 ];
+#[allow(clippy::excessive_precision)] // QUADPACK's table as published (33 digits, rounded to f64 by the compiler)
+/// Gauss 7-point weights of the abscissae `XGK15[1, 3, 5, 7]`.
 pub const WG7: [f64; 4] = [
     0.129_484_966_168_869_693_270_611_432_679_082,
     0.279_705_391_489_276_667_901_467_771_423_780,

@@ -35,13 +35,19 @@ pub trait Scalar:
     + Mul<f64, Output = Self>
     + Div<f64, Output = Self>
 {
+    /// The constant `c`.
     fn constant(c: f64) -> Self;
     /// The value at the expansion point (the number itself for `f64`).
     fn value(&self) -> f64;
+    /// Square root.
     fn sqrt(self) -> Self;
+    /// Exponential.
     fn exp(self) -> Self;
+    /// Natural logarithm.
     fn ln(self) -> Self;
+    /// `self^p` for a real `p`.
     fn powf(self, p: f64) -> Self;
+    /// `1 / self`.
     fn recip(self) -> Self {
         Self::constant(1.0) / self
     }
@@ -77,10 +83,12 @@ impl Scalar for f64 {
 /// A Taylor series truncated after `N` coefficients.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Series<const N: usize> {
+    /// The coefficients, constant term first.
     pub c: [f64; N],
 }
 
 impl<const N: usize> Series<N> {
+    /// The zero series.
     pub const ZERO: Self = Series { c: [0.0; N] };
 
     /// The independent variable `x = x0 + scale * s`, as a series in `s`.
@@ -99,6 +107,7 @@ impl<const N: usize> Series<N> {
     }
 
     #[inline]
+    /// The constant `v`.
     pub fn constant(v: f64) -> Self {
         let mut c = [0.0; N];
         if N > 0 {

@@ -28,6 +28,8 @@
 //! | [`SCALE_TOL`] | 1e-12 | scaling law, both | scaling by a power of two is exact in the inputs, and every decision in the code is scale-invariant, so only the few non-scale-invariant guards (`1e-300` floors) may differ |
 //! | [`SCALE_FLOOR`] | 1e-280 | scaling law | the reference stops on an absolute `1e-300` error floor (eval/reference.rs), so its relative accuracy is only `1e-300 / L` below ~1e-287; scaled values below the floor are not compared (counted) |
 //! | [`COND_SAFETY`] | 10 | rigid motion | the motion rounds the inputs by a few ulps of the coordinates; the larger of the first-order condition number of `L` ([`conditioning`]) and the measured change of the reference under such a nudge of the light ([`sensitivity`]), times this safety factor, is added to the tolerance; cases where it exceeds [`COND_SKIP`] = 0.1 are not compared (counted) |
+// `!(a >= b)` is deliberate: it is true for NaN, which must end the case.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 #[path = "common/strategies.rs"]
 mod strategies;
@@ -795,7 +797,8 @@ fn auto_close_to(q: &Query, want: f64) {
 /// absolute here (`v_a = 4.7e-13`); and `auto` ignores its tolerance when it
 /// takes the closed form. Reference 2.1875212977654649e-11; got 0 at every tolerance.
 #[test]
-// fixed (was: closed_form cancels to 0 for a far light and a short segment; auto picks it)
+#[allow(clippy::excessive_precision)] // reference values as printed (17 digits)
+                                      // fixed (was: closed_form cancels to 0 for a far light and a short segment; auto picks it)
 fn regression_closed_form_short_segment_far_light() {
     let q = point_query(0.001, 0.0041721923168893775, [100.001, 9.469981839444893e-11, 0.0]);
     auto_close_to(&q, 2.1875212977654649e-11);
@@ -824,7 +827,8 @@ fn regression_closed_form_relative_error_3e_8() {
 /// adds to it: 9.999e-19 vs 7.973e-19 (25%) and 9.982e-19 vs 1.3999e-18 (29%),
 /// so auto's answer even decreases as t_max grows (the monotonicity property).
 #[test]
-// fixed (was: e1_scaled power series subtracts i pi from ~pi (Im E1 to 2.7e-5); closed_form 25% off)
+#[allow(clippy::excessive_precision)] // reference values as printed (17 digits)
+                                      // fixed (was: e1_scaled power series subtracts i pi from ~pi (Im E1 to 2.7e-5); closed_form 25% off)
 fn regression_closed_form_light_far_behind() {
     let p = [-103577.16880238571, 9.725297332413101e-7, 0.0];
     let sigma = 1.3770313080670952e-8;

@@ -10,7 +10,7 @@
 //! Per piece `[a, b]`, midpoint `x0`, half-width `R`, `s = (x - x0)/R`:
 //! - `v` side: `Int e^{-H x} f(x) / (1 + x^2) dx = e^{-H x0} sum_n c_n m_n`
 //!   with `c_n` the scaled Taylor coefficients of `f` ([`Series`]) and `m_n`
-//!   the rational-kernel moments ([`rational_moments`], downward recurrence,
+//!   the rational-kernel moments ([`rational_moments`](crate::moments::rational_moments), downward recurrence,
 //!   stable on every piece: the smaller the piece the faster it converges).
 //! - `nu` side, piece `[a, b]` not close to 0 (`a > b/4`): integrated as the
 //!   piece `[1/b, 1/a]` of `v = 1/nu > 1`, where the kernel is again the
@@ -27,7 +27,7 @@
 //!   `4^{-n-1}` of the first).
 //!
 //! Error estimate of a piece: the geometric extrapolation of its last series
-//! terms ([`tail_estimate`]; the Taylor coefficients of an analytic function
+//! terms (`tail_estimate`; the Taylor coefficients of an analytic function
 //! decay geometrically, at the rate set by the nearest complex singularity).
 //! The loop stops when the summed estimate is below `tolerance / 2` of the
 //! total. Measured against the mpmath data (tests/reference_airlight.rs):
@@ -105,6 +105,8 @@ pub fn default_terms(tolerance: f64) -> usize {
     (math::ceil(digits * 4.0 / 3.0) as usize + 4).clamp(6, 24)
 }
 
+/// The `adaptive` method on a frame: relative `tolerance` in (0, 1), `terms`
+/// Taylor terms per piece (0: [`default_terms`]).
 pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
     let terms = if terms == 0 { default_terms(tolerance) } else { terms };
     with_order!(terms, N => run::<N>(f, tolerance, terms, false))
@@ -112,7 +114,7 @@ pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
 
 /// The same piece machinery, but each piece on which the kernel is gentle
 /// (`H R <= GK_BETA_MAX` in `v`) and `f` is smooth (constant profile, mild
-/// phase: [`gentle_f`]) is integrated by one Gauss-Kronrod 7-15
+/// phase: `gentle_f`) is integrated by one Gauss-Kronrod 7-15
 /// panel instead of the series (15 plain evaluations cost less than one
 /// series piece; both come with an error estimate); steep-kernel pieces and
 /// the pieces next to `nu = 0` stay analytic. Used by `auto`.

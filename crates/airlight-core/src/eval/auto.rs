@@ -20,6 +20,8 @@ use crate::eval::{adaptive, Estimate, Method, Work};
 use crate::frame::Frame;
 use crate::math;
 
+/// The `auto` method on a frame, at relative `tolerance` in (0, 1) (the
+/// module docs give the choice).
 pub fn evaluate(f: &Frame, tolerance: f64) -> Estimate {
     if closed_form::applies(f) {
         let (v, err) = closed_form::value(f);

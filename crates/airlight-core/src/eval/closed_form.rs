@@ -77,6 +77,7 @@ pub(crate) fn value(f: &Frame) -> (f64, f64) {
     (v, math::abs(v) * rel)
 }
 
+/// The `closed_form` method on a frame; `Unsupported` unless [`applies`].
 pub fn evaluate(f: &Frame) -> Result<Estimate, EvalError> {
     if !applies(f) {
         return Err(EvalError::Unsupported {

@@ -28,6 +28,8 @@ impl SplitMix {
     }
 }
 
+/// The `equiangular` estimate with `samples` stratified samples, the
+/// sequence fixed by `seed`.
 pub fn evaluate(f: &Frame, samples: usize, seed: u64) -> Estimate {
     let theta_a = math::atan2(f.t_min - f.x_h, f.h);
     let theta_b = if f.t_max.is_finite() {

@@ -36,6 +36,8 @@ pub(crate) fn with_rule<R>(n: usize, k: impl FnOnce(&[f64], &[f64]) -> R) -> R {
     }
 }
 
+/// The `gauss_legendre` method with `nodes` nodes on each half (1 to
+/// [`crate::eval::MAX_NODES`]).
 pub fn evaluate(f: &Frame, nodes: usize) -> Estimate {
     let total = with_rule(nodes, |x, w| {
         let mut total = 0.0;

@@ -43,15 +43,53 @@ pub enum Expansion {
 /// An evaluator and its parameters (conventions.md section 5).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
-    Auto { tolerance: f64 },
+    /// The cheapest evaluator that meets the tolerance ([`auto`]).
+    Auto {
+        /// Relative tolerance, in (0, 1).
+        tolerance: f64,
+    },
+    /// Adaptive Gauss-Kronrod on the direct integral, the f64 truth ([`reference`](mod@reference)).
     Reference,
+    /// Exact for a point light in an isotropic medium ([`closed_form`]).
     ClosedForm,
-    First { terms: usize, expansion: Expansion },
-    Dual { terms: usize, expansion: Expansion },
-    Adaptive { tolerance: f64, terms: usize },
-    GaussLegendre { nodes: usize },
-    RayMarch { steps: usize },
-    Equiangular { samples: usize, seed: u64 },
+    /// The paper's first reformulation ([`first`]).
+    First {
+        /// Taylor terms, 1 to [`MAX_TERMS`].
+        terms: usize,
+        /// Where the series is expanded.
+        expansion: Expansion,
+    },
+    /// The paper's dual formulation ([`dual`]).
+    Dual {
+        /// Taylor terms per half, 1 to [`MAX_TERMS`].
+        terms: usize,
+        /// Where the series are expanded.
+        expansion: Expansion,
+    },
+    /// Kink splits, error-driven subdivision, Taylor per piece ([`adaptive`]).
+    Adaptive {
+        /// Relative tolerance, in (0, 1).
+        tolerance: f64,
+        /// Taylor terms per piece, 2 to [`MAX_TERMS`], or 0: chosen from the tolerance.
+        terms: usize,
+    },
+    /// Gauss-Legendre on each half of the dual domain ([`gauss_legendre`]).
+    GaussLegendre {
+        /// Nodes per half, 1 to [`MAX_NODES`].
+        nodes: usize,
+    },
+    /// The midpoint rule along `t` ([`ray_march`]).
+    RayMarch {
+        /// Steps, 1 to 2^24.
+        steps: usize,
+    },
+    /// Monte Carlo with equiangular sampling ([`equiangular`]).
+    Equiangular {
+        /// Samples, 1 to 2^24.
+        samples: usize,
+        /// Seed of the sample sequence.
+        seed: u64,
+    },
 }
 
 /// The most Taylor terms any series method accepts.
@@ -60,8 +98,10 @@ pub const MAX_TERMS: usize = 32;
 pub const MAX_NODES: usize = 256;
 
 impl Method {
+    /// The tolerance of `auto` and `adaptive` when none is given (relative).
     pub const DEFAULT_TOLERANCE: f64 = 1e-6;
 
+    /// The method's name in the query format (`auto`, `reference`, ...).
     pub fn name(&self) -> &'static str {
         match self {
             Method::Auto { .. } => "auto",

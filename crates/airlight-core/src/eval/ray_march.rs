@@ -19,6 +19,7 @@ pub(crate) fn march_end(f: &Frame) -> f64 {
     f.t_min.max(f.x_h) + (1000.0 * f.h + extra).min(1e300)
 }
 
+/// The `ray_march` method with `steps` midpoint steps.
 pub fn evaluate(f: &Frame, steps: usize) -> Estimate {
     let t_end = march_end(f);
     let dt = (t_end - f.t_min) / steps as f64;

@@ -101,6 +101,8 @@ fn panel(f: &Frame, a: f64, b: f64, tail: bool) -> Panel {
     Panel { a, b, val, err, tail }
 }
 
+/// The `reference` quadrature on a frame (the module docs give its
+/// accuracy).
 pub fn evaluate(f: &Frame) -> Estimate {
     // breakpoints of the finite part
     let mut bp = [0.0f64; 320];

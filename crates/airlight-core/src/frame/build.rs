@@ -10,6 +10,8 @@ use crate::math;
 use crate::medium::{Medium, Ray};
 
 impl Geometry {
+    /// The frame of `ray`, `medium` and `light`, or a degenerate case;
+    /// `LightOnSegment` where the light lies on the segment.
     pub fn new(ray: &Ray, medium: &Medium, light: &Light) -> Result<Geometry, EvalError> {
         if medium.sigma_s() == 0.0 || ray.t_min() == ray.t_max() {
             return Ok(Geometry::Zero);

@@ -10,7 +10,7 @@
 //!
 //! with `H = sigma_t h`, `v = u + sqrt(1 + u^2)` in (0, 1] on the part of the
 //! segment before the foot (`u < 0`) and `nu = -w = sqrt(1 + u^2) - u = 1/v` in
-//! [0, 1) after it (`u > 0`). Both halves are bounded; `nu = 0` is `t = inf`.
+//! \[0, 1) after it (`u > 0`). Both halves are bounded; `nu = 0` is `t = inf`.
 //! The paper writes the second half in `w = -nu`; `nu` keeps every domain inside
 //! (0, 1] and the formulas of the two halves nearly symmetric.
 //!
@@ -66,19 +66,28 @@ pub enum Side {
 /// A half's domain `[lo, hi]` in its variable.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Half {
+    /// Which half.
     pub side: Side,
+    /// Lower end, in the half's variable (`v` or `nu`), `>= 0`.
     pub lo: f64,
+    /// Upper end, `<= 1`.
     pub hi: f64,
 }
 
 /// The geometry of one ray, one light and one medium channel.
 #[derive(Clone, Copy, Debug)]
 pub struct Frame {
+    /// Scattering coefficient, 1/length.
     pub sigma_s: f64,
+    /// Extinction coefficient, 1/length.
     pub sigma_t: f64,
+    /// The medium's phase function.
     pub phase: Phase,
+    /// The light's profile.
     pub profile: Profile,
+    /// Start of the segment (ray parameter).
     pub t_min: f64,
+    /// End of the segment (may be infinite).
     pub t_max: f64,
     /// Foot of the perpendicular.
     pub x_h: f64,
@@ -86,7 +95,9 @@ pub struct Frame {
     pub h: f64,
     /// `sigma_t h`.
     pub big_h: f64,
+    /// The light's axis along the ray direction, `a . d`.
     pub d_el: f64,
+    /// The axis along the unit vector from the foot towards the light, `a . e2`.
     pub d_c: f64,
     /// The axis' component out of the plane of the ray and the light,
     /// `a . (d x e2)` with `e2 = -q/h`: with `d_el`, `d_c` it gives
@@ -98,6 +109,7 @@ pub struct Frame {
     pub log_shift: f64,
     /// The two halves (`None` where the segment has no part on that side).
     pub v_half: Option<Half>,
+    /// The `nu` half (after the foot).
     pub nu_half: Option<Half>,
 }
 
@@ -106,6 +118,7 @@ pub struct Frame {
 /// the integral is elementary.
 #[derive(Clone, Copy, Debug)]
 pub enum Geometry {
+    /// The general case.
     Frame(Frame),
     /// `h = 0`, light outside the segment: profile and phase are constant.
     OnLine(OnLine),

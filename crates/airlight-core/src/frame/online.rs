@@ -5,8 +5,12 @@
 use crate::math;
 
 #[derive(Clone, Copy, Debug)]
+/// A light on the ray's line, outside the segment: the data of the
+/// elementary integral ([`OnLine::value`]).
 pub struct OnLine {
+    /// Scattering coefficient, 1/length.
     pub sigma_s: f64,
+    /// Extinction coefficient, 1/length.
     pub sigma_t: f64,
     /// `I(cos_l) phase(mu)`, constant along the segment.
     pub f: f64,

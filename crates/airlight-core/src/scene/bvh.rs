@@ -26,14 +26,18 @@ const BINS: usize = 12;
 /// A triangle `v0, v0 + e1, v0 + e2`, tagged with the object it belongs to.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Triangle {
+    /// First vertex.
     pub v0: Vec3,
+    /// Second vertex minus the first.
     pub e1: Vec3,
+    /// Third vertex minus the first.
     pub e2: Vec3,
     /// Index of the owning object (for its albedo).
     pub object: u32,
 }
 
 impl Triangle {
+    /// The triangle of vertices `v`, owned by object `object`.
     pub fn new(v: [Vec3; 3], object: u32) -> Self {
         Triangle {
             v0: v[0],
@@ -84,11 +88,14 @@ impl Triangle {
 /// An axis-aligned bounding box.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Aabb {
+    /// Lower corner.
     pub min: Vec3,
+    /// Upper corner.
     pub max: Vec3,
 }
 
 impl Aabb {
+    /// The empty box (`min = +inf`, `max = -inf`): the identity of the union.
     pub const EMPTY: Aabb = Aabb {
         min: [f64::INFINITY; 3],
         max: [f64::NEG_INFINITY; 3],
@@ -137,6 +144,7 @@ impl Aabb {
 /// A node of the flattened hierarchy (see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BvhNode {
+    /// The box around the node's triangles.
     pub bounds: Aabb,
     /// Inner node: index of the left child (the right is the next one).
     /// Leaf: index of the first triangle.
@@ -148,7 +156,9 @@ pub struct BvhNode {
 /// A bounding volume hierarchy over triangles.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Bvh {
+    /// The nodes, root first.
     pub nodes: Vec<BvhNode>,
+    /// The triangles, in leaf order.
     pub triangles: Vec<Triangle>,
 }
 
@@ -246,9 +256,7 @@ impl Bvh {
         let mut best = None;
         let mut stack = [0u32; MAX_DEPTH + 2];
         let mut sp = 0;
-        if self.nodes[0].bounds.hit(o, inv, t_min, t_max).is_none() {
-            return None;
-        }
+        self.nodes[0].bounds.hit(o, inv, t_min, t_max)?;
         let mut node = 0usize;
         loop {
             let n = &self.nodes[node];

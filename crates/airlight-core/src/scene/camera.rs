@@ -27,6 +27,7 @@ pub const MAX_RESOLUTION: u32 = 16384;
 /// A validated pinhole camera.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
+    /// The eye point.
     pub position: Vec3,
     /// Unit viewing direction.
     pub forward: Vec3,
@@ -36,7 +37,9 @@ pub struct Camera {
     pub up: Vec3,
     /// Vertical field of view in degrees, in (0, 180).
     pub fov_y: f64,
+    /// Image width, pixels.
     pub width: u32,
+    /// Image height, pixels.
     pub height: u32,
     /// `tan(fov_y / 2)`.
     pub tan_half: f64,

@@ -45,11 +45,16 @@ pub const MAX_SAMPLES_PER_PIXEL: u32 = 4096;
 pub enum Shape {
     /// The plane through `point` with normal `normal` (any length > 0).
     Plane {
+        /// A point of the plane.
         point: Vec3,
+        /// The normal (any length > 0).
         normal: Vec3,
     },
+    /// The sphere of centre `center` and radius `radius` (> 0).
     Sphere {
+        /// Centre.
         center: Vec3,
+        /// Radius (> 0).
         radius: f64,
     },
     /// Triangles (a box or a mesh, already transformed).
@@ -59,22 +64,31 @@ pub enum Shape {
 /// A shape and its Lambertian albedo.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
+    /// The geometry.
     pub shape: Shape,
+    /// RGB Lambertian albedo, each in [0, 1].
     pub albedo: [f64; 3],
 }
 
 /// A plane of the built scene: unit normal, owning object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plane {
+    /// A point of the plane.
     pub point: Vec3,
+    /// Unit normal.
     pub normal: Vec3,
+    /// Index of the owning object (for its albedo).
     pub object: u32,
 }
 
+/// A sphere of the built scene, with its owning object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sphere {
+    /// Centre.
     pub center: Vec3,
+    /// Radius (> 0).
     pub radius: f64,
+    /// Index of the owning object (for its albedo).
     pub object: u32,
 }
 
@@ -83,6 +97,7 @@ pub struct Sphere {
 pub struct RenderSettings {
     /// The air-light evaluator, tolerance included.
     pub method: Method,
+    /// Camera rays per pixel (1 to [`MAX_SAMPLES_PER_PIXEL`]).
     pub samples_per_pixel: u32,
     /// Radiance of rays that hit nothing (attenuated like a surface at infinity).
     pub background: [f64; 3],
@@ -101,25 +116,32 @@ impl Default for RenderSettings {
 /// A built scene, ready to shade.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
+    /// The camera.
     pub camera: Camera,
+    /// The homogeneous medium filling the scene.
     pub medium: MediumRgb,
     /// Each light with its RGB intensity (W/sr).
     pub lights: Vec<(Light, [f64; 3])>,
+    /// The planes.
     pub planes: Vec<Plane>,
+    /// The spheres.
     pub spheres: Vec<Sphere>,
     /// The triangles of all boxes and meshes.
     pub bvh: Bvh,
     /// One albedo per object, indexed by the `object` fields.
     pub albedo: Vec<[f64; 3]>,
+    /// The `[render]` settings.
     pub settings: RenderSettings,
 }
 
 /// A surface hit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
+    /// Ray parameter of the hit (distance along the unit direction).
     pub t: f64,
     /// Unit geometric normal (not yet turned towards the ray).
     pub normal: Vec3,
+    /// Index of the object hit (for its albedo).
     pub object: u32,
 }
 
@@ -135,6 +157,7 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// Surface plus air-light, RGB.
     pub fn radiance(&self) -> [f64; 3] {
         [
             self.surface[0] + self.airlight[0],
@@ -163,6 +186,7 @@ fn check_colour(field: &'static str, c: [f64; 3], max: f64) -> Result<(), ParamE
 }
 
 impl RenderSettings {
+    /// Checks the method, the samples per pixel and the background.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.method.validate()?;
         if !(1..=MAX_SAMPLES_PER_PIXEL).contains(&self.samples_per_pixel) {

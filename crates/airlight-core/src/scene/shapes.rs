@@ -16,8 +16,11 @@ use crate::math::{self, Vec3};
 /// turns towards +x), then the translation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
+    /// Translation, applied last.
     pub translate: Vec3,
+    /// Rotation about +y, degrees.
     pub rotate_y_deg: f64,
+    /// Per-axis scale (> 0), applied first.
     pub scale: Vec3,
 }
 
@@ -32,6 +35,7 @@ impl Default for Transform {
 }
 
 impl Transform {
+    /// A validated transform: finite values, scale `> 0`.
     pub fn new(translate: Vec3, rotate_y_deg: f64, scale: Vec3) -> Result<Self, ParamError> {
         for x in translate {
             finite("translate", x)?;
@@ -50,6 +54,7 @@ impl Transform {
         })
     }
 
+    /// The world position of the local point `p`.
     pub fn apply(&self, p: Vec3) -> Vec3 {
         let (s, c) = math::sin_cos(self.rotate_y_deg * math::PI / 180.0);
         let q = [p[0] * self.scale[0], p[1] * self.scale[1], p[2] * self.scale[2]];

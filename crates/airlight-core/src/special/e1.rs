@@ -53,7 +53,7 @@ const GAMMA_LO: f64 = -4.942_915_152_430_612e-18;
 /// Neumaier's compensation (the terms reach 0.8 while E1(1) = 0.22).
 fn e1_series(x: f64) -> f64 {
     let mut sum = -EULER_GAMMA;
-    let mut comp = GAMMA_LO * -1.0;
+    let mut comp = -GAMMA_LO;
     let add = |v: f64, sum: &mut f64, comp: &mut f64| {
         let t = *sum + v;
         if math::abs(*sum) >= math::abs(v) {

@@ -84,9 +84,13 @@ pub const ASYMPTOTIC_RADIUS: f64 = 40.0;
 /// Which algorithm [`ei`] uses at `z`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Region {
+    /// Taylor series about the real root `x0 = 0.3725...`.
     Root,
+    /// The power series `gamma + ln z + sum z^k/(k k!)`.
     PowerSeries,
+    /// The continued fraction for `e^z E1(z)`.
     ContinuedFraction,
+    /// The asymptotic series, `|z| >= ASYMPTOTIC_RADIUS`.
     Asymptotic,
 }
 
@@ -309,6 +313,7 @@ pub fn ei_scaled(z: C) -> C {
 }
 
 #[cfg(test)]
+#[allow(clippy::excessive_precision, clippy::approx_constant)] // mpmath reference values, digits as printed
 mod tests {
     use super::*;
 

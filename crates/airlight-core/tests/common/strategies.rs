@@ -89,7 +89,7 @@ pub fn unit_vector() -> BoxedStrategy<[f64; 3]> {
             [0.0, 0.0, -1.0],
             [1.0, 1.0, 1.0],
         ])
-        .prop_map(|v| norm(v)),
+        .prop_map(norm),
         4 => (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0)
             .prop_filter("not too short", |(x, y, z)| x * x + y * y + z * z > 1e-2)
             .prop_map(|(x, y, z)| norm([x, y, z])),
