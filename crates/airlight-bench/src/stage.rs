@@ -147,7 +147,7 @@ pub fn load(path: &Path, width: u32, height: u32, method: Method) -> Result<Scen
 
 /// Renders the air-light image (RGB per pixel, row-major) on this thread; seconds taken.
 pub fn render(scene: &Scene) -> Result<(Vec<[f64; 3]>, f64), String> {
-    let (w, h) = (scene.camera.width, scene.camera.height);
+    let (w, h) = (scene.camera.width(), scene.camera.height());
     let mut out = Vec::with_capacity((w * h) as usize);
     let t = Instant::now();
     for j in 0..h {

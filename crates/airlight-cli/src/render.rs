@@ -195,7 +195,7 @@ fn si(x: f64) -> String {
 
 /// Shades every pixel, rows in parallel; the number of rays that met a light.
 pub fn shade_image(scene: &Scene, progress: bool) -> Result<(Image, u64), String> {
-    let (w, h) = (scene.camera.width as usize, scene.camera.height as usize);
+    let (w, h) = (scene.camera.width() as usize, scene.camera.height() as usize);
     let mut pixels = vec![[0.0f32; 3]; w * h];
     let bar = if progress {
         let b = indicatif::ProgressBar::new(h as u64);

@@ -489,7 +489,7 @@ pub fn load(path: Option<&Path>, o: &Overrides) -> Result<scene::Scene, SceneErr
 /// (the current directory for the embedded scene).
 pub fn build(file: SceneFile, dir: Option<&Path>, name: &str, o: &Overrides) -> Result<scene::Scene, SceneError> {
     let mut camera = file.camera.0;
-    let (w0, h0) = (camera.width, camera.height);
+    let (w0, h0) = (camera.width(), camera.height());
     let (w, h) = match (o.width, o.height) {
         (None, None) => (w0, h0),
         (Some(w), Some(h)) => (w, h),
@@ -756,7 +756,7 @@ background = [0.0, 0.0, 0.0]
     #[test]
     fn conventions_example_parses() {
         let s = parse(MINIMAL, Format::Toml, "s.toml").unwrap();
-        assert_eq!(s.camera.0.width, 16);
+        assert_eq!(s.camera.0.width(), 16);
         assert_eq!(s.lights.len(), 1);
         assert_eq!(s.render.settings.method, Method::Auto { tolerance: 1e-4 });
         let sc = build(s, None, "s.toml", &Overrides::default()).unwrap();
@@ -774,7 +774,7 @@ background = [0.0, 0.0, 0.0]
         let v: toml::Value = toml::from_str(MINIMAL).unwrap();
         let json = serde_json::to_string_pretty(&v).unwrap();
         let s = parse(&json, Format::Json, "s.json").unwrap();
-        assert_eq!(s.camera.0.height, 9);
+        assert_eq!(s.camera.0.height(), 9);
     }
 
     #[test]
@@ -849,7 +849,7 @@ background = [0.0, 0.0, 0.0]
             ..Default::default()
         };
         let sc = build(s, None, "s.toml", &o).unwrap();
-        assert_eq!((sc.camera.width, sc.camera.height), (32, 18));
+        assert_eq!((sc.camera.width(), sc.camera.height()), (32, 18));
         assert_eq!(sc.settings.method, Method::Reference);
         let s = parse(MINIMAL, Format::Toml, "s.toml").unwrap();
         let o = Overrides {

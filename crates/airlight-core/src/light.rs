@@ -273,7 +273,14 @@ pub struct Light {
 }
 
 impl Light {
-    /// A point light.
+    /// A point light at `position` (finite).
+    ///
+    /// ```
+    /// use airlight_core::Light;
+    /// let l = Light::point([1.0, 2.0, 3.0]).unwrap();
+    /// assert_eq!(l.profile_towards([0.0; 3]), 1.0);
+    /// assert!(Light::point([f64::NAN, 0.0, 0.0]).is_err());
+    /// ```
     pub fn point(position: Vec3) -> Result<Self, ParamError> {
         check_vec("light.position", position)?;
         Ok(Light {

@@ -66,7 +66,16 @@ fn asymmetry(field: &'static str, g: f64) -> Result<f64, ParamError> {
 }
 
 impl Phase {
-    /// Henyey-Greenstein, validated.
+    /// Henyey-Greenstein, validated: `g` in (-1, 1).
+    ///
+    /// ```
+    /// use airlight_core::Phase;
+    /// let p = Phase::hg(0.5).unwrap();
+    /// let iso = Phase::Isotropic.eval(0.3);
+    /// assert!((iso - 1.0 / (4.0 * std::f64::consts::PI)).abs() < 1e-17);
+    /// assert!(p.eval(1.0) > p.eval(-1.0));
+    /// assert!(Phase::hg(1.0).is_err());
+    /// ```
     pub fn hg(g: f64) -> Result<Self, ParamError> {
         Ok(Phase::HenyeyGreenstein {
             g: asymmetry("medium.phase.g", g)?,

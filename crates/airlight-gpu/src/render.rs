@@ -141,10 +141,10 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     let mut buf: Vec<[f32; 4]> = Vec::new();
     let mut p = Params::default();
     let c = &scene.camera;
-    p.cam_pos = v4(c.position, c.tan_half as f32);
-    p.cam_fwd = v4(c.forward, 0.0);
-    p.cam_right = v4(c.right, 0.0);
-    p.cam_up = v4(c.up, 0.0);
+    p.cam_pos = v4(c.position(), c.tan_half() as f32);
+    p.cam_fwd = v4(c.forward(), 0.0);
+    p.cam_right = v4(c.right(), 0.0);
+    p.cam_up = v4(c.up(), 0.0);
     p.sigma_t = v4(scene.medium.sigma_t(), SHADOW_EPS);
     p.background = v4(scene.settings.background, 0.0);
     let spp = scene.settings.samples_per_pixel.max(1);
@@ -154,7 +154,7 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
         scene.bvh.nodes.len() as u32,
         scene.bvh.triangles.len() as u32,
     ];
-    p.counts2 = [scene.lights.len() as u32, spp, c.width, c.height];
+    p.counts2 = [scene.lights.len() as u32, spp, c.width(), c.height()];
     p.offs[0] = buf.len() as u32;
     for pl in &scene.planes {
         buf.push(v4(pl.point, pl.object as f32));
@@ -241,7 +241,7 @@ impl Renderer {
             return Err(GpuError::Input("too many lights for the GPU path".into()));
         }
         let cam = &scene.camera;
-        let (w, h) = (cam.width as usize, cam.height as usize);
+        let (w, h) = (cam.width() as usize, cam.height() as usize);
         let spp = scene.settings.samples_per_pixel.max(1) as usize;
         let n_samples = w * h * spp;
 
@@ -283,7 +283,7 @@ impl Renderer {
             let cap = opts.max_jobs_per_dispatch.max(1);
             let mut jobs: Vec<Job> = Vec::with_capacity(cap.min(n_samples * 4));
             let mut slots: Vec<Slot> = Vec::with_capacity(jobs.capacity());
-            let o = cam.position;
+            let o = cam.position();
             let mut flush = |jobs: &mut Vec<Job>,
                              slots: &mut Vec<Slot>,
                              acc: &mut Vec<[f64; 3]>,

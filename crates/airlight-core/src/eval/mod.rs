@@ -116,7 +116,16 @@ impl Method {
         }
     }
 
-    /// The method with its default parameters, by name.
+    /// The method with its default parameters, by name (`None` for an
+    /// unknown name).
+    ///
+    /// ```
+    /// use airlight_core::Method;
+    /// assert_eq!(Method::by_name("gauss_legendre"), Some(Method::GaussLegendre { nodes: 16 }));
+    /// assert_eq!(Method::by_name("auto").unwrap().name(), "auto");
+    /// assert!(Method::by_name("simpson").is_none());
+    /// assert!(Method::Auto { tolerance: 2.0 }.validate().is_err());
+    /// ```
     pub fn by_name(name: &str) -> Option<Method> {
         Some(match name {
             "auto" => Method::Auto {
@@ -385,6 +394,17 @@ fn clean(v: f64) -> f64 {
 
 /// The RGB air-light of a light with an RGB intensity. A grey medium is
 /// integrated once for all three channels.
+///
+/// ```
+/// use airlight_core::{airlight, airlight_rgb, Light, Medium, MediumRgb, Method, Phase, Ray};
+/// let ray = Ray::new([0.0; 3], [0.0, 0.0, 1.0], 0.0, 10.0).unwrap();
+/// let rgb = MediumRgb::grey(0.1, 0.2, Phase::Rayleigh).unwrap();
+/// let light = Light::point([1.0, 0.0, 5.0]).unwrap();
+/// let m = Method::Auto { tolerance: 1e-6 };
+/// let l = airlight_rgb(&ray, &rgb, &light, [1.0, 2.0, 0.0], &m).unwrap();
+/// let one = airlight(&ray, &rgb.channel(0), &light, &m).unwrap().value;
+/// assert_eq!(l, [one, 2.0 * one, 0.0]);
+/// ```
 pub fn airlight_rgb(
     ray: &Ray,
     medium: &MediumRgb,

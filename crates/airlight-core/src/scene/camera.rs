@@ -24,25 +24,28 @@ use crate::math::{self, Vec3};
 /// The largest width or height accepted.
 pub const MAX_RESOLUTION: u32 = 16384;
 
-/// A validated pinhole camera.
+/// A validated pinhole camera: built by [`Camera::new`], which derives the
+/// orthonormal frame and `tan(fov_y/2)`; the fields are read through
+/// accessors so that the cached values cannot disagree with the others.
+///
+/// ```
+/// use airlight_core::scene::Camera;
+/// let c = Camera::new([0.0; 3], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0], 90.0, 4, 2).unwrap();
+/// assert_eq!((c.width(), c.height()), (4, 2));
+/// let d = c.direction(2, 1, 0.0, 0.0); // the image centre
+/// assert!((d[2] + 1.0).abs() < 1e-15);
+/// assert!(Camera::new([0.0; 3], [0.0; 3], [0.0, 1.0, 0.0], 90.0, 4, 2).is_err());
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
-    /// The eye point.
-    pub position: Vec3,
-    /// Unit viewing direction.
-    pub forward: Vec3,
-    /// Unit vector to the image's right, `forward x up`.
-    pub right: Vec3,
-    /// Unit vector to the image's top, `right x forward`.
-    pub up: Vec3,
-    /// Vertical field of view in degrees, in (0, 180).
-    pub fov_y: f64,
-    /// Image width, pixels.
-    pub width: u32,
-    /// Image height, pixels.
-    pub height: u32,
-    /// `tan(fov_y / 2)`.
-    pub tan_half: f64,
+    position: Vec3,
+    forward: Vec3,
+    right: Vec3,
+    up: Vec3,
+    fov_y: f64,
+    width: u32,
+    height: u32,
+    tan_half: f64,
 }
 
 impl Camera {
@@ -93,6 +96,39 @@ impl Camera {
             height,
             tan_half,
         })
+    }
+
+    /// The eye point.
+    pub fn position(&self) -> Vec3 {
+        self.position
+    }
+    /// Unit viewing direction.
+    pub fn forward(&self) -> Vec3 {
+        self.forward
+    }
+    /// Unit vector to the image's right, `forward x up`.
+    pub fn right(&self) -> Vec3 {
+        self.right
+    }
+    /// Unit vector to the image's top, `right x forward`.
+    pub fn up(&self) -> Vec3 {
+        self.up
+    }
+    /// Vertical field of view in degrees, in (0, 180).
+    pub fn fov_y(&self) -> f64 {
+        self.fov_y
+    }
+    /// Image width, pixels, in `1..=MAX_RESOLUTION`.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    /// Image height, pixels, in `1..=MAX_RESOLUTION`.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+    /// `tan(fov_y / 2)`.
+    pub fn tan_half(&self) -> f64 {
+        self.tan_half
     }
 
     /// The same camera at another resolution.

@@ -233,6 +233,18 @@ pub fn validate_object(o: &Object) -> Result<(), ParamError> {
 
 impl Scene {
     /// Validates and builds (the triangles' BVH included).
+    ///
+    /// ```
+    /// use airlight_core::scene::{Camera, Object, RenderSettings, Scene, Shape};
+    /// use airlight_core::{Light, MediumRgb, Phase};
+    /// let camera = Camera::new([0.0, 1.0, 5.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0], 60.0, 8, 6).unwrap();
+    /// let medium = MediumRgb::grey(0.05, 0.1, Phase::hg(0.3).unwrap()).unwrap();
+    /// let lights = vec![(Light::point([1.0, 2.0, 0.0]).unwrap(), [10.0; 3])];
+    /// let floor = Object { shape: Shape::Plane { point: [0.0; 3], normal: [0.0, 1.0, 0.0] }, albedo: [0.5; 3] };
+    /// let scene = Scene::new(camera, medium, lights, vec![floor], RenderSettings::default()).unwrap();
+    /// let s = scene.pixel(4, 3).unwrap();
+    /// assert!(s.airlight[0] > 0.0 && s.radiance()[0] >= s.airlight[0]);
+    /// ```
     pub fn new(
         camera: Camera,
         medium: MediumRgb,
@@ -407,7 +419,7 @@ impl Scene {
         for k in 0..n {
             let (sx, sy) = sample_offset(k, n);
             let d = self.camera.direction(i, j, sx, sy);
-            let s = self.trace(self.camera.position, d)?;
+            let s = self.trace(self.camera.position(), d)?;
             for c in 0..3 {
                 acc.surface[c] += s.surface[c];
                 acc.airlight[c] += s.airlight[c];
@@ -498,8 +510,8 @@ mod tests {
     fn airlight_of_a_missed_hit_is_the_unbounded_integral() {
         let s = base(Vec::new(), 0.1);
         let d = s.camera.direction(3, 2, 0.5, 0.5);
-        let got = s.trace(s.camera.position, d).unwrap();
-        let ray = Ray::new(s.camera.position, d, 0.0, f64::INFINITY).unwrap();
+        let got = s.trace(s.camera.position(), d).unwrap();
+        let ray = Ray::new(s.camera.position(), d, 0.0, f64::INFINITY).unwrap();
         let want = airlight_rgb(&ray, &s.medium, &s.lights[0].0, [10.0; 3], &Method::Reference).unwrap();
         assert!((got.airlight[0] - want[0]).abs() <= 1e-3 * want[0]);
         assert_eq!(got.surface, [0.0; 3]);
