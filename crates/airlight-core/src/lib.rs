@@ -28,6 +28,13 @@
 //! `libm` instead) and allocates nothing on the evaluation path.
 
 #![cfg_attr(not(feature = "std"), no_std)]
+#![warn(missing_docs)]
+// `!(x > 0.0)` and the like are deliberate: they are true for NaN, which the
+// evaluators must route to their fallback branch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Index loops over several parallel arrays (moments, coefficients, nodes)
+// follow the formulas' subscripts; iterator chains would hide them.
+#![allow(clippy::needless_range_loop)]
 
 #[cfg(feature = "alloc")]
 extern crate alloc;
@@ -47,7 +54,7 @@ pub mod series;
 pub mod special;
 
 pub use error::{EvalError, ParamError};
-pub use eval::{airlight, airlight_rgb, Estimate, Expansion, Method};
-pub use light::{Light, Profile, Regime};
+pub use eval::{airlight, airlight_rgb, Estimate, Expansion, Method, Work};
+pub use light::{Cone, Light, Profile, Regime};
 pub use medium::{Medium, MediumRgb, Ray};
 pub use phase::Phase;

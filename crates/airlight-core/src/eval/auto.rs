@@ -16,15 +16,17 @@
 //!    number, the `reference` quadrature.
 
 use crate::eval::closed_form;
-use crate::eval::{adaptive, Estimate};
+use crate::eval::{adaptive, Estimate, Method, Work};
 use crate::frame::Frame;
 use crate::math;
 
+/// The `auto` method on a frame, at relative `tolerance` in (0, 1) (the
+/// module docs give the choice).
 pub fn evaluate(f: &Frame, tolerance: f64) -> Estimate {
     if closed_form::applies(f) {
         let (v, err) = closed_form::value(f);
         if err <= 0.1 * tolerance * math::abs(v) {
-            return Estimate::new(v, "closed_form", 2, err);
+            return Estimate::new(v, Method::ClosedForm, Work::ei(2), err);
         }
     }
     let e = adaptive::evaluate_hybrid(f, tolerance);

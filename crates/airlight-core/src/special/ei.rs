@@ -499,6 +499,7 @@ pub fn ei_scaled(z: C) -> C {
 }
 
 #[cfg(test)]
+#[allow(clippy::excessive_precision, clippy::approx_constant)] // mpmath reference values, digits as printed
 mod tests {
     use super::*;
 
