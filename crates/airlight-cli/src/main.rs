@@ -5,9 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod eval;
-mod gpu;
 mod render;
-mod spec;
 
 #[derive(Parser)]
 #[command(name = "airlight", version, about = "Analytic single scattering of light in fog")]

@@ -1,6 +1,6 @@
 //! `airlight render`: a scene file (conventions.md section 6) to OpenEXR.
 //!
-//! The scene is parsed and built (`scene_file`), both output files are
+//! The scene is parsed and built (`airlight_scene`), both output files are
 //! created as temporaries before any work (so an unwritable path fails
 //! at once), the rows are shaded in parallel with rayon through the core's
 //! per-pixel function (`airlight_core::scene::Scene::pixel`), and the
@@ -9,8 +9,6 @@
 
 #[path = "output.rs"]
 pub mod output;
-#[path = "scene_file.rs"]
-pub mod scene_file;
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -22,9 +20,9 @@ use airlight_core::scene::Scene;
 use airlight_core::Method;
 use rayon::prelude::*;
 
-use crate::spec::MethodField;
+use airlight_scene::spec::MethodField;
+use airlight_scene::Overrides;
 use output::{AtomicFile, Image};
-use scene_file::Overrides;
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -67,16 +65,6 @@ pub struct RenderArgs {
     pub backend: String,
 }
 
-/// Parses `--method`: a name or a JSON method object.
-fn parse_method(s: &str) -> Result<MethodField, String> {
-    let r = if s.trim_start().starts_with('{') {
-        serde_json::from_str::<MethodField>(s)
-    } else {
-        serde_json::from_value::<MethodField>(serde_json::Value::String(s.to_string()))
-    };
-    r.map_err(|e| format!("--method: {e}"))
-}
-
 pub fn run(a: RenderArgs) -> ExitCode {
     match render(a) {
         Ok(()) => ExitCode::SUCCESS,
@@ -94,7 +82,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
     let overrides = Overrides {
         width: a.width,
         height: a.height,
-        method: a.method.as_deref().map(parse_method).transpose()?,
+        method: a.method.as_deref().map(MethodField::from_arg).transpose()?,
         tolerance: a.tolerance,
         samples_per_pixel: a.spp,
         frame: a.frame,
@@ -104,7 +92,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
         "gpu" => true,
         other => return Err(format!("--backend: unknown backend {other:?} (expected cpu or gpu)")),
     };
-    let scene = scene_file::load(a.scene.as_deref(), &overrides).map_err(|e| e.to_string())?;
+    let scene = airlight_scene::load_with(a.scene.as_deref(), &overrides).map_err(|e| e.to_string())?;
     if gpu
         && !matches!(
             scene.settings.method,

@@ -47,7 +47,7 @@ pub mod series;
 pub mod special;
 
 pub use error::{EvalError, ParamError};
-pub use eval::{airlight, airlight_rgb, Estimate, Expansion, Method};
+pub use eval::{airlight, airlight_rgb, check_tolerance, Estimate, Expansion, Method};
 pub use light::{Light, Profile, Regime};
 pub use medium::{Medium, MediumRgb, Ray};
 pub use phase::Phase;

@@ -9,9 +9,6 @@
 //! `Scene::pixel` over rows shared by all cores (std threads; the CLI does the
 //! same with rayon). Also prints the per-pixel agreement of the two images.
 
-#[path = "../tests/common/scene_toml.rs"]
-mod scene_toml;
-
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
@@ -28,10 +25,20 @@ fn main() {
     } else {
         (960, 540)
     };
-    let path = scene_toml::example("stage.toml");
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/stage.toml");
     let method = Method::Auto { tolerance: 1e-4 };
-    let scene = scene_toml::load(&path, w, h, method);
-    let small = scene_toml::load(&path, 16, 9, method);
+    let load = |width, height| {
+        let o = airlight_scene::Overrides {
+            width: Some(width),
+            height: Some(height),
+            ..Default::default()
+        };
+        let mut scene = airlight_scene::load_with(Some(&path), &o).unwrap_or_else(|e| panic!("{e}"));
+        scene.settings.method = method;
+        scene
+    };
+    let scene = load(w, h);
+    let small = load(16, 9);
 
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
     let mut r = Renderer::new();

@@ -85,10 +85,8 @@ pub struct Rendered {
 
 /// The tolerance a scene's method asks for.
 pub fn scene_tolerance(m: &Method) -> f64 {
-    match *m {
-        Method::Auto { tolerance } | Method::Adaptive { tolerance, .. } => tolerance,
-        _ => 1e-4,
-    }
+    m.tolerance()
+        .unwrap_or(airlight_core::scene::RenderSettings::DEFAULT_TOLERANCE)
 }
 
 /// The eval variant of a scene: its phase function and the profiles present.
@@ -236,9 +234,7 @@ impl Renderer {
         let tol = opts
             .tolerance
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
-        if !(tol > 0.0 && tol < 1.0) {
-            return Err(GpuError::Input(format!("tolerance: must lie in (0, 1) (got {tol})")));
-        }
+        airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
         if scene.lights.len() > u16::MAX as usize {
             return Err(GpuError::Input("too many lights for the GPU path".into()));
         }

@@ -8,8 +8,6 @@
 //! must be within `REL`.
 
 mod common;
-#[path = "common/scene_toml.rs"]
-mod scene_toml;
 
 use airlight_core::Method;
 use airlight_gpu::{gpu_or_skip, RenderOptions, Renderer};
@@ -25,7 +23,7 @@ const SHARE: f64 = 0.999;
 const FLOOR: f64 = 1e-6;
 
 fn compare(name: &str, spp: u32, r: &mut Renderer, gpu: &airlight_gpu::Gpu) -> (f64, f64) {
-    let mut scene = scene_toml::load(&scene_toml::example(name), 64, 36, Method::Auto { tolerance: 1e-4 });
+    let mut scene = common::scene(name, 64, 36, Method::Auto { tolerance: 1e-4 });
     scene.settings.samples_per_pixel = spp;
     let t = std::time::Instant::now();
     let got = r

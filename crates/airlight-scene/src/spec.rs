@@ -1,7 +1,9 @@
 //! The JSON/TOML objects of conventions.md (light, medium, phase, profile,
 //! colour, method), deserialised with unknown fields rejected and converted
 //! into validated core types *during* deserialisation, so that a value out of
-//! range is reported by the parser with its line, column and path.
+//! range is reported by the parser with its line, column and path. The
+//! eval queries (conventions.md section 5) and the scene files (section 6)
+//! share them.
 
 use airlight_core::{Expansion, Light, MediumRgb, Method, Phase, Profile};
 use serde::Deserialize;
@@ -10,17 +12,21 @@ use serde::Deserialize;
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(untagged)]
 pub enum Colour {
+    /// One number for all three channels.
     Grey(f64),
+    /// Red, green, blue.
     Rgb([f64; 3]),
 }
 
 impl Colour {
+    /// The three channels.
     pub fn rgb(self) -> [f64; 3] {
         match self {
             Colour::Grey(v) => [v; 3],
             Colour::Rgb(c) => c,
         }
     }
+    /// True when written as one number (answers then give one number too).
     pub fn is_grey_number(&self) -> bool {
         matches!(self, Colour::Grey(_))
     }
@@ -70,7 +76,9 @@ struct MediumSpec {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(try_from = "MediumSpec")]
 pub struct MediumField {
+    /// The validated medium.
     pub medium: MediumRgb,
+    /// True when `sigma_s` and `sigma_t` were both plain numbers.
     pub numbers: bool,
 }
 
@@ -112,8 +120,11 @@ enum LightSpec {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(try_from = "LightSpec")]
 pub struct LightField {
+    /// The validated light (position, axis, profile).
     pub light: Light,
+    /// RGB intensity, W/sr, each finite and >= 0.
     pub intensity: [f64; 3],
+    /// True when the intensity was a plain number.
     pub number: bool,
 }
 
@@ -211,9 +222,33 @@ enum MethodSpec {
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(try_from = "MethodSpec")]
 pub struct MethodField {
+    /// The validated method, defaults filled in.
     pub method: Method,
     /// True when the object gave its own tolerance.
     pub has_tolerance: bool,
+}
+
+impl MethodField {
+    /// A command-line `--method`: a name (`auto`, `dual`, ...) or a JSON
+    /// method object such as `{"type": "dual", "terms": 12}`; the error
+    /// starts with `--method: `.
+    ///
+    /// ```
+    /// use airlight_core::Method;
+    /// use airlight_scene::spec::MethodField;
+    /// assert_eq!(MethodField::from_arg("reference").unwrap().method, Method::Reference);
+    /// let m = MethodField::from_arg(r#"{"type": "gauss_legendre", "nodes": 8}"#).unwrap();
+    /// assert_eq!(m.method, Method::GaussLegendre { nodes: 8 });
+    /// assert!(MethodField::from_arg("magic").unwrap_err().starts_with("--method: "));
+    /// ```
+    pub fn from_arg(s: &str) -> Result<MethodField, String> {
+        let r = if s.trim_start().starts_with('{') {
+            serde_json::from_str::<MethodField>(s)
+        } else {
+            MethodField::deserialize(serde_json::Value::String(s.to_string()))
+        };
+        r.map_err(|e| format!("--method: {e}"))
+    }
 }
 
 impl TryFrom<MethodSpec> for MethodField {

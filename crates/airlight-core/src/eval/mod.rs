@@ -57,8 +57,29 @@ pub const MAX_TERMS: usize = 32;
 /// The most nodes `gauss_legendre` accepts on each half.
 pub const MAX_NODES: usize = 256;
 
+/// Checks a relative tolerance: it must lie in the open interval (0, 1)
+/// (conventions.md sections 5 and 6). `field` names it in the error.
+pub fn check_tolerance(field: &'static str, tolerance: f64) -> Result<f64, ParamError> {
+    if tolerance.is_finite() && tolerance > 0.0 && tolerance < 1.0 {
+        Ok(tolerance)
+    } else {
+        Err(ParamError::with_value(field, "must lie in (0, 1)", tolerance))
+    }
+}
+
 impl Method {
+    /// The relative tolerance of an eval query that gives none, and of a
+    /// method named without parameters (conventions.md section 5: `1e-6`).
+    /// Scenes default to [`RenderSettings::DEFAULT_TOLERANCE`](crate::scene::RenderSettings::DEFAULT_TOLERANCE).
     pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+
+    /// The method's relative tolerance, for the methods that take one (`auto`, `adaptive`).
+    pub fn tolerance(&self) -> Option<f64> {
+        match *self {
+            Method::Auto { tolerance } | Method::Adaptive { tolerance, .. } => Some(tolerance),
+            _ => None,
+        }
+    }
 
     pub fn name(&self) -> &'static str {
         match self {
@@ -112,13 +133,7 @@ impl Method {
 
     /// Checks the parameters.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let tol = |t: f64| {
-            if t.is_finite() && t > 0.0 && t < 1.0 {
-                Ok(())
-            } else {
-                Err(ParamError::with_value("tolerance", "must lie in (0, 1)", t))
-            }
-        };
+        let tol = |t: f64| check_tolerance("tolerance", t).map(|_| ());
         match *self {
             Method::Auto { tolerance } => tol(tolerance),
             Method::Adaptive { tolerance, terms } => {

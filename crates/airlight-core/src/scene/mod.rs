@@ -91,7 +91,9 @@ pub struct RenderSettings {
 impl Default for RenderSettings {
     fn default() -> Self {
         RenderSettings {
-            method: Method::Auto { tolerance: 1e-4 },
+            method: Method::Auto {
+                tolerance: Self::DEFAULT_TOLERANCE,
+            },
             samples_per_pixel: 1,
             background: [0.0; 3],
         }
@@ -163,6 +165,11 @@ fn check_colour(field: &'static str, c: [f64; 3], max: f64) -> Result<(), ParamE
 }
 
 impl RenderSettings {
+    /// The relative tolerance of a scene whose `[render]` table gives none
+    /// (conventions.md section 6: `1e-4`; eval queries default to
+    /// [`Method::DEFAULT_TOLERANCE`], 1e-6).
+    pub const DEFAULT_TOLERANCE: f64 = 1e-4;
+
     pub fn validate(&self) -> Result<(), ParamError> {
         self.method.validate()?;
         if !(1..=MAX_SAMPLES_PER_PIXEL).contains(&self.samples_per_pixel) {

@@ -30,66 +30,55 @@ pub fn quantiles(mut v: Vec<f64>) -> (f64, f64, usize) {
     (v[v.len() / 2], v[v.len() - 1], v.len())
 }
 
-use airlight_core::{Light, MediumRgb, Phase, Profile, Ray};
+use airlight_core::{Method, Ray};
 use airlight_gpu::EvalQuery;
+use airlight_scene::spec::{LightField, MediumField};
 use serde_json::Value;
+
+/// `examples/NAME`.
+pub fn example(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+/// An example scene at `width x height` with the air-light method `method`,
+/// through airlight-scene (the CLI's loader).
+pub fn scene(name: &str, width: u32, height: u32, method: Method) -> airlight_core::scene::Scene {
+    let o = airlight_scene::Overrides {
+        width: Some(width),
+        height: Some(height),
+        ..Default::default()
+    };
+    let mut scene = airlight_scene::load_with(Some(&example(name)), &o).unwrap_or_else(|e| panic!("{e}"));
+    method.validate().unwrap();
+    scene.settings.method = method;
+    scene
+}
 
 fn v3(v: &Value) -> [f64; 3] {
     let a = v.as_array().expect("a 3-vector");
     [a[0].as_f64().unwrap(), a[1].as_f64().unwrap(), a[2].as_f64().unwrap()]
 }
 
-fn colour(v: &Value) -> [f64; 3] {
-    match v.as_f64() {
-        Some(x) => [x; 3],
-        None => v3(v),
-    }
-}
-
-fn phase(v: Option<&Value>) -> Phase {
-    let Some(v) = v else { return Phase::Isotropic };
-    let f = |k: &str| v[k].as_f64().unwrap();
-    match v["type"].as_str().unwrap() {
-        "isotropic" => Phase::Isotropic,
-        "rayleigh" => Phase::Rayleigh,
-        "hg" => Phase::hg(f("g")).unwrap(),
-        "schlick" => Phase::schlick(f("k")).unwrap(),
-        "double_hg" => Phase::double_hg(f("g1"), f("g2"), f("weight")).unwrap(),
-        "cornette_shanks" => Phase::cornette_shanks(f("g")).unwrap(),
-        t => panic!("phase {t}"),
-    }
-}
-
-/// An eval query line (the test data's extra fields `ref` and `category` ignored).
+/// An eval query line (the test data's extra fields `ref` and `category`
+/// ignored); the medium and light through airlight-scene's contract objects.
 pub fn query(v: &Value) -> EvalQuery {
     let r = &v["ray"];
     let t_min = r.get("t_min").and_then(|x| x.as_f64()).unwrap_or(0.0);
     let t_max = r.get("t_max").and_then(|x| x.as_f64()).unwrap_or(f64::INFINITY);
     let ray = Ray::new(v3(&r["origin"]), v3(&r["direction"]), t_min, t_max).unwrap();
-    let m = &v["medium"];
-    let medium = MediumRgb::new(colour(&m["sigma_s"]), colour(&m["sigma_t"]), phase(m.get("phase"))).unwrap();
-    let l = &v["light"];
-    let light = match l["type"].as_str().unwrap() {
-        "point" => Light::point(v3(&l["position"])).unwrap(),
-        "spot" => {
-            let p = &l["profile"];
-            let prof = match p["type"].as_str().unwrap() {
-                "cos_power" => Profile::cos_power(p["exponent"].as_f64().unwrap()).unwrap(),
-                "cone" => {
-                    Profile::cone(p["inner_angle"].as_f64().unwrap(), p["outer_angle"].as_f64().unwrap()).unwrap()
-                }
-                t => panic!("profile {t}"),
-            };
-            Light::spot(v3(&l["position"]), v3(&l["direction"]), prof).unwrap()
-        }
-        t => panic!("light {t}"),
-    };
-    let tolerance = v.get("tolerance").and_then(|x| x.as_f64()).unwrap_or(1e-6);
+    let medium: MediumField = serde_json::from_value(v["medium"].clone()).unwrap();
+    let light: LightField = serde_json::from_value(v["light"].clone()).unwrap();
+    let tolerance = v
+        .get("tolerance")
+        .and_then(|x| x.as_f64())
+        .unwrap_or(Method::DEFAULT_TOLERANCE);
     EvalQuery {
         ray,
-        medium,
-        light,
-        intensity: colour(&l["intensity"]),
+        medium: medium.medium,
+        light: light.light,
+        intensity: light.intensity,
         tolerance,
     }
 }

@@ -1,40 +1,10 @@
-//! `airlight eval`: JSON Lines queries (conventions.md section 5) in, one
-//! JSON answer per line out, in order.
-//!
-//! A bad line answers `{"error": "...", "line": N}` naming the field (its
-//! path in the query and, for syntax errors, the column) and the batch goes
-//! on; the exit status is 1 if any line failed. Blank lines are skipped.
-//! `--method` and `--tolerance` replace what each line says (the command
-//! line wins over the file), so a file of queries can be re-run with another
-//! evaluator unchanged. Lines are evaluated in parallel (rayon), in chunks,
-//! and written in input order.
+//! One query line (conventions.md section 5) parsed and validated, with the
+//! command line's `--method` and `--tolerance` applied; errors name the
+//! field's path in the query and, for syntax errors, the column.
 
-use std::io::{BufRead, BufWriter, Write};
-use std::path::PathBuf;
-use std::process::ExitCode;
-
-use airlight_core::{airlight, Estimate, EvalError, Method, Ray};
-use rayon::prelude::*;
+use airlight_core::{check_tolerance, Method, Ray};
+use airlight_scene::spec::{LightField, MediumField, MethodField};
 use serde::Deserialize;
-use serde_json::{json, Value};
-
-use crate::spec::{LightField, MediumField, MethodField};
-
-#[derive(clap::Args, Debug)]
-pub struct EvalArgs {
-    /// Query file (JSON Lines); standard input when absent or `-`.
-    pub input: Option<PathBuf>,
-    /// Evaluator for every line (a name, or a JSON object such as
-    /// '{"type": "dual", "terms": 12}'); overrides the lines' "method".
-    #[arg(long)]
-    pub method: Option<String>,
-    /// Relative tolerance for every line; overrides the lines' "tolerance".
-    #[arg(long)]
-    pub tolerance: Option<f64>,
-    /// Where to evaluate: cpu (f64) or gpu (f32 WGSL through wgpu).
-    #[arg(long, default_value = "cpu")]
-    pub backend: String,
-}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -76,21 +46,9 @@ pub struct Overrides {
 
 impl Overrides {
     pub fn parse(method: Option<&str>, tolerance: Option<f64>) -> Result<Self, String> {
-        let method = match method {
-            None => None,
-            Some(m) => {
-                let v: Value = if m.trim_start().starts_with('{') {
-                    serde_json::from_str(m).map_err(|e| format!("--method: {e}"))?
-                } else {
-                    Value::String(m.to_string())
-                };
-                Some(MethodField::deserialize(v).map_err(|e| format!("--method: {e}"))?)
-            }
-        };
+        let method = method.map(MethodField::from_arg).transpose()?;
         if let Some(t) = tolerance {
-            if !(t.is_finite() && t > 0.0 && t < 1.0) {
-                return Err(format!("--tolerance: must lie in (0, 1) (got {t})"));
-            }
+            check_tolerance("--tolerance", t).map_err(|e| e.to_string())?;
         }
         Ok(Overrides { method, tolerance })
     }
@@ -125,9 +83,7 @@ pub fn parse_line(text: &str, ov: &Overrides) -> Result<Parsed, String> {
     let t_max = q.ray.t_max.unwrap_or(f64::INFINITY);
     let ray = Ray::new(q.ray.origin, q.ray.direction, q.ray.t_min, t_max).map_err(|e| e.to_string())?;
     if let Some(t) = q.tolerance {
-        if !(t.is_finite() && t > 0.0 && t < 1.0) {
-            return Err(format!("tolerance: must lie in (0, 1) (got {t})"));
-        }
+        check_tolerance("tolerance", t).map_err(|e| e.to_string())?;
     }
     let base = ov.method.or(q.method).unwrap_or(MethodField {
         method: Method::Auto {
@@ -148,132 +104,16 @@ pub fn parse_line(text: &str, ov: &Overrides) -> Result<Parsed, String> {
     })
 }
 
-/// The answer for one parsed query: RGB radiance and the first channel's estimate.
-pub fn evaluate(p: &Parsed) -> Result<([f64; 3], Estimate), EvalError> {
-    let m = &p.medium.medium;
-    let i = p.light.intensity;
-    if m.is_grey() {
-        let e = airlight(&p.ray, &m.channel(0), &p.light.light, &p.method)?;
-        return Ok(([e.value * i[0], e.value * i[1], e.value * i[2]], e));
-    }
-    let mut out = [0.0; 3];
-    let mut first = None;
-    for c in 0..3 {
-        let e = airlight(&p.ray, &m.channel(c), &p.light.light, &p.method)?;
-        out[c] = e.value * i[c];
-        first.get_or_insert(e);
-    }
-    Ok((out, first.unwrap()))
-}
-
-fn answer_json(p: &Parsed, rgb: [f64; 3], e: &Estimate) -> Value {
-    let radiance = if p.medium.numbers && p.light.number {
-        json!(rgb[0])
-    } else {
-        json!(rgb)
-    };
-    json!({
-        "radiance": radiance,
-        "method": e.method,
-        "work": e.work,
-        "error_estimate": e.error_estimate * p.light.intensity.iter().cloned().fold(0.0, f64::max),
-    })
-}
-
-/// One output line for one input line (`line` is 1-based).
-pub fn answer_line(text: &str, line: usize, ov: &Overrides) -> (String, bool) {
-    let res = parse_line(text, ov).and_then(|p| {
-        let (rgb, e) = evaluate(&p).map_err(|e| e.to_string())?;
-        Ok(answer_json(&p, rgb, &e))
-    });
-    match res {
-        Ok(v) => (v.to_string(), true),
-        Err(msg) => (json!({"error": msg, "line": line}).to_string(), false),
-    }
-}
-
-pub fn run(a: EvalArgs) -> ExitCode {
-    let ov = match Overrides::parse(a.method.as_deref(), a.tolerance) {
-        Ok(o) => o,
-        Err(e) => {
-            eprintln!("airlight eval: {e}");
-            return ExitCode::from(2);
-        }
-    };
-    let reader: Box<dyn BufRead> = match &a.input {
-        None => Box::new(std::io::stdin().lock()),
-        Some(p) if p.as_os_str() == "-" => Box::new(std::io::stdin().lock()),
-        Some(p) => match std::fs::File::open(p) {
-            Ok(f) => Box::new(std::io::BufReader::new(f)),
-            Err(e) => {
-                eprintln!("airlight eval: {}: {e}", p.display());
-                return ExitCode::from(2);
-            }
-        },
-    };
-    match a.backend.as_str() {
-        "cpu" => run_cpu(reader, &ov),
-        "gpu" => crate::gpu::eval(reader, &ov),
-        other => {
-            eprintln!("airlight eval: --backend: unknown backend {other:?} (expected cpu or gpu)");
-            ExitCode::from(2)
-        }
-    }
-}
-
-/// Reads `(line number, text)` pairs in chunks, skipping blank lines.
-pub fn read_chunks(reader: Box<dyn BufRead>, mut each: impl FnMut(Vec<(usize, String)>) -> bool) -> Result<(), String> {
-    let mut chunk = Vec::with_capacity(4096);
-    for (i, line) in reader.lines().enumerate() {
-        let line = line.map_err(|e| format!("reading line {}: {e}", i + 1))?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        chunk.push((i + 1, line));
-        if chunk.len() == 4096 && !each(std::mem::take(&mut chunk)) {
-            return Ok(());
-        }
-    }
-    if !chunk.is_empty() {
-        each(chunk);
-    }
-    Ok(())
-}
-
-fn run_cpu(reader: Box<dyn BufRead>, ov: &Overrides) -> ExitCode {
-    let stdout = std::io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    let mut failed = false;
-    let mut io_error = None;
-    let res = read_chunks(reader, |chunk| {
-        let answers: Vec<(String, bool)> = chunk.par_iter().map(|(n, t)| answer_line(t, *n, ov)).collect();
-        for (s, ok) in answers {
-            failed |= !ok;
-            if let Err(e) = writeln!(out, "{s}") {
-                io_error = Some(e);
-                return false;
-            }
-        }
-        true
-    });
-    if let Err(e) = res {
-        eprintln!("airlight eval: {e}");
-        return ExitCode::from(2);
-    }
-    if let Some(e) = io_error.or_else(|| out.flush().err()) {
-        eprintln!("airlight eval: writing the answers: {e}");
-        return ExitCode::from(2);
-    }
-    if failed {
-        ExitCode::from(1)
-    } else {
-        ExitCode::SUCCESS
-    }
+/// A line's text (or why it has none) parsed into a validated query.
+pub fn parse_text(text: &Result<String, String>, ov: &Overrides) -> Result<Parsed, String> {
+    text.as_ref().map_err(Clone::clone).and_then(|t| parse_line(t, ov))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::eval::cpu::answer_line;
+    use serde_json::Value;
 
     const GOOD: &str = r#"{"ray": {"origin": [0,0,0], "direction": [0,0,1], "t_min": 0, "t_max": 20}, "medium": {"sigma_s": 0.1, "sigma_t": 0.2, "phase": {"type": "hg", "g": 0.9}}, "light": {"type": "spot", "position": [1,0,5], "direction": [0,0,-1], "intensity": 10, "profile": {"type": "cone", "inner_angle": 20, "outer_angle": 30}}, "method": "auto", "tolerance": 1e-6}"#;
 
