@@ -1,6 +1,6 @@
 //! From a file or text to the core's [`Scene`]: read (regular files of at
 //! most [`MAX_FILE_BYTES`](crate::MAX_FILE_BYTES)), parse
-//! ([`parse`](crate::parse)), apply the command line's [`Overrides`], load
+//! ([`parse`]), apply the command line's [`Overrides`], load
 //! the meshes relative to the scene file, turn the animated lights to the
 //! frame asked for, and build.
 

@@ -4,7 +4,7 @@
 //! *during* deserialisation (the types of [`spec`](crate::spec) for the
 //! medium and the lights), so that every error names the file, the line and
 //! column where the parser knows them, and the field's path. Meshes are
-//! named here and loaded by [`build`](crate::build).
+//! named here and loaded by [`build`](fn@crate::build).
 
 use std::path::Path;
 

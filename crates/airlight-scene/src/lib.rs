@@ -19,11 +19,11 @@
 //! | module | what |
 //! |---|---|
 //! | [`spec`] | the contract's objects shared by eval queries and scene files: colour, medium, phase, light, method |
-//! | [`file`] | the scene file's tables, parsed and validated into a [`SceneFile`] |
+//! | [`file`](mod@file) | the scene file's tables, parsed and validated into a [`SceneFile`] |
 //! | [`error`] | [`SceneError`]: file, line and column, field path, message |
 //! | [`obj`] | OBJ meshes (through `tobj`, with the line of a malformed statement) |
 //! | [`animation`] | the `[animation]` table: lights that spin for `--frame K` |
-//! | [`build`] | reading, [`Overrides`], mesh loading, the core [`Scene`](airlight_core::scene::Scene) |
+//! | [`build`](mod@build) | reading, [`Overrides`], mesh loading, the core [`Scene`](airlight_core::scene::Scene) |
 //!
 //! Scene and mesh files must be regular files of at most [`MAX_FILE_BYTES`]
 //! (512 MiB); anything else (a device such as `/dev/zero`, a pipe, a
