@@ -173,7 +173,7 @@ fn ei_regions_match_reference() {
         for (what, got, want, e) in errs {
             by_set.entry(set.clone()).or_default().push(e);
             n += 1;
-            if !(e <= 1e-14) {
+            if e.is_nan() || e > 1e-14 {
                 worst.push(format!("{set} {reg} {what} z={z}: got {got} want {want} rel {e:.2e}"));
             }
         }

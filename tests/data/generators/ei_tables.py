@@ -162,7 +162,7 @@ def main():
         w('    [%s, %s],\n' % (rs(uc.real), rs(uc.imag)))
     w('];\n')
     w('/// Coefficients `[re, im]` of `S(u) = e^u E1(u)` about each centre, `c_0` first.\n')
-    w('pub(super) const TAYLOR_COEF: [[[f64; 2]; %d]; %d] = [\n' % (TAYLOR_TERMS, len(cells)))
+    w('pub(super) static TAYLOR_COEF: [[[f64; 2]; %d]; %d] = [\n' % (TAYLOR_TERMS, len(cells)))
     for _, c in cells:
         w('    [\n')
         for ck in c:

@@ -146,7 +146,7 @@ pub(super) const TAYLOR_CENTRE: [[f64; 2]; 90] = [
     [0.46302446086988563, 8.360084969384223],
 ];
 /// Coefficients `[re, im]` of `S(u) = e^u E1(u)` about each centre, `c_0` first.
-pub(super) const TAYLOR_COEF: [[[f64; 2]; 22]; 90] = [
+pub(super) static TAYLOR_COEF: [[[f64; 2]; 22]; 90] = [
     [
         [0.5470988895556798, -0.02100901663110878],
         [-0.33404758348871466, 0.027793402497752456],
