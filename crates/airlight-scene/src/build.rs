@@ -43,7 +43,7 @@ pub struct Overrides {
 /// ```
 /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/stage.toml");
 /// let scene = airlight_scene::load(path).unwrap();
-/// assert_eq!((scene.camera.width, scene.camera.height), (960, 540));
+/// assert_eq!((scene.camera.width(), scene.camera.height()), (960, 540));
 /// let e = airlight_scene::load("no/such/scene.toml").unwrap_err();
 /// assert!(e.to_string().starts_with("no/such/scene.toml: cannot read"));
 /// ```
