@@ -38,6 +38,8 @@ pub struct EvalQuery {
 pub struct Job {
     pub geo0: [f32; 4],
     pub geo1: [f32; 4],
+    pub geo2: [f32; 4],
+    pub geo3: [f32; 4],
     pub phase: [f32; 4],
     pub prof: [f32; 4],
 }
@@ -61,14 +63,48 @@ pub fn job_of(f: &Frame, light: &Light) -> Job {
     } else {
         f64::INFINITY
     };
-    let v_hi = if v_hi > 1e30 { -1.0 } else { v_hi };
+    let unbounded = v_hi > 1e30;
+    // the segment's length in v without subtracting two v's: v = (r + dt)/h
+    // on both sides of the foot (r^2 - dt^2 = h^2), so
+    // v_b - v_a = (dt_b - dt_a) (v_a + v_b) / (r_a + r_b), every term positive
+    let dv = if unbounded {
+        -1.0
+    } else {
+        let (ra, rb) = (f.h.hypot(dt_lo), f.h.hypot(f.t_max - f.x_h));
+        (f.t_max - f.t_min) * (v_lo + v_hi) / (ra + rb)
+    };
     let e_lo = -f.sigma_t * f.h.hypot(dt_lo);
     let ln_pre = (2.0 * f.sigma_s / f.h).ln();
     let (_, phase) = PhaseKind::of(&f.phase);
     let (kind, prof) = profile_params(&light.profile);
+    // 1 - cos_l in centred form (job.wgsl): A = 1 - d_el as a sum of squares where d_el > 0
+    let a = if f.d_el > 0.0 {
+        (f.d_c * f.d_c + f.d_out * f.d_out) / (1.0 + f.d_el)
+    } else {
+        1.0 - f.d_el
+    };
+    let cone = kind == crate::shader::LIGHT_CONE;
+    // uncentred where the ray is parallel to the axis (A = 0): K = 1 + d_el, w = d_c
+    let (x_c, k, w) = if a > 1e-20 {
+        (f.d_c / a, f.d_out * f.d_out / a, 0.0)
+    } else {
+        (0.0, 1.0 + f.d_el, f.d_c)
+    };
+    // the cone's planner works relative to the crossing where it lies near
+    // the segment (then v - x_c keeps f32's relative precision)
+    let near = cone && a > 1e-20 && x_c >= 0.5 * v_lo && (unbounded || x_c <= 2.0 * v_hi) && x_c <= 1e4;
+    let x_ref = if near { x_c } else { 0.0 };
+    let y_hi = if unbounded { 3.0e38 } else { v_hi - x_ref };
     Job {
-        geo0: [v_lo as f32, v_hi as f32, f.big_h as f32, e_lo as f32],
+        geo0: [
+            v_lo as f32,
+            if unbounded { -1.0 } else { v_hi as f32 },
+            f.big_h as f32,
+            e_lo as f32,
+        ],
         geo1: [ln_pre as f32, f.d_el as f32, f.d_c as f32, kind as f32],
+        geo2: [x_ref as f32, (v_lo - x_ref) as f32, y_hi as f32, a as f32],
+        geo3: [k as f32, dv as f32, (x_c - x_ref) as f32, w as f32],
         phase,
         prof,
     }

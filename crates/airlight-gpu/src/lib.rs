@@ -8,6 +8,7 @@
 //!   their composition into variants specialised to a scene.
 //! - [`device`]: adapter and device setup, kept apart from the work.
 //! - [`eval`]: batch evaluation of eval queries ([`eval_batch`]).
+//! - [`frame`](mod@frame): the ray-light frame in f32 on the device (frame.wgsl).
 //! - [`render`](mod@render): scene rendering ([`render()`], [`Renderer`],
 //!   [`render_scene_for_cli`]).
 //!
@@ -20,6 +21,7 @@
 pub mod device;
 pub mod error;
 pub mod eval;
+pub mod frame;
 pub mod render;
 pub mod shader;
 

@@ -51,8 +51,11 @@ pub const MODULES: &[Module] = &[
     module!("job", []),
     module!("moments", ["series", "e1_real", "mathf"]),
     module!("airlight", ["job", "series", "moments", "mathf"]),
-    module!("closed_form", ["job", "ei"]),
+    module!("gauss", []),
+    module!("closed_form", ["job", "ei", "gauss"]),
     module!("eval_entry", ["job"]),
+    module!("frame", ["job"]),
+    module!("frame_entry", ["job", "frame"]),
     module!("ei_entry", ["ei"]),
     module!("intersect", []),
     module!("render_entry", ["intersect"]),
@@ -162,9 +165,11 @@ pub fn profile_params(p: &Profile) -> (u32, [f32; 4]) {
     match *p {
         Profile::Uniform => (LIGHT_POINT, [0.0; 4]),
         Profile::CosPower { exponent } => (LIGHT_COS_POWER, [exponent as f32, 0.0, 0.0, 0.0]),
+        // the cone in `1 - cos` form end to end (a 0.001 degree cone has
+        // 1 - cos = 1.5e-10, which f32's cos rounds to 0)
         Profile::Cone {
-            cos_inner, cos_outer, ..
-        } => (LIGHT_CONE, [cos_inner as f32, cos_outer as f32, 0.0, 0.0]),
+            omc_inner, omc_outer, ..
+        } => (LIGHT_CONE, [omc_inner as f32, omc_outer as f32, 0.0, 0.0]),
     }
 }
 

@@ -13,6 +13,7 @@ fn context(name: &str) -> &'static [&'static str] {
     match name {
         "airlight" => &["phase_hg", "profile_cos_power", "profile_cone"],
         "eval_entry" => &["closed_form"],
+        "frame_entry" => &["closed_form"],
         _ => &[],
     }
 }

@@ -19,6 +19,12 @@
 //    E_n); a finite far end inside the tail is [0, b] minus [0, nu_lo].
 // Every exponent is folded into one exp per piece: E_lo - H (a - v_lo) <= 0
 // is the kernel's largest value on the piece, so nothing overflows.
+// The planner works in y = v - x_ref (job.wgsl): the cone's kinks and pieces
+// are offsets from the crossing of its axis plane, and a cone is evaluated
+// from 1 - cos_l = (A (v - x_c)^2 + K)/(1 + v^2) (sum of non-negative terms)
+// against 1 - cos of its angles, so that a 0.001 degree cone keeps its digits.
+// Each profile takes its natural argument (profile_arg_*): cos_l for cos^e,
+// 1 - cos_l for the cone.
 
 const REG_DARK: u32 = 0u;
 const REG_FULL: u32 = 1u;
@@ -30,9 +36,29 @@ fn cos_l_at(nu_side: bool, x: f32, d_el: f32, d_c: f32) -> f32 {
     return n / (1.0 + x2);
 }
 
-// Taylor coefficients of f in s = (x - x0)/scale on a side.
-fn f_series(nu_side: bool, x0: f32, scale: f32, regime: u32, j: Job) -> S {
-    let x = s_var(x0, scale);
+fn is_cone(j: Job) -> bool {
+    return u32(j.geo1.w) == 2u;
+}
+
+// the profile's argument at v = x_ref + y (v side) or at nu = y (nu side):
+// 1 - cos_l for the cone, cos_l otherwise
+fn profile_arg_at(nu_side: bool, y: f32, j: Job) -> f32 {
+    if (!is_cone(j)) {
+        return cos_l_at(nu_side, select(j.geo2.x + y, y, nu_side), j.geo1.y, j.geo1.z);
+    }
+    let a = j.geo2.w;
+    if (nu_side) {
+        return ((2.0 - a) * y * y - 2.0 * j.geo1.z * y + a) / (1.0 + y * y);
+    }
+    let x = j.geo2.x + y;
+    let dl = y - j.geo3.z;
+    return (a * dl * dl - 2.0 * j.geo3.w * x + j.geo3.x) / (1.0 + x * x);
+}
+
+// Taylor coefficients of f in s, at v = x_ref + y0 + scale s (v side) or
+// nu = y0 + scale s (nu side).
+fn f_series(nu_side: bool, y0: f32, scale: f32, regime: u32, j: Job) -> S {
+    let x = s_var(select(j.geo2.x + y0, y0, nu_side), scale);
     let x2 = s_mul(x, x);
     let inv_d = s_recip(s_affine(x2, 1.0, 1.0));
     let x2d = s_scale(s_mul(x2, inv_d), 2.0);
@@ -49,11 +75,23 @@ fn f_series(nu_side: bool, x0: f32, scale: f32, regime: u32, j: Job) -> S {
     }
     let d_el = j.geo1.y;
     let d_c = j.geo1.z;
-    var num = s_affine(x2, d_el, -d_el);
-    if (nu_side) {
-        num = s_affine(x2, -d_el, d_el);
+    var num: S;
+    if (is_cone(j)) {
+        // 1 - cos_l
+        let a = j.geo2.w;
+        if (nu_side) {
+            num = s_add(s_affine(x2, 2.0 - a, a), s_scale(x, -2.0 * d_c));
+        } else {
+            let dl = s_var(y0 - j.geo3.z, scale);
+            num = s_add(s_affine(s_mul(dl, dl), a, j.geo3.x), s_scale(x, -2.0 * j.geo3.w));
+        }
+    } else {
+        num = s_affine(x2, d_el, -d_el);
+        if (nu_side) {
+            num = s_affine(x2, -d_el, d_el);
+        }
+        num = s_add(num, s_scale(x, 2.0 * d_c));
     }
-    num = s_add(num, s_scale(x, 2.0 * d_c));
     let c = s_mul(num, inv_d);
     return s_mul(ph, profile_series(u32(j.geo1.w), c, j.prof));
 }
@@ -82,7 +120,11 @@ struct Kinks {
     x: vec4f,
 }
 
-// the profile's kinks at v > 0, sorted
+// the profile's kinks at v > 0 as offsets y = v - x_ref, sorted. A cone's
+// kinks 1 - cos_l = c solve, in dl = v - x_c,
+//   (A - c) dl^2 - 2 (c x_c + w) dl + (K - c (1 + x_c^2)) = 0
+// (w = geo3.w, non-zero only in the uncentred form, where x_c = 0); cos^e's
+// kink cos_l = 0 is a root of d_el v^2 + 2 d_c v - d_el (x_ref = 0 there).
 fn kinks_v(j: Job) -> Kinks {
     var k: Kinks;
     k.n = 0;
@@ -90,13 +132,22 @@ fn kinks_v(j: Job) -> Kinks {
     let cs = profile_kinks(u32(j.geo1.w), j.prof);
     let d_el = j.geo1.y;
     let d_c = j.geo1.z;
+    let cone = is_cone(j);
+    let x_c = j.geo2.x + j.geo3.z;
     for (var i = 0; i < i32(cs.x); i++) {
         let c = select(cs.y, cs.z, i == 1);
-        let r = quad_roots(d_el - c, 2.0 * d_c, -(d_el + c));
+        var r: vec3f;
+        if (cone) {
+            r = quad_roots(j.geo2.w - c, -2.0 * (c * x_c + j.geo3.w), j.geo3.x - c * (1.0 + x_c * x_c));
+            r = vec3f(r.x, r.y + j.geo3.z, r.z + j.geo3.z);
+        } else {
+            r = quad_roots(d_el - c, 2.0 * d_c, -(d_el + c));
+            r = vec3f(r.x, r.y - j.geo2.x, r.z - j.geo2.x);
+        }
         for (var m = 0; m < i32(r.x); m++) {
-            let v = select(r.y, r.z, m == 1);
-            if (v > 0.0 && k.n < 4) {
-                k.x[k.n] = v;
+            let y = select(r.y, r.z, m == 1);
+            if (j.geo2.x + y > 0.0 && k.n < 4) {
+                k.x[k.n] = y;
                 k.n = k.n + 1;
             }
         }
@@ -113,26 +164,33 @@ fn kinks_v(j: Job) -> Kinks {
     return k;
 }
 
-// graded pieces of a kink-free interval [lo, hi] of the v side in one regime
+// graded pieces of a kink-free interval [lo, hi] of the v side (offsets y)
+// in one regime
 fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, sv: f32, wp: f32, count: ptr<function, i32>) -> f32 {
     let big_h = j.geo0.z;
+    let x_ref = j.geo2.x;
     var total = 0.0;
     var a = lo;
     loop {
         if (a >= hi || *count >= MAXP) {
             break;
         }
-        let d = min(sqrt(a * a + sv * sv), sqrt(a * a + 1.0) / wp);
-        let r0 = min(KAPPA * d / (1.0 + KAPPA), max(0.25, a));
+        let xa = x_ref + a;
+        let d = min(sqrt(xa * xa + sv * sv), sqrt(xa * xa + 1.0) / wp);
+        let r0 = min(KAPPA * d / (1.0 + KAPPA), max(0.25, xa));
         var b = a + 2.0 * r0;
         if (a + 2.5 * r0 >= hi || *count == MAXP - 1) {
             b = hi;
         }
-        let r = 0.5 * (b - a);
-        let x0 = a + r;
-        let c = f_series(false, x0, r, regime, j);
-        let m = moments_v(x0, r, big_h);
-        total = total + exp(j.geo1.x + j.geo0.w - big_h * (a - j.geo0.x)) * r * s_dot(c, m);
+        var r = 0.5 * (b - a);
+        if (a == j.geo2.y && b == j.geo2.z && j.geo3.y >= 0.0) {
+            // the whole segment in one piece: its length from the host (f64)
+            r = 0.5 * j.geo3.y;
+        }
+        let y0 = a + r;
+        let c = f_series(false, y0, r, regime, j);
+        let m = moments_v(x_ref + y0, r, big_h);
+        total = total + exp(j.geo1.x + j.geo0.w - big_h * (a - j.geo2.y)) * r * s_dot(c, m);
         *count = *count + 1;
         a = b;
     }
@@ -152,44 +210,43 @@ fn airlight(j: Job) -> f32 {
     let v_lo = j.geo0.x;
     let unbounded = j.geo0.y < 0.0;
     let v_hi = j.geo0.y;
+    let x_ref = j.geo2.x;
     let kind = u32(j.geo1.w);
-    let d_el = j.geo1.y;
-    let d_c = j.geo1.z;
     let sing = phase_sing(j.phase);
     let sv = sing.x;
     let wp = profile_weight(kind, j.prof);
     let ks = kinks_v(j);
     var b_tail = min(0.5, KAPPA * min(sing.y, 1.0 / wp));
     if (ks.n > 0) {
-        b_tail = min(b_tail, 0.999 / ks.x[ks.n - 1]);
+        b_tail = min(b_tail, 0.999 / (x_ref + ks.x[ks.n - 1]));
     }
     let v_t = 1.0 / b_tail;
     var total = 0.0;
     var count = 0;
-    var v_end = v_hi;
+    var y_end = j.geo2.z;
     if (unbounded || v_hi > 3.0 * v_t) {
         let top = min(b_tail, 1.0 / v_lo);
         let nu_lo = select(1.0 / v_hi, 0.0, unbounded);
         if (nu_lo * 3.0 <= top) {
-            let reg = profile_regime(kind, cos_l_at(true, 0.5 * top, d_el, d_c), j.prof);
+            let reg = profile_regime(kind, profile_arg_at(true, 0.5 * top, j), j.prof);
             if (reg != REG_DARK) {
                 total = tail_piece(top, reg, j);
                 if (nu_lo > 0.0) {
                     total = total - tail_piece(nu_lo, reg, j);
                 }
             }
-            v_end = 1.0 / top;
+            y_end = 1.0 / top - x_ref;
             count = 1;
         }
     }
-    var a = v_lo;
+    var a = j.geo2.y;
     for (var i = 0; i <= ks.n; i++) {
-        var b = v_end;
+        var b = y_end;
         if (i < ks.n) {
-            b = min(ks.x[i], v_end);
+            b = min(ks.x[i], y_end);
         }
         if (b > a) {
-            let reg = profile_regime(kind, cos_l_at(false, 0.5 * (a + b), d_el, d_c), j.prof);
+            let reg = profile_regime(kind, profile_arg_at(false, 0.5 * (a + b), j), j.prof);
             if (reg != REG_DARK) {
                 total = total + integrate_v(a, b, reg, j, sv, wp, &count);
             }

@@ -1,0 +1,116 @@
+// frame: the ray-light frame of airlight-core's frame.rs, in f32 on the
+// device, relative to the light: from q = l - o, the ray's direction d, its
+// segment [t_min, t_max], the light's axis a and the medium it builds the
+// Job that eval.rs's job_of builds on the host in f64 (job.wgsl):
+//   c = q x d_raw / |d_raw|, h = |c|, x_h = q . d_raw / |d_raw| (the foot),
+//   dt = t - x_h, r = sqrt(h^2 + dt^2), v = (r + dt)/h (dt >= 0) or h/(r - dt) (dt < 0),
+//   dv = (t_max - t_min)(v_lo + v_hi)/(r_lo + r_hi)   (no difference of v's),
+//   e2 = -(d x c)/h (from the light towards the foot), e3 = d x e2,
+//   d_el = d . a, d_c = e2 . a, d_out = e3 . a,
+//   A = 1 - d_el = (d_c^2 + d_out^2)/(1 + d_el) where d_el > 0 (1 - mu / 1 + mu forms),
+//   x_c = d_c / A, K = d_out^2 / A.
+// Error, taking the f32 inputs q, d as the exact ray and light (eps = 2^-24;
+// d is used as given, not normalised first: the rounded unit vector is
+// another ray, eps |q| away at the light): each component of c is a
+// difference of two products of size <= |q|, so |c| has absolute error
+// <= 2 eps |q| and h relative error <= 2 eps + 4 eps |l - o| / h. (Kahan's
+// fma-compensated a b - c d was tried: on lavapipe the compensation terms
+// fma(-c, d, c d) are folded to 0 by the shader compiler, an algebraic
+// identity it may apply, so it bought nothing and was removed.) x_h has
+// absolute error <= 3 eps |q|, hence dt too (plus eps |t|), and v (log-
+// derivative 1/r in dt, -1/h in h) relative error
+// <= rel(h) + 4 eps + eps (3 |q| + |t|) / r(t).
+// The air-light is ~ 1/h near a light, so its relative error is of order
+// eps |l - o| / h: below 1e-3 for h / |l - o| >= 2.4e-4. What f32 cannot
+// give here is h for a ray aimed at the light: the rounding of q itself is
+// an eps |q| move of the light. The fallback: where c rounds to 0 exactly
+// there is no frame; frame_job marks the job (v_lo = -1) and the caller takes
+// the on-line limit (airlight-core's Geometry::OnLine); camera rays can do
+// better by forming the cross product from pixel offsets to the light's
+// projected position (docs/gpu.md).
+
+struct FrameIn {
+    // xyz: l - o, w: t_min
+    q: vec4f,
+    // xyz: direction (any length), w: t_max (< 0: unbounded)
+    d: vec4f,
+    // xyz: the light's axis (unit), w: light kind
+    axis: vec4f,
+    // sigma_s, sigma_t, -, -
+    medium: vec4f,
+    prof: vec4f,
+    phase: vec4f,
+}
+
+// v at dt = t - x_h, cancellation-free on both sides of the foot
+fn frame_v(h: f32, dt: f32, r: f32) -> f32 {
+    if (dt >= 0.0) {
+        return (r + dt) / h;
+    }
+    return h / (r - dt);
+}
+
+fn frame_job(fi: FrameIn) -> Job {
+    var j: Job;
+    // the cross product and the foot from the direction as given
+    let dn = length(fi.d.xyz);
+    let d = fi.d.xyz / dn;
+    let q = fi.q.xyz;
+    let t_min = fi.q.w;
+    let t_max = fi.d.w;
+    let unbounded = t_max < 0.0;
+    let c = cross(q, fi.d.xyz) / dn;
+    let h = length(c);
+    if (!(h > 0.0)) {
+        j.geo0 = vec4f(-1.0, 0.0, 0.0, 0.0);
+        return j;
+    }
+    let x_h = dot(q, fi.d.xyz) / dn;
+    let sigma_s = fi.medium.x;
+    let sigma_t = fi.medium.y;
+    let dt_lo = t_min - x_h;
+    let r_lo = sqrt(h * h + dt_lo * dt_lo);
+    let v_lo = max(frame_v(h, dt_lo, r_lo), 1e-30);
+    var v_hi = -1.0;
+    var dv = -1.0;
+    if (!unbounded) {
+        let dt_hi = t_max - x_h;
+        let r_hi = sqrt(h * h + dt_hi * dt_hi);
+        v_hi = frame_v(h, dt_hi, r_hi);
+        dv = (t_max - t_min) * (v_lo + v_hi) / (r_lo + r_hi);
+        if (v_hi > 1e30) {
+            v_hi = -1.0;
+            dv = -1.0;
+        }
+    }
+    let kind = fi.axis.w;
+    let a_ax = fi.axis.xyz;
+    let e2 = -cross(d, c) / h;
+    let e3 = cross(d, e2);
+    let d_el = dot(d, a_ax);
+    let d_c = dot(e2, a_ax);
+    let d_out = dot(e3, a_ax);
+    var big_a = 1.0 - d_el;
+    if (d_el > 0.0) {
+        big_a = (d_c * d_c + d_out * d_out) / (1.0 + d_el);
+    }
+    var x_c = 0.0;
+    var k = 1.0 + d_el;
+    var w = d_c;
+    if (big_a > 1e-20) {
+        x_c = d_c / big_a;
+        k = d_out * d_out / big_a;
+        w = 0.0;
+    }
+    let cone = u32(kind) == 2u;
+    let near = cone && big_a > 1e-20 && x_c >= 0.5 * v_lo && (v_hi < 0.0 || x_c <= 2.0 * v_hi) && x_c <= 1e4;
+    let x_ref = select(0.0, x_c, near);
+    let y_hi = select(v_hi - x_ref, 3.0e38, v_hi < 0.0);
+    j.geo0 = vec4f(v_lo, v_hi, sigma_t * h, -sigma_t * r_lo);
+    j.geo1 = vec4f(log(2.0 * sigma_s / h), d_el, d_c, kind);
+    j.geo2 = vec4f(x_ref, v_lo - x_ref, y_hi, big_a);
+    j.geo3 = vec4f(k, dv, x_c - x_ref, w);
+    j.phase = fi.phase;
+    j.prof = fi.prof;
+    return j;
+}

@@ -1,0 +1,96 @@
+//! Queries a new user runs into, on the GPU against the f64 core
+//! (`Method::Reference`): a short segment far from the light aimed nearly at
+//! it (the isotropic closed form's two Ei terms cancel there in f32), and rays
+//! crossing the axis of narrow cones, 0.001 to 10 degrees (f32 `cos` of the
+//! cone's angles loses their digits; the GPU keeps `1 - cos`).
+//! Required: relative error <= 1e-4 each (every case here is far above the
+//! f32 range floor), never 0.
+
+use airlight_core::{airlight_rgb, Light, MediumRgb, Method, Phase, Profile, Ray};
+use airlight_gpu::EvalQuery;
+
+const REL: f64 = 1e-4;
+
+fn query(ray: Ray, phase: Phase, sigma_s: f64, sigma_t: f64, light: Light) -> EvalQuery {
+    EvalQuery {
+        ray,
+        medium: MediumRgb::new([sigma_s; 3], [sigma_t; 3], phase).unwrap(),
+        light,
+        intensity: [1.0; 3],
+        tolerance: 1e-6,
+    }
+}
+
+fn cases() -> Vec<(String, EvalQuery)> {
+    let mut out = Vec::new();
+    // grazing: the light 100 units ahead, the segment [0, 1] aimed within
+    // angle a of it, isotropic and HG media
+    for &a in &[1e-2, 1e-3, 1e-4, 1e-5, 1e-6] {
+        for &(s, t) in &[(0.1, 0.1), (1e-3, 2e-3), (0.02, 0.05)] {
+            let d = [a, 0.0, 1.0];
+            let ray = Ray::new([0.0; 3], d, 0.0, 1.0).unwrap();
+            let light = Light::point([0.0, 0.0, 100.0]).unwrap();
+            out.push((
+                format!("grazing iso a={a:e} sigma=({s},{t})"),
+                query(ray, Phase::Isotropic, s, t, light),
+            ));
+        }
+        let ray = Ray::new([0.0; 3], [a, 0.0, 1.0], 0.0, 1.0).unwrap();
+        let light = Light::point([0.0, 0.0, 100.0]).unwrap();
+        out.push((
+            format!("grazing hg a={a:e}"),
+            query(ray, Phase::hg(0.7).unwrap(), 0.1, 0.1, light),
+        ));
+    }
+    // narrow cones: a spot at the origin aimed along +z, rays crossing its
+    // axis at z = 10 and z = 100, at right angles and obliquely, bounded and not
+    for &(inner, outer) in &[
+        (5.0, 10.0),
+        (0.5, 1.0),
+        (0.05, 0.1),
+        (0.005, 0.01),
+        (0.0005, 0.001),
+        (0.0, 0.001),
+    ] {
+        for &z in &[10.0, 100.0] {
+            for &(dx, dz, bounded, off) in &[(1.0, 0.0, false, 0.0), (1.0, 0.3, true, 0.0), (1.0, -0.5, false, 0.6)] {
+                // off: the ray's distance from the axis in units of the cone's outer radius
+                let o = [-1.0, off * z * f64::to_radians(outer).tan(), z];
+                let t_max = if bounded { 3.0 } else { f64::INFINITY };
+                let ray = Ray::new(o, [dx, 0.0, dz], 0.0, t_max).unwrap();
+                let light = Light::spot([0.0; 3], [0.0, 0.0, 1.0], Profile::cone(inner, outer).unwrap()).unwrap();
+                out.push((
+                    format!("cone {inner}-{outer} deg z={z} d=({dx},{dz}) bounded={bounded} off={off}"),
+                    query(ray, Phase::Isotropic, 0.05, 0.1, light),
+                ));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn gpu_hard_cases_match_the_core() {
+    let Some(gpu) = airlight_gpu::gpu_or_skip("gpu_hard_cases_match_the_core") else {
+        return;
+    };
+    let cases = cases();
+    let queries: Vec<EvalQuery> = cases.iter().map(|c| c.1).collect();
+    let out = airlight_gpu::Evaluator::new()
+        .eval_batch(&gpu.device, &gpu.queue, &queries)
+        .unwrap();
+    let mut bad = Vec::new();
+    let mut worst = 0.0f64;
+    for ((name, q), o) in cases.iter().zip(&out) {
+        let want = airlight_rgb(&q.ray, &q.medium, &q.light, [1.0; 3], &Method::Reference).unwrap()[0];
+        let got = o.as_ref().unwrap()[0] as f64;
+        let e = (got - want).abs() / want;
+        worst = worst.max(e);
+        println!("{name}: got {got:.7e} want {want:.7e} rel {e:.2e}");
+        if !(want > 1e-30) || !(e <= REL) || got == 0.0 {
+            bad.push(format!("{name}: got {got:e} want {want:e} rel {e:.2e}"));
+        }
+    }
+    println!("{} cases, worst rel err {worst:.2e}", cases.len());
+    assert!(bad.is_empty(), "{} cases off:\n{}", bad.len(), bad.join("\n"));
+}
