@@ -1,7 +1,9 @@
 //! Frame time of the concert stage (examples/stage.toml, 960x540, 1 spp,
-//! auto 1e-4) on the GPU renderer and on the CPU renderer in the same run:
+//! auto tolerance, 1e-4 unless given) on the GPU renderer and on the CPU
+//! renderer in the same run, alternating GPU and CPU frames REPEATS times (3
+//! unless given) and printing the medians:
 //!
-//!     CARGO_TARGET_DIR=/work/target-gpu cargo run --release -p airlight-gpu --example stage_timing [-- WIDTH HEIGHT]
+//!     cargo run --release -p airlight-gpu --example stage_timing [-- WIDTH HEIGHT [TOL [REPEATS]]]
 //!
 //! The GPU pipelines are compiled first by a 16x9 warm-up render (lavapipe
 //! compiles a series variant in 10-30 s at its first dispatch); the GPU frame
@@ -19,17 +21,16 @@ use airlight_core::Method;
 use airlight_gpu::{Gpu, RenderOptions, Renderer};
 
 fn main() {
-    let args: Vec<u32> = std::env::args()
-        .skip(1)
-        .map(|a| a.parse().expect("WIDTH HEIGHT"))
-        .collect();
-    let (w, h) = if args.len() == 2 {
-        (args[0], args[1])
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (w, h) = if args.len() >= 2 {
+        (args[0].parse().expect("WIDTH"), args[1].parse().expect("HEIGHT"))
     } else {
-        (960, 540)
+        (960u32, 540u32)
     };
+    let tol: f64 = args.get(2).map(|a| a.parse().expect("TOL")).unwrap_or(1e-4);
+    let repeats: usize = args.get(3).map(|a| a.parse().expect("REPEATS")).unwrap_or(3);
     let path = scene_toml::example("stage.toml");
-    let method = Method::Auto { tolerance: 1e-4 };
+    let method = Method::Auto { tolerance: tol };
     let scene = scene_toml::load(&path, w, h, method);
     let small = scene_toml::load(&path, 16, 9, method);
 
@@ -39,39 +40,57 @@ fn main() {
     r.render(&gpu.device, &gpu.queue, &small, &RenderOptions::default())
         .unwrap();
     let warm_s = t.elapsed().as_secs_f64();
-    let t = Instant::now();
-    let g = r
-        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
-        .unwrap();
-    let gpu_s = t.elapsed().as_secs_f64();
-    let st = g.stats;
 
     let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let (wu, hu) = (w as usize, h as usize);
-    let next = AtomicUsize::new(0);
-    let t = Instant::now();
-    let rows: Vec<Vec<(usize, Vec<[f64; 3]>)>> = std::thread::scope(|s| {
-        let hs: Vec<_> = (0..threads)
-            .map(|_| {
-                s.spawn(|| {
-                    let mut mine = Vec::new();
-                    loop {
-                        let j = next.fetch_add(1, Ordering::Relaxed);
-                        if j >= hu {
-                            break;
+    let cpu_frame = || {
+        let next = AtomicUsize::new(0);
+        std::thread::scope(|s| {
+            let hs: Vec<_> = (0..threads)
+                .map(|_| {
+                    s.spawn(|| {
+                        let mut mine = Vec::new();
+                        loop {
+                            let j = next.fetch_add(1, Ordering::Relaxed);
+                            if j >= hu {
+                                break;
+                            }
+                            let row: Vec<[f64; 3]> = (0..wu)
+                                .map(|i| scene.pixel(i as u32, j as u32).unwrap().radiance())
+                                .collect();
+                            mine.push((j, row));
                         }
-                        let row = (0..wu)
-                            .map(|i| scene.pixel(i as u32, j as u32).unwrap().radiance())
-                            .collect();
-                        mine.push((j, row));
-                    }
-                    mine
+                        mine
+                    })
                 })
-            })
-            .collect();
-        hs.into_iter().map(|h| h.join().unwrap()).collect()
-    });
-    let cpu_s = t.elapsed().as_secs_f64();
+                .collect();
+            hs.into_iter()
+                .map(|h| h.join().unwrap())
+                .collect::<Vec<Vec<(usize, Vec<[f64; 3]>)>>>()
+        })
+    };
+    let (mut gpu_times, mut cpu_times) = (Vec::new(), Vec::new());
+    let mut g = None;
+    let mut rows = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        g = Some(
+            r.render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
+                .unwrap(),
+        );
+        gpu_times.push(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        rows = cpu_frame();
+        cpu_times.push(t.elapsed().as_secs_f64());
+    }
+    let g = g.unwrap();
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        v[v.len() / 2]
+    };
+    let gpu_s = median(&mut gpu_times);
+    let cpu_s = median(&mut cpu_times);
+    let st = g.stats;
 
     let mut n_ok = 0usize;
     let mut worst = 0.0f64;
@@ -86,14 +105,18 @@ fn main() {
             n_ok += (e <= 1e-3) as usize;
         }
     }
-    println!("scene: examples/stage.toml at {w}x{h}, 1 spp, auto 1e-4");
+    println!(
+        "scene: examples/stage.toml at {w}x{h}, 1 spp, auto {tol:e}, {} alternating GPU/CPU frames",
+        gpu_times.len()
+    );
     println!("adapter: {}", gpu.adapter_name);
     println!("gpu warm-up (16x9, pipeline compilation): {warm_s:.2} s");
     println!(
-        "gpu frame: {:.3} s = render pass {:.3} s + host job building {:.3} s + eval {:.3} s ({} eval jobs, {} on the host)",
-        gpu_s, st.shade_s, st.build_s, st.eval_s, st.gpu_jobs, st.host_jobs
+        "gpu frame (median; last: render pass {:.3} s, host job building {:.3} s, eval {:.3} s; {} eval jobs, {} on the host): {:.3} s\n\
+         gpu frames: {gpu_times:.3?}",
+        st.shade_s, st.build_s, st.eval_s, st.gpu_jobs, st.host_jobs, gpu_s
     );
-    println!("cpu frame: {cpu_s:.3} s ({threads} threads, Scene::pixel)");
+    println!("cpu frame (median, {threads} threads, Scene::pixel): {cpu_s:.3} s\ncpu frames: {cpu_times:.3?}");
     println!("cpu / gpu: {:.2}x", cpu_s / gpu_s);
     println!(
         "agreement: {n_ok}/{} pixels within 1e-3 relative (floor 1e-6), max {worst:.2e}",

@@ -13,10 +13,12 @@
 //!   [`render_scene_for_cli`]).
 //!
 //! The method on the GPU mirrors the core's: the dual variables, splits at
-//! the profile's kinks, dark pieces skipped, midpoint Taylor series of
-//! profile x phase against closed-form kernel moments computed in their stable
-//! direction, the closed form (two complex Ei terms) for isotropic media lit
-//! by point lights. See `docs/gpu.md`.
+//! the profile's kinks, dark pieces skipped, a Gauss-Legendre rule per
+//! graded kink-free piece (node count from the tolerance, error bound from
+//! the Bernstein ellipse), one midpoint Taylor series against closed-form
+//! kernel moments for the tail `t -> inf`, the closed form (two complex Ei
+//! terms, Gauss-Legendre where they cancel) for isotropic media lit by point
+//! lights. See `docs/gpu.md`.
 
 pub mod device;
 pub mod error;

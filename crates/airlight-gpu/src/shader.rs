@@ -203,7 +203,23 @@ impl SeriesParams {
         let _ = writeln!(h, "const MJ2: i32 = {};", self.terms + 26);
         let _ = writeln!(h, "const KAPPA: f32 = {:.3};", self.kappa_milli as f64 / 1000.0);
         let _ = writeln!(h, "const MAXP: i32 = {};", self.max_pieces);
+        let (x, w) = self.gauss_rule();
+        let list = |v: &[f64]| v.iter().map(|a| format!("{a:.16}")).collect::<Vec<_>>().join(", ");
+        let _ = writeln!(h, "const GLH: i32 = {};", x.len());
+        let _ = writeln!(h, "const GL_X = array<f32, {}>({});", x.len(), list(x));
+        let _ = writeln!(h, "const GL_W = array<f32, {}>({});", w.len(), list(w));
         h
+    }
+
+    /// The Gauss-Legendre rule of a v piece (airlight.wgsl): the positive
+    /// nodes and their weights of the n-point rule, n = 8 for tolerances
+    /// >= 1e-5, else 10 (error bound in airlight.wgsl: 1.1e-5 and 4.3e-8).
+    pub fn gauss_rule(&self) -> (&'static [f64], &'static [f64]) {
+        if self.terms <= 12 {
+            (&GL8_X, &GL8_W)
+        } else {
+            (&GL10_X, &GL10_W)
+        }
     }
 
     /// Terms and ratio for a relative tolerance; f32 bounds the useful range
@@ -223,6 +239,35 @@ impl SeriesParams {
         }
     }
 }
+
+/// Gauss-Legendre nodes (positive half) and weights, n = 8 and n = 10
+/// (roots of P_n, w = 2 / ((1 - x^2) P_n'(x)^2); Abramowitz & Stegun table 25.4).
+const GL8_X: [f64; 4] = [
+    0.1834346424956498,
+    0.5255324099163290,
+    0.7966664774136267,
+    0.9602898564975363,
+];
+const GL8_W: [f64; 4] = [
+    0.3626837833783620,
+    0.3137066458778873,
+    0.2223810344533745,
+    0.1012285362903763,
+];
+const GL10_X: [f64; 5] = [
+    0.1488743389816312,
+    0.4333953941292472,
+    0.6794095682990244,
+    0.8650633666889845,
+    0.9739065285171717,
+];
+const GL10_W: [f64; 5] = [
+    0.2955242247147529,
+    0.2692667193099963,
+    0.2190863625159820,
+    0.1494513491505806,
+    0.0666713443086881,
+];
 
 /// A shader variant: everything that changes the generated WGSL.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

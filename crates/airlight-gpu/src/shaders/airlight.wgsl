@@ -1,22 +1,41 @@
-// airlight: the air-light of one Job by piecewise midpoint Taylor series
-// against closed-form kernel moments (airlight-core's adaptive method, with a
-// planner instead of error-driven subdivision, in f32).
+// airlight: the air-light of one Job: per kink-free piece of the v side a
+// Gauss-Legendre rule, the tail t -> inf one midpoint Taylor series against
+// closed-form kernel moments (airlight-core's method, with a planner instead
+// of error-driven subdivision, in f32).
 //
 //   L = e^{ln_pre} Int_{v_lo}^{v_hi} e^{E_lo - H (v - v_lo)} f(v)/(1 + v^2) dv,
 //   f = profile(cos_l) phase(mu)   (the v-side rows of frame.rs's table hold
 //                                   for every v > 0; nu = 1/v gives the nu side)
 //
-// Plan (fixed by the geometry and the generated consts NT, KAPPA, MAXP):
-// 1. Split at the profile's kinks (roots of (d_el - c) v^2 + 2 d_c v - (d_el + c));
-//    pieces whose midpoint is outside the cone are skipped (cost nothing).
+// Plan (fixed by the geometry and the generated consts NT, KAPPA, MAXP, GLH):
+// 1. Split at the profile's kinks; pieces whose midpoint is outside the cone
+//    are skipped (cost nothing).
 // 2. Grade each kink-free interval: a piece [a, b] has half-width
 //    r <= KAPPA/(1+KAPPA) d(a), d = distance to the nearest singularity of f
-//    (phase: v = +-i s_phase; cos_l: v = +-i, weighted by the profile), so the
-//    Taylor series converges at least like KAPPA^k; and r <= max(1/4, a), which
-//    keeps the moment recurrences stable (moments.wgsl).
+//    (phase: v = +-i s_phase; cos_l and the kernel's 1/(1+v^2): v = +-i,
+//    weighted by the profile), r <= max(1/4, a), and H r <= 1.
+//    Each piece: the 2 GLH-point Gauss-Legendre rule (GL_X, GL_W, generated:
+//    n = 8 for tolerances >= 1e-5, else 10) on e^{-H (v - a)} f / (1 + v^2).
+//    Error (Bernstein ellipse, Trefethen ATAP thm 19.3): in the piece's
+//    variable z (v = centre + r z) every singularity lies at distance
+//    D >= (1 + KAPPA)/(1.25 KAPPA) >= 3.47 (the distance grows from a to the
+//    centre; an interval's last piece may be 1.25 r0 wide), so g is analytic
+//    on E_4 (semi-major axis 2.125 < D) and |I - Q_n| <= (64/15) M 4^{-2n} / 15,
+//    M = max over E_4 of |g|, while I >= 2 min over [-1, 1] of g (g > 0).
+//    M / min g is at most the product of the kernel's
+//    ((1 + 1/D)/(1 - 2.125/D))^2 = 11, HG's power 3 of the same (37; Rayleigh,
+//    Schlick, isotropic less), cos^e's e^{0.9 sqrt(e)} (37 for e = 16) and the
+//    exponential's e^{3.125 H r} <= 22.8: 3.4e5 for HG x cos^16, a relative
+//    error <= 1.1e-5 (n = 8) or 4.3e-8 (n = 10) per piece, hence for the sum
+//    of the (positive) pieces. (A piece forced to the end of its interval by
+//    the MAXP cap is not covered by this bound.) The bounds on |g| over
+//    the whole ellipse are pessimistic: measured errors are far smaller
+//    (docs/gpu.md). The cost per piece is 2 GLH evaluations of f, no series.
 // 3. The far end v -> inf (t -> inf) is one tail piece in nu = 1/v, [0, b]
 //    with b <= min(1/2, KAPPA dist_nu(0)), expanded at nu = 0 (moments by
-//    E_n); a finite far end inside the tail is [0, b] minus [0, nu_lo].
+//    E_n: e^{-H/nu} has an essential singularity at nu = 0, where a Gauss
+//    rule would not converge geometrically); a finite far end inside the
+//    tail is [0, b] minus [0, nu_lo].
 // Every exponent is folded into one exp per piece: E_lo - H (a - v_lo) <= 0
 // is the kernel's largest value on the piece, so nothing overflows.
 // The planner works in y = v - x_ref (job.wgsl): the cone's kinks and pieces
@@ -164,6 +183,35 @@ fn kinks_v(j: Job) -> Kinks {
     return k;
 }
 
+// f = profile x phase at v = x_ref + y on the v side, in one regime
+fn f_value_v(y: f32, regime: u32, j: Job) -> f32 {
+    let x = j.geo2.x + y;
+    let inv = 1.0 / (1.0 + x * x);
+    let ph = phase_value(2.0 * x * x * inv, 2.0 * inv, j.phase);
+    if (regime == REG_FULL) {
+        return ph;
+    }
+    return ph * profile_value(u32(j.geo1.w), profile_arg_at(false, y, j), j.prof);
+}
+
+// Int over [y0 - r, y0 + r] of e^{-H (y - a)} f / (1 + v^2) dy, a = y0 - r,
+// by Gauss-Legendre with the generated GLH node pairs (generated header)
+fn piece_gauss(y0: f32, r: f32, regime: u32, j: Job) -> f32 {
+    let big_h = j.geo0.z;
+    var sum = 0.0;
+    for (var k = 0; k < GLH; k++) {
+        let s = GL_X[k];
+        let yp = y0 + r * s;
+        let ym = y0 - r * s;
+        let xp = j.geo2.x + yp;
+        let xm = j.geo2.x + ym;
+        let gp = exp(-big_h * r * (1.0 + s)) * f_value_v(yp, regime, j) / (1.0 + xp * xp);
+        let gm = exp(-big_h * r * (1.0 - s)) * f_value_v(ym, regime, j) / (1.0 + xm * xm);
+        sum = sum + GL_W[k] * (gp + gm);
+    }
+    return r * sum;
+}
+
 // graded pieces of a kink-free interval [lo, hi] of the v side (offsets y)
 // in one regime
 fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, sv: f32, wp: f32, count: ptr<function, i32>) -> f32 {
@@ -177,7 +225,8 @@ fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, sv: f32, wp: f32, count: p
         }
         let xa = x_ref + a;
         let d = min(sqrt(xa * xa + sv * sv), sqrt(xa * xa + 1.0) / wp);
-        let r0 = min(KAPPA * d / (1.0 + KAPPA), max(0.25, xa));
+        // D = d / r >= (1 + KAPPA)/KAPPA and H r <= 1 (the Gauss rule's bound)
+        let r0 = min(min(KAPPA * d / (1.0 + KAPPA), max(0.25, xa)), 1.0 / max(big_h, 1e-30));
         var b = a + 2.0 * r0;
         if (a + 2.5 * r0 >= hi || *count == MAXP - 1) {
             b = hi;
@@ -188,9 +237,7 @@ fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, sv: f32, wp: f32, count: p
             r = 0.5 * j.geo3.y;
         }
         let y0 = a + r;
-        let c = f_series(false, y0, r, regime, j);
-        let m = moments_v(x_ref + y0, r, big_h);
-        total = total + exp(j.geo1.x + j.geo0.w - big_h * (a - j.geo2.y)) * r * s_dot(c, m);
+        total = total + exp(j.geo1.x + j.geo0.w - big_h * (a - j.geo2.y)) * piece_gauss(y0, r, regime, j);
         *count = *count + 1;
         a = b;
     }
