@@ -1,10 +1,16 @@
 //! Batch eval on a real adapter against tests/data/airlight.jsonl (mpmath):
 //! relative error <= 1e-4 on 99% of the lines, <= 1e-3 on every line whose
 //! reference exceeds 1e-30 (below it any answer <= 1e-30 is right), never NaN
-//! or infinite.
+//! or infinite; then, with the same pipelines (only the variants the data
+//! already compiled), random queries against airlight-core's
+//! `Method::Reference` (f64) under the same bounds, never 0 where the
+//! reference is not.
 
 mod common;
 
+use airlight_core::{airlight_rgb, Light, MediumRgb, Method, Profile, Ray};
+use airlight_gpu::shader::SeriesParams;
+use airlight_gpu::EvalQuery;
 use common::tol;
 
 #[test]
@@ -21,9 +27,8 @@ fn gpu_eval_matches_mpmath() {
     assert!(!lines.is_empty());
     let queries: Vec<_> = lines.iter().map(common::query).collect();
     let t0 = std::time::Instant::now();
-    let out = airlight_gpu::Evaluator::new()
-        .eval_batch(&gpu.device, &gpu.queue, &queries)
-        .unwrap();
+    let mut ev = airlight_gpu::Evaluator::new();
+    let out = ev.eval_batch(&gpu.device, &gpu.queue, &queries).unwrap();
     let dt = t0.elapsed();
     let mut errs = Vec::new();
     let mut bad = Vec::new();
@@ -73,4 +78,148 @@ fn gpu_eval_matches_mpmath() {
         "only {within}/{n} within {:.0e}",
         tol::EVAL_REL_MOST
     );
+
+    // random queries in the variants compiled above
+    let variants: std::collections::BTreeSet<_> = queries
+        .iter()
+        .map(|q| {
+            airlight_gpu::eval::eval_variant(
+                &q.medium.channel(0).phase,
+                &q.light,
+                SeriesParams::for_tolerance(q.tolerance),
+            )
+        })
+        .collect();
+    let mut rng = Lcg(0xa1e_11a7);
+    let mut rq = Vec::new();
+    while rq.len() < 400 {
+        let q = random_query(&mut rng, &queries);
+        let v = airlight_gpu::eval::eval_variant(
+            &q.medium.channel(0).phase,
+            &q.light,
+            SeriesParams::for_tolerance(q.tolerance),
+        );
+        if variants.contains(&v) {
+            rq.push(q);
+        }
+    }
+    let t0 = std::time::Instant::now();
+    let out = ev.eval_batch(&gpu.device, &gpu.queue, &rq).unwrap();
+    let dt = t0.elapsed();
+    let mut errs = Vec::new();
+    let mut bad = Vec::new();
+    for (i, (q, o)) in rq.iter().zip(&out).enumerate() {
+        let want = airlight_rgb(&q.ray, &q.medium, &q.light, q.intensity, &Method::Reference).unwrap()[0];
+        let got = o.as_ref().unwrap()[0] as f64;
+        assert!(got.is_finite(), "random {i}: {got}");
+        let e = if want <= tol::EVAL_FLOOR {
+            if got <= tol::EVAL_FLOOR {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        } else if got == 0.0 {
+            f64::INFINITY
+        } else {
+            (got - want).abs() / want
+        };
+        if e > tol::EVAL_REL_MOST {
+            bad.push(format!("random {i}: got {got:.6e} want {want:.6e} rel {e:.2e}: {q:?}"));
+        }
+        errs.push(e);
+    }
+    let n = errs.len();
+    let within = errs.iter().filter(|&&e| e <= tol::EVAL_REL_MOST).count();
+    let (med, max, _) = common::quantiles(errs.clone());
+    println!(
+        "GPU eval, {n} random queries in {} variants against Method::Reference: {:.1} ms, median rel err {med:.2e}, max {max:.2e}, {within}/{n} within {:.0e}",
+        variants.len(),
+        dt.as_secs_f64() * 1e3,
+        tol::EVAL_REL_MOST
+    );
+    for b in &bad {
+        println!("  {b}");
+    }
+    assert!(
+        errs.iter().all(|&e| e <= tol::EVAL_REL_ALL),
+        "a random query exceeds {:.0e}",
+        tol::EVAL_REL_ALL
+    );
+    assert!(
+        within as f64 >= tol::EVAL_MOST_SHARE * n as f64,
+        "only {within}/{n} random queries within 1e-4"
+    );
+}
+
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
+    }
+    fn unit(&mut self) -> [f64; 3] {
+        loop {
+            let v = [
+                2.0 * self.next() - 1.0,
+                2.0 * self.next() - 1.0,
+                2.0 * self.next() - 1.0,
+            ];
+            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            if n > 0.1 && n < 1.0 {
+                return [v[0] / n, v[1] / n, v[2] / n];
+            }
+        }
+    }
+}
+
+/// A random ray, light and medium; the phase and light kind of a random line
+/// of the data (so that its variant is one of theirs), fresh geometry and
+/// medium: origin within 10 of the light, optical depths 1e-3 to 3, bounded
+/// and unbounded segments, spots aimed anywhere and at the ray.
+fn random_query(g: &mut Lcg, data: &[EvalQuery]) -> EvalQuery {
+    let base = &data[(g.next() * data.len() as f64) as usize % data.len()];
+    let phase = base.medium.channel(0).phase;
+    let l = [20.0 * g.next() - 10.0, 20.0 * g.next() - 10.0, 20.0 * g.next() - 10.0];
+    let d = g.unit();
+    let t_max = if g.next() < 0.5 {
+        f64::INFINITY
+    } else {
+        30.0 * g.next() + 0.01
+    };
+    let ray = Ray::new([0.0; 3], d, 0.0, t_max).unwrap();
+    let sigma_t = 10f64.powf(-3.0 + 2.5 * g.next());
+    let sigma_s = sigma_t * (0.1 + 0.9 * g.next());
+    let medium = MediumRgb::new([sigma_s; 3], [sigma_t; 3], phase).unwrap();
+    let axis = if g.next() < 0.5 {
+        g.unit()
+    } else {
+        // towards a point of the ray
+        let t = 10.0 * g.next();
+        let p = [d[0] * t - l[0], d[1] * t - l[1], d[2] * t - l[2]];
+        let n = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        [p[0] / n, p[1] / n, p[2] / n]
+    };
+    let light = match base.light.profile {
+        Profile::Uniform => Light::point(l).unwrap(),
+        Profile::CosPower { .. } => Light::spot(
+            l,
+            axis,
+            Profile::cos_power([1.0, 2.0, 3.0, 4.0, 8.0, 16.0][(g.next() * 6.0) as usize % 6]).unwrap(),
+        )
+        .unwrap(),
+        Profile::Cone { .. } => {
+            let outer = 1.0 + 60.0 * g.next();
+            Light::spot(l, axis, Profile::cone(outer * g.next(), outer).unwrap()).unwrap()
+        }
+    };
+    EvalQuery {
+        ray,
+        medium,
+        light,
+        intensity: [1.0; 3],
+        tolerance: base.tolerance,
+    }
 }
