@@ -112,9 +112,9 @@ fn main() {
     println!("adapter: {}", gpu.adapter_name);
     println!("gpu warm-up (16x9, pipeline compilation): {warm_s:.2} s");
     println!(
-        "gpu frame (median; last: render pass {:.3} s, host job building {:.3} s, eval {:.3} s; {} eval jobs, {} on the host): {:.3} s\n\
+        "gpu frame (median; last: device {:.3} s = one submission of both passes + read-back, host {:.3} s = packing + averaging; {} segments): {:.3} s\n\
          gpu frames: {gpu_times:.3?}",
-        st.shade_s, st.build_s, st.eval_s, st.gpu_jobs, st.host_jobs, gpu_s
+        st.shade_s, st.build_s, st.gpu_jobs, gpu_s
     );
     println!("cpu frame (median, {threads} threads, Scene::pixel): {cpu_s:.3} s\ncpu frames: {cpu_times:.3?}");
     println!("cpu / gpu: {:.2}x", cpu_s / gpu_s);

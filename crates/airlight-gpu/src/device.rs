@@ -201,3 +201,123 @@ pub fn groups_for(n: usize) -> (u32, u32) {
         (65535, g.div_ceil(65535))
     }
 }
+
+/// One frame's two passes in one submission: `shade` (render_main: bindings
+/// 0 scene, 1 out, 2 params) then, when given, `segment` (segment_main: the
+/// same and 3 `seg`), over `n` invocations each, with one read-back of `out`
+/// (`n` vec4s) at the end: no read-back between the passes.
+pub fn run_frame(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    shade: &wgpu::ComputePipeline,
+    segment: Option<&wgpu::ComputePipeline>,
+    scene: &[u8],
+    params: &[u8],
+    seg: &[u8],
+    n: usize,
+) -> Result<Vec<u8>, GpuError> {
+    use wgpu::util::DeviceExt;
+    let pad = |b: &[u8]| -> Vec<u8> {
+        if b.is_empty() {
+            vec![0u8; 16]
+        } else {
+            b.to_vec()
+        }
+    };
+    let scene_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("scene"),
+        contents: &pad(scene),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let seg_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("segment lights"),
+        contents: &pad(seg),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let ubuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("params"),
+        contents: params,
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let out_size = ((n * 16) as u64).max(16);
+    let out = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("samples"),
+        size: out_size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: out_size,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bind = |p: &wgpu::ComputePipeline, with_seg: bool| {
+        let mut entries = vec![
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: scene_buf.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: out.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: ubuf.as_entire_binding(),
+            },
+        ];
+        if with_seg {
+            entries.push(wgpu::BindGroupEntry {
+                binding: 3,
+                resource: seg_buf.as_entire_binding(),
+            });
+        }
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &p.get_bind_group_layout(0),
+            entries: &entries,
+        })
+    };
+    let groups = groups_for(n);
+    let b1 = bind(shade, false);
+    let b2 = segment.map(|p| bind(p, true));
+    let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+    {
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("shade"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(shade);
+        pass.set_bind_group(0, &b1, &[]);
+        pass.dispatch_workgroups(groups.0, groups.1, 1);
+    }
+    if let (Some(p), Some(b)) = (segment, &b2) {
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("air-light"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(p);
+        pass.set_bind_group(0, b, &[]);
+        pass.dispatch_workgroups(groups.0, groups.1, 1);
+    }
+    enc.copy_buffer_to_buffer(&out, 0, &readback, 0, out_size);
+    queue.submit([enc.finish()]);
+    let slice = readback.slice(..);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| GpuError::Readback(e.to_string()))?
+        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    let bytes = slice
+        .get_mapped_range()
+        .map_err(|e| GpuError::Readback(e.to_string()))?
+        .to_vec();
+    readback.unmap();
+    Ok(bytes[..n * 16].to_vec())
+}

@@ -1,36 +1,35 @@
-//! Scene rendering on the GPU (conventions.md section 6), in two passes:
+//! Scene rendering on the GPU (conventions.md section 6): one submission per
+//! frame, two passes on the device, one read-back at the end.
 //!
-//! 1. **Render pass** (`render_entry.wgsl`, `intersect.wgsl`, f32): one
-//!    invocation per camera sample (the CPU renderer's pixel centres and
-//!    stratified offsets, [`airlight_core::scene::sample_offset`]) intersects
-//!    the planes, spheres and the triangles' BVH (fixed stack), shades the
-//!    Lambertian surface with one shadow ray per light and writes
+//! 1. **Render pass** (`render_main`, `render_entry.wgsl`, `intersect.wgsl`,
+//!    f32): one invocation per camera sample (the CPU renderer's pixel
+//!    centres and stratified offsets, [`airlight_core::scene::sample_offset`])
+//!    intersects the planes, spheres and the triangles' BVH (fixed stack),
+//!    shades the Lambertian surface with one shadow ray per light and writes
 //!    `(e^{-sigma_t t_hit} L_surface, t_hit)`.
-//! 2. **Air-light**: the host reads `t_hit` back and builds, per (sample,
-//!    light, medium channel), the eval kernel's [`Job`] in f64 exactly as the
-//!    batch evaluator does ([`crate::eval::plan`]: foot of the perpendicular,
-//!    `h`, `d_c` without cancellation; lights on the ray's line and empty
-//!    segments on the host), skipping the lights whose cone misses the
-//!    segment ([`airlight_core::scene::cone::segment_may_be_lit`], as the CPU
-//!    renderer does). The jobs run through **one** eval variant specialised
-//!    to the scene: the medium's phase function and only the light profiles
-//!    the scene uses (closed form for an isotropic medium lit by point lights).
+//! 2. **Air-light pass** (`segment_main`, `segment_entry.wgsl`): per sample
+//!    the same camera ray and its segment `[0, t_hit]`, per light and medium
+//!    channel the f32 ray-light frame relative to the light (`frame.wgsl`,
+//!    error bound in docs/gpu.md) and the air-light of the scene's variant
+//!    (the medium's phase function and only the profiles the scene uses;
+//!    closed form for an isotropic medium lit by point lights), added to the
+//!    sample. A cone that misses the segment costs its kink test and nothing
+//!    else (every piece dark).
 //!
-//! Why the jobs are built on the host: the frame needs f64 to keep its
-//! digits for grazing rays and rays passing near a light (the eval tests
-//! depend on it), and on lavapipe the "GPU" shares memory and cores with the
-//! host, so the read-back costs nothing. On a discrete GPU an f32 frame
-//! builder in WGSL would remove the round trip (see docs/gpu.md).
+//! The host packs the scene (O(objects + lights): camera, lights relative to
+//! the camera in f64 then f32, medium) and averages the samples of each pixel
+//! after the read-back. The f64 planning of eval queries stays in
+//! [`crate::eval`].
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
-use airlight_core::scene::{cone, sample_offset, Scene};
-use airlight_core::{EvalError, Method, Profile, Ray};
+use airlight_core::scene::{sample_offset, Scene};
+use airlight_core::{Method, Profile};
 
-use crate::device::{groups_for, pipeline, run_compute, Gpu};
+use crate::device::{pipeline, run_frame, Gpu};
 use crate::error::GpuError;
-use crate::eval::{plan, Evaluator, Job, Planned};
-use crate::shader::{self, Entry, PhaseKind, SeriesParams, Variant};
+use crate::shader::{self, profile_params, Entry, PhaseKind, SeriesParams, Variant};
 
 /// A rendered image: linear RGB radiance, row-major, top row first.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -47,16 +46,11 @@ pub struct RenderOptions {
     /// Relative tolerance of the air-light (default: the scene method's
     /// tolerance, 1e-4 for a method without one). f32 bounds it to about 1e-6.
     pub tolerance: Option<f64>,
-    /// Most eval jobs per dispatch (bounds the job buffer: 64 bytes a job).
-    pub max_jobs_per_dispatch: usize,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        RenderOptions {
-            tolerance: None,
-            max_jobs_per_dispatch: 1 << 20,
-        }
+        RenderOptions { tolerance: None }
     }
 }
 
@@ -64,13 +58,17 @@ impl Default for RenderOptions {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct RenderStats {
     /// Camera samples that passed exactly through a light (that light's
-    /// air-light left out, as on the CPU).
+    /// air-light left out, as on the CPU); the device frame leaves such a
+    /// light out of a sample without counting it, so this is 0.
     pub diverged: u64,
-    /// Eval jobs run on the GPU, and channels answered on the host.
+    /// (sample, light, medium channel) segments the air-light pass looped
+    /// over, and channels answered on the host (0: the frame is on the device).
     pub gpu_jobs: u64,
     pub host_jobs: u64,
-    /// Seconds: render pass (dispatch + read-back), job building on the
-    /// host, eval dispatches (compilation included on the first call).
+    /// Seconds: the frame's submission (both passes, compilation included on
+    /// the first call) with its read-back; host packing of the scene and
+    /// averaging of the samples; 0 (kept for the eval-based layout of the
+    /// statistics).
     pub shade_s: f64,
     pub build_s: f64,
     pub eval_s: f64,
@@ -201,21 +199,34 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     (buf, p)
 }
 
-/// Compiled pipelines (the render pass and the eval variants), reused
-/// across frames and scenes on one device.
-#[derive(Default)]
-pub struct Renderer {
-    shade: Option<wgpu::ComputePipeline>,
-    eval: Evaluator,
+/// The per-light constants of the air-light pass (segment_entry.wgsl):
+/// medium (sigma_s with the grey flag, sigma_t, phase parameters), then per
+/// light its position relative to the camera (formed in f64), kind, axis,
+/// profile parameters (the cone in `1 - cos` form) and intensity.
+fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
+    let m = &scene.medium;
+    let mut out = vec![
+        v4(m.sigma_s, if m.is_grey() { 1.0 } else { 0.0 }),
+        v4(m.sigma_t, 0.0),
+        PhaseKind::of(&m.channel(0).phase).1,
+    ];
+    let o = scene.camera.position;
+    for (l, i) in &scene.lights {
+        let (kind, prof) = profile_params(&l.profile);
+        let q = [l.position[0] - o[0], l.position[1] - o[1], l.position[2] - o[2]];
+        out.push(v4(q, kind as f32));
+        out.push(v4(l.axis, 0.0));
+        out.push(prof);
+        out.push(v4(*i, 0.0));
+    }
+    out
 }
 
-/// Which channels of a pixel an eval job answers.
-#[derive(Clone, Copy)]
-struct Slot {
-    pixel: u32,
-    light: u16,
-    /// 0..3: that channel; 3: all three (grey medium).
-    chan: u8,
+/// Compiled pipelines (the render pass and the air-light pass of each scene
+/// variant), reused across frames and scenes on one device.
+#[derive(Default)]
+pub struct Renderer {
+    frames: BTreeMap<Variant, (wgpu::ComputePipeline, wgpu::ComputePipeline)>,
 }
 
 impl Renderer {
@@ -239,136 +250,54 @@ impl Renderer {
         if !(tol > 0.0 && tol < 1.0) {
             return Err(GpuError::Input(format!("tolerance: must lie in (0, 1) (got {tol})")));
         }
-        if scene.lights.len() > u16::MAX as usize {
-            return Err(GpuError::Input("too many lights for the GPU path".into()));
-        }
         let cam = &scene.camera;
         let (w, h) = (cam.width as usize, cam.height as usize);
         let spp = scene.settings.samples_per_pixel.max(1) as usize;
         let n_samples = w * h * spp;
-
-        // pass 1: intersection and surfaces
-        let t0 = Instant::now();
-        if self.shade.is_none() {
-            let src = shader::render_source()?;
-            self.shade = Some(pipeline(device, &src, "render_main", "airlight render")?);
+        let variant = scene_variant(scene, tol);
+        if !self.frames.contains_key(&variant) {
+            let src = shader::frame_source(variant)?;
+            let shade = pipeline(device, &src, "render_main", "airlight render")?;
+            let seg = pipeline(device, &src, "segment_main", "airlight air-light")?;
+            self.frames.insert(variant, (shade, seg));
         }
+        let (shade, seg) = &self.frames[&variant];
+        let tb = Instant::now();
         let (buf, params) = pack(scene);
-        let out = run_compute(
+        let lights = pack_segment(scene);
+        let air = scene.medium.sigma_s.iter().any(|&x| x != 0.0) && !scene.lights.is_empty();
+        stats.build_s = tb.elapsed().as_secs_f64();
+        let t0 = Instant::now();
+        let out = run_frame(
             device,
             queue,
-            self.shade.as_ref().unwrap(),
-            &[bytemuck::cast_slice(&buf)],
-            Some(bytemuck::bytes_of(&params)),
-            (n_samples * 16) as u64,
-            groups_for(n_samples),
+            shade,
+            air.then_some(seg),
+            bytemuck::cast_slice(&buf),
+            bytemuck::bytes_of(&params),
+            bytemuck::cast_slice(&lights),
+            n_samples,
         )?;
-        let shaded: &[[f32; 4]] = bytemuck::cast_slice(&out);
         stats.shade_s = t0.elapsed().as_secs_f64();
-
+        if air {
+            let nch = if scene.medium.is_grey() { 1 } else { 3 };
+            stats.gpu_jobs = (n_samples * scene.lights.len() * nch) as u64;
+        }
+        let tb = Instant::now();
+        let samples: &[[f32; 4]] = bytemuck::cast_slice(&out);
         let inv_spp = 1.0 / spp as f64;
-        let mut acc = vec![[0.0f64; 3]; w * h];
-        for (k, s) in shaded.iter().enumerate() {
-            let a = &mut acc[k / spp];
-            for c in 0..3 {
-                a[c] += s[c] as f64 * inv_spp;
-            }
-        }
-
-        // pass 2: the air-light of each camera segment per light
-        let medium = &scene.medium;
-        if medium.sigma_s.iter().any(|&x| x != 0.0) && !scene.lights.is_empty() {
-            let variant = scene_variant(scene, tol);
-            let grey = medium.is_grey();
-            let channels: Vec<_> = (0..3).map(|c| medium.channel(c)).collect();
-            let offsets: Vec<(f64, f64)> = (0..spp as u32).map(|s| sample_offset(s, spp as u32)).collect();
-            let cap = opts.max_jobs_per_dispatch.max(1);
-            let mut jobs: Vec<Job> = Vec::with_capacity(cap.min(n_samples * 4));
-            let mut slots: Vec<Slot> = Vec::with_capacity(jobs.capacity());
-            let o = cam.position;
-            let mut flush = |jobs: &mut Vec<Job>,
-                             slots: &mut Vec<Slot>,
-                             acc: &mut Vec<[f64; 3]>,
-                             stats: &mut RenderStats|
-             -> Result<(), GpuError> {
-                if jobs.is_empty() {
-                    return Ok(());
-                }
-                let t = Instant::now();
-                let unit = self.eval.execute(device, queue, variant, jobs)?;
-                stats.eval_s += t.elapsed().as_secs_f64();
-                stats.gpu_jobs += jobs.len() as u64;
-                for (u, s) in unit.iter().zip(slots.iter()) {
-                    let inten = &scene.lights[s.light as usize].1;
-                    let a = &mut acc[s.pixel as usize];
-                    let u = *u as f64 * inv_spp;
-                    if s.chan == 3 {
-                        for c in 0..3 {
-                            a[c] += u * inten[c];
-                        }
-                    } else {
-                        a[s.chan as usize] += u * inten[s.chan as usize];
+        let pixels = (0..w * h)
+            .map(|px| {
+                let mut a = [0.0f64; 3];
+                for s in &samples[px * spp..(px + 1) * spp] {
+                    for c in 0..3 {
+                        a[c] += s[c] as f64 * inv_spp;
                     }
                 }
-                jobs.clear();
-                slots.clear();
-                Ok(())
-            };
-            let mut tb = Instant::now();
-            for (k, s) in shaded.iter().enumerate() {
-                let px = k / spp;
-                let (i, j) = ((px % w) as u32, (px / w) as u32);
-                let (sx, sy) = offsets[k % spp];
-                let d = cam.direction(i, j, sx, sy);
-                let t_hit = if s[3] < 0.0 { f64::INFINITY } else { s[3] as f64 };
-                let ray = Ray::new(o, d, 0.0, t_hit).map_err(|e| GpuError::Input(format!("pixel ({i}, {j}): {e}")))?;
-                for (li, (light, inten)) in scene.lights.iter().enumerate() {
-                    if inten.iter().all(|&x| x == 0.0) || !cone::segment_may_be_lit(light, o, d, 0.0, t_hit) {
-                        continue;
-                    }
-                    let nch = if grey { 1 } else { 3 };
-                    for c in 0..nch {
-                        if !grey && inten[c] == 0.0 {
-                            continue;
-                        }
-                        match plan(&ray, &channels[c], light, tol) {
-                            Ok(Planned::Host(v)) => {
-                                stats.host_jobs += 1;
-                                let a = &mut acc[px];
-                                if grey {
-                                    for cc in 0..3 {
-                                        a[cc] += v * inten[cc] * inv_spp;
-                                    }
-                                } else {
-                                    a[c] += v * inten[c] * inv_spp;
-                                }
-                            }
-                            Ok(Planned::Gpu(_, job)) => {
-                                jobs.push(job);
-                                slots.push(Slot {
-                                    pixel: px as u32,
-                                    light: li as u16,
-                                    chan: if grey { 3 } else { c as u8 },
-                                });
-                            }
-                            Err(EvalError::LightOnSegment) => {
-                                stats.diverged += 1;
-                                break;
-                            }
-                            Err(e) => return Err(GpuError::Input(format!("pixel ({i}, {j}): {e}"))),
-                        }
-                    }
-                }
-                if jobs.len() + 3 * scene.lights.len() > cap {
-                    stats.build_s += tb.elapsed().as_secs_f64();
-                    flush(&mut jobs, &mut slots, &mut acc, &mut stats)?;
-                    tb = Instant::now();
-                }
-            }
-            stats.build_s += tb.elapsed().as_secs_f64();
-            flush(&mut jobs, &mut slots, &mut acc, &mut stats)?;
-        }
-        let pixels = acc.iter().map(|a| [a[0] as f32, a[1] as f32, a[2] as f32]).collect();
+                [a[0] as f32, a[1] as f32, a[2] as f32]
+            })
+            .collect();
+        stats.build_s += tb.elapsed().as_secs_f64();
         Ok(Rendered {
             image: Image {
                 width: w,

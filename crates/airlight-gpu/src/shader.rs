@@ -59,6 +59,7 @@ pub const MODULES: &[Module] = &[
     module!("ei_entry", ["ei"]),
     module!("intersect", []),
     module!("render_entry", ["intersect"]),
+    module!("segment_entry", ["render_entry", "frame", "job"]),
 ];
 
 pub fn module(name: &str) -> Option<&'static Module> {
@@ -387,6 +388,19 @@ impl Variant {
 /// The WGSL of the render pass (camera rays, intersection, surface shading).
 pub fn render_source() -> Result<String, GpuError> {
     compose(&["render_entry"], "// render pass: no generated constants\n")
+}
+
+/// The WGSL of a frame on the device: the render pass (`render_main`) and
+/// the air-light pass (`segment_main`: frame.wgsl and the eval variant's
+/// airlight()) in one module, specialised like `v` (phase, profiles, tolerance).
+pub fn frame_source(v: Variant) -> Result<String, GpuError> {
+    let ev = Variant {
+        entry: Entry::Eval,
+        ..v
+    };
+    let mut roots = vec!["segment_entry"];
+    roots.extend(ev.roots().into_iter().filter(|r| *r != "eval_entry"));
+    compose(&roots, &ev.header())
 }
 
 /// Parses and validates WGSL with naga, with exactly the capabilities the

@@ -14,6 +14,7 @@ fn context(name: &str) -> &'static [&'static str] {
         "airlight" => &["phase_hg", "profile_cos_power", "profile_cone"],
         "eval_entry" => &["closed_form"],
         "frame_entry" => &["closed_form"],
+        "segment_entry" => &["closed_form"],
         _ => &[],
     }
 }

@@ -4,8 +4,8 @@
 //   out = (e^{-sigma_t t_hit} L_surface, t_hit)   (t_hit = -1: no hit; then
 //   the background, attenuated like a surface at infinity)
 //   L_surface = sum over lights of albedo/pi I(cos_l) max(0, n.w_l)/r^2 e^{-sigma_t r} V.
-// The air-light of the segment [0, t_hit] is evaluated afterwards by the
-// eval kernel (airlight.wgsl / closed_form.wgsl).
+// The air-light of the segment [0, t_hit] is added afterwards, on the device,
+// by segment_entry.wgsl in the same submission.
 @group(0) @binding(1) var<storage, read_write> out: array<vec4f>;
 
 const R_PI: f32 = 0.31830988618379067;
@@ -52,15 +52,12 @@ fn transmittance(r: f32) -> vec3f {
     return select(exp(-s * r), vec3f(1.0), s == vec3f(0.0));
 }
 
-@compute @workgroup_size(64)
-fn render_main(@builtin(global_invocation_id) id: vec3u) {
-    let k = id.x + id.y * 65535u * 64u;
+// the camera ray of sample k (pixel-major, samples of a pixel adjacent),
+// conventions.md section 6
+fn camera_dir(k: u32) -> vec3f {
     let spp = params.counts2.y;
     let w = params.counts2.z;
     let hgt = params.counts2.w;
-    if (k >= w * hgt * spp) {
-        return;
-    }
     let px = k / spp;
     let s = k - px * spp;
     let i = px % w;
@@ -71,7 +68,19 @@ fn render_main(@builtin(global_invocation_id) id: vec3u) {
     let tan_half = params.cam_pos.w;
     let x = (2.0 * (f32(i) + so.x) / wf - 1.0) * tan_half * wf / hf;
     let y = (1.0 - 2.0 * (f32(j) + so.y) / hf) * tan_half;
-    let d = normalize(params.cam_fwd.xyz + x * params.cam_right.xyz + y * params.cam_up.xyz);
+    return normalize(params.cam_fwd.xyz + x * params.cam_right.xyz + y * params.cam_up.xyz);
+}
+
+@compute @workgroup_size(64)
+fn render_main(@builtin(global_invocation_id) id: vec3u) {
+    let k = id.x + id.y * 65535u * 64u;
+    let spp = params.counts2.y;
+    let w = params.counts2.z;
+    let hgt = params.counts2.w;
+    if (k >= w * hgt * spp) {
+        return;
+    }
+    let d = camera_dir(k);
     let o = params.cam_pos.xyz;
     let hit = scene_hit(o, d, 0.0, T_INF);
     if (hit.t < 0.0) {
