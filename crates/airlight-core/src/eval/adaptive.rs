@@ -125,6 +125,10 @@ pub fn evaluate_hybrid(f: &Frame, tolerance: f64) -> Estimate {
     e
 }
 
+/// The share of the relative tolerance given to each plain Gauss piece (the
+/// loop stops at half the tolerance in all, the series pieces keep the rest).
+const GAUSS_SHARE: f64 = 0.25;
+
 /// Kernel steepness `H R` up to which a piece goes to Gauss-Kronrod in hybrid mode.
 const GK_BETA_MAX: f64 = 2.0;
 
@@ -162,9 +166,13 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
     // A piece [a, k a] next to singularities at +- i s, s <= a, converges at
     // a ratio below (k - 1)/(k + 1); with q = (tolerance/10)^(1/terms) that is
     // k = (1 + q)/(1 - q): 3.5 at 1e-2 with 8 terms, 1.9 at 1e-6 with 12.
-    let q = math::powf(0.1 * tolerance, 1.0 / terms as f64);
-    let grade = ((1.0 + q) / (1.0 - q)).clamp(1.5, 4.0);
+    // (computed on first use: a pow costs as much as a few plain nodes)
+    let grade = || {
+        let q = math::powf(0.1 * tolerance, 1.0 / terms as f64);
+        ((1.0 + q) / (1.0 - q)).clamp(1.5, 4.0)
+    };
     let mut kinks = [0.0; 4];
+    let (mut gauss_evals, mut gauss_pieces) = (0u32, 0u32);
     for half in f.halves() {
         let k = f.kinks(half, &mut kinks);
         let kinks_below = if half.side == Side::Nu && half.lo > 0.0 {
@@ -184,7 +192,28 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
         for &x in kinks[..k].iter().chain(core::iter::once(&half.hi)) {
             if x > lo {
                 let regime = f.regime(half.side, 0.5 * (lo + x));
-                if regime != Regime::Dark {
+                // auto's cost model: a plain Gauss rule on the whole
+                // kink-free interval when its a-priori bound says that at most
+                // MAX_GAUSS nodes meet the tolerance ([`super::bound`])
+                let gauss = if hybrid && regime == Regime::Full && len < MAX_PIECES {
+                    super::bound::gauss_piece(f, half.side, lo, x, GAUSS_SHARE * tolerance)
+                } else {
+                    None
+                };
+                if let Some((value, err, nodes)) = gauss {
+                    store[len].write(Piece {
+                        side: half.side,
+                        a: lo,
+                        b: x,
+                        regime,
+                        zero_ok: half.side == Side::Nu && lo == half.lo && kinks_below == 0,
+                        value,
+                        err,
+                    });
+                    len += 1;
+                    gauss_evals += nodes as u32;
+                    gauss_pieces += 1;
+                } else if regime != Regime::Dark {
                     let zero_ok = half.side == Side::Nu && lo == half.lo && kinks_below == 0;
                     // graded towards a forward (or backward) peak at x = 0,
                     // by the ratio `grade` that the tolerance allows
@@ -211,7 +240,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                         if b >= x {
                             break;
                         }
-                        edge *= grade;
+                        edge *= grade();
                     }
                 }
                 lo = x;
@@ -219,7 +248,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
         }
     }
     let target = 0.5 * tolerance;
-    let mut evaluations = len as u32;
+    let mut evaluations = len as u32 - gauss_pieces;
     loop {
         let (mut total, mut err) = (0.0, 0.0);
         let (mut worst, mut worst_err) = (0, -1.0);
@@ -236,7 +265,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
             return Estimate::new(
                 total * f.pre,
                 Method::Adaptive { tolerance, terms },
-                Work::pieces(evaluations),
+                Work::pieces(evaluations) + Work::evaluations(gauss_evals),
                 err * f.pre,
             );
         }

@@ -17,6 +17,7 @@
 
 pub mod adaptive;
 pub mod auto;
+pub(crate) mod bound;
 pub mod closed_form;
 pub mod dual;
 pub mod equiangular;
