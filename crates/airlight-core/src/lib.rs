@@ -54,7 +54,7 @@ pub mod series;
 pub mod special;
 
 pub use error::{EvalError, ParamError};
-pub use eval::{airlight, airlight_rgb, Estimate, Expansion, Method, Work};
+pub use eval::{airlight, airlight_rgb, Estimate, Expansion, Method, Prepared, PreparedRgb, Work};
 pub use light::{Cone, Light, Profile, Regime};
 pub use medium::{Medium, MediumRgb, Ray};
 pub use phase::Phase;

@@ -69,7 +69,7 @@ struct Piece {
 /// `inf`. HG and Cornette-Shanks: `s = (1 - |g|)/(1 + |g|)` on the side the
 /// peak faces (`g > 0`: v, forward; `g < 0`: nu); Schlick:
 /// `s = sqrt((1 - |k|)/(1 + |k|))`.
-fn peak_scale(f: &Frame, side: Side) -> f64 {
+fn peak_scale(phase: crate::phase::Phase, side: Side) -> f64 {
     use crate::phase::Phase;
     let one = |g: f64, sqrt: bool| -> f64 {
         let faces = if g > 0.0 { Side::V } else { Side::Nu };
@@ -84,7 +84,7 @@ fn peak_scale(f: &Frame, side: Side) -> f64 {
             f64::INFINITY
         }
     };
-    match f.phase {
+    match phase {
         Phase::HenyeyGreenstein { g } | Phase::CornetteShanks { g } => one(g, false),
         Phase::Schlick { k } => one(k, true),
         Phase::DoubleHg { g1, g2, weight } => {
@@ -105,11 +105,54 @@ pub fn default_terms(tolerance: f64) -> usize {
     (math::ceil(digits * 4.0 / 3.0) as usize + 4).clamp(6, 24)
 }
 
+/// Everything an evaluation needs that depends only on the phase function,
+/// the tolerance and the order, not on the ray: computed once per light by
+/// [`crate::Prepared`], per call by the one-shot functions.
+#[derive(Clone, Copy)]
+pub(crate) struct Plan {
+    tolerance: f64,
+    terms: usize,
+    /// `auto`'s mode: Gauss rules by the bound, Gauss-Kronrod on gentle pieces
+    hybrid: bool,
+    /// the initial mesh's grading ratio ([`run`])
+    grade: f64,
+    /// [`peak_scale`] of each side
+    peak: [f64; 2],
+    /// no sharp peak on either side and a mild phase ([`gentle_f`])
+    gentle_phase: bool,
+    bounds: [super::bound::PhaseBound; 2],
+}
+
+impl Plan {
+    /// The plan of `adaptive` (`hybrid: false`) or `auto`'s hybrid pieces.
+    pub(crate) fn new(phase: crate::phase::Phase, tolerance: f64, terms: usize, hybrid: bool) -> Plan {
+        let terms = if terms == 0 { default_terms(tolerance) } else { terms };
+        // A piece [a, k a] next to singularities at +- i s, s <= a, converges at
+        // a ratio below (k - 1)/(k + 1); with q = (tolerance/10)^(1/terms) that is
+        // k = (1 + q)/(1 - q): 3.5 at 1e-2 with 8 terms, 1.9 at 1e-6 with 12.
+        // (only a peaked phase grades its mesh: no pow otherwise)
+        let peak = [peak_scale(phase, Side::V), peak_scale(phase, Side::Nu)];
+        let q = if peak[0].is_finite() || peak[1].is_finite() {
+            math::powf(0.1 * tolerance, 1.0 / terms as f64)
+        } else {
+            0.2
+        };
+        Plan {
+            tolerance,
+            terms,
+            hybrid,
+            grade: ((1.0 + q) / (1.0 - q)).clamp(1.5, 4.0),
+            peak,
+            gentle_phase: peak[0].is_infinite() && peak[1].is_infinite() && phase_mild(phase),
+            bounds: super::bound::PhaseBound::both(phase),
+        }
+    }
+}
+
 /// The `adaptive` method on a frame: relative `tolerance` in (0, 1), `terms`
 /// Taylor terms per piece (0: [`default_terms`]).
 pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
-    let terms = if terms == 0 { default_terms(tolerance) } else { terms };
-    with_order!(terms, N => run::<N>(f, tolerance, terms, false))
+    evaluate_planned(f, &Plan::new(f.phase, tolerance, terms, false))
 }
 
 /// The same piece machinery, but each piece on which the kernel is gentle
@@ -117,11 +160,20 @@ pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
 /// phase: `gentle_f`) is integrated by one Gauss-Kronrod 7-15
 /// panel instead of the series (15 plain evaluations cost less than one
 /// series piece; both come with an error estimate); steep-kernel pieces and
-/// the pieces next to `nu = 0` stay analytic. Used by `auto`.
+/// the pieces next to `nu = 0` stay analytic; and a kink-free piece whose
+/// a-priori bound allows it gets a plain Gauss rule (`eval/bound.rs`). Used by `auto`.
 pub fn evaluate_hybrid(f: &Frame, tolerance: f64) -> Estimate {
-    let terms = default_terms(tolerance);
-    let mut e = with_order!(terms, N => run::<N>(f, tolerance, terms, true));
-    e.method = Method::Auto { tolerance };
+    evaluate_planned(f, &Plan::new(f.phase, tolerance, 0, true))
+}
+
+/// [`evaluate`] or [`evaluate_hybrid`] by a plan made for `f`'s phase.
+pub(crate) fn evaluate_planned(f: &Frame, plan: &Plan) -> Estimate {
+    let mut e = with_order!(plan.terms, N => run::<N>(f, plan));
+    if plan.hybrid {
+        e.method = Method::Auto {
+            tolerance: plan.tolerance,
+        };
+    }
     e
 }
 
@@ -145,7 +197,8 @@ struct Scratch {
 /// Recurrence length bound for adaptive pieces (`rho <= 0.6`, <= 32 terms).
 const WS_LEN: usize = 128;
 
-fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) -> Estimate {
+fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
+    let (tolerance, terms, hybrid) = (plan.tolerance, plan.terms, plan.hybrid);
     let mut sc = Scratch {
         eps: (tolerance * 1e-2).clamp(1e-17, 1e-5),
         ws: Workspace::new(),
@@ -163,14 +216,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
             unsafe { store[$i].assume_init_mut() }
         };
     }
-    // A piece [a, k a] next to singularities at +- i s, s <= a, converges at
-    // a ratio below (k - 1)/(k + 1); with q = (tolerance/10)^(1/terms) that is
-    // k = (1 + q)/(1 - q): 3.5 at 1e-2 with 8 terms, 1.9 at 1e-6 with 12.
-    // (computed on first use: a pow costs as much as a few plain nodes)
-    let grade = || {
-        let q = math::powf(0.1 * tolerance, 1.0 / terms as f64);
-        ((1.0 + q) / (1.0 - q)).clamp(1.5, 4.0)
-    };
+    let grade = plan.grade;
     let mut kinks = [0.0; 4];
     let (mut gauss_evals, mut gauss_pieces) = (0u32, 0u32);
     for half in f.halves() {
@@ -196,7 +242,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                 // kink-free interval when its a-priori bound says that at most
                 // MAX_GAUSS nodes meet the tolerance ([`super::bound`])
                 let gauss = if hybrid && regime == Regime::Full && len < MAX_PIECES {
-                    super::bound::gauss_piece(f, half.side, lo, x, GAUSS_SHARE * tolerance)
+                    super::bound::gauss_piece(f, &plan.bounds, half.side, lo, x, GAUSS_SHARE * tolerance)
                 } else {
                     None
                 };
@@ -218,7 +264,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                     // graded towards a forward (or backward) peak at x = 0,
                     // by the ratio `grade` that the tolerance allows
                     let mut a = lo;
-                    let mut edge = peak_scale(f, half.side);
+                    let mut edge = plan.peak[super::bound::side_index(half.side)];
                     while len < MAX_PIECES {
                         // the last free slot takes the rest of the interval
                         let b = if len + 1 == MAX_PIECES { x } else { edge.min(x) };
@@ -232,7 +278,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                                 value: 0.0,
                                 err: 0.0,
                             };
-                            eval_any::<N>(f, &mut p, terms, &mut sc, hybrid);
+                            eval_any::<N>(f, &mut p, plan, &mut sc);
                             store[len].write(p);
                             len += 1;
                             a = b;
@@ -240,7 +286,7 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
                         if b >= x {
                             break;
                         }
-                        edge *= grade();
+                        edge *= grade;
                     }
                 }
                 lo = x;
@@ -277,8 +323,8 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
         }
         let mut left = Piece { b: mid, ..p };
         let mut right = Piece { a: mid, ..p };
-        eval_any::<N>(f, &mut left, terms, &mut sc, hybrid);
-        eval_any::<N>(f, &mut right, terms, &mut sc, hybrid);
+        eval_any::<N>(f, &mut left, plan, &mut sc);
+        eval_any::<N>(f, &mut right, plan, &mut sc);
         *piece!(worst) = left;
         store[len].write(right);
         len += 1;
@@ -326,8 +372,9 @@ fn v_span(p: &Piece) -> Option<(f64, f64)> {
 }
 
 /// One piece by Gauss-Kronrod (hybrid mode, gentle kernel) or by the series.
-fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut Scratch, hybrid: bool) {
-    if hybrid && gentle_f(f, p) {
+fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, plan: &Plan, sc: &mut Scratch) {
+    let terms = plan.terms;
+    if plan.hybrid && gentle_f(plan, p) {
         // the piece in the variable with the linear kernel e^{-H v}
         if let Some((va, vb)) = v_span(p) {
             if f.big_h * 0.5 * (vb - va) <= GK_BETA_MAX {
@@ -348,17 +395,14 @@ fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut Scr
 /// angle) and the phase function without a sharp peak (the
 /// stress tests caught Gauss-Kronrod missing a `cos^1000` beam entirely,
 /// with an estimate of 0).
-fn gentle_f(f: &Frame, p: &Piece) -> bool {
-    p.regime == Regime::Full
-        && peak_scale(f, Side::V).is_infinite()
-        && peak_scale(f, Side::Nu).is_infinite()
-        && phase_mild(f)
+fn gentle_f(plan: &Plan, p: &Piece) -> bool {
+    p.regime == Regime::Full && plan.gentle_phase
 }
 
 /// `|g| <= 0.6` for the Henyey-Greenstein family and Schlick.
-fn phase_mild(f: &Frame) -> bool {
+fn phase_mild(phase: crate::phase::Phase) -> bool {
     use crate::phase::Phase;
-    match f.phase {
+    match phase {
         Phase::HenyeyGreenstein { g } | Phase::CornetteShanks { g } => math::abs(g) <= 0.6,
         Phase::Schlick { k } => math::abs(k) <= 0.6,
         Phase::DoubleHg { g1, g2, .. } => math::abs(g1) <= 0.6 && math::abs(g2) <= 0.6,

@@ -7,7 +7,7 @@
 //!    (the two Ei terms cancel on a short or distant segment) exceeds a tenth
 //!    of the tolerance (then 3).
 //! 3. Everything else: the adaptive method's kink split; then, by a cost
-//!    model with a-priori error bounds ([`bound`](super::bound)): each kink-free
+//!    model with a-priori error bounds (`eval/bound.rs`): each kink-free
 //!    piece with a constant profile (point light, inside a cone's inner
 //!    angle) whose Bernstein-ellipse bound (from the distance to the
 //!    nearest singularity: the poles `+- i` and the phase's `+- i s`, the
@@ -38,13 +38,18 @@ use crate::math;
 /// The `auto` method on a frame, at relative `tolerance` in (0, 1) (the
 /// module docs give the choice).
 pub fn evaluate(f: &Frame, tolerance: f64) -> Estimate {
+    evaluate_planned(f, &adaptive::Plan::new(f.phase, tolerance, 0, true), tolerance)
+}
+
+/// [`evaluate`] with the plan of a [`crate::Prepared`] light.
+pub(crate) fn evaluate_planned(f: &Frame, plan: &adaptive::Plan, tolerance: f64) -> Estimate {
     if closed_form::applies(f) {
         let (v, err) = closed_form::value(f);
         if err <= 0.1 * tolerance * math::abs(v) {
             return Estimate::new(v, Method::ClosedForm, Work::ei(2), err);
         }
     }
-    let e = adaptive::evaluate_hybrid(f, tolerance);
+    let e = adaptive::evaluate_planned(f, plan);
     if e.value.is_finite() && e.error_estimate.is_finite() && e.error_estimate <= 10.0 * tolerance * math::abs(e.value)
     {
         return e;

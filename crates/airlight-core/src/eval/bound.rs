@@ -68,6 +68,35 @@ struct Term {
     z4: bool,
 }
 
+/// The phase's part of the bound on one side: depends only on the phase
+/// function, so a [`crate::Prepared`] light computes it once.
+#[derive(Clone, Copy)]
+pub(crate) struct PhaseBound {
+    terms: [Term; 2],
+    n: usize,
+}
+
+impl PhaseBound {
+    /// The bound's terms of `phase` on `side`.
+    pub(crate) fn new(phase: Phase, side: Side) -> PhaseBound {
+        let (terms, n) = terms(phase, side);
+        PhaseBound { terms, n }
+    }
+
+    /// Both sides, indexed by [`side_index`].
+    pub(crate) fn both(phase: Phase) -> [PhaseBound; 2] {
+        [PhaseBound::new(phase, Side::V), PhaseBound::new(phase, Side::Nu)]
+    }
+}
+
+/// 0 for `v`, 1 for `nu`.
+pub(crate) fn side_index(side: Side) -> usize {
+    match side {
+        Side::V => 0,
+        Side::Nu => 1,
+    }
+}
+
 /// The phase's terms on a side (at most two).
 fn terms(phase: Phase, side: Side) -> ([Term; 2], usize) {
     let none = Term {
@@ -191,8 +220,8 @@ struct Model {
 }
 
 impl Model {
-    fn new(f: &Frame, side: Side, c: f64, r: f64, nu: bool) -> Model {
-        let (terms, n_terms) = terms(f.phase, side);
+    fn new(f: &Frame, pb: &PhaseBound, c: f64, r: f64, nu: bool) -> Model {
+        let (terms, n_terms) = (pb.terms, pb.n);
         let s_one = semi_major(c, r, 1.0);
         let mut s_y = [0.0; 2];
         let mut a_max = s_one / r;
@@ -333,7 +362,14 @@ fn rule(f: &Frame, side: Side, c: f64, r: f64, nu: bool, n: usize) -> f64 {
 /// `Full`, when the bound says that at most [`MAX_GAUSS`] nodes give relative
 /// error `tolerance`: `(value, error bound, nodes)` without the factor `f.pre`.
 /// A `nu` piece is taken in `nu` or as `[1/b, 1/a]` in `v`, whichever needs fewer nodes.
-pub(crate) fn gauss_piece(f: &Frame, side: Side, a: f64, b: f64, tolerance: f64) -> Option<(f64, f64, usize)> {
+pub(crate) fn gauss_piece(
+    f: &Frame,
+    bounds: &[PhaseBound; 2],
+    side: Side,
+    a: f64,
+    b: f64,
+    tolerance: f64,
+) -> Option<(f64, f64, usize)> {
     if !(b > a) {
         return None;
     }
@@ -361,7 +397,7 @@ pub(crate) fn gauss_piece(f: &Frame, side: Side, a: f64, b: f64, tolerance: f64)
     let log_tol = fast_ln(tolerance) - LN_MARGIN;
     let mut best: Option<(usize, usize, Model, f64)> = None;
     for (i, &(s, c, r, nu)) in cands[..n_c].iter().enumerate() {
-        let m = Model::new(f, s, c, r, nu);
+        let m = Model::new(f, &bounds[side_index(s)], c, r, nu);
         let p_mid = f.f(s, c, Regime::Full) / (1.0 + c * c);
         let log_k = if nu {
             f.log_shift - f.big_h / c + fast_ln(2.0 * r)
@@ -464,7 +500,9 @@ mod tests {
                         panic!()
                     };
                     for half in f.halves() {
-                        let Some((q, err, _)) = gauss_piece(&f, half.side, half.lo, half.hi, tol) else {
+                        let Some((q, err, _)) =
+                            gauss_piece(&f, &PhaseBound::both(phase), half.side, half.lo, half.hi, tol)
+                        else {
                             continue;
                         };
                         chosen += 1;

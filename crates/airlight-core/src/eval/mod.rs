@@ -23,12 +23,14 @@ pub mod dual;
 pub mod equiangular;
 pub mod first;
 pub mod gauss_legendre;
+mod prepared;
 pub mod ray_march;
 pub mod reference;
 pub(crate) mod taylor;
 
+pub use prepared::{Prepared, PreparedRgb};
+
 use crate::error::{EvalError, ParamError};
-use crate::frame::Geometry;
 use crate::light::Light;
 use crate::medium::{Medium, MediumRgb, Ray};
 
@@ -351,41 +353,12 @@ impl Estimate {
 /// assert!((auto - exact).abs() <= 1e-9 * exact);
 /// ```
 pub fn airlight(ray: &Ray, medium: &Medium, light: &Light, method: &Method) -> Result<Estimate, EvalError> {
-    method.validate()?;
-    if *method == Method::ClosedForm
-        && !(matches!(light.profile(), crate::light::Profile::Uniform) && medium.phase().is_isotropic())
-    {
-        return Err(EvalError::Unsupported {
-            method: "closed_form",
-            reason: "exact only for a point light in an isotropic medium; use auto or adaptive",
-        });
-    }
-    let geom = Geometry::new(ray, medium, light)?;
-    let frame = match geom {
-        Geometry::Zero => return Ok(Estimate::new(0.0, *method, Work::NONE, 0.0)),
-        Geometry::OnLine(l) => return Ok(Estimate::new(l.value(), *method, Work::NONE, 0.0)),
-        Geometry::Frame(f) => f,
-    };
-    let est = match *method {
-        Method::Reference => reference::evaluate(&frame),
-        Method::ClosedForm => closed_form::evaluate(&frame)?,
-        Method::First { terms, expansion } => first::evaluate(&frame, terms, expansion)?,
-        Method::Dual { terms, expansion } => dual::evaluate(&frame, terms, expansion)?,
-        Method::Adaptive { tolerance, terms } => adaptive::evaluate(&frame, tolerance, terms),
-        Method::GaussLegendre { nodes } => gauss_legendre::evaluate(&frame, nodes),
-        Method::RayMarch { steps } => ray_march::evaluate(&frame, steps),
-        Method::Equiangular { samples, seed } => equiangular::evaluate(&frame, samples, seed),
-        Method::Auto { tolerance } => auto::evaluate(&frame, tolerance),
-    };
-    Ok(Estimate {
-        value: clean(est.value),
-        ..est
-    })
+    Prepared::new(medium, light, method)?.airlight(ray)
 }
 
 /// Never NaN, infinite or negative: a series method whose truncation gave a
 /// tiny negative number answers 0.
-fn clean(v: f64) -> f64 {
+pub(crate) fn clean(v: f64) -> f64 {
     if v > 0.0 {
         v
     } else {
@@ -413,15 +386,5 @@ pub fn airlight_rgb(
     intensity: [f64; 3],
     method: &Method,
 ) -> Result<[f64; 3], EvalError> {
-    if medium.is_grey() {
-        let e = airlight(ray, &medium.channel(0), light, method)?;
-        return Ok([e.value * intensity[0], e.value * intensity[1], e.value * intensity[2]]);
-    }
-    let mut out = [0.0; 3];
-    for c in 0..3 {
-        if intensity[c] != 0.0 {
-            out[c] = airlight(ray, &medium.channel(c), light, method)?.value * intensity[c];
-        }
-    }
-    Ok(out)
+    PreparedRgb::new(medium, light, intensity, method)?.airlight(ray)
 }

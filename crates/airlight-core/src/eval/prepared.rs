@@ -1,0 +1,177 @@
+//! A light in a medium, prepared for many rays: what depends only on the
+//! medium, the light and the method (its validation, whether the closed form
+//! applies, the phase function's part of `auto`'s a-priori bounds, the Taylor
+//! order and the mesh grading of the tolerance, the Gauss-Legendre node
+//! tables) is computed once, in [`Prepared::new`]; [`Prepared::airlight`] then
+//! does only the per-ray work (the frame, the kinks, the pieces).
+//! [`airlight`](super::airlight) is `Prepared::new(..)?.airlight(ray)`.
+
+use super::adaptive::Plan;
+use super::{adaptive, auto, closed_form, dual, equiangular, first, gauss_legendre, ray_march, reference};
+use super::{Estimate, Method, Work};
+use crate::error::EvalError;
+use crate::frame::Geometry;
+use crate::light::{Light, Profile};
+use crate::medium::{Medium, MediumRgb, Ray};
+
+/// One light of unit intensity in one medium, evaluated by one method.
+///
+/// ```
+/// use airlight_core::{airlight, Light, Medium, Method, Phase, Prepared, Ray};
+/// let medium = Medium::new(0.05, 0.1, Phase::HenyeyGreenstein { g: 0.7 }).unwrap();
+/// let light = Light::point([1.0, 0.0, 5.0]).unwrap();
+/// let method = Method::Auto { tolerance: 1e-6 };
+/// let prepared = Prepared::new(&medium, &light, &method).unwrap();
+/// for k in 0..4 {
+///     let ray = Ray::new([0.0; 3], [0.1 * k as f64, 0.0, 1.0], 0.0, 20.0).unwrap();
+///     let e = prepared.airlight(&ray).unwrap();
+///     // the same number as the one-shot call
+///     assert_eq!(e.value, airlight(&ray, &medium, &light, &method).unwrap().value);
+/// }
+/// // a bad method is refused once, when preparing
+/// assert!(Prepared::new(&medium, &light, &Method::GaussLegendre { nodes: 0 }).is_err());
+/// ```
+#[derive(Clone, Copy)]
+pub struct Prepared {
+    medium: Medium,
+    light: Light,
+    method: Method,
+    /// `auto` and `adaptive`: the ray-independent part of the evaluation
+    plan: Option<Plan>,
+}
+
+impl core::fmt::Debug for Prepared {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Prepared")
+            .field("medium", &self.medium)
+            .field("light", &self.light)
+            .field("method", &self.method)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Prepared {
+    /// Validates `method` against the medium and the light and precomputes
+    /// what does not depend on the ray. Errors as [`airlight`](super::airlight)'s.
+    pub fn new(medium: &Medium, light: &Light, method: &Method) -> Result<Prepared, EvalError> {
+        method.validate()?;
+        if *method == Method::ClosedForm
+            && !(matches!(light.profile(), Profile::Uniform) && medium.phase().is_isotropic())
+        {
+            return Err(EvalError::Unsupported {
+                method: "closed_form",
+                reason: "exact only for a point light in an isotropic medium; use auto or adaptive",
+            });
+        }
+        let plan = match *method {
+            Method::Auto { tolerance } => Some(Plan::new(medium.phase(), tolerance, 0, true)),
+            Method::Adaptive { tolerance, terms } => Some(Plan::new(medium.phase(), tolerance, terms, false)),
+            _ => None,
+        };
+        if let Method::GaussLegendre { nodes } = *method {
+            // fill the node table now (a no-op without std)
+            gauss_legendre::with_rule(nodes, |_, _| ());
+        }
+        Ok(Prepared {
+            medium: *medium,
+            light: *light,
+            method: *method,
+            plan,
+        })
+    }
+
+    /// The method it evaluates with.
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    /// The air-light along `ray` for a light of unit intensity (as
+    /// [`airlight`](super::airlight)).
+    pub fn airlight(&self, ray: &Ray) -> Result<Estimate, EvalError> {
+        let method = self.method;
+        let frame = match Geometry::new(ray, &self.medium, &self.light)? {
+            Geometry::Zero => return Ok(Estimate::new(0.0, method, Work::NONE, 0.0)),
+            Geometry::OnLine(l) => return Ok(Estimate::new(l.value(), method, Work::NONE, 0.0)),
+            Geometry::Frame(f) => f,
+        };
+        let est = match (method, &self.plan) {
+            (Method::Auto { tolerance }, Some(plan)) => auto::evaluate_planned(&frame, plan, tolerance),
+            (Method::Adaptive { .. }, Some(plan)) => adaptive::evaluate_planned(&frame, plan),
+            (Method::Auto { tolerance }, None) => auto::evaluate(&frame, tolerance),
+            (Method::Adaptive { tolerance, terms }, None) => adaptive::evaluate(&frame, tolerance, terms),
+            (Method::Reference, _) => reference::evaluate(&frame),
+            (Method::ClosedForm, _) => closed_form::evaluate(&frame)?,
+            (Method::First { terms, expansion }, _) => first::evaluate(&frame, terms, expansion)?,
+            (Method::Dual { terms, expansion }, _) => dual::evaluate(&frame, terms, expansion)?,
+            (Method::GaussLegendre { nodes }, _) => gauss_legendre::evaluate(&frame, nodes),
+            (Method::RayMarch { steps }, _) => ray_march::evaluate(&frame, steps),
+            (Method::Equiangular { samples, seed }, _) => equiangular::evaluate(&frame, samples, seed),
+        };
+        Ok(Estimate {
+            value: super::clean(est.value),
+            ..est
+        })
+    }
+}
+
+/// A light with an RGB intensity in an RGB medium, prepared: one
+/// [`Prepared`] for a grey medium, one a channel otherwise.
+///
+/// ```
+/// use airlight_core::{airlight_rgb, Light, MediumRgb, Method, Phase, PreparedRgb, Ray};
+/// let rgb = MediumRgb::new([0.1, 0.2, 0.3], [0.2, 0.3, 0.4], Phase::Rayleigh).unwrap();
+/// let light = Light::point([1.0, 0.0, 5.0]).unwrap();
+/// let m = Method::Auto { tolerance: 1e-4 };
+/// let p = PreparedRgb::new(&rgb, &light, [1.0, 2.0, 3.0], &m).unwrap();
+/// let ray = Ray::new([0.0; 3], [0.0, 0.0, 1.0], 0.0, 10.0).unwrap();
+/// assert_eq!(p.airlight(&ray).unwrap(), airlight_rgb(&ray, &rgb, &light, [1.0, 2.0, 3.0], &m).unwrap());
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct PreparedRgb {
+    channels: [Prepared; 3],
+    grey: bool,
+    intensity: [f64; 3],
+}
+
+impl PreparedRgb {
+    /// Prepares the light of RGB `intensity` in `medium` for `method`.
+    pub fn new(
+        medium: &MediumRgb,
+        light: &Light,
+        intensity: [f64; 3],
+        method: &Method,
+    ) -> Result<PreparedRgb, EvalError> {
+        let c0 = Prepared::new(&medium.channel(0), light, method)?;
+        let grey = medium.is_grey();
+        let channels = if grey {
+            [c0; 3]
+        } else {
+            [
+                c0,
+                Prepared::new(&medium.channel(1), light, method)?,
+                Prepared::new(&medium.channel(2), light, method)?,
+            ]
+        };
+        Ok(PreparedRgb {
+            channels,
+            grey,
+            intensity,
+        })
+    }
+
+    /// The RGB air-light along `ray` (as [`airlight_rgb`](super::airlight_rgb)).
+    pub fn airlight(&self, ray: &Ray) -> Result<[f64; 3], EvalError> {
+        let i = self.intensity;
+        if self.grey {
+            let e = self.channels[0].airlight(ray)?;
+            return Ok([e.value * i[0], e.value * i[1], e.value * i[2]]);
+        }
+        let mut out = [0.0; 3];
+        for c in 0..3 {
+            if i[c] != 0.0 {
+                out[c] = self.channels[c].airlight(ray)?.value * i[c];
+            }
+        }
+        Ok(out)
+    }
+}
