@@ -711,6 +711,58 @@ fn regression_nan_near_zero_nu_piece() {
     }
 }
 
+/// Issue 10: a `cos^10000` spot whose beam (about 0.01 rad wide) crosses the
+/// segment between the points the series pieces check (their ends and
+/// midpoints, where `cos^10000` underflows): auto answered 0 for a lit
+/// segment, with an error estimate of 0. The first query is the widened stress
+/// run's shrunk failure, the second a spot 0.022 rad off a ray it grazes
+/// (found by a scan of 200 000 grazing cos^e spots, e in 1e3..1e4: 172 answered
+/// 0 or missed 1e-5 at 1e-6 before the fix, 1 after, at L = 9e-271).
+#[test]
+// fixed (was: auto 0, 1 or 2 pieces, est 0, for a lit segment)
+fn regression_cos10000_beam_between_checked_points() {
+    let grazing = Query {
+        origin: [0.0, 0.0, 0.0],
+        direction: [1.0, 0.0, 0.0],
+        t_min: 0.0,
+        t_max: f64::INFINITY,
+        sigma_s: 1e-6,
+        sigma_t: 1e-6,
+        phase: Phase::Isotropic,
+        position: [-2.7419414731619158e-12, 0.00010892139011858664, 0.0],
+        axis: [0.9211484819704843, -0.3892113489654079, 0.0],
+        profile: Profile::CosPower { exponent: 10000.0 },
+    };
+    let (h, th, ta): (f64, f64, f64) = (2.082724546430003e-2, 0.022069114471718155, 0.03568340229596394);
+    let n = (h * h + ta * ta).sqrt();
+    let off = Query {
+        origin: [0.0, 0.0, 0.0],
+        direction: [0.0, 0.0, 1.0],
+        t_min: -0.09928644020169536,
+        t_max: -0.09928644020169536 + 0.30086574638563146,
+        sigma_s: 0.7 * 1.1258710274317316e-6,
+        sigma_t: 1.1258710274317316e-6,
+        phase: Phase::HenyeyGreenstein { g: 0.3 },
+        position: [0.0, h, 0.0],
+        axis: [th.sin(), -th.cos() * h / n, th.cos() * ta / n],
+        profile: Profile::CosPower { exponent: 10000.0 },
+    };
+    for q in [grazing, off] {
+        let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference).unwrap();
+        assert!(r.value > 1e-12 && r.error_estimate < 1e-9 * r.value, "{r:?}");
+        for tol in [1e-3, 1e-6] {
+            let a = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Auto { tolerance: tol }).unwrap();
+            assert!(
+                (a.value - r.value).abs() <= AUTO_FACTOR * tol * r.value,
+                "auto({tol:e}): {} vs {} ({:?})",
+                a.value,
+                r.value,
+                a.work
+            );
+        }
+    }
+}
+
 /// The shrunk pair of known failure B (light.rs, `Profile::eval_smooth` for
 /// the cone, and `Profile::regime`): a 0.184 degree cone, `1 - cos_o = 5.2e-6`,
 /// that the ray only grazes. `s = (cos_l - cos_o)/(cos_i - cos_o)` subtracts

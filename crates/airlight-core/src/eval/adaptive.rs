@@ -473,9 +473,49 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
     let end_err = math::abs(poly(sa) - fa).max(math::abs(poly(sb) - fb)) * math::abs(m[0]);
     p.value = front * sum;
     p.err = front * tail_estimate(&coef.c[..terms], &m[..terms]).max(end_err);
-    if p.value == 0.0 && p.err == 0.0 && underflows_inside(f, p) {
+    if (p.value == 0.0 && p.err == 0.0 && underflows_inside(f, p)) || hidden_beam(f, p) {
         p.err = f64::INFINITY;
     }
+}
+
+/// A steep `cos^e` (`e >= 100`) whose beam passes between the three points
+/// the series checks (its ends and midpoint): the maximum of `cos_l` on the
+/// piece (a root of `-d_c x^2 +- 2 d_el x + d_c`, the derivative's numerator
+/// of the rational `cos_l`) gives `cos_l^e` more than `e^3` times the largest
+/// of the three. The series and the ends check would report the piece as
+/// (nearly) dark: issue 10's `cos^10000` spot grazing the segment, where
+/// auto answered 0 for 3.5e-20. The piece is split instead.
+fn hidden_beam(f: &Frame, p: &Piece) -> bool {
+    let crate::light::Profile::CosPower { exponent } = f.profile else {
+        return false;
+    };
+    if p.regime != Regime::Smooth || exponent < 100.0 {
+        return false;
+    }
+    let b_lin = match p.side {
+        Side::V => 2.0 * f.d_el,
+        Side::Nu => -2.0 * f.d_el,
+    };
+    let (roots, n) = crate::frame::quadratic_roots(-f.d_c, b_lin, f.d_c);
+    let le = |x: f64| {
+        let c = f.cos_l(p.side, x);
+        if c > 0.0 {
+            exponent * math::ln(c)
+        } else {
+            f64::NEG_INFINITY
+        }
+    };
+    let mut peak = f64::NEG_INFINITY;
+    for &x in &roots[..n] {
+        if x > p.a && x < p.b {
+            peak = peak.max(le(x));
+        }
+    }
+    if !(peak > -745.0) {
+        return false;
+    }
+    let seen = le(p.a).max(le(0.5 * (p.a + p.b))).max(le(p.b));
+    peak > seen + 3.0
 }
 
 /// A steep `cos^e` whose value at the midpoint underflows while elsewhere on

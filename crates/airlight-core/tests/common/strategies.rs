@@ -15,9 +15,9 @@
 //! | `t_min` | 0, +-0.5 .. 10, +-1e6 | 0, +-1e6 |
 //! | foot of the perpendicular | behind (`t_min - 1e-9 .. 1e5`), beside, ahead (`t_max + 1e-9 .. 1e5`) | the two ends |
 //! | segment | bounded (`t_max = t_min + ell`), empty (`t_max = t_min`), unbounded | |
-//! | `|g|`, `|k|` | < [`G_MAX`] = 0.999 | 0, +-0.999 |
-//! | cos_power exponent | 0.1 .. [`EXP_MAX`] = 1000 | 1, 2, 1000 |
-//! | cone outer angle | 0.1 .. 90 degrees | 0.1, 90; inner 0 and inner close to outer |
+//! | `|g|`, `|k|` | < [`G_MAX`] = 0.9999 | 0, +-0.9999 |
+//! | cos_power exponent | 0.1 .. [`EXP_MAX`] = 10000 | 1, 2, 1000, 10000 |
+//! | cone outer angle | 0.01 .. 90 degrees | 0.01, 90; inner 0 and inner close to outer |
 //! | light axis | at the segment (within a few cone widths), random, straight away | |
 #![allow(dead_code)]
 
@@ -28,9 +28,9 @@ pub const ELL: (f64, f64) = (1e-3, 1e3);
 pub const TAU: (f64, f64) = (1e-9, 1e3);
 pub const H: (f64, f64) = (1e-9, 1e5);
 pub const ORIGIN: (f64, f64) = (1e-6, 1e6);
-pub const G_MAX: f64 = 0.999;
-pub const EXP_MAX: f64 = 1000.0;
-pub const CONE_MIN_DEG: f64 = 0.1;
+pub const G_MAX: f64 = 0.9999;
+pub const EXP_MAX: f64 = 10000.0;
+pub const CONE_MIN_DEG: f64 = 0.01;
 
 /// One query, in plain numbers (so that a failure prints as something that
 /// can be pasted into a regression test).
@@ -128,6 +128,7 @@ pub fn profile() -> BoxedStrategy<Profile> {
     let exponent = prop_oneof![
         1 => Just(1.0),
         1 => Just(2.0),
+        1 => Just(1000.0),
         1 => Just(EXP_MAX),
         6 => log_uniform(0.1, EXP_MAX),
     ];
