@@ -265,6 +265,20 @@ fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
                     // by the ratio `grade` that the tolerance allows
                     let mut a = lo;
                     let mut edge = plan.peak[super::bound::side_index(half.side)];
+                    let mut ratio = grade;
+                    if half.side == Side::Nu && !zero_ok && a > 0.0 && a < NEAR_ZERO * x {
+                        // a nu piece from a kink close to 0 (possibly a rounding
+                        // artefact: cos_l = 0 at nu ~ 1e-17): as one v piece it
+                        // would reach v = 1/a. Below x_u = H / (745 + log_shift)
+                        // the kernel underflows (contributes < 1e-323): clipped;
+                        // the rest in pieces of ratio 4 (each a v piece with R/x0 = 0.6).
+                        let x_u = f.big_h / (745.0 + f.log_shift);
+                        if x_u > a {
+                            a = x_u.min(x);
+                        }
+                        edge = 4.0 * a;
+                        ratio = 4.0;
+                    }
                     while len < MAX_PIECES {
                         // the last free slot takes the rest of the interval
                         let b = if len + 1 == MAX_PIECES { x } else { edge.min(x) };
@@ -286,7 +300,7 @@ fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
                         if b >= x {
                             break;
                         }
-                        edge *= grade;
+                        edge *= ratio;
                     }
                 }
                 lo = x;
