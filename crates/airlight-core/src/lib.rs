@@ -55,6 +55,6 @@ pub mod special;
 
 pub use error::{EvalError, ParamError};
 pub use eval::{airlight, airlight_rgb, Estimate, Expansion, Method, Work};
-pub use light::{Cone, Light, Profile, Regime};
+pub use light::{Cone, Light, Profile, Regime, Table, MAX_KNOTS};
 pub use medium::{Medium, MediumRgb, Ray};
 pub use phase::Phase;

@@ -8,6 +8,7 @@
 //! | uniform (point light) | 1 | none |
 //! | cos_power, e > 0 | max(cos_l, 0)^e | cos_l = 0 (unless e is an even integer... it is clamped, so always) |
 //! | cone (glTF KHR_lights_punctual) | s^2, s = clamp((cos_l - cos a_o)/(cos a_i - cos a_o), 0, 1) | cos_l = cos a_o, cos_l = cos a_i |
+//! | tabulated (IES / LM-63, [`Table`]) | monotone cubic Hermite in cos_l through the knots, 0 outside | every knot's cosine in (-1, 1) |
 //!
 //! The evaluators split their domain at the kinks and classify each piece by
 //! its regime ([`Regime`]); inside one regime the profile is analytic and is
@@ -29,6 +30,282 @@ pub enum Profile {
     },
     /// glTF cone (built by [`Profile::cone`], which caches its cosines).
     Cone(Cone),
+    /// A tabulated profile (IES), built by [`Profile::tabulated`].
+    Tabulated(Table),
+}
+
+/// The most knots a [`Table`] holds (after dropping the inner knots of zero
+/// runs, which carry no information). The table is stored inline, so that
+/// [`Profile`] and [`Light`] stay `Copy` and the evaluation path allocates
+/// nothing; a [`Profile`] is about `24 MAX_KNOTS` bytes.
+pub const MAX_KNOTS: usize = 64;
+
+/// A tabulated, axially symmetric profile (an IES / LM-63 photometric table
+/// averaged over its horizontal angles; conventions.md section 3).
+///
+/// Knots `(theta_k, I_k)`: vertical angles in degrees, `0 <= theta_k <= 180`
+/// increasing, measured from the light's axis (IES: from nadir, with the axis
+/// pointing down), and intensities `I_k = scale * value_k >= 0`. Between knots
+/// the profile is the monotone cubic Hermite interpolant of Fritsch and Carlson
+/// **in `c = cos(theta)`**, so on each interval it is a cubic polynomial in
+/// `cos_l`, which the series arithmetic expands exactly:
+///
+/// ```text
+/// I(c) = y_i + m_i t + A_i t^2 + B_i t^3,   t = c - c_i,  c in [c_i, c_{i+1}],
+/// A_i = (3 d_i - 2 m_i - m_{i+1})/h_i,  B_i = (m_i + m_{i+1} - 2 d_i)/h_i^2,
+/// h_i = c_{i+1} - c_i,  d_i = (y_{i+1} - y_i)/h_i,
+/// ```
+///
+/// knots sorted by increasing `c`. Slopes: the three-point (parabolic)
+/// derivative `m_i = (h_i d_{i-1} + h_{i-1} d_i)/(h_{i-1} + h_i)` (exact for a
+/// quadratic in `c`), set to 0 where `d_{i-1} d_i <= 0` (a local extremum or a
+/// flat neighbour), and scaled by `3/sqrt(a^2 + b^2)` on an interval where
+/// `a^2 + b^2 > 9` (`a = m_i/d_i`, `b = m_{i+1}/d_i`): Fritsch and Carlson's
+/// sufficient condition for a monotone interval. End slopes: the one-sided
+/// three-point formula, limited the same way (pchip's). So the interpolant is
+/// monotone wherever the data are, stays within `[min, max]` of the two knot
+/// values on each interval (hence `>= 0`), is `C^1`, and an interval between
+/// two zero knots is identically zero ([`Regime::Dark`]).
+///
+/// Outside `[theta_0, theta_last]` the profile is 0 (so a table ending at 90
+/// degrees is dark behind the light), except that a table starting at 0
+/// (ending at 180) covers `cos_l = 1` (`-1`) itself.
+///
+/// Kinks: every knot strictly inside `(-1, 1)` in `c` (the third derivative
+/// jumps there; at a table's end the value may jump to 0), except knots
+/// inside a zero run.
+///
+/// ```
+/// use airlight_core::Profile;
+/// let p = Profile::tabulated(&[0.0, 30.0, 60.0, 90.0], &[100.0, 80.0, 20.0, 0.0], 0.01).unwrap();
+/// assert!((p.eval(1.0) - 1.0).abs() < 1e-15);
+/// assert!((p.eval(60f64.to_radians().cos()) - 0.2).abs() < 1e-15);
+/// assert_eq!(p.eval(-0.5), 0.0);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Table {
+    n: usize,
+    /// Knot cosines, increasing.
+    c: [f64; MAX_KNOTS],
+    /// Values at the knots (scale applied).
+    y: [f64; MAX_KNOTS],
+    /// Slopes `dI/dc` at the knots.
+    m: [f64; MAX_KNOTS],
+    /// The table reaches 180 degrees: `c < c_0` by rounding is still interval 0.
+    open_lo: bool,
+    /// The table starts at 0 degrees: `c > c_last` by rounding is the last interval.
+    open_hi: bool,
+}
+
+impl Table {
+    /// Number of knots.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+    /// Never empty (at least two knots); for clippy's `len` convention.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+    /// The knot cosines, increasing (vertical angles decreasing).
+    pub fn cosines(&self) -> &[f64] {
+        &self.c[..self.n]
+    }
+    /// The values at the knots (the scale applied), in the order of [`Self::cosines`].
+    pub fn values(&self) -> &[f64] {
+        &self.y[..self.n]
+    }
+    /// The Fritsch-Carlson slopes `dI/dcos` at the knots.
+    pub fn slopes(&self) -> &[f64] {
+        &self.m[..self.n]
+    }
+
+    fn build(angles_deg: &[f64], values: &[f64], scale: f64) -> Result<Table, ParamError> {
+        const FA: &str = "light.profile.angles";
+        const FV: &str = "light.profile.values";
+        let scale = finite("light.profile.scale", scale)?;
+        if !(scale > 0.0) {
+            return Err(ParamError::with_value("light.profile.scale", "must be > 0", scale));
+        }
+        if angles_deg.len() != values.len() {
+            return Err(ParamError::with_value(
+                FV,
+                "must have as many entries as angles (value shown: its length)",
+                values.len() as f64,
+            ));
+        }
+        if angles_deg.len() < 2 {
+            return Err(ParamError::new(FA, "needs at least two vertical angles"));
+        }
+        for (k, (&a, &v)) in angles_deg.iter().zip(values).enumerate() {
+            let a = finite(FA, a)?;
+            let v = finite(FV, v)?;
+            if !(0.0..=180.0).contains(&a) {
+                return Err(ParamError::with_value(FA, "each must lie in [0, 180] degrees", a));
+            }
+            if k > 0 && !(a > angles_deg[k - 1]) {
+                return Err(ParamError::with_value(FA, "must increase strictly", a));
+            }
+            if v < 0.0 {
+                return Err(ParamError::with_value(FV, "each must be >= 0", v));
+            }
+        }
+        if values.iter().all(|&v| v == 0.0) {
+            return Err(ParamError::new(FV, "must not all be zero"));
+        }
+        // knots in increasing cos, dropping the inner knots of zero runs
+        let total = angles_deg.len();
+        let mut t = Table {
+            n: 0,
+            c: [0.0; MAX_KNOTS],
+            y: [0.0; MAX_KNOTS],
+            m: [0.0; MAX_KNOTS],
+            open_lo: angles_deg[total - 1] == 180.0,
+            open_hi: angles_deg[0] == 0.0,
+        };
+        let rad = math::PI / 180.0;
+        for k in (0..total).rev() {
+            let inner_zero = values[k] == 0.0 && k + 1 < total && k > 0 && values[k + 1] == 0.0 && values[k - 1] == 0.0;
+            if inner_zero {
+                continue;
+            }
+            if t.n == MAX_KNOTS {
+                return Err(ParamError::with_value(
+                    FA,
+                    "too many knots for the inline table (MAX_KNOTS = 64 after dropping zero runs; value shown: the count given)",
+                    total as f64,
+                ));
+            }
+            let a = angles_deg[k];
+            t.c[t.n] = if a == 0.0 {
+                1.0
+            } else if a == 180.0 {
+                -1.0
+            } else if a == 90.0 {
+                0.0
+            } else {
+                math::cos(a * rad)
+            };
+            t.y[t.n] = scale * values[k];
+            t.n += 1;
+        }
+        for i in 1..t.n {
+            if !(t.c[i] > t.c[i - 1]) {
+                return Err(ParamError::with_value(
+                    FA,
+                    "two angles have the same cosine in f64 (too close together)",
+                    t.c[i],
+                ));
+            }
+        }
+        t.slopes_fritsch_carlson();
+        Ok(t)
+    }
+
+    fn slopes_fritsch_carlson(&mut self) {
+        let n = self.n;
+        let h = |i: usize| self.c[i + 1] - self.c[i];
+        let d = |i: usize| (self.y[i + 1] - self.y[i]) / (self.c[i + 1] - self.c[i]);
+        let mut m = [0.0; MAX_KNOTS];
+        if n == 2 {
+            m[0] = d(0);
+            m[1] = d(0);
+        } else {
+            for i in 1..n - 1 {
+                let (d0, d1) = (d(i - 1), d(i));
+                m[i] = if d0 * d1 <= 0.0 {
+                    0.0
+                } else {
+                    (h(i) * d0 + h(i - 1) * d1) / (h(i - 1) + h(i))
+                };
+            }
+            // one-sided three-point ends (pchip)
+            let end = |h0: f64, h1: f64, d0: f64, d1: f64| {
+                let e = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+                if e * d0 <= 0.0 {
+                    0.0
+                } else if d0 * d1 <= 0.0 && math::abs(e) > 3.0 * math::abs(d0) {
+                    3.0 * d0
+                } else {
+                    e
+                }
+            };
+            m[0] = end(h(0), h(1), d(0), d(1));
+            m[n - 1] = end(h(n - 2), h(n - 3), d(n - 2), d(n - 3));
+        }
+        // Fritsch-Carlson: a^2 + b^2 <= 9 on each interval
+        for i in 0..n - 1 {
+            let di = d(i);
+            if di == 0.0 {
+                m[i] = 0.0;
+                m[i + 1] = 0.0;
+                continue;
+            }
+            let (a, b) = (m[i] / di, m[i + 1] / di);
+            let s = a * a + b * b;
+            if s > 9.0 {
+                let tau = 3.0 / math::sqrt(s);
+                m[i] = tau * a * di;
+                m[i + 1] = tau * b * di;
+            }
+        }
+        self.m = m;
+    }
+
+    /// The interval `i` with `c_i <= c <= c_{i+1}`, or `None` outside the table.
+    fn interval(&self, c: f64) -> Option<usize> {
+        let n = self.n;
+        if c < self.c[0] {
+            return if self.open_lo && c.is_finite() { Some(0) } else { None };
+        }
+        if c > self.c[n - 1] {
+            return if self.open_hi && c.is_finite() {
+                Some(n - 2)
+            } else {
+                None
+            };
+        }
+        if c.is_nan() {
+            return None;
+        }
+        // largest i <= n - 2 with c_i <= c
+        let (mut lo, mut hi) = (0, n - 1);
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if self.c[mid] <= c {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(lo)
+    }
+
+    fn dark(&self, i: usize) -> bool {
+        self.y[i] == 0.0 && self.y[i + 1] == 0.0 && self.m[i] == 0.0 && self.m[i + 1] == 0.0
+    }
+
+    /// The cubic of interval `i` at `c`, for any [`Scalar`].
+    #[inline]
+    pub fn cubic<S: Scalar>(&self, i: usize, c: S) -> S {
+        let h = self.c[i + 1] - self.c[i];
+        let d = (self.y[i + 1] - self.y[i]) / h;
+        let (m0, m1) = (self.m[i], self.m[i + 1]);
+        let a = (3.0 * d - 2.0 * m0 - m1) / h;
+        let b = (m0 + m1 - 2.0 * d) / (h * h);
+        let t = c - self.c[i];
+        ((t * b + a) * t + m0) * t + self.y[i]
+    }
+
+    /// The cosine at or below which the profile is zero: `c_j` of the first
+    /// interval that is not dark (`-1` or less when light reaches 180 degrees).
+    pub fn cos_dark_below(&self) -> f64 {
+        for i in 0..self.n - 1 {
+            if !self.dark(i) {
+                return if i == 0 && self.open_lo { -1.0 } else { self.c[i] };
+            }
+        }
+        1.0
+    }
 }
 
 /// A glTF `KHR_lights_punctual` cone: angles in degrees, with their cosines
@@ -89,6 +366,9 @@ pub enum Regime {
     Full,
     /// The smooth part: `cos^e` for cos > 0, or the cone's falloff `s^2`.
     Smooth,
+    /// A tabulated profile's cubic on the interval between its knots `i` and
+    /// `i + 1` (in increasing cosine), [`Table::cubic`].
+    Interval(u16),
 }
 
 impl Profile {
@@ -149,22 +429,65 @@ impl Profile {
         }))
     }
 
+    /// A tabulated profile ([`Table`]): vertical angles in degrees (in
+    /// `[0, 180]`, strictly increasing, at least two), the relative
+    /// intensities there (finite, `>= 0`, not all zero), and a `scale > 0`
+    /// that multiplies them (conventions.md section 3: for an IES file, the
+    /// candelas times the file's multiplier; `scale` maps candela to the
+    /// scene's intensity unit).
+    ///
+    /// ```
+    /// use airlight_core::Profile;
+    /// assert!(Profile::tabulated(&[0.0, 90.0], &[1.0, 0.0], 1.0).is_ok());
+    /// assert_eq!(Profile::tabulated(&[0.0, 0.0], &[1.0, 0.0], 1.0).unwrap_err().field, "light.profile.angles");
+    /// ```
+    pub fn tabulated(angles_deg: &[f64], values: &[f64], scale: f64) -> Result<Self, ParamError> {
+        Table::build(angles_deg, values, scale).map(Profile::Tabulated)
+    }
+
     /// Checks the parameters (a `CosPower` can be written literally).
     pub fn validate(&self) -> Result<(), ParamError> {
         match *self {
             Profile::Uniform => Ok(()),
             Profile::CosPower { exponent } => Profile::cos_power(exponent).map(|_| ()),
             Profile::Cone(c) => Profile::cone(c.inner_deg, c.outer_deg).map(|_| ()),
+            // private fields: only `Profile::tabulated` builds one
+            Profile::Tabulated(_) => Ok(()),
         }
     }
 
-    /// The cosines at which the profile has a kink (at most two): the array
-    /// and how many of its entries are used.
-    pub fn kinks(&self) -> ([f64; 2], usize) {
+    /// The cosines at which the profile has a kink (at most [`MAX_KNOTS`]),
+    /// written to `out`; returns how many.
+    pub fn kinks(&self, out: &mut [f64; MAX_KNOTS]) -> usize {
         match *self {
-            Profile::Uniform => ([0.0; 2], 0),
-            Profile::CosPower { .. } => ([0.0, 0.0], 1),
-            Profile::Cone(c) => ([c.cos_outer, c.cos_inner], 2),
+            Profile::Uniform => 0,
+            Profile::CosPower { .. } => {
+                out[0] = 0.0;
+                1
+            }
+            Profile::Cone(c) => {
+                out[0] = c.cos_outer;
+                out[1] = c.cos_inner;
+                2
+            }
+            Profile::Tabulated(ref t) => {
+                let mut k = 0;
+                for i in 0..t.n {
+                    let c = t.c[i];
+                    if c <= -1.0 || c >= 1.0 {
+                        continue;
+                    }
+                    // inside a zero run (dark on both sides) the knot is no kink
+                    let dark_below = if i == 0 { true } else { t.dark(i - 1) };
+                    let dark_above = if i + 1 == t.n { true } else { t.dark(i) };
+                    if dark_below && dark_above && t.y[i] == 0.0 {
+                        continue;
+                    }
+                    out[k] = c;
+                    k += 1;
+                }
+                k
+            }
         }
     }
 
@@ -189,15 +512,32 @@ impl Profile {
                     Regime::Smooth
                 }
             }
+            Profile::Tabulated(ref t) => match t.interval(c) {
+                Some(i) if !t.dark(i) => Regime::Interval(i as u16),
+                _ => Regime::Dark,
+            },
         }
     }
 
     /// The profile's value at cosine `c` in f64 (with the clamps).
     pub fn eval(&self, c: f64) -> f64 {
-        match self.regime(c) {
-            Regime::Dark => 0.0,
-            Regime::Full => 1.0,
+        let r = self.regime(c);
+        self.eval_regime(r, c)
+    }
+
+    /// The profile's analytic branch `regime` at `c`, for any [`Scalar`]
+    /// (`Dark` 0, `Full` 1, `Smooth` [`Self::eval_smooth`], `Interval(i)`
+    /// the table's cubic `i`).
+    #[inline]
+    pub fn eval_regime<S: Scalar>(&self, regime: Regime, c: S) -> S {
+        match regime {
+            Regime::Dark => S::constant(0.0),
+            Regime::Full => S::constant(1.0),
             Regime::Smooth => self.eval_smooth(c),
+            Regime::Interval(i) => match *self {
+                Profile::Tabulated(ref t) => t.cubic(i as usize, c),
+                _ => self.eval_smooth(c),
+            },
         }
     }
 
@@ -212,6 +552,10 @@ impl Profile {
                 let s = (c - k.cos_outer) * (1.0 / (k.cos_inner - k.cos_outer));
                 s * s
             }
+            Profile::Tabulated(ref t) => match t.interval(c.value()) {
+                Some(i) => t.cubic(i, c),
+                None => S::constant(0.0),
+            },
         }
     }
 
@@ -245,12 +589,13 @@ impl Profile {
         }
     }
 
-    /// The profile's name in the query format (`uniform`, `cos_power`, `cone`).
+    /// The profile's name in the query format (`uniform`, `cos_power`, `cone`, `ies`).
     pub fn name(&self) -> &'static str {
         match self {
             Profile::Uniform => "uniform",
             Profile::CosPower { .. } => "cos_power",
             Profile::Cone(_) => "cone",
+            Profile::Tabulated(_) => "ies",
         }
     }
 }

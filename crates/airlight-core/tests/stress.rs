@@ -464,6 +464,11 @@ fn conditioning(q: &Query, mag: f64) -> f64 {
         Profile::Uniform => 0.0,
         Profile::CosPower { exponent } => exponent,
         Profile::Cone(c) => 2.0 * c.outer_deg().to_radians().sin() / (c.cos_inner() - c.cos_outer()),
+        // the largest |dI/dcos| over the knots, relative to the largest value
+        Profile::Tabulated(t) => {
+            let ymax = t.values().iter().fold(0.0f64, |a, b| a.max(*b));
+            t.slopes().iter().fold(0.0f64, |a, b| a.max(b.abs())) / ymax
+        }
     };
     let g_term = |g: f64| 3.0 * g.abs() / ((1.0 - g.abs()) * (1.0 - g.abs()));
     let phi = match q.phase {

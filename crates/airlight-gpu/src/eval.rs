@@ -99,6 +99,12 @@ pub fn eval_variant(phase: &airlight_core::Phase, light: &Light, series: SeriesP
 /// Plans one channel.
 pub fn plan(ray: &Ray, medium: &Medium, light: &Light, tolerance: f64) -> Result<Planned, EvalError> {
     let series = SeriesParams::for_tolerance(tolerance);
+    if let airlight_core::Profile::Tabulated(_) = light.profile() {
+        return Err(EvalError::Unsupported {
+            method: "gpu",
+            reason: "the GPU backend does not support the tabulated (ies) profile yet; use the CPU backend",
+        });
+    }
     match Geometry::new(ray, medium, light)? {
         Geometry::Zero => Ok(Planned::Host(0.0)),
         Geometry::OnLine(l) => Ok(Planned::Host(l.value())),

@@ -91,6 +91,19 @@ pub fn scene_tolerance(m: &Method) -> f64 {
     }
 }
 
+/// The GPU path has no tabulated (IES) profile yet: such a scene is refused
+/// before any device work (`GpuError::Input`, naming the light).
+pub fn check_profiles(scene: &Scene) -> Result<(), GpuError> {
+    for (k, (l, _)) in scene.lights.iter().enumerate() {
+        if let Profile::Tabulated(_) = l.profile() {
+            return Err(GpuError::Input(format!(
+                "light {k}: the GPU backend does not support the tabulated (ies) profile yet; use the CPU backend"
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// The eval variant of a scene: its phase function and the profiles present.
 pub fn scene_variant(scene: &Scene, tolerance: f64) -> Variant {
     let (phase, _) = PhaseKind::of(&scene.medium.phase());
@@ -101,6 +114,8 @@ pub fn scene_variant(scene: &Scene, tolerance: f64) -> Variant {
             Profile::Uniform => {}
             Profile::CosPower { .. } => cos_power = true,
             Profile::Cone { .. } => cone = true,
+            // refused by `check_profiles` before any variant is built
+            Profile::Tabulated(_) => {}
         }
     }
     Variant {
@@ -182,6 +197,8 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
             Profile::Uniform => (0.0, 0.0, 0.0),
             Profile::CosPower { exponent } => (1.0, exponent as f32, 0.0),
             Profile::Cone(c) => (2.0, c.omc_inner() as f32, c.omc_outer() as f32),
+            // refused by `check_profiles` before packing
+            Profile::Tabulated(_) => (0.0, 0.0, 0.0),
         };
         buf.push(v4(l.position(), kind));
         buf.push(v4(l.axis(), p0));
@@ -230,6 +247,7 @@ impl Renderer {
         scene: &Scene,
         opts: &RenderOptions,
     ) -> Result<Rendered, GpuError> {
+        check_profiles(scene)?;
         let mut stats = RenderStats::default();
         let tol = opts
             .tolerance
@@ -393,6 +411,7 @@ pub fn render_with_device(
 /// Renders `scene` on a device of the crate's choosing: the image and the
 /// adapter's name. `Err(GpuError::NoAdapter)` when there is no GPU.
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<(Image, String), GpuError> {
+    check_profiles(scene)?;
     let gpu = Gpu::new()?;
     let img = render_with_device(&gpu.device, &gpu.queue, scene, opts)?;
     Ok((img, gpu.adapter_name))
@@ -402,6 +421,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<(Image, String), Gp
 /// (overrides applied), the image, the number of camera samples that met a
 /// light, the adapter's name and the seconds spent (device setup excluded).
 pub fn render_scene_for_cli(scene: &Scene) -> Result<CliRender, GpuError> {
+    check_profiles(scene)?;
     let gpu = Gpu::new()?;
     let t = Instant::now();
     let r = Renderer::new().render(&gpu.device, &gpu.queue, scene, &RenderOptions::default())?;

@@ -163,6 +163,8 @@ pub fn profile_params(p: &Profile) -> (u32, [f32; 4]) {
         Profile::Uniform => (LIGHT_POINT, [0.0; 4]),
         Profile::CosPower { exponent } => (LIGHT_COS_POWER, [exponent as f32, 0.0, 0.0, 0.0]),
         Profile::Cone(c) => (LIGHT_CONE, [c.cos_inner() as f32, c.cos_outer() as f32, 0.0, 0.0]),
+        // refused before any job is built (`eval::plan`, `render::check_profiles`)
+        Profile::Tabulated(_) => (LIGHT_POINT, [0.0; 4]),
     }
 }
 

@@ -35,7 +35,7 @@
 
 use crate::eval::taylor::with_order;
 use crate::eval::{Estimate, Method, Work};
-use crate::frame::{Frame, Side};
+use crate::frame::{Frame, Side, MAX_KINKS};
 use crate::light::Regime;
 use crate::math;
 use crate::moments::{rational_moments_ws, Workspace};
@@ -164,11 +164,11 @@ fn run<const N: usize>(f: &Frame, tolerance: f64, terms: usize, hybrid: bool) ->
     // k = (1 + q)/(1 - q): 3.5 at 1e-2 with 8 terms, 1.9 at 1e-6 with 12.
     let q = math::powf(0.1 * tolerance, 1.0 / terms as f64);
     let grade = ((1.0 + q) / (1.0 - q)).clamp(1.5, 4.0);
-    let mut kinks = [0.0; 4];
+    let mut kinks = [0.0; MAX_KINKS];
     for half in f.halves() {
         let k = f.kinks(half, &mut kinks);
         let kinks_below = if half.side == Side::Nu && half.lo > 0.0 {
-            let mut tmp = [0.0; 4];
+            let mut tmp = [0.0; MAX_KINKS];
             f.kinks(
                 crate::frame::Half {
                     side: Side::Nu,

@@ -17,7 +17,7 @@
 //! (the 40-digit mpmath data), measured in `tests/reference_airlight.rs`.
 
 use crate::eval::{Estimate, Method, Work};
-use crate::frame::{Frame, Side};
+use crate::frame::{Frame, Side, MAX_KINKS};
 use crate::math;
 use crate::quad::gk15;
 
@@ -101,13 +101,20 @@ fn panel(f: &Frame, a: f64, b: f64, tail: bool) -> Panel {
     Panel { a, b, val, err, tail }
 }
 
+/// Breakpoint capacity: the kinks (both halves), the ends, the foot's
+/// geometric grid ([`GRID_MAX`]) and the `1/sigma_t` grid (40).
+const BP_LEN: usize = 320 + 2 * MAX_KINKS;
+
+/// The most points of the geometric grid around the foot.
+const GRID_MAX: usize = 269;
+
 /// The `reference` quadrature on a frame (the module docs give its
 /// accuracy).
 pub fn evaluate(f: &Frame) -> Estimate {
     // breakpoints of the finite part
-    let mut bp = [0.0f64; 320];
+    let mut bp = [0.0f64; BP_LEN];
     let mut n = 0;
-    let push = |t: f64, bp: &mut [f64; 320], n: &mut usize| {
+    let push = |t: f64, bp: &mut [f64; BP_LEN], n: &mut usize| {
         if *n < bp.len() && t.is_finite() {
             bp[*n] = t;
             *n += 1;
@@ -123,11 +130,29 @@ pub fn evaluate(f: &Frame) -> Estimate {
     push(lo, &mut bp, &mut n);
     push(hi, &mut bp, &mut n);
     push(0.0, &mut bp, &mut n);
+    // the profile's kinks first (a tabulated profile may have many), so
+    // that the grids below cannot crowd them out
+    let mut kinks = [0.0; MAX_KINKS];
+    let mut tail_kinks = [0.0f64; MAX_KINKS];
+    let mut ntk = 0;
+    for half in f.halves() {
+        let m = f.kinks(half, &mut kinks);
+        for &x in &kinks[..m] {
+            let dt = f.dt_at(half.side, x);
+            if dt <= hi {
+                push(dt, &mut bp, &mut n);
+            } else if half.side == Side::Nu && ntk < MAX_KINKS {
+                tail_kinks[ntk] = tail_scale(f) / dt;
+                ntk += 1;
+            }
+        }
+    }
     // geometric around the foot over the whole segment: a panel spanning many
     // decades of the 1/dt^2 falloff is sampled only at its far end by
     // Gauss-Kronrod, whose error estimate then misses the rise (stress test D)
     let mut k = f.h * 0.01;
-    while (-k > lo || k < hi) && n < bp.len() - 48 {
+    let grid_end = n + GRID_MAX;
+    while (-k > lo || k < hi) && n < grid_end {
         if -k > lo {
             push(-k, &mut bp, &mut n);
         }
@@ -139,21 +164,6 @@ pub fn evaluate(f: &Frame) -> Estimate {
     if f.sigma_t > 0.0 {
         for j in 1..=40 {
             push(lo.max(0.0) + j as f64 / f.sigma_t, &mut bp, &mut n);
-        }
-    }
-    let mut kinks = [0.0; 4];
-    let mut tail_kinks = [0.0f64; 8];
-    let mut ntk = 0;
-    for half in f.halves() {
-        let m = f.kinks(half, &mut kinks);
-        for &x in &kinks[..m] {
-            let dt = f.dt_at(half.side, x);
-            if dt <= hi {
-                push(dt, &mut bp, &mut n);
-            } else if half.side == Side::Nu && ntk < 8 {
-                tail_kinks[ntk] = tail_scale(f) / dt;
-                ntk += 1;
-            }
         }
     }
     let bp = &mut bp[..n];
@@ -178,7 +188,7 @@ pub fn evaluate(f: &Frame) -> Estimate {
     if f.t_max.is_infinite() {
         // the tail in s = c/dt: kinks, and a geometric grid 2^-k (the tail of
         // a grazing light is scale-free: a backward peak can sit at any s)
-        let mut ts = [0.0f64; 8 + 48];
+        let mut ts = [0.0f64; MAX_KINKS + 48];
         let mut nts = 0;
         for &s in &tail_kinks[..ntk] {
             ts[nts] = s;

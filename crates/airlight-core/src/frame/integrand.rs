@@ -83,6 +83,13 @@ impl Frame {
                 };
                 ph * self.profile_smooth(a, x_d * 2.0)
             }
+            Regime::Interval(_) => {
+                let a = match side {
+                    Side::V => x2_d - inv_d,
+                    Side::Nu => inv_d - x2_d,
+                };
+                ph * self.profile.eval_regime(regime, a * self.d_el + x_d * (2.0 * self.d_c))
+            }
             _ => ph,
         }
     }

@@ -1,17 +1,24 @@
-//! The profile's kinks on a half (cone boundaries and the `cos_l = 0` of a
-//! `cos_power` spot): roots of a quadratic in the half variable,
+//! The profile's kinks on a half (cone boundaries, the `cos_l = 0` of a
+//! `cos_power` spot, a tabulated profile's knots): roots of a quadratic in the half variable,
 //! `(d_el - c) x^2 + 2 d_c x - (d_el + c)` (v side) or
 //! `(d_el + c) x^2 - 2 d_c x - (d_el - c)` (nu side), found by
 //! [`quadratic_roots`].
 
 use super::{Frame, Half, Side};
+use crate::light::MAX_KNOTS;
 use crate::math;
+
+/// The most kinks on one half: two roots per kink cosine. (A line meets a
+/// cone `cos_l = c` at most twice, so both halves together hold at most
+/// `2 MAX_KNOTS` too.)
+pub const MAX_KINKS: usize = 2 * MAX_KNOTS;
 
 impl Frame {
     /// The kink positions of the profile inside `(lo, hi)` on a side, sorted.
-    /// Returns the count (at most 4: two cosines, two roots each).
-    pub fn kinks(&self, half: Half, out: &mut [f64; 4]) -> usize {
-        let (cs, nc) = self.profile.kinks();
+    /// Returns the count (at most [`MAX_KINKS`]: two roots per kink cosine).
+    pub fn kinks(&self, half: Half, out: &mut [f64; MAX_KINKS]) -> usize {
+        let mut cs = [0.0; MAX_KNOTS];
+        let nc = self.profile.kinks(&mut cs);
         let mut n = 0;
         for &c in &cs[..nc] {
             // v side: (d_el - c) x^2 + 2 d_c x - (d_el + c) = 0
@@ -22,7 +29,7 @@ impl Frame {
             };
             let (roots, k) = quadratic_roots(a, b, cc);
             for &x in &roots[..k] {
-                if x > half.lo && x < half.hi && n < 4 {
+                if x > half.lo && x < half.hi && n < MAX_KINKS {
                     out[n] = x;
                     n += 1;
                 }

@@ -46,7 +46,7 @@ mod kinks;
 mod online;
 mod series;
 
-pub use kinks::quadratic_roots;
+pub use kinks::{quadratic_roots, MAX_KINKS};
 pub use online::OnLine;
 
 use crate::light::Profile;
@@ -249,7 +249,7 @@ mod tests {
         let (_, _, light, f) = frame();
         let Profile::Cone(cone) = light.profile() else { panic!() };
         let (cos_inner, cos_outer) = (cone.cos_inner(), cone.cos_outer());
-        let mut ks = [0.0; 4];
+        let mut ks = [0.0; MAX_KINKS];
         let mut found = 0;
         for half in f.halves() {
             let n = f.kinks(half, &mut ks);

@@ -28,6 +28,14 @@ pub fn segment_may_be_lit(light: &Light, o: Vec3, d: Vec3, t0: f64, t1: f64) -> 
         Profile::Uniform => return true,
         Profile::CosPower { .. } => 0.0,
         Profile::Cone(k) => k.cos_outer().max(0.0),
+        // dark for cos_l <= c; below c = 0 the test's concavity fails
+        Profile::Tabulated(t) => {
+            let c = t.cos_dark_below();
+            if c < 0.0 {
+                return true;
+            }
+            c
+        }
     };
     let a = light.axis();
     let lo = math::sub(light.position(), o);

@@ -237,6 +237,7 @@ pub fn query() -> BoxedStrategy<Query> {
                     Profile::Cone(c) => c.outer_deg().to_radians(),
                     Profile::CosPower { exponent } => (1.0 / exponent.max(1.0)).sqrt(),
                     Profile::Uniform => 0.0,
+                    Profile::Tabulated(t) => t.cos_dark_below().max(0.0).acos(),
                 };
                 let target = add(origin, scale(d, t_min + b * ell));
                 let towards = sub(target, position);
