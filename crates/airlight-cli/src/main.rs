@@ -6,6 +6,8 @@ use clap::{Parser, Subcommand};
 
 mod eval;
 mod gpu;
+#[allow(dead_code)]
+mod ies;
 mod render;
 mod spec;
 
