@@ -2,7 +2,9 @@
 //!
 //! A spot light with axis `a` at `l` is dark outside the cone
 //! `(p - l).a >= c |p - l|`, with `c = cos(outer_angle)` for the glTF cone
-//! and `c = 0` (the front half-space) for `cos_power`. Along the segment
+//! and `c = 0` (the front half-space) for `cos_power`; for a tabulated
+//! profile `c` is the cosine below which it is zero (`Table::cos_dark_below`;
+//! a table lit beyond 90 degrees is never culled). Along the segment
 //! `p(t) = o + t d`, `f(t) = (p(t) - l).a - c |p(t) - l|` is a linear function
 //! minus `c` times a convex one, so concave for `c >= 0` (always: angles are
 //! at most 90 degrees). Its maximum on `[t0, t1]` is at the clamped
