@@ -5,11 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod eval;
-mod gpu;
-#[allow(dead_code)]
-mod ies;
 mod render;
-mod spec;
 
 #[derive(Parser)]
 #[command(name = "airlight", version, about = "Analytic single scattering of light in fog")]
