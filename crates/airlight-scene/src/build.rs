@@ -143,7 +143,13 @@ pub fn build(file: SceneFile, dir: Option<&Path>, name: &str, o: &Overrides) -> 
         .validate()
         .map_err(|e| err(name, Some("command line".into()), e.to_string()))?;
 
-    let mut lights: Vec<(Light, [f64; 3])> = file.lights.iter().map(|l| (l.light, l.intensity)).collect();
+    let mut lights: Vec<(Light, [f64; 3])> = Vec::with_capacity(file.lights.len());
+    for (k, l) in file.lights.iter().enumerate() {
+        let mut l = l.clone();
+        // an `ies` profile's file, relative to the scene file
+        l.resolve(dir).map_err(|e| err(name, Some(format!("lights[{k}]")), e))?;
+        lights.push((l.light, l.intensity));
+    }
     if let Some(k) = o.frame {
         let a = file.animation.as_ref().ok_or_else(|| {
             err(

@@ -99,7 +99,10 @@ impl<'a> Tokens<'a> {
         Ok((v as usize, line))
     }
     fn list(&mut self, n: usize, what: &str) -> Result<Vec<(f64, usize)>, IesError> {
-        (0..n).map(|k| self.next(&format!("{what} {}", k + 1))).collect()
+        self.list_named(n, |k| format!("{what} {}", k + 1))
+    }
+    fn list_named(&mut self, n: usize, name: impl Fn(usize) -> String) -> Result<Vec<(f64, usize)>, IesError> {
+        (0..n).map(|k| self.next(&name(k))).collect()
     }
 }
 
@@ -316,10 +319,15 @@ pub fn parse(file: &str, text: &str) -> Result<Ies, IesError> {
     let span = horizontal[nh - 1].0 - horizontal[0].0;
     let mut prev: Vec<f64> = Vec::new();
     for j in 0..nh {
-        let run = tk.list(
-            nv,
-            &format!("candela value (horizontal angle {}, vertical angle", j + 1),
-        )?;
+        let run = tk.list_named(nv, |k| {
+            format!(
+                "candela value at horizontal angle {} ({}), vertical angle {} ({})",
+                j + 1,
+                horizontal[j].0,
+                k + 1,
+                vertical[k].0
+            )
+        })?;
         for &(v, line) in &run {
             if v < 0.0 {
                 return Err(tk.err(line, format!("candela value: must be >= 0, found {v}")));

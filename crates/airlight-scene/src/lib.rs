@@ -22,6 +22,7 @@
 //! | [`file`](mod@file) | the scene file's tables, parsed and validated into a [`SceneFile`] |
 //! | [`error`] | [`SceneError`]: file, line and column, field path, message |
 //! | [`obj`] | OBJ meshes (through `tobj`, with the line of a malformed statement) |
+//! | [`ies`] | IES (LM-63) photometric files to a tabulated profile, errors with file and line |
 //! | [`animation`] | the `[animation]` table: lights that spin for `--frame K` |
 //! | [`build`](mod@build) | reading, [`Overrides`], mesh loading, the core [`Scene`](airlight_core::scene::Scene) |
 //!
@@ -34,6 +35,7 @@ pub mod animation;
 pub mod build;
 pub mod error;
 pub mod file;
+pub mod ies;
 pub mod obj;
 mod read;
 pub mod spec;

@@ -97,8 +97,35 @@ impl TryFrom<MediumSpec> for MediumField {
 #[derive(Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 enum ProfileSpec {
-    CosPower { exponent: f64 },
-    Cone { inner_angle: f64, outer_angle: f64 },
+    CosPower {
+        exponent: f64,
+    },
+    Cone {
+        inner_angle: f64,
+        outer_angle: f64,
+    },
+    /// `file` (an LM-63 file) or `angles` + `candelas` (inline), times `scale`.
+    Ies {
+        file: Option<String>,
+        angles: Option<Vec<f64>>,
+        candelas: Option<Vec<f64>>,
+        #[serde(default = "one")]
+        scale: f64,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// An `ies` profile whose file is still to be read ([`LightField::resolve`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct IesFile {
+    /// The path as written (relative to the scene file, or to the working
+    /// directory for an eval query).
+    pub file: String,
+    /// The `scale` that multiplies the file's candelas.
+    pub scale: f64,
 }
 
 #[derive(Deserialize)]
@@ -117,15 +144,41 @@ enum LightSpec {
 }
 
 /// A validated light with its colour.
-#[derive(Clone, Copy, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize)]
 #[serde(try_from = "LightSpec")]
 pub struct LightField {
-    /// The validated light (position, axis, profile).
+    /// The validated light (position, axis, profile). For an `ies` profile
+    /// with a `file`, a uniform placeholder until [`LightField::resolve`].
     pub light: Light,
     /// RGB intensity, W/sr, each finite and >= 0.
     pub intensity: [f64; 3],
     /// True when the intensity was a plain number.
     pub number: bool,
+    /// An `ies` file still to be read.
+    pub ies_file: Option<IesFile>,
+}
+
+impl LightField {
+    /// Reads the `ies` file of the profile, if any, relative to `dir`
+    /// (`None`: the working directory), and puts its profile in the light.
+    /// The error names the IES file and its line (`lamp.ies:12: ...`).
+    pub fn resolve(&mut self, dir: Option<&std::path::Path>) -> Result<(), String> {
+        let Some(f) = self.ies_file.take() else {
+            return Ok(());
+        };
+        let path = match dir {
+            Some(d) => d.join(&f.file),
+            None => std::path::PathBuf::from(&f.file),
+        };
+        let name = path.display().to_string();
+        let text = crate::read::text(&path).map_err(|e| format!("light.profile.file: {name}: cannot read: {e}"))?;
+        let ies = crate::ies::parse(&name, &text).map_err(|e| format!("light.profile.file: {e}"))?;
+        let profile = ies
+            .profile(f.scale)
+            .map_err(|e| format!("light.profile.file: {name}: {e}"))?;
+        self.light = Light::spot(self.light.position(), self.light.axis(), profile).map_err(|e| e.to_string())?;
+        Ok(())
+    }
 }
 
 fn check_intensity(c: Colour) -> Result<[f64; 3], String> {
@@ -146,6 +199,7 @@ impl TryFrom<LightSpec> for LightField {
                 light: Light::point(position).map_err(|e| e.to_string())?,
                 intensity: check_intensity(intensity)?,
                 number: intensity.is_grey_number(),
+                ies_file: None,
             }),
             LightSpec::Spot {
                 position,
@@ -153,18 +207,41 @@ impl TryFrom<LightSpec> for LightField {
                 intensity,
                 profile,
             } => {
+                let mut ies_file = None;
                 let profile = match profile {
                     ProfileSpec::CosPower { exponent } => Profile::cos_power(exponent),
                     ProfileSpec::Cone {
                         inner_angle,
                         outer_angle,
                     } => Profile::cone(inner_angle, outer_angle),
+                    ProfileSpec::Ies {
+                        file,
+                        angles,
+                        candelas,
+                        scale,
+                    } => match (file, angles, candelas) {
+                        (Some(file), None, None) => {
+                            if !(scale.is_finite() && scale > 0.0) {
+                                return Err(format!("light.profile.scale: must be finite and > 0 (got {scale})"));
+                            }
+                            ies_file = Some(IesFile { file, scale });
+                            Ok(Profile::Uniform)
+                        }
+                        (None, Some(a), Some(c)) => Profile::tabulated(&a, &c, scale),
+                        _ => {
+                            return Err(
+                                "light.profile: an ies profile takes either `file` or both `angles` and `candelas`"
+                                    .into(),
+                            )
+                        }
+                    },
                 }
                 .map_err(|e| e.to_string())?;
                 Ok(LightField {
                     light: Light::spot(position, direction, profile).map_err(|e| e.to_string())?,
                     intensity: check_intensity(intensity)?,
                     number: intensity.is_grey_number(),
+                    ies_file,
                 })
             }
         }

@@ -96,10 +96,13 @@ pub fn parse_line(text: &str, ov: &Overrides) -> Result<Parsed, String> {
         Some(t) => base.method.with_tolerance(t),
         None => base.method,
     };
+    let mut light = q.light;
+    // an `ies` profile's file, relative to the working directory
+    light.resolve(None)?;
     Ok(Parsed {
         ray,
         medium: q.medium,
-        light: q.light,
+        light,
         method,
     })
 }
