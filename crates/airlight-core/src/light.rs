@@ -19,6 +19,8 @@ use crate::math::{self, Vec3};
 use crate::series::Scalar;
 
 /// The angular emission profile of a light.
+// `Tabulated` holds its table inline (no allocation, `Copy`): see MAX_KNOTS.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Profile {
     /// A point light: the same intensity in every direction.

@@ -25,7 +25,8 @@
 //! light is at its photometered orientation); TILT=<file> is refused. Only
 //! type C (photometric type 1) is accepted.
 //!
-//! Every error names the file and the line: `lamp.ies:14: ...`.
+//! Every error names the file and the line: `lamp.ies:14: ...`. (Every
+//! number read is finite, so the comparisons below need no NaN care.)
 
 use std::fmt;
 
@@ -201,7 +202,7 @@ pub fn parse(file: &str, text: &str) -> Result<Ies, IesError> {
             let (n, _) = tk.count("the number of TILT angles", 10_000)?;
             let angles = tk.list(n, "TILT angle")?;
             for w in angles.windows(2) {
-                if !(w[1].0 > w[0].0) {
+                if w[1].0 <= w[0].0 {
                     return Err(tk.err(
                         w[1].1,
                         format!("TILT angles must increase (found {} after {})", w[1].0, w[0].0),
@@ -230,7 +231,7 @@ pub fn parse(file: &str, text: &str) -> Result<Ies, IesError> {
     }
     tk.next("the lumens per lamp")?;
     let (multiplier, line) = tk.next("the candela multiplier")?;
-    if !(multiplier > 0.0) {
+    if multiplier <= 0.0 {
         return Err(tk.err(line, format!("candela multiplier: must be > 0, found {multiplier}")));
     }
     let (nv, _) = tk.count("the number of vertical angles", 100_000)?;
@@ -261,12 +262,12 @@ pub fn parse(file: &str, text: &str) -> Result<Ies, IesError> {
         tk.next(what)?;
     }
     let (ballast, line) = tk.next("the ballast factor")?;
-    if !(ballast > 0.0) {
+    if ballast <= 0.0 {
         return Err(tk.err(line, format!("ballast factor: must be > 0, found {ballast}")));
     }
     let (second, line) = tk.next("the ballast-lamp photometric factor (future use since 2002)")?;
     let blp = if standard == "LM-63-1995" || standard == "LM-63-1991" || standard == "LM-63-1986" {
-        if !(second > 0.0) {
+        if second <= 0.0 {
             return Err(tk.err(
                 line,
                 format!("ballast-lamp photometric factor: must be > 0, found {second}"),
@@ -285,7 +286,7 @@ pub fn parse(file: &str, text: &str) -> Result<Ies, IesError> {
                 format!("vertical angle {}: must lie in [0, 180], found {a}", k + 1),
             ));
         }
-        if k > 0 && !(a > vertical[k - 1].0) {
+        if k > 0 && a <= vertical[k - 1].0 {
             return Err(tk.err(
                 line,
                 format!(
@@ -304,7 +305,7 @@ pub fn parse(file: &str, text: &str) -> Result<Ies, IesError> {
                 format!("horizontal angle {}: must lie in [0, 360], found {a}", k + 1),
             ));
         }
-        if k > 0 && !(a > horizontal[k - 1].0) {
+        if k > 0 && a <= horizontal[k - 1].0 {
             return Err(tk.err(
                 line,
                 format!(

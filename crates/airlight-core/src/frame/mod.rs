@@ -116,6 +116,8 @@ pub struct Frame {
 /// A frame, or the degenerate configuration of a light on the ray's line
 /// (outside the segment), where every variable of the paper is singular but
 /// the integral is elementary.
+// the frame carries the light's profile, a tabulated one inline
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug)]
 pub enum Geometry {
     /// The general case.
