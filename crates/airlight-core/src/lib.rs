@@ -55,6 +55,6 @@ pub mod special;
 
 pub use error::{EvalError, ParamError};
 pub use eval::{airlight, airlight_rgb, check_tolerance, Estimate, Expansion, Method, Prepared, PreparedRgb, Work};
-pub use light::{Cone, Light, Profile, Regime};
+pub use light::{Cone, Light, Profile, Regime, Table, MAX_KNOTS};
 pub use medium::{Medium, MediumRgb, Ray};
 pub use phase::Phase;

@@ -169,6 +169,8 @@ pub fn profile_params(p: &Profile) -> (u32, [f32; 4]) {
         // the cone in `1 - cos` form end to end (a 0.001 degree cone has
         // 1 - cos = 1.5e-10, which f32's cos rounds to 0)
         Profile::Cone(c) => (LIGHT_CONE, [c.omc_inner() as f32, c.omc_outer() as f32, 0.0, 0.0]),
+        // refused before any job is built (`eval::plan`, `render::check_profiles`)
+        Profile::Tabulated(_) => (LIGHT_POINT, [0.0; 4]),
     }
 }
 

@@ -206,6 +206,7 @@ fn random_query(g: &mut Lcg, data: &[EvalQuery]) -> EvalQuery {
             let outer = 1.0 + 60.0 * g.next();
             Light::spot(l, axis, Profile::cone(outer * g.next(), outer).unwrap()).unwrap()
         }
+        p => panic!("the reference data has no {} light (the GPU refuses tables)", p.name()),
     };
     EvalQuery {
         ray,

@@ -35,7 +35,7 @@
 
 use crate::eval::taylor::with_order;
 use crate::eval::{Estimate, Method, Work};
-use crate::frame::{Frame, Side};
+use crate::frame::{Frame, Side, MAX_KINKS};
 use crate::light::Regime;
 use crate::math;
 use crate::moments::{rational_moments_ws, Workspace};
@@ -217,12 +217,12 @@ fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
         };
     }
     let grade = plan.grade;
-    let mut kinks = [0.0; 4];
+    let mut kinks = [0.0; MAX_KINKS];
     let (mut gauss_evals, mut gauss_pieces) = (0u32, 0u32);
     for half in f.halves() {
         let k = f.kinks(half, &mut kinks);
         let kinks_below = if half.side == Side::Nu && half.lo > 0.0 {
-            let mut tmp = [0.0; 4];
+            let mut tmp = [0.0; MAX_KINKS];
             f.kinks(
                 crate::frame::Half {
                     side: Side::Nu,

@@ -46,7 +46,7 @@ mod kinks;
 mod online;
 mod series;
 
-pub use kinks::quadratic_roots;
+pub use kinks::{quadratic_roots, MAX_KINKS};
 pub use online::OnLine;
 
 use crate::light::Profile;
@@ -116,6 +116,8 @@ pub struct Frame {
 /// A frame, or the degenerate configuration of a light on the ray's line
 /// (outside the segment), where every variable of the paper is singular but
 /// the integral is elementary.
+// the frame carries the light's profile, a tabulated one inline
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug)]
 pub enum Geometry {
     /// The general case.
@@ -249,7 +251,7 @@ mod tests {
         let (_, _, light, f) = frame();
         let Profile::Cone(cone) = light.profile() else { panic!() };
         let (cos_inner, cos_outer) = (cone.cos_inner(), cone.cos_outer());
-        let mut ks = [0.0; 4];
+        let mut ks = [0.0; MAX_KINKS];
         let mut found = 0;
         for half in f.halves() {
             let n = f.kinks(half, &mut ks);
