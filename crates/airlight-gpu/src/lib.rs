@@ -9,8 +9,11 @@
 //! - [`device`]: adapter and device setup, kept apart from the work.
 //! - [`eval`]: batch evaluation of eval queries ([`eval_batch`]).
 //! - [`frame`](mod@frame): the ray-light frame in f32 on the device (frame.wgsl).
-//! - [`render`](mod@render): scene rendering ([`render()`], [`Renderer`],
-//!   [`render_scene_for_cli`]).
+//! - [`render`](mod@render): scene rendering: [`Renderer`] (an
+//!   application's own device; `render_frame(camera)` records one submission
+//!   into an rgba32float storage texture, `read_back()` copies it to the
+//!   host), [`Pipelines`] (compiled pipelines shared across renderers),
+//!   [`render()`] and [`render_scene_for_cli`] on top of them.
 //!
 //! The method on the GPU mirrors the core's: the dual variables, splits at
 //! the profile's kinks, dark pieces skipped, a Gauss-Legendre rule per
@@ -31,5 +34,6 @@ pub use device::{gpu_or_skip, Gpu};
 pub use error::GpuError;
 pub use eval::{eval_batch, EvalQuery, Evaluator, Job};
 pub use render::{
-    render, render_scene_for_cli, render_with_device, CliRender, Image, RenderOptions, RenderStats, Rendered, Renderer,
+    render, render_scene_for_cli, render_with_device, CliRender, Image, Pipelines, RenderOptions, RenderStats,
+    Rendered, Renderer,
 };

@@ -1,5 +1,8 @@
-//! Scene rendering on the GPU (conventions.md section 6): one submission per
-//! frame, two passes on the device, one read-back at the end.
+//! Scene rendering on the GPU (conventions.md section 6): [`Renderer`] keeps
+//! pipelines, buffers, the frame's storage texture and bind groups across
+//! frames; [`Renderer::render_frame`] uploads the per-frame constants and
+//! submits three passes in one compute pass; [`Renderer::read_back`] is a
+//! separate call.
 //!
 //! 1. **Render pass** (`render_main`, `render_entry.wgsl`, `intersect.wgsl`,
 //!    f32): one invocation per camera sample (the CPU renderer's pixel
@@ -13,21 +16,23 @@
 //!    error bound in docs/gpu.md) and the air-light of the scene's variant
 //!    (the medium's phase function and only the profiles the scene uses;
 //!    closed form for an isotropic medium lit by point lights), added to the
-//!    sample. A cone that misses the segment costs its kink test and nothing
-//!    else (every piece dark).
+//!    sample. A cone that misses the segment costs its cull test
+//!    (`segment_may_be_lit`) and nothing else.
+//! 3. **Resolve pass** (`resolve_main`, `resolve_entry.wgsl`): per pixel the
+//!    mean of its samples into the rgba32float texture.
 //!
-//! The host packs the scene (O(objects + lights): camera, lights relative to
-//! the camera in f64 then f32, medium) and averages the samples of each pixel
-//! after the read-back. The f64 planning of eval queries stays in
+//! The host packs the scene once (O(objects + lights)) and per frame writes
+//! the camera and the lights' positions relative to it (f64 then f32).
+//! The f64 planning of eval queries stays in
 //! [`crate::eval`].
 
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use airlight_core::scene::{sample_offset, Scene};
+use airlight_core::scene::{sample_offset, Camera, Scene};
 use airlight_core::{Method, Profile};
 
-use crate::device::{pipeline, run_frame, Gpu};
+use crate::device::{groups_for, pipeline, Gpu};
 use crate::error::GpuError;
 use crate::shader::{self, profile_params, Entry, PhaseKind, SeriesParams, Variant};
 
@@ -219,19 +224,44 @@ fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
 }
 
 /// Compiled pipelines (the render pass and the air-light pass of each scene
-/// variant), reused across frames and scenes on one device.
+/// variant, and the resolve pass), shared by the [`Renderer`]s of one device
+/// and reused across frames and scenes.
 #[derive(Default)]
-pub struct Renderer {
+pub struct Pipelines {
     frames: BTreeMap<Variant, (wgpu::ComputePipeline, wgpu::ComputePipeline)>,
+    resolve: Option<wgpu::ComputePipeline>,
 }
 
-impl Renderer {
+impl Pipelines {
     pub fn new() -> Self {
         Self::default()
     }
 
-    /// Renders `scene` on `device`: each pixel is the mean over its
-    /// samples of the surface term and the air-light summed over the lights.
+    /// The render and air-light pipelines of `variant` and the resolve
+    /// pipeline, compiled on first use.
+    fn get(
+        &mut self,
+        device: &wgpu::Device,
+        variant: Variant,
+    ) -> Result<(wgpu::ComputePipeline, wgpu::ComputePipeline, wgpu::ComputePipeline), GpuError> {
+        if !self.frames.contains_key(&variant) {
+            let src = shader::frame_source(variant)?;
+            let shade = pipeline(device, &src, "render_main", "airlight render")?;
+            let seg = pipeline(device, &src, "segment_main", "airlight air-light")?;
+            self.frames.insert(variant, (shade, seg));
+        }
+        if self.resolve.is_none() {
+            let src = shader::resolve_source()?;
+            self.resolve = Some(pipeline(device, &src, "resolve_main", "airlight resolve")?);
+        }
+        let (a, b) = &self.frames[&variant];
+        Ok((a.clone(), b.clone(), self.resolve.clone().expect("compiled above")))
+    }
+
+    /// Renders `scene` on `device` (the convenience path): a [`Renderer`]
+    /// with these pipelines, one [`Renderer::render_frame`] with the scene's
+    /// camera and one [`Renderer::read_back`]. Each pixel is the mean over
+    /// its samples of the surface term and the air-light summed over the lights.
     pub fn render(
         &mut self,
         device: &wgpu::Device,
@@ -239,80 +269,444 @@ impl Renderer {
         scene: &Scene,
         opts: &RenderOptions,
     ) -> Result<Rendered, GpuError> {
-        let mut stats = RenderStats::default();
+        let mut r = Renderer::with_pipelines(device, queue, scene, opts, self)?;
+        let t0 = Instant::now();
+        r.render_frame(&scene.camera)?;
+        let image = r.read_back()?;
+        let mut stats = r.stats;
+        stats.shade_s = t0.elapsed().as_secs_f64();
+        Ok(Rendered { image, stats })
+    }
+}
+
+/// The per-frame uniform of the resolve pass (resolve_entry.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+struct ResolveParams {
+    dims: [u32; 4],
+}
+
+/// The buffers, texture and bind groups that depend on the image size.
+struct Target {
+    width: u32,
+    height: u32,
+    spp: u32,
+    texture: wgpu::Texture,
+    /// The per-sample buffer the passes share (held with the bind groups).
+    _samples: wgpu::Buffer,
+    binds: [wgpu::BindGroup; 3],
+}
+
+/// A frame renderer on an application's own wgpu device: persistent
+/// pipelines, buffers and bind groups; [`Renderer::render_frame`] uploads
+/// the per-frame constants (camera; per light its position relative to the
+/// camera, axis, profile in `1 - cos` form, intensity: O(lights)) and records
+/// one submission (render pass, air-light pass, resolve pass) into an
+/// rgba32float storage texture ([`Renderer::texture`]); [`Renderer::read_back`]
+/// copies it to the host. [`Renderer::set_scene`] rebuilds only what changed
+/// (the pipelines when the variant changes, the scene buffer when its size
+/// changes); a camera of another size rebuilds the texture and sample buffer.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    tolerance_opt: Option<f64>,
+    variant: Variant,
+    shade: wgpu::ComputePipeline,
+    segment: wgpu::ComputePipeline,
+    resolve: wgpu::ComputePipeline,
+    pipelines: Pipelines,
+    scene_host: Vec<[f32; 4]>,
+    params: Params,
+    lights_rel: Vec<[f32; 4]>,
+    /// Light positions (f64), for the per-frame constants relative to the camera.
+    light_pos: Vec<[f64; 3]>,
+    air: bool,
+    scene_buf: wgpu::Buffer,
+    params_buf: wgpu::Buffer,
+    seg_buf: wgpu::Buffer,
+    resolve_buf: wgpu::Buffer,
+    target: Option<Target>,
+    /// Statistics of the last frame (build_s: the host's per-frame upload).
+    pub stats: RenderStats,
+}
+
+fn storage_buffer(device: &wgpu::Device, label: &str, bytes: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: bytes.max(16),
+        usage,
+        mapped_at_creation: false,
+    })
+}
+
+impl Renderer {
+    /// A renderer of `scene` on `device` (its pipelines compiled here).
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        opts: &RenderOptions,
+    ) -> Result<Renderer, GpuError> {
+        Self::with_pipelines(device, queue, scene, opts, &mut Pipelines::new())
+    }
+
+    /// As [`Renderer::new`], taking compiled pipelines from (and adding new
+    /// ones to) `cache`.
+    pub fn with_pipelines(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        opts: &RenderOptions,
+        cache: &mut Pipelines,
+    ) -> Result<Renderer, GpuError> {
         let tol = opts
             .tolerance
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
         airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
-        let cam = &scene.camera;
-        let (w, h) = (cam.width() as usize, cam.height() as usize);
-        let spp = scene.settings.samples_per_pixel.max(1) as usize;
-        let n_samples = w * h * spp;
         let variant = scene_variant(scene, tol);
-        if !self.frames.contains_key(&variant) {
-            let src = shader::frame_source(variant)?;
-            let shade = pipeline(device, &src, "render_main", "airlight render")?;
-            let seg = pipeline(device, &src, "segment_main", "airlight air-light")?;
-            self.frames.insert(variant, (shade, seg));
+        let (shade, segment, resolve) = cache.get(device, variant)?;
+        let mut pipelines = Pipelines::new();
+        pipelines.frames.insert(variant, (shade.clone(), segment.clone()));
+        pipelines.resolve = Some(resolve.clone());
+        let u = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
+        let uni = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
+        let mut r = Renderer {
+            device: device.clone(),
+            queue: queue.clone(),
+            tolerance_opt: opts.tolerance,
+            variant,
+            shade,
+            segment,
+            resolve,
+            pipelines,
+            scene_host: Vec::new(),
+            params: Params::default(),
+            lights_rel: Vec::new(),
+            light_pos: Vec::new(),
+            air: false,
+            scene_buf: storage_buffer(device, "scene", 16, u),
+            params_buf: storage_buffer(device, "params", std::mem::size_of::<Params>() as u64, uni),
+            seg_buf: storage_buffer(device, "segment lights", 16, u),
+            resolve_buf: storage_buffer(device, "resolve", 16, uni),
+            target: None,
+            stats: RenderStats::default(),
+        };
+        r.set_scene_inner(scene, cache)?;
+        Ok(r)
+    }
+
+    /// Replaces the scene: new pipelines only when its variant (phase,
+    /// profiles, tolerance) differs, new scene or light buffers only when
+    /// their sizes differ (else rewritten in place), new bind groups only
+    /// when a buffer was replaced.
+    pub fn set_scene(&mut self, scene: &Scene) -> Result<(), GpuError> {
+        let mut cache = std::mem::take(&mut self.pipelines);
+        let r = self.set_scene_inner(scene, &mut cache);
+        self.pipelines = cache;
+        r
+    }
+
+    fn set_scene_inner(&mut self, scene: &Scene, cache: &mut Pipelines) -> Result<(), GpuError> {
+        let tol = self
+            .tolerance_opt
+            .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
+        airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
+        let variant = scene_variant(scene, tol);
+        let mut rebind = false;
+        if variant != self.variant || self.target.is_none() {
+            let (a, b, c) = cache.get(&self.device, variant)?;
+            self.shade = a;
+            self.segment = b;
+            self.resolve = c;
+            self.variant = variant;
+            rebind = true;
         }
-        let (shade, seg) = &self.frames[&variant];
-        let tb = Instant::now();
         let (buf, params) = pack(scene);
         let lights = pack_segment(scene);
-        let air = scene.medium.sigma_s().iter().any(|&x| x != 0.0) && !scene.lights.is_empty();
-        stats.build_s = tb.elapsed().as_secs_f64();
-        let t0 = Instant::now();
-        let out = run_frame(
-            device,
-            queue,
-            shade,
-            air.then_some(seg),
-            bytemuck::cast_slice(&buf),
-            bytemuck::bytes_of(&params),
-            bytemuck::cast_slice(&lights),
-            n_samples,
-        )?;
-        stats.shade_s = t0.elapsed().as_secs_f64();
-        if air {
-            let nch = if scene.medium.is_grey() { 1 } else { 3 };
-            stats.gpu_jobs = (n_samples * scene.lights.len() * nch) as u64;
+        let u = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
+        let scene_bytes = (buf.len() * 16).max(16) as u64;
+        if self.scene_buf.size() != scene_bytes {
+            self.scene_buf = storage_buffer(&self.device, "scene", scene_bytes, u);
+            rebind = true;
         }
-        let tb = Instant::now();
-        let samples: &[[f32; 4]] = bytemuck::cast_slice(&out);
-        let inv_spp = 1.0 / spp as f64;
-        let pixels = (0..w * h)
-            .map(|px| {
-                let mut a = [0.0f64; 3];
-                for s in &samples[px * spp..(px + 1) * spp] {
-                    for c in 0..3 {
-                        a[c] += s[c] as f64 * inv_spp;
-                    }
-                }
-                [a[0] as f32, a[1] as f32, a[2] as f32]
-            })
-            .collect();
-        stats.build_s += tb.elapsed().as_secs_f64();
-        Ok(Rendered {
-            image: Image {
+        if !buf.is_empty() {
+            self.queue.write_buffer(&self.scene_buf, 0, bytemuck::cast_slice(&buf));
+        }
+        let seg_bytes = (lights.len() * 16).max(16) as u64;
+        if self.seg_buf.size() != seg_bytes {
+            self.seg_buf = storage_buffer(&self.device, "segment lights", seg_bytes, u);
+            rebind = true;
+        }
+        self.scene_host = buf;
+        self.params = params;
+        self.lights_rel = lights;
+        self.light_pos = scene.lights.iter().map(|(l, _)| l.position()).collect();
+        self.air = scene.medium.sigma_s().iter().any(|&x| x != 0.0) && !scene.lights.is_empty();
+        let spp = scene.settings.samples_per_pixel.max(1);
+        if rebind || self.target.as_ref().is_some_and(|t| t.spp != spp) {
+            self.target = None;
+        }
+        self.params.counts2[1] = spp;
+        Ok(())
+    }
+
+    /// The storage texture the frames land in (rgba32float, the camera's
+    /// width x height; alpha 1), for an application to sample or copy.
+    /// `None` before the first frame.
+    pub fn texture(&self) -> Option<&wgpu::Texture> {
+        self.target.as_ref().map(|t| &t.texture)
+    }
+
+    /// Builds the size-dependent resources for `w x h` with `spp` samples,
+    /// checking the device's limits (naming the limit that is exceeded).
+    fn build_target(&mut self, w: u32, h: u32, spp: u32) -> Result<(), GpuError> {
+        let lim = self.device.limits();
+        let bytes = w as u64 * h as u64 * spp as u64 * 16;
+        if bytes > lim.max_storage_buffer_binding_size as u64 || bytes > lim.max_buffer_size {
+            return Err(GpuError::Input(format!(
+                "camera: {w}x{h} with {spp} samples per pixel needs a {bytes}-byte sample buffer; the device's \
+                 max_storage_buffer_binding_size is {} and max_buffer_size {}",
+                lim.max_storage_buffer_binding_size, lim.max_buffer_size
+            )));
+        }
+        if w > lim.max_texture_dimension_2d || h > lim.max_texture_dimension_2d {
+            return Err(GpuError::Input(format!(
+                "camera: {w}x{h} exceeds the device's max_texture_dimension_2d {}",
+                lim.max_texture_dimension_2d
+            )));
+        }
+        let g = groups_for(bytes as usize / 16);
+        if g.1 > lim.max_compute_workgroups_per_dimension {
+            return Err(GpuError::Input(format!(
+                "camera: {w}x{h}x{spp} samples need {} workgroup rows, over max_compute_workgroups_per_dimension {}",
+                g.1, lim.max_compute_workgroups_per_dimension
+            )));
+        }
+        let samples = storage_buffer(&self.device, "samples", bytes, wgpu::BufferUsages::STORAGE);
+        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("airlight frame"),
+            size: wgpu::Extent3d {
                 width: w,
                 height: h,
-                pixels,
+                depth_or_array_layers: 1,
             },
-            stats,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Float,
+            usage: wgpu::TextureUsages::STORAGE_BINDING
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        fn entry(binding: u32, b: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+            wgpu::BindGroupEntry {
+                binding,
+                resource: b.as_entire_binding(),
+            }
+        }
+        let d = &self.device;
+        let b_shade = d.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("render pass"),
+            layout: &self.shade.get_bind_group_layout(0),
+            entries: &[
+                entry(0, &self.scene_buf),
+                entry(1, &samples),
+                entry(2, &self.params_buf),
+            ],
+        });
+        let b_seg = d.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("air-light pass"),
+            layout: &self.segment.get_bind_group_layout(0),
+            entries: &[
+                entry(0, &self.scene_buf),
+                entry(1, &samples),
+                entry(2, &self.params_buf),
+                entry(3, &self.seg_buf),
+            ],
+        });
+        let b_res = d.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("resolve pass"),
+            layout: &self.resolve.get_bind_group_layout(0),
+            entries: &[
+                entry(0, &samples),
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                entry(2, &self.resolve_buf),
+            ],
+        });
+        self.target = Some(Target {
+            width: w,
+            height: h,
+            spp,
+            texture,
+            _samples: samples,
+            binds: [b_shade, b_seg, b_res],
+        });
+        Ok(())
+    }
+
+    /// Records and submits one frame seen by `camera` (its size may differ
+    /// from the last frame's: then the texture and sample buffer are
+    /// rebuilt). The host writes the camera and the lights' positions
+    /// relative to it; nothing is read back.
+    pub fn render_frame(&mut self, camera: &Camera) -> Result<(), GpuError> {
+        self.render_frame_timed(camera, None)
+    }
+
+    /// As [`Renderer::render_frame`], writing timestamps at the start and
+    /// end of the frame's compute pass into queries 0 and 1 of `timestamps`
+    /// (a device with `wgpu::Features::TIMESTAMP_QUERY`; the caller resolves them).
+    pub fn render_frame_timed(&mut self, camera: &Camera, timestamps: Option<&wgpu::QuerySet>) -> Result<(), GpuError> {
+        let tb = Instant::now();
+        let (w, h) = (camera.width(), camera.height());
+        let spp = self.params.counts2[1];
+        if self
+            .target
+            .as_ref()
+            .is_none_or(|t| t.width != w || t.height != h || t.spp != spp)
+        {
+            self.target = None;
+            self.build_target(w, h, spp)?;
+        }
+        let p = &mut self.params;
+        p.cam_pos = v4(camera.position(), camera.tan_half() as f32);
+        p.cam_fwd = v4(camera.forward(), 0.0);
+        p.cam_right = v4(camera.right(), 0.0);
+        p.cam_up = v4(camera.up(), 0.0);
+        p.counts2[2] = w;
+        p.counts2[3] = h;
+        let o = camera.position();
+        for (k, lp) in self.light_pos.iter().enumerate() {
+            let q = [lp[0] - o[0], lp[1] - o[1], lp[2] - o[2]];
+            let slot = &mut self.lights_rel[3 + 4 * k];
+            *slot = v4(q, slot[3]);
+        }
+        self.queue
+            .write_buffer(&self.params_buf, 0, bytemuck::bytes_of(&self.params));
+        self.queue
+            .write_buffer(&self.seg_buf, 0, bytemuck::cast_slice(&self.lights_rel));
+        let rp = ResolveParams { dims: [w, h, spp, 0] };
+        self.queue.write_buffer(&self.resolve_buf, 0, bytemuck::bytes_of(&rp));
+        let n = (w * h * spp) as usize;
+        let groups = groups_for(n);
+        let t = self.target.as_ref().expect("built above");
+        let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("airlight frame"),
+        });
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("airlight frame"),
+                timestamp_writes: timestamps.map(|q| wgpu::ComputePassTimestampWrites {
+                    query_set: q,
+                    beginning_of_pass_write_index: Some(0),
+                    end_of_pass_write_index: Some(1),
+                }),
+            });
+            pass.set_pipeline(&self.shade);
+            pass.set_bind_group(0, &t.binds[0], &[]);
+            pass.dispatch_workgroups(groups.0, groups.1, 1);
+            if self.air {
+                pass.set_pipeline(&self.segment);
+                pass.set_bind_group(0, &t.binds[1], &[]);
+                pass.dispatch_workgroups(groups.0, groups.1, 1);
+            }
+            pass.set_pipeline(&self.resolve);
+            pass.set_bind_group(0, &t.binds[2], &[]);
+            pass.dispatch_workgroups(w.div_ceil(8), h.div_ceil(8), 1);
+        }
+        let cmd = enc.finish();
+        self.stats = RenderStats::default();
+        self.stats.build_s = tb.elapsed().as_secs_f64();
+        if self.air {
+            let nch = if self.lights_rel[0][3] > 0.5 { 1 } else { 3 };
+            self.stats.gpu_jobs = (n * self.light_pos.len() * nch) as u64;
+        }
+        self.queue.submit([cmd]);
+        Ok(())
+    }
+
+    /// Waits for the device to finish the submitted frames.
+    pub fn wait(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| GpuError::Readback(e.to_string()))
+    }
+
+    /// Copies the last frame's texture to the host (its own submission and
+    /// wait): the image's RGB, row-major, top row first.
+    pub fn read_back(&self) -> Result<Image, GpuError> {
+        let t = self
+            .target
+            .as_ref()
+            .ok_or_else(|| GpuError::Input("read_back: no frame rendered yet".into()))?;
+        let (w, h) = (t.width as usize, t.height as usize);
+        let row = (w * 16).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as usize);
+        let buf = storage_buffer(
+            &self.device,
+            "frame read-back",
+            (row * h) as u64,
+            wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        );
+        let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("airlight read-back"),
+        });
+        enc.copy_texture_to_buffer(
+            t.texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buf,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(row as u32),
+                    rows_per_image: Some(h as u32),
+                },
+            },
+            t.texture.size(),
+        );
+        self.queue.submit([enc.finish()]);
+        let slice = buf.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        self.wait()?;
+        rx.recv()
+            .map_err(|e| GpuError::Readback(e.to_string()))?
+            .map_err(|e| GpuError::Readback(e.to_string()))?;
+        let bytes = slice
+            .get_mapped_range()
+            .map_err(|e| GpuError::Readback(e.to_string()))?
+            .to_vec();
+        buf.unmap();
+        let mut pixels = Vec::with_capacity(w * h);
+        for j in 0..h {
+            let r: &[[f32; 4]] = bytemuck::cast_slice(&bytes[j * row..j * row + w * 16]);
+            pixels.extend(r.iter().map(|p| [p[0], p[1], p[2]]));
+        }
+        Ok(Image {
+            width: w,
+            height: h,
+            pixels,
         })
     }
 }
 
 /// Renders `scene` on a caller's device (an application with its own wgpu
 /// device and queue). Pipelines are compiled for this call; keep a
-/// [`Renderer`] to reuse them across frames.
+/// [`Renderer`] (or [`Pipelines`]) to reuse them across frames.
 pub fn render_with_device(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     scene: &Scene,
     opts: &RenderOptions,
 ) -> Result<Image, GpuError> {
-    Ok(Renderer::new().render(device, queue, scene, opts)?.image)
+    let mut r = Renderer::new(device, queue, scene, opts)?;
+    r.render_frame(&scene.camera)?;
+    r.read_back()
 }
 
 /// Renders `scene` on a device of the crate's choosing: the image and the
@@ -329,7 +723,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<(Image, String), Gp
 pub fn render_scene_for_cli(scene: &Scene) -> Result<CliRender, GpuError> {
     let gpu = Gpu::new()?;
     let t = Instant::now();
-    let r = Renderer::new().render(&gpu.device, &gpu.queue, scene, &RenderOptions::default())?;
+    let r = Pipelines::new().render(&gpu.device, &gpu.queue, scene, &RenderOptions::default())?;
     Ok(CliRender {
         width: r.image.width,
         height: r.image.height,

@@ -60,6 +60,7 @@ pub const MODULES: &[Module] = &[
     module!("intersect", []),
     module!("render_entry", ["intersect"]),
     module!("segment_entry", ["render_entry", "frame", "job"]),
+    module!("resolve_entry", []),
 ];
 
 pub fn module(name: &str) -> Option<&'static Module> {
@@ -386,6 +387,12 @@ impl Variant {
 /// The WGSL of the render pass (camera rays, intersection, surface shading).
 pub fn render_source() -> Result<String, GpuError> {
     compose(&["render_entry"], "// render pass: no generated constants\n")
+}
+
+/// The WGSL of the resolve pass (`resolve_main`: the mean of each pixel's
+/// samples into the rgba32float storage texture).
+pub fn resolve_source() -> Result<String, GpuError> {
+    compose(&["resolve_entry"], "// resolve pass: no generated constants\n")
 }
 
 /// The WGSL of a frame on the device: the render pass (`render_main`) and

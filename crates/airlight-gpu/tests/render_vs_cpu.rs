@@ -9,8 +9,9 @@
 
 mod common;
 
+use airlight_core::scene::Camera;
 use airlight_core::Method;
-use airlight_gpu::{gpu_or_skip, RenderOptions, Renderer};
+use airlight_gpu::{gpu_or_skip, Pipelines, RenderOptions, Renderer};
 
 /// Relative tolerance per pixel (the CPU and GPU air-light are each within
 /// 1e-4; f32 surfaces and hit distances add ~1e-6).
@@ -22,7 +23,7 @@ const SHARE: f64 = 0.999;
 /// as black (the example scenes' lit pixels are 1e-3 and brighter).
 const FLOOR: f64 = 1e-6;
 
-fn compare(name: &str, spp: u32, r: &mut Renderer, gpu: &airlight_gpu::Gpu) -> (f64, f64) {
+fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> (f64, f64) {
     let mut scene = common::scene(name, 64, 36, Method::Auto { tolerance: 1e-4 });
     scene.settings.samples_per_pixel = spp;
     let t = std::time::Instant::now();
@@ -76,13 +77,14 @@ fn example_scenes_match_the_cpu_renderer() {
         return;
     };
     eprintln!("adapter: {}", gpu.adapter_name);
-    let mut r = Renderer::new();
+    let mut r = Pipelines::new();
     let mut failed = Vec::new();
     for (name, spp) in [
         ("stage.toml", 1),
         ("park.toml", 1),
         ("lighthouse.toml", 1),
         ("road.toml", 1),
+        ("street.toml", 1),
         ("stage.toml", 3),
     ] {
         let (share, _) = compare(name, spp, &mut r, &gpu);
@@ -91,4 +93,33 @@ fn example_scenes_match_the_cpu_renderer() {
         }
     }
     assert!(failed.is_empty(), "below {SHARE} of pixels: {failed:?}");
+    frame_renderer_reuses_its_resources(&mut r, &gpu);
+}
+
+/// The frame API on one `Renderer`: a second frame from a moved camera of
+/// another size (texture and sample buffer rebuilt, pipelines and scene
+/// buffer kept) equals a fresh render of that view, and a third frame back
+/// at the first view reproduces the first frame bit for bit.
+fn frame_renderer_reuses_its_resources(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) {
+    let scene = common::scene("stage.toml", 64, 36, Method::Auto { tolerance: 1e-4 });
+    let mut fr = Renderer::with_pipelines(&gpu.device, &gpu.queue, &scene, &RenderOptions::default(), cache).unwrap();
+    fr.render_frame(&scene.camera).unwrap();
+    let first = fr.read_back().unwrap();
+    assert!(fr
+        .texture()
+        .is_some_and(|t| t.format() == wgpu::TextureFormat::Rgba32Float));
+    let moved = Camera::new([1.5, 2.8, -9.0], [0.0, 2.0, 2.0], [0.0, 1.0, 0.0], 40.0, 48, 27).unwrap();
+    fr.render_frame(&moved).unwrap();
+    let second = fr.read_back().unwrap();
+    let mut s2 = scene.clone();
+    s2.camera = moved;
+    let want = cache
+        .render(&gpu.device, &gpu.queue, &s2, &RenderOptions::default())
+        .unwrap()
+        .image;
+    assert_eq!((second.width, second.height), (48, 27));
+    assert_eq!(second, want, "moved camera: frame renderer vs fresh render");
+    fr.render_frame(&scene.camera).unwrap();
+    assert_eq!(fr.read_back().unwrap(), first, "back at the first view");
+    assert!(first.pixels.iter().any(|p| p[0] > 0.0), "a black stage");
 }
