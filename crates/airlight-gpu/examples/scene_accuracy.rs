@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use airlight_core::Method;
-use airlight_gpu::{Gpu, RenderOptions, Renderer};
+use airlight_gpu::{Gpu, Pipelines, RenderOptions};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -26,7 +26,7 @@ fn main() {
         "adapter: {}; {w}x{h}, GPU auto {gpu_tol:e} against CPU auto {cpu_tol:e}",
         gpu.adapter_name
     );
-    let mut r = Renderer::new();
+    let mut r = Pipelines::new();
     let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     for name in ["stage.toml", "park.toml", "lighthouse.toml", "road.toml"] {
         let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))

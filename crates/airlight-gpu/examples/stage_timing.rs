@@ -5,7 +5,9 @@
 //!
 //!     cargo run --release -p airlight-gpu --example stage_timing [-- WIDTH HEIGHT [TOL [REPEATS]]]
 //!
-//! The GPU pipelines are compiled first by a 16x9 warm-up render (lavapipe
+//! The GPU frames go through the frame API: one [`Renderer`] built once,
+//! then per frame `render_frame` (one submission) and `read_back`. The GPU
+//! pipelines are compiled first by a 16x9 warm-up render (lavapipe
 //! compiles a series variant in 10-30 s at its first dispatch); the GPU frame
 //! time is then measured warm. The CPU renderer is airlight-core's
 //! `Scene::pixel` over rows shared by all cores (std threads; the CLI does the
@@ -15,7 +17,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use airlight_core::Method;
-use airlight_gpu::{Gpu, RenderOptions, Renderer};
+use airlight_gpu::{Gpu, Pipelines, RenderOptions, Renderer};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -42,7 +44,7 @@ fn main() {
     let small = load(16, 9);
 
     let gpu = Gpu::new().expect("a GPU adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
-    let mut r = Renderer::new();
+    let mut r = Pipelines::new();
     let t = Instant::now();
     r.render(&gpu.device, &gpu.queue, &small, &RenderOptions::default())
         .unwrap();
@@ -77,14 +79,17 @@ fn main() {
         })
     };
     let (mut gpu_times, mut cpu_times) = (Vec::new(), Vec::new());
+    let mut fr = Renderer::with_pipelines(&gpu.device, &gpu.queue, &scene, &RenderOptions::default(), &mut r).unwrap();
     let mut g = None;
     let mut rows = Vec::new();
+    let (mut host_s, mut submit_s) = (0.0, 0.0);
     for _ in 0..repeats.max(1) {
         let t = Instant::now();
-        g = Some(
-            r.render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
-                .unwrap(),
-        );
+        fr.render_frame(&scene.camera).unwrap();
+        host_s = fr.stats.build_s;
+        fr.wait().unwrap();
+        submit_s = t.elapsed().as_secs_f64();
+        g = Some(fr.read_back().unwrap());
         gpu_times.push(t.elapsed().as_secs_f64());
         let t = Instant::now();
         rows = cpu_frame();
@@ -97,13 +102,12 @@ fn main() {
     };
     let gpu_s = median(&mut gpu_times);
     let cpu_s = median(&mut cpu_times);
-    let st = g.stats;
 
     let mut n_ok = 0usize;
     let mut worst = 0.0f64;
     for (j, row) in rows.iter().flatten() {
         for (i, want) in row.iter().enumerate() {
-            let got = g.image.pixels[j * wu + i];
+            let got = g.pixels[j * wu + i];
             let mut e = 0.0f64;
             for c in 0..3 {
                 e = e.max((got[c] as f64 - want[c]).abs() / want[c].abs().max(1e-6));
@@ -119,9 +123,10 @@ fn main() {
     println!("adapter: {}", gpu.adapter_name);
     println!("gpu warm-up (16x9, pipeline compilation): {warm_s:.2} s");
     println!(
-        "gpu frame (median; last: device {:.3} s = one submission of both passes + read-back, host {:.3} s = packing + averaging; {} segments): {:.3} s\n\
+        "gpu frame through Renderer::render_frame + read_back (median; last: render_frame to the end of poll {submit_s:.3} s, \
+         host {host_s:.4} s = per-frame constants + recording; {} segments): {gpu_s:.3} s\n\
          gpu frames: {gpu_times:.3?}",
-        st.shade_s, st.build_s, st.gpu_jobs, gpu_s
+        fr.stats.gpu_jobs
     );
     println!("cpu frame (median, {threads} threads, Scene::pixel): {cpu_s:.3} s\ncpu frames: {cpu_times:.3?}");
     println!("cpu / gpu: {:.2}x", cpu_s / gpu_s);
