@@ -59,6 +59,7 @@ pub fn stage(width: u32, height: u32, method: Method) -> Scene {
         method,
         samples_per_pixel: 1,
         background: [0.0; 3],
+        volumetric_shadows: true,
     };
     Scene::new(camera, medium, lights, objects, settings).unwrap()
 }

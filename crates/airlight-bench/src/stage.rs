@@ -141,6 +141,8 @@ pub fn load(path: &Path, width: u32, height: u32, method: Method) -> Result<Scen
         method,
         samples_per_pixel: 1,
         background,
+        // The benchmarks time the unshadowed air-light (the figures in docs/bench).
+        volumetric_shadows: false,
     };
     Scene::new(camera, medium, lights, objects, settings).map_err(|e| e.to_string())
 }

@@ -259,6 +259,7 @@ impl TryFrom<RenderSpec> for RenderField {
             method: resolve_method(r.method, r.tolerance),
             samples_per_pixel: r.samples_per_pixel.unwrap_or(1),
             background: r.background.map_or([0.0; 3], Colour::rgb),
+            volumetric_shadows: true,
         };
         settings.validate().map_err(|e| e.to_string())?;
         Ok(RenderField {

@@ -10,8 +10,10 @@
 //!             (background when nothing is hit)
 //! ```
 //!
-//! per RGB channel, with `V` a shadow ray (surfaces only: volumetric shadows
-//! are not part of the model). Surfaces are two-sided: the normal is turned
+//! per RGB channel, with `V` a shadow ray. With volumetric shadows
+//! ([`RenderSettings::volumetric_shadows`] and each light's switch) the
+//! air-light of each light is summed over the segment's lit intervals
+//! against that light, found in closed form by [`shadow`]. Surfaces are two-sided: the normal is turned
 //! to face the camera ray. Work the scene does not need is skipped: a light
 //! whose cone the segment misses ([`cone::segment_may_be_lit`]) or of zero
 //! intensity, and all air-light when `sigma_s` is zero.
@@ -23,12 +25,13 @@
 pub mod bvh;
 pub mod camera;
 pub mod cone;
+pub mod shadow;
 pub mod shapes;
 
 use alloc::vec::Vec;
 
 use crate::error::{finite, EvalError, ParamError};
-use crate::eval::{airlight_rgb, Method};
+use crate::eval::Method;
 use crate::light::Light;
 use crate::math::{self, Vec3};
 use crate::medium::{MediumRgb, Ray};
@@ -86,6 +89,9 @@ pub struct RenderSettings {
     pub samples_per_pixel: u32,
     /// Radiance of rays that hit nothing (attenuated like a surface at infinity).
     pub background: [f64; 3],
+    /// The visibility of the light in the air-light integrand (see [`shadow`]);
+    /// each light also has its own switch ([`Scene::set_light_volumetric_shadows`]).
+    pub volumetric_shadows: bool,
 }
 
 impl Default for RenderSettings {
@@ -94,6 +100,7 @@ impl Default for RenderSettings {
             method: Method::Auto { tolerance: 1e-4 },
             samples_per_pixel: 1,
             background: [0.0; 3],
+            volumetric_shadows: true,
         }
     }
 }
@@ -112,6 +119,8 @@ pub struct Scene {
     /// One albedo per object, indexed by the `object` fields.
     pub albedo: Vec<[f64; 3]>,
     pub settings: RenderSettings,
+    /// Per light: the occluders that can shadow it, and its switch.
+    pub light_shadows: Vec<shadow::LightShadow>,
 }
 
 /// A surface hit.
@@ -238,15 +247,21 @@ impl Scene {
                 Shape::Triangles(t) => tris.extend(t.into_iter().map(|v| Triangle::new(v, object))),
             }
         }
+        let bvh = Bvh::build(tris);
+        let light_shadows = lights
+            .iter()
+            .map(|(l, _)| shadow::LightShadow::build(l, &planes, &spheres, &bvh))
+            .collect();
         Ok(Scene {
             camera,
             medium,
             lights,
             planes,
             spheres,
-            bvh: Bvh::build(tris),
+            bvh,
             albedo,
             settings,
+            light_shadows,
         })
     }
 
@@ -359,19 +374,11 @@ impl Scene {
             return Ok(s);
         }
         let ray = Ray::new(o, d, 0.0, t_hit)?;
-        for (light, intensity) in &self.lights {
+        for (k, (light, intensity)) in self.lights.iter().enumerate() {
             if intensity.iter().all(|&i| i == 0.0) || !cone::segment_may_be_lit(light, o, d, 0.0, t_hit) {
                 continue;
             }
-            match airlight_rgb(&ray, &self.medium, light, *intensity, &self.settings.method) {
-                Ok(l) => {
-                    for c in 0..3 {
-                        s.airlight[c] += l[c];
-                    }
-                }
-                Err(EvalError::LightOnSegment) => s.diverged += 1,
-                Err(e) => return Err(e),
-            }
+            self.add_light_airlight(k, &ray, o, d, &mut s)?;
         }
         Ok(s)
     }
@@ -402,6 +409,7 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::eval::airlight_rgb;
     use crate::light::Profile;
     use crate::phase::Phase;
 
