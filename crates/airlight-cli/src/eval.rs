@@ -13,7 +13,9 @@ use std::io::{BufRead, BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use airlight_core::{airlight, Estimate, EvalError, Method, Ray};
+use airlight_core::scene::shadow::{airlight_occluded, Occluder};
+use airlight_core::scene::Transform;
+use airlight_core::{airlight, Estimate, EvalError, Light, Medium, Method, Ray};
 use rayon::prelude::*;
 use serde::Deserialize;
 use serde_json::{json, Value};
@@ -57,6 +59,73 @@ struct Query {
     method: Option<MethodField>,
     #[serde(default)]
     tolerance: Option<f64>,
+    #[serde(default)]
+    occluders: Vec<OccluderSpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum ScaleSpec {
+    Uniform(f64),
+    Xyz([f64; 3]),
+}
+
+/// An occluder of the query (conventions.md section 5): the scene's objects.
+#[derive(Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+enum OccluderSpec {
+    Plane {
+        point: [f64; 3],
+        normal: [f64; 3],
+    },
+    Sphere {
+        center: [f64; 3],
+        radius: f64,
+    },
+    Box {
+        min: [f64; 3],
+        max: [f64; 3],
+        translate: Option<[f64; 3]>,
+        rotate_y: Option<f64>,
+        scale: Option<ScaleSpec>,
+    },
+    Triangles {
+        vertices: Vec<[[f64; 3]; 3]>,
+    },
+}
+
+/// The validated occluders of a query, `occluders[k]` naming the bad one.
+fn occluders(specs: Vec<OccluderSpec>) -> Result<Vec<Occluder>, String> {
+    let mut out = Vec::new();
+    for (k, o) in specs.into_iter().enumerate() {
+        let at = |e: String| format!("occluders[{k}]: {e}");
+        let start = out.len();
+        match o {
+            OccluderSpec::Plane { point, normal } => out.push(Occluder::Plane { point, normal }),
+            OccluderSpec::Sphere { center, radius } => out.push(Occluder::Sphere { center, radius }),
+            OccluderSpec::Box {
+                min,
+                max,
+                translate,
+                rotate_y,
+                scale,
+            } => {
+                let scale = match scale {
+                    None => [1.0; 3],
+                    Some(ScaleSpec::Uniform(s)) => [s; 3],
+                    Some(ScaleSpec::Xyz(s)) => s,
+                };
+                let transform = Transform::new(translate.unwrap_or([0.0; 3]), rotate_y.unwrap_or(0.0), scale)
+                    .map_err(|e| at(e.to_string()))?;
+                out.push(Occluder::Box { min, max, transform });
+            }
+            OccluderSpec::Triangles { vertices } => out.extend(vertices.into_iter().map(Occluder::Triangle)),
+        }
+        for o in &out[start..] {
+            o.validate().map_err(|e| at(e.to_string()))?;
+        }
+    }
+    Ok(out)
 }
 
 /// A parsed, validated query.
@@ -65,6 +134,9 @@ pub struct Parsed {
     pub medium: MediumField,
     pub light: LightField,
     pub method: Method,
+    /// The occluders whose volumetric shadows apply (empty when the light's
+    /// `volumetric_shadows` is false).
+    pub occluders: Vec<Occluder>,
 }
 
 /// The command-line overrides, parsed once.
@@ -140,12 +212,26 @@ pub fn parse_line(text: &str, ov: &Overrides) -> Result<Parsed, String> {
         Some(t) => base.method.with_tolerance(t),
         None => base.method,
     };
+    let mut occ = occluders(q.occluders)?;
+    if !q.light.volumetric_shadows {
+        occ.clear();
+    }
     Ok(Parsed {
         ray,
         medium: q.medium,
         light: q.light,
         method,
+        occluders: occ,
     })
+}
+
+/// One channel: the air-light, with the volumetric shadows of the occluders if any.
+fn channel(p: &Parsed, m: &Medium, light: &Light) -> Result<Estimate, EvalError> {
+    if p.occluders.is_empty() {
+        airlight(&p.ray, m, light, &p.method)
+    } else {
+        airlight_occluded(&p.ray, m, light, &p.occluders, &p.method)
+    }
 }
 
 /// The answer for one parsed query: RGB radiance and the first channel's estimate.
@@ -153,13 +239,13 @@ pub fn evaluate(p: &Parsed) -> Result<([f64; 3], Estimate), EvalError> {
     let m = &p.medium.medium;
     let i = p.light.intensity;
     if m.is_grey() {
-        let e = airlight(&p.ray, &m.channel(0), &p.light.light, &p.method)?;
+        let e = channel(p, &m.channel(0), &p.light.light)?;
         return Ok(([e.value * i[0], e.value * i[1], e.value * i[2]], e));
     }
     let mut out = [0.0; 3];
     let mut first = None;
     for c in 0..3 {
-        let e = airlight(&p.ray, &m.channel(c), &p.light.light, &p.method)?;
+        let e = channel(p, &m.channel(c), &p.light.light)?;
         out[c] = e.value * i[c];
         first.get_or_insert(e);
     }
@@ -330,6 +416,74 @@ mod tests {
             (
                 GOOD.replace(r#""position": [1,0,5]"#, r#""position": [0,0,5]"#),
                 "light.position",
+            ),
+        ];
+        for (q, field) in cases {
+            let e = error_of(&q);
+            assert!(e.contains(field), "{field}: {e}");
+        }
+    }
+
+    fn radiance_of(q: &str) -> f64 {
+        let (s, ok) = answer_line(q, 1, &none());
+        assert!(ok, "{s}");
+        serde_json::from_str::<Value>(&s).unwrap()["radiance"].as_f64().unwrap()
+    }
+
+    /// A point light above a ray, a sphere between them.
+    const SHADOWED: &str = r#"{"ray": {"origin": [-10,-2,0], "direction": [1,0,0], "t_max": 20}, "medium": {"sigma_s": 0.1, "sigma_t": 0.2}, "light": {"type": "point", "position": [0,3,0], "intensity": 10}, "method": "auto", "tolerance": 1e-8, "occluders": [{"type": "sphere", "center": [0,1,0], "radius": 0.5}]}"#;
+
+    #[test]
+    fn occluders_darken_and_match_the_core() {
+        let open = radiance_of(&SHADOWED.replace(
+            r#", "occluders": [{"type": "sphere", "center": [0,1,0], "radius": 0.5}]"#,
+            "",
+        ));
+        let shadowed = radiance_of(SHADOWED);
+        assert!(shadowed < 0.9 * open, "{shadowed} vs {open}");
+        let ray = Ray::new([-10.0, -2.0, 0.0], [1.0, 0.0, 0.0], 0.0, 20.0).unwrap();
+        let m = Medium::new(0.1, 0.2, airlight_core::Phase::Isotropic).unwrap();
+        let l = Light::point([0.0, 3.0, 0.0]).unwrap();
+        let occ = [Occluder::Sphere {
+            center: [0.0, 1.0, 0.0],
+            radius: 0.5,
+        }];
+        let want = airlight_occluded(&ray, &m, &l, &occ, &Method::Auto { tolerance: 1e-8 }).unwrap();
+        assert_eq!(shadowed, 10.0 * want.value);
+        // The light's own switch turns them off.
+        let off = SHADOWED.replace(
+            r#""intensity": 10}"#,
+            r#""intensity": 10, "volumetric_shadows": false}"#,
+        );
+        assert_eq!(radiance_of(&off), open);
+        // Every kind parses; a plane below the ray and a box and triangles above it.
+        let all = SHADOWED.replace(
+            r#"{"type": "sphere", "center": [0,1,0], "radius": 0.5}"#,
+            r#"{"type": "plane", "point": [0,-5,0], "normal": [0,1,0]}, {"type": "box", "min": [-1,0,-1], "max": [1,1,1], "translate": [3,0,0], "rotate_y": 30, "scale": 0.5}, {"type": "triangles", "vertices": [[[-4,1,-1],[-3,1,1],[-5,1,1]]]}"#,
+        );
+        let v = radiance_of(&all);
+        assert!(v < open && v > 0.0, "{v} vs {open}");
+    }
+
+    #[test]
+    fn bad_occluders_name_the_field_and_position() {
+        let cases = [
+            (SHADOWED.replace(r#""radius": 0.5"#, r#""radius": -1"#), "occluders[0]: occluders.radius"),
+            (SHADOWED.replace(r#""type": "sphere""#, r#""type": "cone""#), "occluders[0]"),
+            (SHADOWED.replace(r#""radius": 0.5"#, r#""radius": 0.5, "colour": 1"#), "colour"),
+            (
+                SHADOWED.replace(
+                    r#"{"type": "sphere", "center": [0,1,0], "radius": 0.5}"#,
+                    r#"{"type": "plane", "point": [0,0,0], "normal": [0,1,0]}, {"type": "box", "min": [1,0,0], "max": [0,1,1]}"#,
+                ),
+                "occluders[1]: max",
+            ),
+            (
+                SHADOWED.replace(
+                    r#"{"type": "sphere", "center": [0,1,0], "radius": 0.5}"#,
+                    r#"{"type": "plane", "point": [0,0,0], "normal": [0,0,0]}"#,
+                ),
+                "occluders[0]: occluders.normal",
             ),
         ];
         for (q, field) in cases {

@@ -24,7 +24,13 @@ fn tolerance_of(m: &Method) -> f64 {
 pub fn eval(reader: Box<dyn BufRead>, ov: &Overrides) -> ExitCode {
     let mut lines: Vec<(usize, Result<Parsed, String>)> = Vec::new();
     if let Err(e) = read_chunks(reader, |chunk| {
-        lines.extend(chunk.into_iter().map(|(n, t)| (n, parse_line(&t, ov))));
+        lines.extend(chunk.into_iter().map(|(n, t)| {
+            let p = parse_line(&t, ov).and_then(|p| match p.occluders.is_empty() {
+                true => Ok(p),
+                false => Err("occluders: the GPU backend has no volumetric shadows yet; use --backend cpu".to_string()),
+            });
+            (n, p)
+        }));
         true
     }) {
         eprintln!("airlight eval: {e}");

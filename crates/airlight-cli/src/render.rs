@@ -65,6 +65,9 @@ pub struct RenderArgs {
     /// scene's tolerance; it takes only auto or adaptive.
     #[arg(long, default_value = "cpu")]
     pub backend: String,
+    /// Turn volumetric shadows off for every light (overrides [render] and the lights).
+    #[arg(long)]
+    pub no_volumetric_shadows: bool,
 }
 
 /// Parses `--method`: a name or a JSON method object.
@@ -98,6 +101,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
         tolerance: a.tolerance,
         samples_per_pixel: a.spp,
         frame: a.frame,
+        no_volumetric_shadows: a.no_volumetric_shadows,
     };
     let gpu = match a.backend.as_str() {
         "cpu" => false,

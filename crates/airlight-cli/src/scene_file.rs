@@ -224,6 +224,7 @@ struct RenderSpec {
     tolerance: Option<f64>,
     samples_per_pixel: Option<u32>,
     background: Option<Colour>,
+    volumetric_shadows: Option<bool>,
 }
 
 /// The `[render]` table, validated.
@@ -259,7 +260,7 @@ impl TryFrom<RenderSpec> for RenderField {
             method: resolve_method(r.method, r.tolerance),
             samples_per_pixel: r.samples_per_pixel.unwrap_or(1),
             background: r.background.map_or([0.0; 3], Colour::rgb),
-            volumetric_shadows: true,
+            volumetric_shadows: r.volumetric_shadows.unwrap_or(true),
         };
         settings.validate().map_err(|e| e.to_string())?;
         Ok(RenderField {
@@ -452,6 +453,8 @@ pub struct Overrides {
     pub tolerance: Option<f64>,
     pub samples_per_pixel: Option<u32>,
     pub frame: Option<u32>,
+    /// `--no-volumetric-shadows`: off for every light.
+    pub no_volumetric_shadows: bool,
 }
 
 /// Reads, parses, loads the meshes and builds the core scene. `None` renders
@@ -511,6 +514,9 @@ pub fn build(file: SceneFile, dir: Option<&Path>, name: &str, o: &Overrides) -> 
     if let Some(n) = o.samples_per_pixel {
         settings.samples_per_pixel = n;
     }
+    if o.no_volumetric_shadows {
+        settings.volumetric_shadows = false;
+    }
     settings
         .validate()
         .map_err(|e| err(name, Some("command line".into()), e.to_string()))?;
@@ -552,7 +558,12 @@ pub fn build(file: SceneFile, dir: Option<&Path>, name: &str, o: &Overrides) -> 
             }
         }
     }
-    scene::Scene::new(camera, file.medium.medium, lights, objects, settings).map_err(|e| err(name, None, e.to_string()))
+    let mut sc = scene::Scene::new(camera, file.medium.medium, lights, objects, settings)
+        .map_err(|e| err(name, None, e.to_string()))?;
+    for (k, l) in file.lights.iter().enumerate() {
+        sc.set_light_volumetric_shadows(k, l.volumetric_shadows);
+    }
+    Ok(sc)
 }
 
 /// A light turned by `deg` degrees about the vertical axis through `pivot`.
@@ -869,6 +880,57 @@ background = [0.0, 0.0, 0.0]
             .unwrap_err()
             .to_string()
             .contains("--frame"));
+    }
+
+    #[test]
+    fn volumetric_shadows_render_table_light_and_flag() {
+        // A ball in the spot's beam: its shadow darkens the fog below it.
+        let ball = "[[objects]]\ntype = \"sphere\"\ncenter = [0.0, 2.5, 0.1]\nradius = 0.4\nalbedo = 0.5\n";
+        let text = format!("{MINIMAL}\n{ball}");
+        let load =
+            |text: &str, o: &Overrides| build(parse(text, Format::Toml, "s.toml").unwrap(), None, "s.toml", o).unwrap();
+        let on = load(&text, &Overrides::default());
+        assert!(on.settings.volumetric_shadows && on.volumetric_shadows_of(0));
+        let flag = load(
+            &text,
+            &Overrides {
+                no_volumetric_shadows: true,
+                ..Default::default()
+            },
+        );
+        assert!(!flag.volumetric_shadows_of(0));
+        let table = load(
+            &text.replace(
+                "background = [0.0, 0.0, 0.0]",
+                "background = [0.0, 0.0, 0.0]\nvolumetric_shadows = false",
+            ),
+            &Overrides::default(),
+        );
+        assert!(!table.settings.volumetric_shadows);
+        let light = load(
+            &text.replace(
+                "outer_angle = 25.0 }",
+                "outer_angle = 25.0 }\nvolumetric_shadows = false",
+            ),
+            &Overrides::default(),
+        );
+        assert!(light.settings.volumetric_shadows && !light.volumetric_shadows_of(0));
+        // Looking down through the shadow below the ball.
+        let (o, d) = ([0.6, 1.8, -1.0], [-0.5, -0.3, 0.8]);
+        let d = airlight_core::math::normalize(d).unwrap();
+        let a = on.trace(o, d).unwrap().airlight[0];
+        let b = flag.trace(o, d).unwrap().airlight[0];
+        assert!(a < 0.95 * b, "{a} vs {b}");
+        assert_eq!(table.trace(o, d).unwrap(), flag.trace(o, d).unwrap());
+        assert_eq!(light.trace(o, d).unwrap(), flag.trace(o, d).unwrap());
+        let bad = text.replace(
+            "background = [0.0, 0.0, 0.0]",
+            "background = [0.0, 0.0, 0.0]\nvolumetric_shadows = 3",
+        );
+        assert!(parse(&bad, Format::Toml, "s.toml")
+            .unwrap_err()
+            .to_string()
+            .contains("volumetric_shadows"));
     }
 
     #[test]

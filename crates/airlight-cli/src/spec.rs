@@ -99,12 +99,14 @@ enum LightSpec {
     Point {
         position: [f64; 3],
         intensity: Colour,
+        volumetric_shadows: Option<bool>,
     },
     Spot {
         position: [f64; 3],
         direction: [f64; 3],
         intensity: Colour,
         profile: ProfileSpec,
+        volumetric_shadows: Option<bool>,
     },
 }
 
@@ -115,6 +117,8 @@ pub struct LightField {
     pub light: Light,
     pub intensity: [f64; 3],
     pub number: bool,
+    /// Whether the light casts volumetric shadows (default true).
+    pub volumetric_shadows: bool,
 }
 
 fn check_intensity(c: Colour) -> Result<[f64; 3], String> {
@@ -131,16 +135,22 @@ impl TryFrom<LightSpec> for LightField {
     type Error = String;
     fn try_from(l: LightSpec) -> Result<Self, String> {
         match l {
-            LightSpec::Point { position, intensity } => Ok(LightField {
+            LightSpec::Point {
+                position,
+                intensity,
+                volumetric_shadows,
+            } => Ok(LightField {
                 light: Light::point(position).map_err(|e| e.to_string())?,
                 intensity: check_intensity(intensity)?,
                 number: intensity.is_grey_number(),
+                volumetric_shadows: volumetric_shadows.unwrap_or(true),
             }),
             LightSpec::Spot {
                 position,
                 direction,
                 intensity,
                 profile,
+                volumetric_shadows,
             } => {
                 let profile = match profile {
                     ProfileSpec::CosPower { exponent } => Profile::cos_power(exponent),
@@ -154,6 +164,7 @@ impl TryFrom<LightSpec> for LightField {
                     light: Light::spot(position, direction, profile).map_err(|e| e.to_string())?,
                     intensity: check_intensity(intensity)?,
                     number: intensity.is_grey_number(),
+                    volumetric_shadows: volumetric_shadows.unwrap_or(true),
                 })
             }
         }

@@ -143,6 +143,30 @@ fn renders_a_scene_to_a_readable_exr_and_png() {
 }
 
 #[test]
+fn no_volumetric_shadows_flag_changes_only_the_air_light_behind_objects() {
+    let d = scratch("vs");
+    let scene = write_scene(&d, "s.toml", |s| s.to_string());
+    let (a, b) = (d.join("on.exr"), d.join("off.exr"));
+    let o = render(&[scene.to_str().unwrap(), "-o", a.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = render(&[
+        scene.to_str().unwrap(),
+        "-o",
+        b.to_str().unwrap(),
+        "--no-volumetric-shadows",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, _, _, on) = read_exr(&a);
+    let (_, _, _, off) = read_exr(&b);
+    // Shadows only remove light: never brighter, somewhere darker.
+    assert!(on.iter().zip(&off).all(|(x, y)| x[0] <= y[0] * (1.0 + 1e-6)));
+    assert!(
+        on.iter().zip(&off).any(|(x, y)| x[0] < 0.999 * y[0]),
+        "no pixel is in a shadow"
+    );
+}
+
+#[test]
 fn json_scene_and_overrides() {
     let d = scratch("json");
     let v: serde_json::Value = {
