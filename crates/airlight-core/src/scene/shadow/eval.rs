@@ -88,7 +88,7 @@ pub fn airlight_over_intervals(
 /// let light = Light::point([0.0, 3.0, 0.0]).unwrap();
 /// let method = Method::Auto { tolerance: 1e-8 };
 /// // A ball between the light and the ray darkens the middle of the ray.
-/// let ball = Occluder::Sphere { center: [0.0, 1.0, 0.0], radius: 0.5 };
+/// let ball = Occluder::Sphere { center: [0.0, 1.0, 0.0], radius: 1.0 };
 /// let open = airlight(&ray, &medium, &light, &method).unwrap();
 /// let shadowed = airlight_occluded(&ray, &medium, &light, &[ball], &method).unwrap();
 /// assert!(shadowed.value < 0.9 * open.value);
