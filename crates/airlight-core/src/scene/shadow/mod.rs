@@ -90,8 +90,8 @@ pub enum Occluder {
 }
 
 impl Occluder {
-    /// Checks the parameters; `k` is the occluder's position in its list
-    /// (not used in the message, which names the field).
+    /// Checks the parameters (the error names the field; the caller adds
+    /// the occluder's position in its list).
     pub fn validate(&self) -> Result<(), ParamError> {
         let vec = |field: &'static str, v: &Vec3| -> Result<(), ParamError> {
             for x in v {
