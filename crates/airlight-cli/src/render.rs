@@ -1,6 +1,6 @@
 //! `airlight render`: a scene file (conventions.md section 6) to OpenEXR.
 //!
-//! The scene is parsed and built (`scene_file`), both output files are
+//! The scene is parsed and built (`airlight_scene`), both output files are
 //! created as temporaries before any work (so an unwritable path fails
 //! at once), the rows are shaded in parallel with rayon through the core's
 //! per-pixel function (`airlight_core::scene::Scene::pixel`), and the
@@ -9,8 +9,6 @@
 
 #[path = "output.rs"]
 pub mod output;
-#[path = "scene_file.rs"]
-pub mod scene_file;
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -22,9 +20,9 @@ use airlight_core::scene::Scene;
 use airlight_core::Method;
 use rayon::prelude::*;
 
-use crate::spec::MethodField;
+use airlight_scene::spec::MethodField;
+use airlight_scene::Overrides;
 use output::{AtomicFile, Image};
-use scene_file::Overrides;
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -70,16 +68,6 @@ pub struct RenderArgs {
     pub no_volumetric_shadows: bool,
 }
 
-/// Parses `--method`: a name or a JSON method object.
-fn parse_method(s: &str) -> Result<MethodField, String> {
-    let r = if s.trim_start().starts_with('{') {
-        serde_json::from_str::<MethodField>(s)
-    } else {
-        serde_json::from_value::<MethodField>(serde_json::Value::String(s.to_string()))
-    };
-    r.map_err(|e| format!("--method: {e}"))
-}
-
 pub fn run(a: RenderArgs) -> ExitCode {
     match render(a) {
         Ok(()) => ExitCode::SUCCESS,
@@ -97,7 +85,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
     let overrides = Overrides {
         width: a.width,
         height: a.height,
-        method: a.method.as_deref().map(parse_method).transpose()?,
+        method: a.method.as_deref().map(MethodField::from_arg).transpose()?,
         tolerance: a.tolerance,
         samples_per_pixel: a.spp,
         frame: a.frame,
@@ -108,7 +96,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
         "gpu" => true,
         other => return Err(format!("--backend: unknown backend {other:?} (expected cpu or gpu)")),
     };
-    let scene = scene_file::load(a.scene.as_deref(), &overrides).map_err(|e| e.to_string())?;
+    let scene = airlight_scene::load_with(a.scene.as_deref(), &overrides).map_err(|e| e.to_string())?;
     if gpu
         && !matches!(
             scene.settings.method,
@@ -119,6 +107,11 @@ fn render(a: RenderArgs) -> Result<(), String> {
             "--backend gpu: the GPU evaluates the adaptive series only; method {} needs --backend cpu",
             scene.settings.method.name()
         ));
+    }
+    // The GPU renderer has no volumetric shadows yet: say so before and after.
+    let unshadowed = gpu && scene.has_volumetric_shadows();
+    if unshadowed {
+        eprintln!("{GPU_NO_SHADOWS}");
     }
     let exr_out = AtomicFile::create(&a.output)?;
     let png_out = a.png.as_deref().map(AtomicFile::create).transpose()?;
@@ -162,6 +155,9 @@ fn render(a: RenderArgs) -> Result<(), String> {
         on,
         a.output.display()
     );
+    if unshadowed {
+        eprintln!("{GPU_NO_SHADOWS}");
+    }
     if diverged > 0 {
         eprintln!(
             "note: {diverged} camera rays passed exactly through a light; that light's air-light was left out of them"
@@ -169,6 +165,10 @@ fn render(a: RenderArgs) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// The note of a GPU render of a scene with volumetric shadows on.
+const GPU_NO_SHADOWS: &str = "note: volumetric shadows are not rendered on the GPU backend yet: the fog is lit as if \
+the objects were not there (surfaces keep their shadows); --backend cpu renders them";
 
 fn write_outputs(exr_out: AtomicFile, png_out: Option<AtomicFile>, img: &Image, exposure: f32) -> Result<(), String> {
     output::write_exr(exr_out, img)?;
@@ -199,7 +199,7 @@ fn si(x: f64) -> String {
 
 /// Shades every pixel, rows in parallel; the number of rays that met a light.
 pub fn shade_image(scene: &Scene, progress: bool) -> Result<(Image, u64), String> {
-    let (w, h) = (scene.camera.width as usize, scene.camera.height as usize);
+    let (w, h) = (scene.camera.width() as usize, scene.camera.height() as usize);
     let mut pixels = vec![[0.0f32; 3]; w * h];
     let bar = if progress {
         let b = indicatif::ProgressBar::new(h as u64);

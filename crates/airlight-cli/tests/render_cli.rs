@@ -531,6 +531,23 @@ fn backend_flag_is_checked_before_rendering() {
 }
 
 #[test]
+fn gpu_backend_says_it_renders_no_volumetric_shadows() {
+    // The note comes before the render, so it is there with or without an adapter.
+    let dir = scratch("gpu-note");
+    let out = dir.join("x.exr");
+    let args = ["--backend", "gpu", "--width", "8", "-o", out.to_str().unwrap()];
+    let o = render(&args);
+    let note = "volumetric shadows are not rendered on the GPU backend";
+    assert!(stderr(&o).contains(note), "{}", stderr(&o));
+    if o.status.success() {
+        // and again after the summary
+        assert_eq!(stderr(&o).matches(note).count(), 2, "{}", stderr(&o));
+    }
+    let o = render(&[&args[..], &["--no-volumetric-shadows"]].concat());
+    assert!(!stderr(&o).contains(note), "{}", stderr(&o));
+}
+
+#[test]
 fn eval_answers_every_line_in_order_and_fails_bad_ones() {
     use std::io::Write;
     let bin = env!("CARGO_BIN_EXE_airlight");

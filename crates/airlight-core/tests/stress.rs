@@ -28,6 +28,8 @@
 //! | [`SCALE_TOL`] | 1e-12 | scaling law, both | scaling by a power of two is exact in the inputs, and every decision in the code is scale-invariant, so only the few non-scale-invariant guards (`1e-300` floors) may differ |
 //! | [`SCALE_FLOOR`] | 1e-280 | scaling law | the reference stops on an absolute `1e-300` error floor (eval/reference.rs), so its relative accuracy is only `1e-300 / L` below ~1e-287; scaled values below the floor are not compared (counted) |
 //! | [`COND_SAFETY`] | 10 | rigid motion | the motion rounds the inputs by a few ulps of the coordinates; the larger of the first-order condition number of `L` ([`conditioning`]) and the measured change of the reference under such a nudge of the light ([`sensitivity`]), times this safety factor, is added to the tolerance; cases where it exceeds [`COND_SKIP`] = 0.1 are not compared (counted) |
+// `!(a >= b)` is deliberate: it is true for NaN, which must end the case.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 #[path = "common/strategies.rs"]
 mod strategies;
@@ -130,41 +132,6 @@ fn known_failure(_q: &Query, e: &Estimate) -> Option<&'static str> {
     }
     None
 }
-
-/// Known failure C: below this angle (radians) subtended by the segment at
-/// the light, `closed_form` (chosen by `auto`) loses its digits.
-#[allow(dead_code)]
-const SUBTENDED_MIN: f64 = 1e-3;
-
-/// The angle the segment subtends at the light, `atan(dt_max/h) - atan(dt_min/h)`.
-#[allow(dead_code)]
-fn subtended_angle(q: &Query) -> f64 {
-    let d = norm(q.direction);
-    let lo = sub(q.position, q.origin);
-    let x_h = dot(lo, d);
-    let h = len(sub(lo, scale(d, x_h)));
-    let th = |t: f64| {
-        if t.is_infinite() {
-            std::f64::consts::FRAC_PI_2
-        } else {
-            (t - x_h).atan2(h)
-        }
-    };
-    (th(q.t_max) - th(q.t_min)).abs()
-}
-
-/// Known failure B: a narrow cone's profile `((cos_l - cos_o)/(cos_i - cos_o))^2`
-/// is computed from `cos_l` and `cos_o`, both near 1, so it carries an absolute
-/// error of `~eps / (1 - cos_o)` in `s`; an invariant that fails by less than
-/// [`NARROW_CONE_LOSS`] on such a cone is counted as B, not as a new failure.
-/// Fixed: `frame.rs` now evaluates the cone from `1 - cos_l` as a sum of
-/// squares and `1 - cos_o = 2 sin^2(a_o/2)`; nothing is excused any more.
-fn narrow_cone(_q: &Query) -> bool {
-    false
-}
-#[allow(dead_code)]
-const NARROW_CONE: f64 = 1e-3;
-const NARROW_CONE_LOSS: f64 = 1e-6;
 
 /// Why a property skipped a query.
 enum Skip {
@@ -345,7 +312,7 @@ fn auto_matches_reference(n: u32, tol: f64) {
             tally.add(format!("known failure {k}"));
             return Ok(());
         }
-        tally.add(format!("compared ({})", a.method));
+        tally.add(format!("compared ({})", a.method.name()));
         let ok = if r.value < TINY {
             (a.value - r.value).abs() <= TINY
         } else {
@@ -355,8 +322,8 @@ fn auto_matches_reference(n: u32, tol: f64) {
             ok,
             "auto {} ({}, {} pieces, est {:e}) vs reference {} (est {:e}): rel {:.3e}",
             a.value,
-            a.method,
-            a.work,
+            a.method.name(),
+            a.work.total(),
             a.error_estimate,
             r.value,
             r.error_estimate,
@@ -447,10 +414,6 @@ fn additivity(n: u32) {
                     tally.add("reference known failure D (unbounded, low)");
                     continue;
                 }
-                if !close(whole, sum, tol) && narrow_cone(&q) && close(whole, sum, NARROW_CONE_LOSS) {
-                    tally.add(format!("{} known failure B (narrow cone)", m.name()));
-                    continue;
-                }
                 prop_assert!(
                 close(whole, sum, tol),
                 "{}: L(a,c) = {whole:e}, L(a,b) + T L(b,c) = {left:e} + {:e} {right:e} = {sum:e}, rel {:.3e} (b = {b:e})",
@@ -500,12 +463,7 @@ fn conditioning(q: &Query, mag: f64) -> f64 {
     let p = match q.profile {
         Profile::Uniform => 0.0,
         Profile::CosPower { exponent } => exponent,
-        Profile::Cone {
-            outer_deg,
-            cos_inner,
-            cos_outer,
-            ..
-        } => 2.0 * outer_deg.to_radians().sin() / (cos_inner - cos_outer),
+        Profile::Cone(c) => 2.0 * c.outer_deg().to_radians().sin() / (c.cos_inner() - c.cos_outer()),
     };
     let g_term = |g: f64| 3.0 * g.abs() / ((1.0 - g.abs()) * (1.0 - g.abs()));
     let phi = match q.phase {
@@ -591,10 +549,6 @@ fn rigid_motion(n: u32) {
                 let Some([a, b]) = all([must(&q, &m)?, must(&p, &m)?], &tally, &m) else {
                     continue;
                 };
-                if !close(a, b, tol + cond) && narrow_cone(&q) && close(a, b, NARROW_CONE_LOSS) {
-                    tally.add(format!("{} known failure B (narrow cone)", m.name()));
-                    continue;
-                }
                 prop_assert!(
                     close(a, b, tol + cond),
                     "{}: L = {a:e}, moved {b:e}, rel {:.3e} > {:.3e} (cond {cond:.2e}); moved query {p:?}",
@@ -828,7 +782,7 @@ fn auto_close_to(q: &Query, want: f64) {
         assert!(
             rel <= AUTO_FACTOR * tol,
             "auto({tol:e}) [{}]: {:e} vs {want:e}, rel {rel:.2e}",
-            a.method,
+            a.method.name(),
             a.value
         );
     }
@@ -843,7 +797,8 @@ fn auto_close_to(q: &Query, want: f64) {
 /// absolute here (`v_a = 4.7e-13`); and `auto` ignores its tolerance when it
 /// takes the closed form. Reference 2.1875212977654649e-11; got 0 at every tolerance.
 #[test]
-// fixed (was: closed_form cancels to 0 for a far light and a short segment; auto picks it)
+#[allow(clippy::excessive_precision)] // reference values as printed (17 digits)
+                                      // fixed (was: closed_form cancels to 0 for a far light and a short segment; auto picks it)
 fn regression_closed_form_short_segment_far_light() {
     let q = point_query(0.001, 0.0041721923168893775, [100.001, 9.469981839444893e-11, 0.0]);
     auto_close_to(&q, 2.1875212977654649e-11);
@@ -872,7 +827,8 @@ fn regression_closed_form_relative_error_3e_8() {
 /// adds to it: 9.999e-19 vs 7.973e-19 (25%) and 9.982e-19 vs 1.3999e-18 (29%),
 /// so auto's answer even decreases as t_max grows (the monotonicity property).
 #[test]
-// fixed (was: e1_scaled power series subtracts i pi from ~pi (Im E1 to 2.7e-5); closed_form 25% off)
+#[allow(clippy::excessive_precision)] // reference values as printed (17 digits)
+                                      // fixed (was: e1_scaled power series subtracts i pi from ~pi (Im E1 to 2.7e-5); closed_form 25% off)
 fn regression_closed_form_light_far_behind() {
     let p = [-103577.16880238571, 9.725297332413101e-7, 0.0];
     let sigma = 1.3770313080670952e-8;

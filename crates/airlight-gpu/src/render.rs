@@ -85,19 +85,17 @@ pub struct Rendered {
 
 /// The tolerance a scene's method asks for.
 pub fn scene_tolerance(m: &Method) -> f64 {
-    match *m {
-        Method::Auto { tolerance } | Method::Adaptive { tolerance, .. } => tolerance,
-        _ => 1e-4,
-    }
+    m.tolerance()
+        .unwrap_or(airlight_core::scene::RenderSettings::DEFAULT_TOLERANCE)
 }
 
 /// The eval variant of a scene: its phase function and the profiles present.
 pub fn scene_variant(scene: &Scene, tolerance: f64) -> Variant {
-    let (phase, _) = PhaseKind::of(&scene.medium.phase);
+    let (phase, _) = PhaseKind::of(&scene.medium.phase());
     let mut cos_power = false;
     let mut cone = false;
     for (l, _) in &scene.lights {
-        match l.profile {
+        match l.profile() {
             Profile::Uniform => {}
             Profile::CosPower { .. } => cos_power = true,
             Profile::Cone { .. } => cone = true,
@@ -141,11 +139,11 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     let mut buf: Vec<[f32; 4]> = Vec::new();
     let mut p = Params::default();
     let c = &scene.camera;
-    p.cam_pos = v4(c.position, c.tan_half as f32);
-    p.cam_fwd = v4(c.forward, 0.0);
-    p.cam_right = v4(c.right, 0.0);
-    p.cam_up = v4(c.up, 0.0);
-    p.sigma_t = v4(scene.medium.sigma_t, SHADOW_EPS);
+    p.cam_pos = v4(c.position(), c.tan_half() as f32);
+    p.cam_fwd = v4(c.forward(), 0.0);
+    p.cam_right = v4(c.right(), 0.0);
+    p.cam_up = v4(c.up(), 0.0);
+    p.sigma_t = v4(scene.medium.sigma_t(), SHADOW_EPS);
     p.background = v4(scene.settings.background, 0.0);
     let spp = scene.settings.samples_per_pixel.max(1);
     p.counts = [
@@ -154,7 +152,7 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
         scene.bvh.nodes.len() as u32,
         scene.bvh.triangles.len() as u32,
     ];
-    p.counts2 = [scene.lights.len() as u32, spp, c.width, c.height];
+    p.counts2 = [scene.lights.len() as u32, spp, c.width(), c.height()];
     p.offs[0] = buf.len() as u32;
     for pl in &scene.planes {
         buf.push(v4(pl.point, pl.object as f32));
@@ -178,15 +176,13 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     }
     p.offs2[0] = buf.len() as u32;
     for (l, i) in &scene.lights {
-        let (kind, p0, p1) = match l.profile {
+        let (kind, p0, p1) = match l.profile() {
             Profile::Uniform => (0.0, 0.0, 0.0),
             Profile::CosPower { exponent } => (1.0, exponent as f32, 0.0),
-            Profile::Cone {
-                omc_inner, omc_outer, ..
-            } => (2.0, omc_inner as f32, omc_outer as f32),
+            Profile::Cone(c) => (2.0, c.omc_inner() as f32, c.omc_outer() as f32),
         };
-        buf.push(v4(l.position, kind));
-        buf.push(v4(l.axis, p0));
+        buf.push(v4(l.position(), kind));
+        buf.push(v4(l.axis(), p0));
         buf.push(v4(*i, p1));
     }
     p.offs2[1] = buf.len() as u32;
@@ -236,14 +232,12 @@ impl Renderer {
         let tol = opts
             .tolerance
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
-        if !(tol > 0.0 && tol < 1.0) {
-            return Err(GpuError::Input(format!("tolerance: must lie in (0, 1) (got {tol})")));
-        }
+        airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
         if scene.lights.len() > u16::MAX as usize {
             return Err(GpuError::Input("too many lights for the GPU path".into()));
         }
         let cam = &scene.camera;
-        let (w, h) = (cam.width as usize, cam.height as usize);
+        let (w, h) = (cam.width() as usize, cam.height() as usize);
         let spp = scene.settings.samples_per_pixel.max(1) as usize;
         let n_samples = w * h * spp;
 
@@ -277,7 +271,7 @@ impl Renderer {
 
         // pass 2: the air-light of each camera segment per light
         let medium = &scene.medium;
-        if medium.sigma_s.iter().any(|&x| x != 0.0) && !scene.lights.is_empty() {
+        if medium.sigma_s().iter().any(|&x| x != 0.0) && !scene.lights.is_empty() {
             let variant = scene_variant(scene, tol);
             let grey = medium.is_grey();
             let channels: Vec<_> = (0..3).map(|c| medium.channel(c)).collect();
@@ -285,7 +279,7 @@ impl Renderer {
             let cap = opts.max_jobs_per_dispatch.max(1);
             let mut jobs: Vec<Job> = Vec::with_capacity(cap.min(n_samples * 4));
             let mut slots: Vec<Slot> = Vec::with_capacity(jobs.capacity());
-            let o = cam.position;
+            let o = cam.position();
             let mut flush = |jobs: &mut Vec<Job>,
                              slots: &mut Vec<Slot>,
                              acc: &mut Vec<[f64; 3]>,

@@ -7,7 +7,7 @@
 //! phase function close to the real axis) and across profile kinks, which
 //! it does not split at (that is what a user of a plain rule gets).
 
-use crate::eval::Estimate;
+use crate::eval::{Estimate, Method, Work};
 use crate::frame::Frame;
 use crate::quad;
 
@@ -36,6 +36,8 @@ pub(crate) fn with_rule<R>(n: usize, k: impl FnOnce(&[f64], &[f64]) -> R) -> R {
     }
 }
 
+/// The `gauss_legendre` method with `nodes` nodes on each half (1 to
+/// [`crate::eval::MAX_NODES`]).
 pub fn evaluate(f: &Frame, nodes: usize) -> Estimate {
     let total = with_rule(nodes, |x, w| {
         let mut total = 0.0;
@@ -50,5 +52,10 @@ pub fn evaluate(f: &Frame, nodes: usize) -> Estimate {
         }
         total
     });
-    Estimate::new(total, "gauss_legendre", 2 * nodes as u32, 0.0)
+    Estimate::new(
+        total,
+        Method::GaussLegendre { nodes },
+        Work::evaluations(2 * nodes as u32),
+        0.0,
+    )
 }

@@ -48,11 +48,16 @@ pub const MAX_SAMPLES_PER_PIXEL: u32 = 4096;
 pub enum Shape {
     /// The plane through `point` with normal `normal` (any length > 0).
     Plane {
+        /// A point of the plane.
         point: Vec3,
+        /// The normal (any length > 0).
         normal: Vec3,
     },
+    /// The sphere of centre `center` and radius `radius` (> 0).
     Sphere {
+        /// Centre.
         center: Vec3,
+        /// Radius (> 0).
         radius: f64,
     },
     /// Triangles (a box or a mesh, already transformed).
@@ -62,22 +67,31 @@ pub enum Shape {
 /// A shape and its Lambertian albedo.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Object {
+    /// The geometry.
     pub shape: Shape,
+    /// RGB Lambertian albedo, each in [0, 1].
     pub albedo: [f64; 3],
 }
 
 /// A plane of the built scene: unit normal, owning object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plane {
+    /// A point of the plane.
     pub point: Vec3,
+    /// Unit normal.
     pub normal: Vec3,
+    /// Index of the owning object (for its albedo).
     pub object: u32,
 }
 
+/// A sphere of the built scene, with its owning object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sphere {
+    /// Centre.
     pub center: Vec3,
+    /// Radius (> 0).
     pub radius: f64,
+    /// Index of the owning object (for its albedo).
     pub object: u32,
 }
 
@@ -86,6 +100,7 @@ pub struct Sphere {
 pub struct RenderSettings {
     /// The air-light evaluator, tolerance included.
     pub method: Method,
+    /// Camera rays per pixel (1 to [`MAX_SAMPLES_PER_PIXEL`]).
     pub samples_per_pixel: u32,
     /// Radiance of rays that hit nothing (attenuated like a surface at infinity).
     pub background: [f64; 3],
@@ -97,7 +112,9 @@ pub struct RenderSettings {
 impl Default for RenderSettings {
     fn default() -> Self {
         RenderSettings {
-            method: Method::Auto { tolerance: 1e-4 },
+            method: Method::Auto {
+                tolerance: Self::DEFAULT_TOLERANCE,
+            },
             samples_per_pixel: 1,
             background: [0.0; 3],
             volumetric_shadows: true,
@@ -108,16 +125,21 @@ impl Default for RenderSettings {
 /// A built scene, ready to shade.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
+    /// The camera.
     pub camera: Camera,
+    /// The homogeneous medium filling the scene.
     pub medium: MediumRgb,
     /// Each light with its RGB intensity (W/sr).
     pub lights: Vec<(Light, [f64; 3])>,
+    /// The planes.
     pub planes: Vec<Plane>,
+    /// The spheres.
     pub spheres: Vec<Sphere>,
     /// The triangles of all boxes and meshes.
     pub bvh: Bvh,
     /// One albedo per object, indexed by the `object` fields.
     pub albedo: Vec<[f64; 3]>,
+    /// The `[render]` settings.
     pub settings: RenderSettings,
     /// Per light: the occluders that can shadow it, and its switch.
     pub light_shadows: Vec<shadow::LightShadow>,
@@ -126,9 +148,11 @@ pub struct Scene {
 /// A surface hit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
+    /// Ray parameter of the hit (distance along the unit direction).
     pub t: f64,
     /// Unit geometric normal (not yet turned towards the ray).
     pub normal: Vec3,
+    /// Index of the object hit (for its albedo).
     pub object: u32,
 }
 
@@ -144,6 +168,7 @@ pub struct Sample {
 }
 
 impl Sample {
+    /// Surface plus air-light, RGB.
     pub fn radiance(&self) -> [f64; 3] {
         [
             self.surface[0] + self.airlight[0],
@@ -172,6 +197,12 @@ fn check_colour(field: &'static str, c: [f64; 3], max: f64) -> Result<(), ParamE
 }
 
 impl RenderSettings {
+    /// The relative tolerance of a scene whose `[render]` table gives none
+    /// (conventions.md section 6: `1e-4`; eval queries default to
+    /// [`Method::DEFAULT_TOLERANCE`], 1e-6).
+    pub const DEFAULT_TOLERANCE: f64 = 1e-4;
+
+    /// Checks the method, the samples per pixel and the background.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.method.validate()?;
         if !(1..=MAX_SAMPLES_PER_PIXEL).contains(&self.samples_per_pixel) {
@@ -218,6 +249,18 @@ pub fn validate_object(o: &Object) -> Result<(), ParamError> {
 
 impl Scene {
     /// Validates and builds (the triangles' BVH included).
+    ///
+    /// ```
+    /// use airlight_core::scene::{Camera, Object, RenderSettings, Scene, Shape};
+    /// use airlight_core::{Light, MediumRgb, Phase};
+    /// let camera = Camera::new([0.0, 1.0, 5.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0], 60.0, 8, 6).unwrap();
+    /// let medium = MediumRgb::grey(0.05, 0.1, Phase::hg(0.3).unwrap()).unwrap();
+    /// let lights = vec![(Light::point([1.0, 2.0, 0.0]).unwrap(), [10.0; 3])];
+    /// let floor = Object { shape: Shape::Plane { point: [0.0; 3], normal: [0.0, 1.0, 0.0] }, albedo: [0.5; 3] };
+    /// let scene = Scene::new(camera, medium, lights, vec![floor], RenderSettings::default()).unwrap();
+    /// let s = scene.pixel(4, 3).unwrap();
+    /// assert!(s.airlight[0] > 0.0 && s.radiance()[0] >= s.airlight[0]);
+    /// ```
     pub fn new(
         camera: Camera,
         medium: MediumRgb,
@@ -316,7 +359,7 @@ impl Scene {
 
     /// `e^{-sigma_t r}` per channel (1 in vacuum, also for infinite `r`).
     fn transmittance(&self, r: f64) -> [f64; 3] {
-        let s = self.medium.sigma_t;
+        let s = self.medium.sigma_t();
         let f = |s: f64| if s == 0.0 { 1.0 } else { math::exp(-s * r) };
         [f(s[0]), f(s[1]), f(s[2])]
     }
@@ -328,7 +371,7 @@ impl Scene {
         let origin = math::add(p, math::scale(n, eps));
         let mut out = [0.0; 3];
         for (light, intensity) in &self.lights {
-            let w = math::sub(light.position, p);
+            let w = math::sub(light.position(), p);
             let r = math::norm(w);
             if !(r > 0.0) || intensity.iter().all(|&i| i == 0.0) {
                 continue;
@@ -370,7 +413,7 @@ impl Scene {
         for c in 0..3 {
             s.surface[c] = if l_surface[c] == 0.0 { 0.0 } else { tr[c] * l_surface[c] };
         }
-        if self.medium.sigma_s.iter().all(|&x| x == 0.0) {
+        if self.medium.sigma_s().iter().all(|&x| x == 0.0) {
             return Ok(s);
         }
         let ray = Ray::new(o, d, 0.0, t_hit)?;
@@ -390,7 +433,7 @@ impl Scene {
         for k in 0..n {
             let (sx, sy) = sample_offset(k, n);
             let d = self.camera.direction(i, j, sx, sy);
-            let s = self.trace(self.camera.position, d)?;
+            let s = self.trace(self.camera.position(), d)?;
             for c in 0..3 {
                 acc.surface[c] += s.surface[c];
                 acc.airlight[c] += s.airlight[c];
@@ -482,8 +525,8 @@ mod tests {
     fn airlight_of_a_missed_hit_is_the_unbounded_integral() {
         let s = base(Vec::new(), 0.1);
         let d = s.camera.direction(3, 2, 0.5, 0.5);
-        let got = s.trace(s.camera.position, d).unwrap();
-        let ray = Ray::new(s.camera.position, d, 0.0, f64::INFINITY).unwrap();
+        let got = s.trace(s.camera.position(), d).unwrap();
+        let ray = Ray::new(s.camera.position(), d, 0.0, f64::INFINITY).unwrap();
         let want = airlight_rgb(&ray, &s.medium, &s.lights[0].0, [10.0; 3], &Method::Reference).unwrap();
         assert!((got.airlight[0] - want[0]).abs() <= 1e-3 * want[0]);
         assert_eq!(got.surface, [0.0; 3]);

@@ -33,8 +33,9 @@ pub struct LightShadow {
     /// The per-light switch (`volumetric_shadows` of a light), together
     /// with [`crate::scene::RenderSettings::volumetric_shadows`].
     pub enabled: bool,
-    /// Indices into [`Scene::planes`] and [`Scene::spheres`].
+    /// Indices into [`Scene::planes`].
     pub planes: Vec<u32>,
+    /// Indices into [`Scene::spheres`].
     pub spheres: Vec<u32>,
     /// The triangles inside the cone; `None`: all of the scene's.
     pub mesh: Option<Bvh>,
@@ -42,28 +43,28 @@ pub struct LightShadow {
 
 /// Half-angle of the lit cone, `None` for a point light.
 fn cone_angle(light: &Light) -> Option<f64> {
-    match light.profile {
+    match light.profile() {
         Profile::Uniform => None,
         Profile::CosPower { .. } => Some(0.5 * math::PI),
-        Profile::Cone { outer_deg, .. } => Some(outer_deg * math::PI / 180.0),
+        Profile::Cone(c) => Some(c.outer_deg() * math::PI / 180.0),
     }
 }
 
 /// Can the ball `(m, rho)` meet the cone of half-angle `theta` at the light?
 fn ball_in_cone(light: &Light, theta: f64, m: Vec3, rho: f64) -> bool {
-    let v = math::sub(m, light.position);
+    let v = math::sub(m, light.position());
     let dist = math::norm(v);
     if !(dist > rho * (1.0 + 1e-9)) {
         return true;
     }
-    let c = (math::dot(v, light.axis) / dist).clamp(-1.0, 1.0);
+    let c = (math::dot(v, light.axis()) / dist).clamp(-1.0, 1.0);
     math::acos(c) <= theta + math::atan2(rho, math::sqrt((dist - rho) * (dist + rho))) + 1e-6
 }
 
 impl LightShadow {
     /// Selects the occluders of `light` among a scene's.
     pub fn build(light: &Light, planes: &[Plane], spheres: &[Sphere], bvh: &Bvh) -> LightShadow {
-        let l = light.position;
+        let l = light.position();
         let theta = cone_angle(light);
         let planes = planes
             .iter()
@@ -73,7 +74,7 @@ impl LightShadow {
                 s != 0.0
                     && theta.is_none_or(|th| {
                         let towards = math::scale(p.normal, if s > 0.0 { -1.0 } else { 1.0 });
-                        math::dot(light.axis, towards) > -math::sin(th) - 1e-9
+                        math::dot(light.axis(), towards) > -math::sin(th) - 1e-9
                     })
             })
             .map(|(k, _)| k as u32)
@@ -139,11 +140,25 @@ impl Scene {
         self.settings.volumetric_shadows && self.light_shadows.get(k).is_none_or(|s| s.enabled)
     }
 
-    /// Appends the occluded intervals of `o + t d`, `t in [t0, t1]`, for light
-    /// `k` (unsorted; see [`normalize`]); the scene's own occluders are used
-    /// when the cached selection is for another light.
-    pub fn occluded_spans(&self, k: usize, light: &Light, o: Vec3, d: Vec3, t0: f64, t1: f64, out: &mut Vec<Span>) {
-        let l = light.position;
+    /// Whether any light's air-light is shadowed in this scene's renders: a
+    /// light casts volumetric shadows ([`Scene::volumetric_shadows_of`]) and
+    /// an occluder may reach its cone. False for a scene without objects.
+    pub fn has_volumetric_shadows(&self) -> bool {
+        (0..self.lights.len()).any(|k| {
+            self.volumetric_shadows_of(k)
+                && match self.light_shadows.get(k).filter(|s| s.light == self.lights[k].0) {
+                    Some(s) => !s.is_empty(&self.bvh),
+                    None => !(self.planes.is_empty() && self.spheres.is_empty() && self.bvh.triangles.is_empty()),
+                }
+        })
+    }
+
+    /// Appends the occluded intervals of `o + t d`, `t in seg = [t0, t1]`,
+    /// for light `k` (unsorted; see [`normalize`]); the scene's own occluders
+    /// are used when the cached selection is for another light.
+    pub fn occluded_spans(&self, k: usize, light: &Light, o: Vec3, d: Vec3, seg: Span, out: &mut Vec<Span>) {
+        let (t0, t1) = seg;
+        let l = light.position();
         let cached = self.light_shadows.get(k).filter(|s| s.light == *light);
         match cached {
             Some(c) => {
@@ -181,13 +196,13 @@ impl Scene {
             return alloc::vec![(t0, t1)];
         }
         let mut occ = Vec::new();
-        self.occluded_spans(k, light, o, d, t0, t1, &mut occ);
-        let scale = math::norm(math::sub(o, light.position));
+        self.occluded_spans(k, light, o, d, (t0, t1), &mut occ);
+        let scale = math::norm(math::sub(o, light.position()));
         normalize(&mut occ, t0, t1, scale);
         complement(&occ, t0, t1, scale)
     }
 
-    /// Adds light `k`'s air-light over the lit part of `ray` (from `ray.t_min`)
+    /// Adds light `k`'s air-light over the lit part of `ray` (from `ray.t_min()`)
     /// to `s`; a light on a lit interval counts in `s.diverged` and adds nothing.
     pub(crate) fn add_light_airlight(
         &self,
@@ -198,7 +213,7 @@ impl Scene {
         s: &mut Sample,
     ) -> Result<(), EvalError> {
         let (light, intensity) = &self.lights[k];
-        let lit = self.lit_spans(k, light, o, d, ray.t_min, ray.t_max);
+        let lit = self.lit_spans(k, light, o, d, ray.t_min(), ray.t_max());
         let mut acc = [0.0; 3];
         for &(a, b) in &lit {
             if lit.len() > 1 && !cone::segment_may_be_lit(light, o, d, a, b) {
@@ -208,7 +223,7 @@ impl Scene {
             match airlight_rgb(&sub, &self.medium, light, *intensity, &self.settings.method) {
                 Ok(v) => {
                     for c in 0..3 {
-                        acc[c] += super::eval::attenuation(self.medium.sigma_t[c], a - ray.t_min) * v[c];
+                        acc[c] += super::eval::attenuation(self.medium.sigma_t()[c], a - ray.t_min()) * v[c];
                     }
                 }
                 Err(EvalError::LightOnSegment) => {

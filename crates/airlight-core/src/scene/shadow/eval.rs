@@ -21,7 +21,7 @@ use alloc::vec::Vec;
 
 use super::{lit_intervals, Occluder, Span};
 use crate::error::EvalError;
-use crate::eval::{airlight, Estimate, Method};
+use crate::eval::{airlight, Estimate, Method, Work};
 use crate::light::Light;
 use crate::math;
 use crate::medium::{Medium, Ray};
@@ -39,13 +39,13 @@ pub(crate) fn attenuation(sigma_t: f64, x: f64) -> f64 {
 /// The sub-ray `[a, b]` of `ray` (the same line: built from the direction as
 /// given, so that its unit direction is the same bits).
 pub(crate) fn sub_ray(ray: &Ray, a: f64, b: f64) -> Result<Ray, EvalError> {
-    Ok(Ray::new(ray.origin, ray.direction_raw, a, b)?)
+    Ok(Ray::new(ray.origin(), ray.direction_raw(), a, b)?)
 }
 
 /// The sum of `method` over the `lit` intervals of `ray` (increasing,
-/// disjoint, inside `[t_min, t_max]`), each attenuated from `ray.t_min`.
-/// `work` and `error_estimate` are summed; `method` is the name the pieces
-/// share (for `auto`, the one chosen if all chose the same, else `"auto"`).
+/// disjoint, inside `[t_min, t_max]`), each attenuated from `ray.t_min()`.
+/// `work` and `error_estimate` are summed; `method` is the evaluator the pieces
+/// share (for `auto`, the one chosen if all chose the same, else `method` itself).
 pub fn airlight_over_intervals(
     ray: &Ray,
     medium: &Medium,
@@ -56,20 +56,20 @@ pub fn airlight_over_intervals(
     method.validate()?;
     let mut out = Estimate {
         value: 0.0,
-        method: method.name(),
-        work: 0,
+        method: *method,
+        work: Work::NONE,
         error_estimate: 0.0,
     };
     for (k, &(a, b)) in lit.iter().enumerate() {
         let e = airlight(&sub_ray(ray, a, b)?, medium, light, method)?;
-        let w = attenuation(medium.sigma_t, a - ray.t_min);
+        let w = attenuation(medium.sigma_t(), a - ray.t_min());
         out.value += w * e.value;
         out.error_estimate += w * e.error_estimate;
-        out.work += e.work;
+        out.work = out.work + e.work;
         if k == 0 {
             out.method = e.method;
         } else if e.method != out.method {
-            out.method = method.name();
+            out.method = *method;
         }
     }
     Ok(out)
@@ -107,11 +107,11 @@ pub fn airlight_occluded(
         o.validate()?;
     }
     let lit: Vec<Span> = lit_intervals(
-        light.position,
-        ray.origin,
-        ray.direction,
-        ray.t_min,
-        ray.t_max,
+        light.position(),
+        ray.origin(),
+        ray.direction(),
+        ray.t_min(),
+        ray.t_max(),
         occluders,
     );
     airlight_over_intervals(ray, medium, light, &lit, method)

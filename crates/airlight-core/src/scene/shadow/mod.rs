@@ -72,17 +72,25 @@ pub type Span = (f64, f64);
 pub enum Occluder {
     /// The plane through `point` with normal `normal` (any length > 0).
     Plane {
+        /// A point of the plane.
         point: Vec3,
+        /// The normal (either side: a plane shadows the half-space away from the light).
         normal: Vec3,
     },
+    /// The ball of `radius` > 0 about `center`.
     Sphere {
+        /// The centre.
         center: Vec3,
+        /// The radius (> 0).
         radius: f64,
     },
     /// The box `[min, max]` under `transform` (a convex hexahedron).
     Box {
+        /// The object-space corner of least coordinates.
         min: Vec3,
+        /// The object-space corner of greatest coordinates (each > `min`'s).
         max: Vec3,
+        /// Object to world (translate, rotate about y, scale).
         transform: Transform,
     },
     /// One triangle (two-sided).

@@ -94,7 +94,9 @@ const QUADS: [[usize; 4]; 6] = [
 /// A convex hexahedron: corners, outward face normals.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hexahedron {
+    /// The corners, indexed by the bits (x, y, z) of the box's corner (bit 0: x).
     pub corners: [Vec3; 8],
+    /// Outward normals (not unit) of the faces -x, +x, -y, +y, -z, +z.
     pub normals: [Vec3; 6],
 }
 

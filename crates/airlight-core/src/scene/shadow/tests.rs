@@ -643,11 +643,12 @@ proptest::proptest! {
 /// The integrand of conventions.md section 1 at `t`, unit intensity.
 fn integrand(ray: &Ray, m: &Medium, light: &Light, t: f64) -> f64 {
     let p = ray.at(t);
-    let w = math::sub(p, light.position);
+    let w = math::sub(p, light.position());
     let r = math::norm(w);
-    let mu = -math::dot(w, ray.direction) / r;
-    m.sigma_s * math::exp(-m.sigma_t * (t - ray.t_min)) * light.profile_towards(p) * math::exp(-m.sigma_t * r) / (r * r)
-        * m.phase.eval(mu)
+    let mu = -math::dot(w, ray.direction()) / r;
+    m.sigma_s() * math::exp(-m.sigma_t() * (t - ray.t_min())) * light.profile_towards(p) * math::exp(-m.sigma_t() * r)
+        / (r * r)
+        * m.phase().eval(mu)
 }
 
 #[test]
@@ -666,7 +667,7 @@ fn additive_over_a_split_with_the_attenuation_from_t_min() {
             .iter()
             .map(|&(a, b)| {
                 airlight(
-                    &Ray::new(ray.origin, ray.direction_raw, a, b).unwrap(),
+                    &Ray::new(ray.origin(), ray.direction_raw(), a, b).unwrap(),
                     &medium,
                     &light,
                     &method,
@@ -726,11 +727,11 @@ fn occluded_airlight_matches_a_shadow_ray_quadrature() {
     let got = airlight_occluded(&ray, &medium, &light, &occluders, &Method::Auto { tolerance: 1e-10 }).unwrap();
     let open = airlight(&ray, &medium, &light, &Method::Reference).unwrap().value;
     let n = 400_000;
-    let h = ray.t_max / n as f64;
+    let h = ray.t_max() / n as f64;
     let mut sum = 0.0;
     for k in 0..n {
         let t = (k as f64 + 0.5) * h;
-        if bf_lit(&scene, ray.at(t), light.position) {
+        if bf_lit(&scene, ray.at(t), light.position()) {
             sum += integrand(&ray, &medium, &light, t);
         }
     }
@@ -783,7 +784,7 @@ fn render_darkens_the_fog_behind_a_ball_and_nothing_else_changes() {
     assert_eq!(b.airlight, want);
     // On, against the sum over the lit intervals computed here.
     let lit = lit_intervals(
-        light.position,
+        light.position(),
         o,
         d,
         0.0,
