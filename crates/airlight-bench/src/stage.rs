@@ -36,6 +36,8 @@ pub fn load(path: &Path, width: u32, height: u32, method: Method) -> Result<Scen
     let mut scene = airlight_scene::load_with(Some(path), &o).map_err(|e| e.to_string())?;
     method.validate().map_err(|e| e.to_string())?;
     scene.settings.method = method;
+    // The benchmarks time the unshadowed air-light (the figures in docs/bench).
+    scene.settings.volumetric_shadows = false;
     Ok(scene)
 }
 

@@ -63,6 +63,9 @@ pub struct RenderArgs {
     /// scene's tolerance; it takes only auto or adaptive.
     #[arg(long, default_value = "cpu")]
     pub backend: String,
+    /// Turn volumetric shadows off for every light (overrides [render] and the lights).
+    #[arg(long)]
+    pub no_volumetric_shadows: bool,
 }
 
 pub fn run(a: RenderArgs) -> ExitCode {
@@ -86,6 +89,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
         tolerance: a.tolerance,
         samples_per_pixel: a.spp,
         frame: a.frame,
+        no_volumetric_shadows: a.no_volumetric_shadows,
     };
     let gpu = match a.backend.as_str() {
         "cpu" => false,
@@ -103,6 +107,11 @@ fn render(a: RenderArgs) -> Result<(), String> {
             "--backend gpu: the GPU evaluates the adaptive series only; method {} needs --backend cpu",
             scene.settings.method.name()
         ));
+    }
+    // The GPU renderer has no volumetric shadows yet: say so before and after.
+    let unshadowed = gpu && scene.has_volumetric_shadows();
+    if unshadowed {
+        eprintln!("{GPU_NO_SHADOWS}");
     }
     let exr_out = AtomicFile::create(&a.output)?;
     let png_out = a.png.as_deref().map(AtomicFile::create).transpose()?;
@@ -146,6 +155,9 @@ fn render(a: RenderArgs) -> Result<(), String> {
         on,
         a.output.display()
     );
+    if unshadowed {
+        eprintln!("{GPU_NO_SHADOWS}");
+    }
     if diverged > 0 {
         eprintln!(
             "note: {diverged} camera rays passed exactly through a light; that light's air-light was left out of them"
@@ -153,6 +165,10 @@ fn render(a: RenderArgs) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// The note of a GPU render of a scene with volumetric shadows on.
+const GPU_NO_SHADOWS: &str = "note: volumetric shadows are not rendered on the GPU backend yet: the fog is lit as if \
+the objects were not there (surfaces keep their shadows); --backend cpu renders them";
 
 fn write_outputs(exr_out: AtomicFile, png_out: Option<AtomicFile>, img: &Image, exposure: f32) -> Result<(), String> {
     output::write_exr(exr_out, img)?;

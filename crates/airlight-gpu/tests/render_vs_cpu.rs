@@ -26,6 +26,8 @@ const FLOOR: f64 = 1e-6;
 fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> (f64, f64) {
     let mut scene = common::scene(name, 64, 36, Method::Auto { tolerance: 1e-4 });
     scene.settings.samples_per_pixel = spp;
+    // The GPU renderer has no volumetric shadows yet (issue 11): compare with the CPU's unshadowed air-light.
+    scene.settings.volumetric_shadows = false;
     let t = std::time::Instant::now();
     let got = r
         .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())

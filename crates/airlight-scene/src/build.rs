@@ -35,6 +35,8 @@ pub struct Overrides {
     pub samples_per_pixel: Option<u32>,
     /// The frame of an animated scene (`[animation]`); an error without one.
     pub frame: Option<u32>,
+    /// `--no-volumetric-shadows`: off for every light.
+    pub no_volumetric_shadows: bool,
 }
 
 /// Reads, parses and builds the scene file at `path` (TOML or JSON by
@@ -139,6 +141,9 @@ pub fn build(file: SceneFile, dir: Option<&Path>, name: &str, o: &Overrides) -> 
     if let Some(n) = o.samples_per_pixel {
         settings.samples_per_pixel = n;
     }
+    if o.no_volumetric_shadows {
+        settings.volumetric_shadows = false;
+    }
     settings
         .validate()
         .map_err(|e| err(name, Some("command line".into()), e.to_string()))?;
@@ -187,5 +192,10 @@ pub fn build(file: SceneFile, dir: Option<&Path>, name: &str, o: &Overrides) -> 
             }
         }
     }
-    Scene::new(camera, file.medium.medium, lights, objects, settings).map_err(|e| err(name, None, e.to_string()))
+    let mut sc = Scene::new(camera, file.medium.medium, lights, objects, settings)
+        .map_err(|e| err(name, None, e.to_string()))?;
+    for (k, l) in file.lights.iter().enumerate() {
+        sc.set_light_volumetric_shadows(k, l.volumetric_shadows);
+    }
+    Ok(sc)
 }

@@ -180,6 +180,7 @@ struct RenderSpec {
     tolerance: Option<f64>,
     samples_per_pixel: Option<u32>,
     background: Option<Colour>,
+    volumetric_shadows: Option<bool>,
 }
 
 /// The `[render]` table, validated.
@@ -219,6 +220,7 @@ impl TryFrom<RenderSpec> for RenderField {
             method: resolve_method(r.method, r.tolerance),
             samples_per_pixel: r.samples_per_pixel.unwrap_or(1),
             background: r.background.map_or([0.0; 3], Colour::rgb),
+            volumetric_shadows: r.volumetric_shadows.unwrap_or(true),
         };
         settings.validate().map_err(|e| e.to_string())?;
         Ok(RenderField {

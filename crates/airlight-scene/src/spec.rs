@@ -134,12 +134,14 @@ enum LightSpec {
     Point {
         position: [f64; 3],
         intensity: Colour,
+        volumetric_shadows: Option<bool>,
     },
     Spot {
         position: [f64; 3],
         direction: [f64; 3],
         intensity: Colour,
         profile: ProfileSpec,
+        volumetric_shadows: Option<bool>,
     },
 }
 
@@ -156,6 +158,8 @@ pub struct LightField {
     pub number: bool,
     /// An `ies` file still to be read.
     pub ies_file: Option<IesFile>,
+    /// Whether the light casts volumetric shadows (default true).
+    pub volumetric_shadows: bool,
 }
 
 impl LightField {
@@ -195,17 +199,23 @@ impl TryFrom<LightSpec> for LightField {
     type Error = String;
     fn try_from(l: LightSpec) -> Result<Self, String> {
         match l {
-            LightSpec::Point { position, intensity } => Ok(LightField {
+            LightSpec::Point {
+                position,
+                intensity,
+                volumetric_shadows,
+            } => Ok(LightField {
                 light: Light::point(position).map_err(|e| e.to_string())?,
                 intensity: check_intensity(intensity)?,
                 number: intensity.is_grey_number(),
                 ies_file: None,
+                volumetric_shadows: volumetric_shadows.unwrap_or(true),
             }),
             LightSpec::Spot {
                 position,
                 direction,
                 intensity,
                 profile,
+                volumetric_shadows,
             } => {
                 let mut ies_file = None;
                 let profile = match profile {
@@ -242,6 +252,7 @@ impl TryFrom<LightSpec> for LightField {
                     intensity: check_intensity(intensity)?,
                     number: intensity.is_grey_number(),
                     ies_file,
+                    volumetric_shadows: volumetric_shadows.unwrap_or(true),
                 })
             }
         }

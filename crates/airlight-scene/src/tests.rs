@@ -164,6 +164,69 @@ fn overrides_apply() {
 }
 
 #[test]
+fn volumetric_shadows_render_table_light_and_flag() {
+    // A ball in the spot's beam: its shadow darkens the fog below it.
+    let ball = "[[objects]]\ntype = \"sphere\"\ncenter = [0.0, 2.5, 0.1]\nradius = 0.4\nalbedo = 0.5\n";
+    let text = format!("{MINIMAL}\n{ball}");
+    let load =
+        |text: &str, o: &Overrides| build(parse(text, Format::Toml, "s.toml").unwrap(), None, "s.toml", o).unwrap();
+    let on = load(&text, &Overrides::default());
+    assert!(on.settings.volumetric_shadows && on.volumetric_shadows_of(0));
+    assert!(on.has_volumetric_shadows());
+    let bare = MINIMAL.replace(
+        "[[objects]]\ntype = \"plane\"\npoint  = [0.0, 0.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nalbedo = [0.5, 0.5, 0.5]\n",
+        "",
+    );
+    assert!(!bare.contains("[[objects]]"));
+    let bare = load(&bare, &Overrides::default());
+    assert!(
+        bare.volumetric_shadows_of(0) && !bare.has_volumetric_shadows(),
+        "no objects, no shadows"
+    );
+    let flag = load(
+        &text,
+        &Overrides {
+            no_volumetric_shadows: true,
+            ..Default::default()
+        },
+    );
+    assert!(!flag.volumetric_shadows_of(0) && !flag.has_volumetric_shadows());
+    let table = load(
+        &text.replace(
+            "background = [0.0, 0.0, 0.0]",
+            "background = [0.0, 0.0, 0.0]\nvolumetric_shadows = false",
+        ),
+        &Overrides::default(),
+    );
+    assert!(!table.settings.volumetric_shadows);
+    let light = load(
+        &text.replace(
+            "outer_angle = 25.0 }",
+            "outer_angle = 25.0 }\nvolumetric_shadows = false",
+        ),
+        &Overrides::default(),
+    );
+    assert!(light.settings.volumetric_shadows && !light.volumetric_shadows_of(0));
+    assert!(!light.has_volumetric_shadows());
+    // Looking down through the shadow below the ball.
+    let (o, d) = ([0.6, 1.8, -1.0], [-0.5, -0.3, 0.8]);
+    let d = airlight_core::math::normalize(d).unwrap();
+    let a = on.trace(o, d).unwrap().airlight[0];
+    let b = flag.trace(o, d).unwrap().airlight[0];
+    assert!(a < 0.95 * b, "{a} vs {b}");
+    assert_eq!(table.trace(o, d).unwrap(), flag.trace(o, d).unwrap());
+    assert_eq!(light.trace(o, d).unwrap(), flag.trace(o, d).unwrap());
+    let bad = text.replace(
+        "background = [0.0, 0.0, 0.0]",
+        "background = [0.0, 0.0, 0.0]\nvolumetric_shadows = 3",
+    );
+    assert!(parse(&bad, Format::Toml, "s.toml")
+        .unwrap_err()
+        .to_string()
+        .contains("volumetric_shadows"));
+}
+
+#[test]
 fn animation_spins_lights_about_the_pivot() {
     let text = format!("{MINIMAL}\n[animation]\nframes = 4\nlights = [0]\npivot = [0.0, 0.0, 1.0]\n");
     let s = parse(&text, Format::Toml, "s.toml").unwrap();

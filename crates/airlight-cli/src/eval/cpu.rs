@@ -1,7 +1,8 @@
 //! The CPU backend: each query in f64 through airlight-core, a chunk of
 //! lines in parallel (rayon).
 
-use airlight_core::{airlight, Estimate, EvalError};
+use airlight_core::scene::shadow::airlight_occluded;
+use airlight_core::{airlight, Estimate, EvalError, Light, Medium};
 use rayon::prelude::*;
 use serde_json::{json, Value};
 
@@ -9,18 +10,27 @@ use super::input::Line;
 use super::query::{self, Overrides, Parsed};
 use super::write::Answer;
 
+/// One channel: the air-light, with the volumetric shadows of the occluders if any.
+fn channel(p: &Parsed, m: &Medium, light: &Light) -> Result<Estimate, EvalError> {
+    if p.occluders.is_empty() {
+        airlight(&p.ray, m, light, &p.method)
+    } else {
+        airlight_occluded(&p.ray, m, light, &p.occluders, &p.method)
+    }
+}
+
 /// The answer for one parsed query: RGB radiance and the first channel's estimate.
 pub fn evaluate(p: &Parsed) -> Result<([f64; 3], Estimate), EvalError> {
     let m = &p.medium.medium;
     let i = p.light.intensity;
     if m.is_grey() {
-        let e = airlight(&p.ray, &m.channel(0), &p.light.light, &p.method)?;
+        let e = channel(p, &m.channel(0), &p.light.light)?;
         return Ok(([e.value * i[0], e.value * i[1], e.value * i[2]], e));
     }
     let mut out = [0.0; 3];
     let mut first = None;
     for c in 0..3 {
-        let e = airlight(&p.ray, &m.channel(c), &p.light.light, &p.method)?;
+        let e = channel(p, &m.channel(c), &p.light.light)?;
         out[c] = e.value * i[c];
         first.get_or_insert(e);
     }

@@ -8,13 +8,22 @@ use airlight_core::Method;
 use airlight_gpu::EvalQuery;
 use serde_json::json;
 
-use super::query::Parsed;
+use super::query::{self, Overrides, Parsed};
 use super::write::Answer;
 
 /// The tolerance the GPU plans its pieces for: the method's own, else the
 /// eval default ([`Method::DEFAULT_TOLERANCE`]).
 fn tolerance_of(m: &Method) -> f64 {
     m.tolerance().unwrap_or(Method::DEFAULT_TOLERANCE)
+}
+
+/// A line parsed as for the CPU, refusing occluders: the GPU backend has no
+/// volumetric shadows yet.
+pub fn parse(text: &Result<String, String>, ov: &Overrides) -> Result<Parsed, String> {
+    query::parse_text(text, ov).and_then(|p| match p.occluders.is_empty() {
+        true => Ok(p),
+        false => Err("occluders: the GPU backend has no volumetric shadows yet; use --backend cpu".to_string()),
+    })
 }
 
 /// The answers to every line, in order; `Err` when the GPU cannot run.
@@ -51,4 +60,31 @@ pub fn answer_all(lines: &[(usize, Result<Parsed, String>)]) -> Result<Vec<Answe
             }
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn occluders_are_refused_by_name() {
+        let ov = Overrides::parse(None, None).unwrap();
+        let q = r#"{"ray": {"origin": [-10,-2,0], "direction": [1,0,0], "t_max": 20}, "medium": {"sigma_s": 0.1, "sigma_t": 0.2}, "light": {"type": "point", "position": [0,3,0], "intensity": 10}}"#;
+        assert!(parse(&Ok(q.to_string()), &ov).is_ok());
+        let shadowed = q.replace(
+            r#""intensity": 10}"#,
+            r#""intensity": 10}, "occluders": [{"type": "sphere", "center": [0,1,0], "radius": 0.5}]"#,
+        );
+        let e = parse(&Ok(shadowed.clone()), &ov).err().unwrap();
+        assert!(
+            e.starts_with("occluders: the GPU backend has no volumetric shadows"),
+            "{e}"
+        );
+        // With the light's shadows off there is nothing to refuse.
+        let off = shadowed.replace(
+            r#""intensity": 10}"#,
+            r#""intensity": 10, "volumetric_shadows": false}"#,
+        );
+        assert!(parse(&Ok(off), &ov).is_ok());
+    }
 }
