@@ -22,7 +22,7 @@
 //! symmetric; 0-90, 0-180 and 0-360 files average over their quadrant, half or
 //! full circle, which by the symmetry LM-63 implies for them is the full
 //! circle's mean). TILT=INCLUDE data are read and checked, not applied (the
-//! light is at its photometered orientation); TILT=<file> is refused. Only
+//! light is at its photometered orientation); `TILT=<file>` is refused. Only
 //! type C (photometric type 1) is accepted.
 //!
 //! Every error names the file and the line: `lamp.ies:14: ...`. (Every
