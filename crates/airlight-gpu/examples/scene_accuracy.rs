@@ -8,8 +8,9 @@
 //! `|gpu - cpu| / max(|cpu|, 1e-6)`; prints the share within 1e-3, the
 //! median, the 99.9th percentile and the maximum, and both frame times.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
+
+mod common;
 
 use airlight_core::Method;
 use airlight_gpu::{Gpu, Pipelines, RenderOptions};
@@ -50,42 +51,16 @@ fn main() {
             .render(&gpu.device, &gpu.queue, &gs, &RenderOptions::default())
             .unwrap();
         let gpu_s = t.elapsed().as_secs_f64();
-        let (wu, hu) = (w as usize, h as usize);
-        let next = AtomicUsize::new(0);
         let t = Instant::now();
-        let rows: Vec<(usize, Vec<[f64; 3]>)> = std::thread::scope(|s| {
-            let hs: Vec<_> = (0..threads)
-                .map(|_| {
-                    s.spawn(|| {
-                        let mut mine = Vec::new();
-                        loop {
-                            let j = next.fetch_add(1, Ordering::Relaxed);
-                            if j >= hu {
-                                break;
-                            }
-                            let row: Vec<[f64; 3]> = (0..wu)
-                                .map(|i| cs.pixel(i as u32, j as u32).unwrap().radiance())
-                                .collect();
-                            mine.push((j, row));
-                        }
-                        mine
-                    })
-                })
-                .collect();
-            hs.into_iter().flat_map(|h| h.join().unwrap()).collect()
-        });
+        let cpu = common::cpu_image(&cs, threads);
         let cpu_s = t.elapsed().as_secs_f64();
-        let mut errs = Vec::with_capacity(wu * hu);
-        for (j, row) in &rows {
-            for (i, want) in row.iter().enumerate() {
-                let got = g.image.pixels[j * wu + i];
-                let mut e = 0.0f64;
-                for c in 0..3 {
-                    e = e.max((got[c] as f64 - want[c]).abs() / want[c].abs().max(1e-6));
-                }
-                errs.push(e);
-            }
-        }
+        let mut errs: Vec<f64> = g
+            .image
+            .pixels
+            .iter()
+            .zip(&cpu)
+            .map(|(&gp, &cp)| common::pixel_error(gp, cp))
+            .collect();
         errs.sort_by(|a, b| a.partial_cmp(b).unwrap());
         let n = errs.len();
         let within = errs.iter().filter(|&&e| e <= 1e-3).count();

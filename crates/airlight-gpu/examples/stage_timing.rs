@@ -13,8 +13,9 @@
 //! `Scene::pixel` over rows shared by all cores (std threads; the CLI does the
 //! same with rayon). Also prints the per-pixel agreement of the two images.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
+
+mod common;
 
 use airlight_core::Method;
 use airlight_gpu::{Gpu, Pipelines, RenderOptions, Renderer};
@@ -54,32 +55,7 @@ fn main() {
 
     let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let (wu, hu) = (w as usize, h as usize);
-    let cpu_frame = || {
-        let next = AtomicUsize::new(0);
-        std::thread::scope(|s| {
-            let hs: Vec<_> = (0..threads)
-                .map(|_| {
-                    s.spawn(|| {
-                        let mut mine = Vec::new();
-                        loop {
-                            let j = next.fetch_add(1, Ordering::Relaxed);
-                            if j >= hu {
-                                break;
-                            }
-                            let row: Vec<[f64; 3]> = (0..wu)
-                                .map(|i| scene.pixel(i as u32, j as u32).unwrap().radiance())
-                                .collect();
-                            mine.push((j, row));
-                        }
-                        mine
-                    })
-                })
-                .collect();
-            hs.into_iter()
-                .map(|h| h.join().unwrap())
-                .collect::<Vec<Vec<(usize, Vec<[f64; 3]>)>>>()
-        })
-    };
+    let cpu_frame = || common::cpu_image(&scene, threads);
     let (mut gpu_times, mut cpu_times) = (Vec::new(), Vec::new());
     let mut fr = Renderer::with_pipelines(&gpu.device, &gpu.queue, &scene, &RenderOptions::default(), &mut r).unwrap();
     let mut g = None;
@@ -107,16 +83,10 @@ fn main() {
 
     let mut n_ok = 0usize;
     let mut worst = 0.0f64;
-    for (j, row) in rows.iter().flatten() {
-        for (i, want) in row.iter().enumerate() {
-            let got = g.pixels[j * wu + i];
-            let mut e = 0.0f64;
-            for c in 0..3 {
-                e = e.max((got[c] as f64 - want[c]).abs() / want[c].abs().max(1e-6));
-            }
-            worst = worst.max(e);
-            n_ok += (e <= 1e-3) as usize;
-        }
+    for (got, want) in g.pixels.iter().zip(&rows) {
+        let e = common::pixel_error(*got, *want);
+        worst = worst.max(e);
+        n_ok += (e <= 1e-3) as usize;
     }
     println!(
         "scene: examples/stage.toml at {w}x{h}, 1 spp, auto {tol:e}, {} alternating GPU/CPU frames",

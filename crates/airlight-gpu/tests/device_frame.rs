@@ -7,37 +7,16 @@
 //! 4 eps + eps (3 |l - o| + |t|) / r(t) (r: the end's distance to the light);
 //! each with a factor 2 of margin and half an eps for the host's f32 rounding.
 
+mod common;
+
 use airlight_core::frame::Geometry;
 use airlight_core::{airlight, Light, Medium, Method, Phase, Profile, Ray};
 use airlight_gpu::device::{groups_for, pipeline, run_compute};
 use airlight_gpu::frame::{frame_source_isotropic, FrameIn, FrameOut};
 use airlight_gpu::shader::{profile_params, SeriesParams};
+use common::Lcg;
 
 const EPS: f64 = 5.960464477539063e-8; // 2^-24
-
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-    }
-    fn unit(&mut self) -> [f64; 3] {
-        loop {
-            let v = [
-                2.0 * self.next() - 1.0,
-                2.0 * self.next() - 1.0,
-                2.0 * self.next() - 1.0,
-            ];
-            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            if n > 0.1 && n < 1.0 {
-                return [v[0] / n, v[1] / n, v[2] / n];
-            }
-        }
-    }
-}
 
 fn r32(v: [f64; 3]) -> [f64; 3] {
     [v[0] as f32 as f64, v[1] as f32 as f64, v[2] as f32 as f64]

@@ -11,7 +11,7 @@ mod common;
 use airlight_core::{airlight_rgb, Light, MediumRgb, Method, Profile, Ray};
 use airlight_gpu::shader::SeriesParams;
 use airlight_gpu::EvalQuery;
-use common::tol;
+use common::{tol, Lcg};
 
 #[test]
 fn gpu_eval_matches_mpmath() {
@@ -141,30 +141,6 @@ fn gpu_eval_matches_mpmath() {
         within as f64 >= tol::EVAL_MOST_SHARE * n as f64,
         "only {within}/{n} random queries within 1e-4"
     );
-}
-
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-    }
-    fn unit(&mut self) -> [f64; 3] {
-        loop {
-            let v = [
-                2.0 * self.next() - 1.0,
-                2.0 * self.next() - 1.0,
-                2.0 * self.next() - 1.0,
-            ];
-            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            if n > 0.1 && n < 1.0 {
-                return [v[0] / n, v[1] / n, v[2] / n];
-            }
-        }
-    }
 }
 
 /// A random ray, light and medium; the phase and light kind of a random line

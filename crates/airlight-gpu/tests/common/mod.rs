@@ -82,3 +82,31 @@ pub fn query(v: &Value) -> EvalQuery {
         tolerance,
     }
 }
+
+/// A 64-bit linear congruential generator (Knuth's MMIX constants): the
+/// tests' reproducible random queries.
+pub struct Lcg(pub u64);
+impl Lcg {
+    /// Uniform in [0, 1), 53 bits.
+    pub fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
+    }
+    /// A uniformly distributed unit vector (rejection from the unit ball).
+    pub fn unit(&mut self) -> [f64; 3] {
+        loop {
+            let v = [
+                2.0 * self.next() - 1.0,
+                2.0 * self.next() - 1.0,
+                2.0 * self.next() - 1.0,
+            ];
+            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            if n > 0.1 && n < 1.0 {
+                return [v[0] / n, v[1] / n, v[2] / n];
+            }
+        }
+    }
+}
