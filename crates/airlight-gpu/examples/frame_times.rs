@@ -101,7 +101,7 @@ fn main() {
         if let Some(t) = tol {
             scene.settings.method = Method::Auto { tolerance: t };
         }
-        let c0 = scene.camera.clone();
+        let c0 = scene.camera;
         let opts = RenderOptions::default();
         let t = Instant::now();
         let mut r = Renderer::with_pipelines(&device, &queue, &scene, &opts, &mut cache).expect("renderer");

@@ -6,7 +6,9 @@ use crate::error::GpuError;
 
 /// A device, its queue and the adapter's name.
 pub struct Gpu {
+    /// The logical device the crate's pipelines and buffers live on.
     pub device: wgpu::Device,
+    /// Its queue: every submission of the crate goes here.
     pub queue: wgpu::Queue,
     /// e.g. "llvmpipe (LLVM 15.0.6, 256 bits)" for lavapipe.
     pub adapter_name: String,

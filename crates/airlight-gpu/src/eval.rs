@@ -10,7 +10,7 @@
 //! configurations (light on the ray's line outside the segment, nothing to
 //! integrate) are elementary and evaluated on the host.
 
-use std::collections::BTreeMap;
+use std::collections::{btree_map, BTreeMap};
 
 use airlight_core::frame::{Frame, Geometry};
 use airlight_core::{EvalError, Light, Medium, MediumRgb, Ray};
@@ -23,8 +23,11 @@ use crate::shader::{profile_params, Entry, PhaseKind, SeriesParams, Variant};
 /// One eval query (conventions.md section 5), already validated.
 #[derive(Clone, Copy, Debug)]
 pub struct EvalQuery {
+    /// The camera segment (origin, unit direction, `[t0, t1]`).
     pub ray: Ray,
+    /// The medium, per RGB channel.
     pub medium: MediumRgb,
+    /// The light's position, axis and profile.
     pub light: Light,
     /// RGB radiant intensity, W/sr.
     pub intensity: [f64; 3],
@@ -36,11 +39,19 @@ pub struct EvalQuery {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct Job {
+    /// Ray-light frame, first part (job.wgsl names each lane; `geo0[0] < 0`
+    /// marks a job with no frame).
     pub geo0: [f32; 4],
+    /// Ray-light frame, second part; `geo1[3]` is the light kind
+    /// ([`crate::shader::LIGHT_POINT`] and the others).
     pub geo1: [f32; 4],
+    /// Ray-light frame, third part.
     pub geo2: [f32; 4],
+    /// Ray-light frame, fourth part.
     pub geo3: [f32; 4],
+    /// Phase function parameters and the medium's coefficients.
     pub phase: [f32; 4],
+    /// Profile parameters ([`crate::shader::profile_params`]).
     pub prof: [f32; 4],
 }
 
@@ -152,22 +163,26 @@ pub fn plan(ray: &Ray, medium: &Medium, light: &Light, tolerance: f64) -> Result
 }
 
 /// Compiled pipelines, one per variant, reused across calls.
+/// Batch evaluation of eval queries on a device, with its compiled
+/// pipelines kept across batches (one per [`Variant`]).
 #[derive(Default)]
 pub struct Evaluator {
     pipelines: BTreeMap<Variant, wgpu::ComputePipeline>,
 }
 
 impl Evaluator {
+    /// An evaluator with no pipeline compiled yet.
     pub fn new() -> Self {
         Self::default()
     }
 
     fn pipeline(&mut self, device: &wgpu::Device, v: Variant) -> Result<&wgpu::ComputePipeline, GpuError> {
-        if !self.pipelines.contains_key(&v) {
-            let p = pipeline(device, &v.source()?, v.entry_point(), "airlight eval")?;
-            self.pipelines.insert(v, p);
+        match self.pipelines.entry(v) {
+            btree_map::Entry::Occupied(e) => Ok(e.into_mut()),
+            btree_map::Entry::Vacant(e) => {
+                Ok(e.insert(pipeline(device, &v.source()?, v.entry_point(), "airlight eval")?))
+            }
         }
-        Ok(&self.pipelines[&v])
     }
 
     /// Runs `jobs` through `variant`: the unit-intensity air-light of each.
@@ -200,7 +215,7 @@ impl Evaluator {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         queries: &[EvalQuery],
-    ) -> Result<Vec<Result<[f32; 3], EvalError>>, GpuError> {
+    ) -> Result<Vec<QueryResult>, GpuError> {
         // per query: per channel either a host value or (variant, index in its group)
         enum Slot {
             Host(f64),
@@ -269,10 +284,13 @@ impl Evaluator {
     }
 }
 
+/// One query's answer: its RGB air-light, or why it could not be evaluated.
+pub type QueryResult = Result<[f32; 3], EvalError>;
+
 /// Evaluates a batch on a device of the crate's choosing (what
 /// `airlight eval --backend gpu` calls). `Err(GpuError::NoAdapter)` when
 /// there is no GPU.
-pub fn eval_batch(queries: &[EvalQuery]) -> Result<(Vec<Result<[f32; 3], EvalError>>, String), GpuError> {
+pub fn eval_batch(queries: &[EvalQuery]) -> Result<(Vec<QueryResult>, String), GpuError> {
     let gpu = Gpu::new()?;
     let r = Evaluator::new().eval_batch(&gpu.device, &gpu.queue, queries)?;
     Ok((r, gpu.adapter_name))

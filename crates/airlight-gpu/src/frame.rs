@@ -33,7 +33,9 @@ pub struct FrameIn {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable, PartialEq)]
 pub struct FrameOut {
+    /// The job `frame_main` built.
     pub job: Job,
+    /// `value[0]`: its unit-intensity air-light; the other lanes are 0.
     pub value: [f32; 4],
 }
 

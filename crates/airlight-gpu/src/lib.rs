@@ -23,6 +23,8 @@
 //! terms, Gauss-Legendre where they cancel) for isotropic media lit by point
 //! lights. See `docs/gpu.md`.
 
+#![warn(missing_docs)]
+
 pub mod device;
 pub mod error;
 pub mod eval;

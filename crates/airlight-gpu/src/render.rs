@@ -26,7 +26,7 @@
 //! The f64 planning of eval queries stays in
 //! [`crate::eval`].
 
-use std::collections::BTreeMap;
+use std::collections::{btree_map, BTreeMap};
 use std::time::Instant;
 
 use airlight_core::scene::{sample_offset, Camera, Scene};
@@ -39,24 +39,21 @@ use crate::shader::{self, profile_params, Entry, PhaseKind, SeriesParams, Varian
 /// A rendered image: linear RGB radiance, row-major, top row first.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Image {
+    /// Pixels per row.
     pub width: usize,
+    /// Rows.
     pub height: usize,
+    /// `width * height` linear RGB radiances, row-major, top row first.
     pub pixels: Vec<[f32; 3]>,
 }
 
 /// Options of a GPU render (the scene's `[render]` settings are used
 /// otherwise).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct RenderOptions {
     /// Relative tolerance of the air-light (default: the scene method's
     /// tolerance, 1e-4 for a method without one). f32 bounds it to about 1e-6.
     pub tolerance: Option<f64>,
-}
-
-impl Default for RenderOptions {
-    fn default() -> Self {
-        RenderOptions { tolerance: None }
-    }
 }
 
 /// What a render did, besides the image.
@@ -67,22 +64,25 @@ pub struct RenderStats {
     /// light out of a sample without counting it, so this is 0.
     pub diverged: u64,
     /// (sample, light, medium channel) segments the air-light pass looped
-    /// over, and channels answered on the host (0: the frame is on the device).
+    /// over.
     pub gpu_jobs: u64,
+    /// Channels answered on the host (0: the frame is on the device).
     pub host_jobs: u64,
     /// Seconds: the frame's submission (both passes, compilation included on
-    /// the first call) with its read-back; host packing of the scene and
-    /// averaging of the samples; 0 (kept for the eval-based layout of the
-    /// statistics).
+    /// the first call) with its read-back.
     pub shade_s: f64,
+    /// Seconds: host packing of the scene and averaging of the samples.
     pub build_s: f64,
+    /// Seconds: 0 (kept for the eval-based layout of the statistics).
     pub eval_s: f64,
 }
 
 /// A render's image and statistics.
 #[derive(Clone, Debug)]
 pub struct Rendered {
+    /// The image.
     pub image: Image,
+    /// What producing it did.
     pub stats: RenderStats,
 }
 
@@ -250,6 +250,7 @@ pub struct Pipelines {
 }
 
 impl Pipelines {
+    /// A cache with no pipeline compiled yet.
     pub fn new() -> Self {
         Self::default()
     }
@@ -261,11 +262,11 @@ impl Pipelines {
         device: &wgpu::Device,
         variant: Variant,
     ) -> Result<(wgpu::ComputePipeline, wgpu::ComputePipeline, wgpu::ComputePipeline), GpuError> {
-        if !self.frames.contains_key(&variant) {
+        if let btree_map::Entry::Vacant(e) = self.frames.entry(variant) {
             let src = shader::frame_source(variant)?;
             let shade = pipeline(device, &src, "render_main", "airlight render")?;
             let seg = pipeline(device, &src, "segment_main", "airlight air-light")?;
-            self.frames.insert(variant, (shade, seg));
+            e.insert((shade, seg));
         }
         if self.resolve.is_none() {
             let src = shader::resolve_source()?;
@@ -481,7 +482,7 @@ impl Renderer {
     fn build_target(&mut self, w: u32, h: u32, spp: u32) -> Result<(), GpuError> {
         let lim = self.device.limits();
         let bytes = w as u64 * h as u64 * spp as u64 * 16;
-        if bytes > lim.max_storage_buffer_binding_size as u64 || bytes > lim.max_buffer_size {
+        if bytes > lim.max_storage_buffer_binding_size || bytes > lim.max_buffer_size {
             return Err(GpuError::Input(format!(
                 "camera: {w}x{h} with {spp} samples per pixel needs a {bytes}-byte sample buffer; the device's \
                  max_storage_buffer_binding_size is {} and max_buffer_size {}",
@@ -759,11 +760,17 @@ pub fn render_scene_for_cli(scene: &Scene) -> Result<CliRender, GpuError> {
 /// `output::Image`: width, height, row-major RGB pixels, top row first).
 #[derive(Clone, Debug)]
 pub struct CliRender {
+    /// Pixels per row.
     pub width: usize,
+    /// Rows.
     pub height: usize,
+    /// Linear RGB, row-major, top row first.
     pub pixels: Vec<[f32; 3]>,
+    /// As [`RenderStats::diverged`].
     pub diverged: u64,
+    /// The adapter that rendered it.
     pub adapter_name: String,
+    /// Wall time of the render, seconds.
     pub seconds: f64,
 }
 

@@ -21,8 +21,11 @@ use crate::error::GpuError;
 /// One WGSL module: a file beside this one and the modules it uses.
 #[derive(Clone, Copy, Debug)]
 pub struct Module {
+    /// The file's stem (`src/shaders/<name>.wgsl`).
     pub name: &'static str,
+    /// Its WGSL.
     pub source: &'static str,
+    /// The modules it calls, which composition puts before it.
     pub deps: &'static [&'static str],
 }
 
@@ -63,6 +66,7 @@ pub const MODULES: &[Module] = &[
     module!("resolve_entry", []),
 ];
 
+/// The module called `name`, if there is one.
 pub fn module(name: &str) -> Option<&'static Module> {
     MODULES.iter().find(|m| m.name == name)
 }
@@ -112,15 +116,22 @@ pub fn compose(roots: &[&str], header: &str) -> Result<String, GpuError> {
 /// The phase function family of a variant.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum PhaseKind {
+    /// `1 / 4 pi`.
     Isotropic,
+    /// Rayleigh, `3 (1 + cos^2) / 16 pi`.
     Rayleigh,
+    /// Henyey-Greenstein.
     Hg,
+    /// A mix of two Henyey-Greenstein lobes.
     DoubleHg,
+    /// Schlick's rational approximation of Henyey-Greenstein.
     Schlick,
+    /// Cornette-Shanks.
     CornetteShanks,
 }
 
 impl PhaseKind {
+    /// Every family, for tests that compile each variant.
     pub const ALL: [PhaseKind; 6] = [
         PhaseKind::Isotropic,
         PhaseKind::Rayleigh,
@@ -158,8 +169,11 @@ impl PhaseKind {
 }
 
 /// Light kinds as the shaders number them (`Job::geo1.w`).
+/// A uniform point light.
 pub const LIGHT_POINT: u32 = 0;
+/// A `cos^e` spot.
 pub const LIGHT_COS_POWER: u32 = 1;
+/// A glTF-style cone with a smooth edge.
 pub const LIGHT_CONE: u32 = 2;
 
 /// A profile's kind and shader parameters.
@@ -190,9 +204,11 @@ pub enum Entry {
 /// The series parameters, chosen on the host from the tolerance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct SeriesParams {
+    /// Taylor terms of the midpoint series.
     pub terms: u32,
     /// The planner's ratio, in thousandths.
     pub kappa_milli: u32,
+    /// Most series pieces one segment may be split into.
     pub max_pieces: u32,
 }
 
@@ -246,12 +262,12 @@ impl SeriesParams {
 /// (roots of P_n, w = 2 / ((1 - x^2) P_n'(x)^2); Abramowitz & Stegun table 25.4).
 const GL8_X: [f64; 4] = [
     0.1834346424956498,
-    0.5255324099163290,
+    0.525532409916329,
     0.7966664774136267,
     0.9602898564975363,
 ];
 const GL8_W: [f64; 4] = [
-    0.3626837833783620,
+    0.362683783378362,
     0.3137066458778873,
     0.2223810344533745,
     0.1012285362903763,
@@ -266,7 +282,7 @@ const GL10_X: [f64; 5] = [
 const GL10_W: [f64; 5] = [
     0.2955242247147529,
     0.2692667193099963,
-    0.2190863625159820,
+    0.219086362515982,
     0.1494513491505806,
     0.0666713443086881,
 ];
@@ -274,10 +290,15 @@ const GL10_W: [f64; 5] = [
 /// A shader variant: everything that changes the generated WGSL.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Variant {
+    /// The kernel.
     pub entry: Entry,
+    /// The phase function family compiled in.
     pub phase: PhaseKind,
+    /// Whether `cos^e` spots are compiled in.
     pub cos_power: bool,
+    /// Whether cone spots are compiled in.
     pub cone: bool,
+    /// Series parameters baked in as constants.
     pub series: SeriesParams,
 }
 
@@ -287,6 +308,7 @@ impl Variant {
         self.phase == PhaseKind::Isotropic && !self.cos_power && !self.cone
     }
 
+    /// The WGSL entry point of the variant's kernel.
     pub fn entry_point(&self) -> &'static str {
         match self.entry {
             Entry::Eval => "eval_main",

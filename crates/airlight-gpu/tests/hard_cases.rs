@@ -87,7 +87,9 @@ fn gpu_hard_cases_match_the_core() {
         let e = (got - want).abs() / want;
         worst = worst.max(e);
         println!("{name}: got {got:.7e} want {want:.7e} rel {e:.2e}");
-        if !(want > 1e-30) || !(e <= REL) || got == 0.0 {
+        // Written so that a NaN error or reference counts as a failure.
+        let fine = want > 1e-30 && e <= REL && got != 0.0;
+        if !fine {
             bad.push(format!("{name}: got {got:e} want {want:e} rel {e:.2e}"));
         }
     }
