@@ -11,7 +11,8 @@
 pub mod output;
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
@@ -58,6 +59,13 @@ pub struct RenderArgs {
     /// Frame of an animated scene ([animation] table).
     #[arg(long)]
     pub frame: Option<u32>,
+    /// Render frames A..B (B excluded) or A..=B of an animated scene, one
+    /// image each: OUT.exr becomes OUT.0007.exr (or a run of '#' in the name
+    /// is replaced by the zero-padded frame number); prints each frame's time
+    /// (on the GPU: device time from timestamp queries where the adapter has
+    /// them, else wall time around the submission; and host time).
+    #[arg(long, value_name = "A..B")]
+    pub frames: Option<String>,
     /// Where to render: cpu (f64, rayon) or gpu (f32 WGSL through wgpu;
     /// lavapipe where there is no GPU). The GPU plans its series from the
     /// scene's tolerance; it takes only auto or adaptive.
@@ -96,18 +104,15 @@ fn render(a: RenderArgs) -> Result<(), String> {
         "gpu" => true,
         other => return Err(format!("--backend: unknown backend {other:?} (expected cpu or gpu)")),
     };
-    let scene = airlight_scene::load_with(a.scene.as_deref(), &overrides).map_err(|e| e.to_string())?;
-    if gpu
-        && !matches!(
-            scene.settings.method,
-            airlight_core::Method::Auto { .. } | airlight_core::Method::Adaptive { .. }
-        )
-    {
-        return Err(format!(
-            "--backend gpu: the GPU evaluates the adaptive series only; method {} needs --backend cpu",
-            scene.settings.method.name()
-        ));
+    if let Some(f) = a.frames.as_deref() {
+        let frames = parse_frames(f)?;
+        if a.frame.is_some() {
+            return Err("--frame and --frames: give one of them".into());
+        }
+        return render_sequence(&a, overrides, frames, gpu);
     }
+    let scene = airlight_scene::load_with(a.scene.as_deref(), &overrides).map_err(|e| e.to_string())?;
+    check_gpu_method(gpu, &scene)?;
     // The GPU renderer has no volumetric shadows yet: say so before and after.
     let unshadowed = gpu && scene.has_volumetric_shadows();
     if unshadowed {
@@ -161,6 +166,213 @@ fn render(a: RenderArgs) -> Result<(), String> {
     if diverged > 0 {
         eprintln!(
             "note: {diverged} camera rays passed exactly through a light; that light's air-light was left out of them"
+        );
+    }
+    Ok(())
+}
+
+fn check_gpu_method(gpu: bool, scene: &Scene) -> Result<(), String> {
+    if gpu && !matches!(scene.settings.method, Method::Auto { .. } | Method::Adaptive { .. }) {
+        return Err(format!(
+            "--backend gpu: the GPU evaluates the adaptive series only; method {} needs --backend cpu",
+            scene.settings.method.name()
+        ));
+    }
+    Ok(())
+}
+
+/// Most frames one `--frames` may ask for.
+const MAX_FRAMES: u32 = 1_000_000;
+
+/// `A..B` (B excluded) or `A..=B`, non-empty.
+fn parse_frames(s: &str) -> Result<Range<u32>, String> {
+    let bad = |why: &str| format!("--frames: {why} (got {s:?}; expected A..B or A..=B, e.g. 0..64)");
+    let (a, b, inclusive) = if let Some((a, b)) = s.split_once("..=") {
+        (a, b, true)
+    } else if let Some((a, b)) = s.split_once("..") {
+        (a, b, false)
+    } else {
+        return Err(bad("no range"));
+    };
+    let num = |x: &str| {
+        x.trim()
+            .parse::<u32>()
+            .map_err(|_| bad(&format!("{x:?} is not a frame number")))
+    };
+    let (a, b) = (num(a)?, num(b)?);
+    let end = if inclusive {
+        b.checked_add(1).ok_or_else(|| bad("end too large"))?
+    } else {
+        b
+    };
+    if end <= a {
+        return Err(bad("the range is empty"));
+    }
+    if end - a > MAX_FRAMES {
+        return Err(bad(&format!("more than {MAX_FRAMES} frames")));
+    }
+    Ok(a..end)
+}
+
+/// The output path of frame `k`: the last run of '#' in the file name
+/// replaced by `k` zero-padded to the run's length, or else `.KKKK` (at
+/// least four digits) before the extension.
+fn frame_path(p: &Path, k: u32) -> PathBuf {
+    let name = p
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let new = if let Some(end) = name.rfind('#') {
+        let start = name[..end].rfind(|c| c != '#').map_or(0, |i| i + 1);
+        let width = end + 1 - start;
+        format!("{}{k:0width$}{}", &name[..start], &name[end + 1..])
+    } else {
+        match p.extension() {
+            Some(ext) => {
+                let stem = p
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                format!("{stem}.{k:04}.{}", ext.to_string_lossy())
+            }
+            None => format!("{name}.{k:04}"),
+        }
+    };
+    p.with_file_name(new)
+}
+
+/// `--frames`: each frame's scene built from the file with `frame = k`,
+/// rendered and written before the next; on the GPU one [`Renderer`] lives
+/// through the sequence (`set_scene` rewrites its buffers in place, the
+/// pipelines compile once) and each frame is timed by [`FrameTimer`].
+///
+/// [`Renderer`]: airlight_gpu::Renderer
+/// [`FrameTimer`]: airlight_gpu::FrameTimer
+fn render_sequence(a: &RenderArgs, overrides: Overrides, frames: Range<u32>, gpu: bool) -> Result<(), String> {
+    let load = |k: u32| {
+        let o = Overrides {
+            frame: Some(k),
+            ..overrides.clone()
+        };
+        airlight_scene::load_with(a.scene.as_deref(), &o).map_err(|e| e.to_string())
+    };
+    let mut scene = load(frames.start)?;
+    check_gpu_method(gpu, &scene)?;
+    if gpu && scene.has_volumetric_shadows() {
+        eprintln!("{GPU_NO_SHADOWS}");
+    }
+    let outputs = |k: u32| -> Result<(PathBuf, AtomicFile, Option<AtomicFile>), String> {
+        let exr = frame_path(&a.output, k);
+        let png = a
+            .png
+            .as_deref()
+            .map(|p| AtomicFile::create(&frame_path(p, k)))
+            .transpose()?;
+        Ok((exr.clone(), AtomicFile::create(&exr)?, png))
+    };
+    let n = frames.len();
+    // the first frame's files are created before any work, so that an
+    // unwritable path fails at once
+    let mut first = Some(outputs(frames.start)?);
+    let (mut device_s, mut host_s) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    if gpu {
+        let g = airlight_gpu::Gpu::with_timestamps().map_err(|e| format!("--backend gpu: {e}"))?;
+        let timer = airlight_gpu::FrameTimer::new(&g.device, &g.queue);
+        let t = Instant::now();
+        let mut r = airlight_gpu::Renderer::new(&g.device, &g.queue, &scene, &airlight_gpu::RenderOptions::default())
+            .map_err(|e| format!("--backend gpu: {e}"))?;
+        let setup_s = t.elapsed().as_secs_f64();
+        eprintln!(
+            "GPU {}: renderer built in {setup_s:.2} s; device time from {}",
+            g.adapter_name,
+            timer.clock().describe()
+        );
+        for k in frames.clone() {
+            let (path, exr, png) = match first.take() {
+                Some(o) => o,
+                None => {
+                    scene = load(k)?;
+                    r.set_scene(&scene)
+                        .map_err(|e| format!("frame {k}: --backend gpu: {e}"))?;
+                    outputs(k)?
+                }
+            };
+            let ft = timer
+                .frame(&g.device, &g.queue, &mut r, &scene.camera)
+                .map_err(|e| format!("frame {k}: --backend gpu: {e}"))?;
+            let img = r.read_back().map_err(|e| format!("frame {k}: --backend gpu: {e}"))?;
+            write_outputs(
+                exr,
+                png,
+                &Image {
+                    width: img.width,
+                    height: img.height,
+                    pixels: img.pixels,
+                },
+                a.exposure,
+            )?;
+            eprintln!(
+                "frame {k}: device {:.3} ms, host {:.3} ms{} -> {}",
+                ft.device_s * 1e3,
+                ft.host_s * 1e3,
+                if k == frames.start {
+                    " (first: pipeline compilation included)"
+                } else {
+                    ""
+                },
+                path.display()
+            );
+            device_s.push(ft.device_s);
+            host_s.push(ft.host_s);
+        }
+    } else {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(a.threads.unwrap_or(0))
+            .build()
+            .map_err(|e| format!("--threads: {e}"))?;
+        for k in frames.clone() {
+            let (path, exr, png) = match first.take() {
+                Some(o) => o,
+                None => {
+                    scene = load(k)?;
+                    outputs(k)?
+                }
+            };
+            let t = Instant::now();
+            let (img, _) = pool.install(|| shade_image(&scene, false))?;
+            let secs = t.elapsed().as_secs_f64();
+            write_outputs(exr, png, &img, a.exposure)?;
+            eprintln!(
+                "frame {k}: {:.3} s on {} threads -> {}",
+                secs,
+                pool.current_num_threads(),
+                path.display()
+            );
+            device_s.push(secs);
+        }
+    }
+    // the first GPU frame compiles the pipelines: left out of the medians
+    let steady = if gpu && n > 1 { 1 } else { 0 };
+    let med = |v: &[f64]| airlight_gpu::timing::median(&v[steady..]).unwrap_or(0.0);
+    if gpu {
+        eprintln!(
+            "{n} frames, {}x{} x {} spp, method {}: median device {:.3} ms, host {:.3} ms per frame{}",
+            scene.camera.width(),
+            scene.camera.height(),
+            scene.settings.samples_per_pixel,
+            method_label(&scene.settings.method),
+            med(&device_s) * 1e3,
+            med(&host_s) * 1e3,
+            if steady == 1 { " (the first frame left out)" } else { "" }
+        );
+    } else {
+        eprintln!(
+            "{n} frames, {}x{} x {} spp, method {}: median {:.3} s per frame",
+            scene.camera.width(),
+            scene.camera.height(),
+            scene.settings.samples_per_pixel,
+            method_label(&scene.settings.method),
+            med(&device_s)
         );
     }
     Ok(())
@@ -234,4 +446,30 @@ pub fn shade_image(scene: &Scene, progress: bool) -> Result<(Image, u64), String
         },
         diverged.into_inner(),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_ranges() {
+        assert_eq!(parse_frames("0..64"), Ok(0..64));
+        assert_eq!(parse_frames("3..=3"), Ok(3..4));
+        assert_eq!(parse_frames(" 2 .. 5 "), Ok(2..5));
+        for bad in ["", "7", "3..3", "4..1", "x..2", "1..y", "-1..2", "0..=4294967295"] {
+            assert!(parse_frames(bad).unwrap_err().starts_with("--frames: "), "{bad}");
+        }
+    }
+
+    #[test]
+    fn frame_paths() {
+        let p = |s: &str, k| frame_path(Path::new(s), k).display().to_string();
+        assert_eq!(p("out/beam.exr", 7), "out/beam.0007.exr");
+        assert_eq!(p("beam.exr", 123456), "beam.123456.exr");
+        assert_eq!(p("beam", 2), "beam.0002");
+        assert_eq!(p("a#b/f_###.exr", 7), "a#b/f_007.exr");
+        assert_eq!(p("##x##.png", 3), "##x03.png");
+        assert_eq!(p("#.exr", 42), "42.exr");
+    }
 }

@@ -243,6 +243,131 @@ fn every_example_renders_and_the_lighthouse_turns() {
     assert_ne!(read_exr(&a).3, read_exr(&b).3, "frame 16 equals frame 0");
 }
 
+#[test]
+fn frames_render_a_numbered_sequence_on_the_cpu() {
+    let d = scratch("frames-cpu");
+    let scene = examples().join("lighthouse.toml");
+    let small = ["--width", "16", "--height", "9", "--no-volumetric-shadows"];
+    let out = d.join("beam.exr");
+    let args = [
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--frames",
+        "15..=16",
+    ];
+    let o = render(&[&args[..], &small[..]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (f15, f16) = (d.join("beam.0015.exr"), d.join("beam.0016.exr"));
+    assert!(f15.exists() && f16.exists() && !out.exists(), "{}", stderr(&o));
+    for k in ["frame 15:", "frame 16:", "2 frames"] {
+        assert!(stderr(&o).contains(k), "{k}: {}", stderr(&o));
+    }
+    // each frame is the image --frame K renders
+    let single = d.join("single.exr");
+    let args = [scene.to_str().unwrap(), "-o", single.to_str().unwrap(), "--frame", "16"];
+    let o = render(&[&args[..], &small[..]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(read_exr(&single).3, read_exr(&f16).3);
+    assert_ne!(read_exr(&f15).3, read_exr(&f16).3, "the beam did not turn");
+    // a run of '#' takes the frame number, padded to its length
+    let hashes = d.join("f###.exr");
+    let args = [
+        scene.to_str().unwrap(),
+        "-o",
+        hashes.to_str().unwrap(),
+        "--frames",
+        "7..8",
+    ];
+    let o = render(&[&args[..], &small[..]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(d.join("f007.exr").exists(), "{}", stderr(&o));
+}
+
+#[test]
+fn frames_are_checked_before_rendering() {
+    let d = scratch("frames-bad");
+    let scene = examples().join("lighthouse.toml");
+    let out = d.join("x.exr");
+    for (range, why) in [
+        ("3..3", "empty"),
+        ("5..2", "empty"),
+        ("a..4", "not a frame number"),
+        ("4", "no range"),
+        ("0..4294967295", "more than"),
+    ] {
+        let o = render(&[scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--frames", range]);
+        assert_eq!(o.status.code(), Some(2), "{range}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains("--frames") && stderr(&o).contains(why),
+            "{range}: {}",
+            stderr(&o)
+        );
+    }
+    let o = render(&[
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--frames",
+        "0..2",
+        "--frame",
+        "1",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // a scene without [animation] has no frames
+    let o = render(&["-o", out.to_str().unwrap(), "--width", "8", "--frames", "0..2"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("animation"), "{}", stderr(&o));
+    assert!(std::fs::read_dir(&d).unwrap().next().is_none(), "files left behind");
+}
+
+#[test]
+fn frames_on_the_gpu_print_device_time_and_match_single_frames() {
+    let d = scratch("frames-gpu");
+    let scene = examples().join("lighthouse.toml");
+    let small = [
+        "--width",
+        "16",
+        "--height",
+        "9",
+        "--no-volumetric-shadows",
+        "--backend",
+        "gpu",
+    ];
+    let out = d.join("g.exr");
+    let args = [scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--frames", "0..3"];
+    let o = render(&[&args[..], &small[..]].concat());
+    if !o.status.success() && std::env::var("AIRLIGHT_REQUIRE_GPU").as_deref() != Ok("1") {
+        eprintln!("SKIPPED (no GPU adapter?): {}", stderr(&o));
+        return;
+    }
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    for k in [
+        "device time from",
+        "frame 0: device",
+        "frame 2: device",
+        "3 frames",
+        "median device",
+    ] {
+        assert!(err.contains(k), "{k}: {err}");
+    }
+    // frame 2 of the sequence (set_scene on a live renderer) is the image a
+    // fresh GPU render of --frame 2 gives
+    let single = d.join("one.exr");
+    let args = [scene.to_str().unwrap(), "-o", single.to_str().unwrap(), "--frame", "2"];
+    let o = render(&[&args[..], &small[..]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b) = (read_exr(&d.join("g.0002.exr")).3, read_exr(&single).3);
+    assert_eq!(a.len(), b.len());
+    for (p, q) in a.iter().zip(&b) {
+        for c in 0..3 {
+            assert!((p[c] - q[c]).abs() <= 1e-6 * q[c].abs().max(1e-30), "{p:?} vs {q:?}");
+        }
+    }
+    assert_ne!(read_exr(&d.join("g.0000.exr")).3, a, "the beam did not turn");
+}
+
 /// A bad input: exit status 2, one line on stderr containing every `needle`,
 /// no output file, and an existing output left as it was.
 fn assert_rejected(tag: &str, edit: impl Fn(&str) -> String, needles: &[&str]) {

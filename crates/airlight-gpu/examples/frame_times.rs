@@ -19,12 +19,8 @@ use std::time::Instant;
 
 use airlight_core::scene::{Camera, Scene};
 use airlight_core::Method;
-use airlight_gpu::{Pipelines, RenderOptions, Renderer};
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    v[v.len() / 2]
-}
+use airlight_gpu::timing::median;
+use airlight_gpu::{FrameTimer, Gpu, Pipelines, RenderOptions, Renderer};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -36,58 +32,14 @@ fn main() {
     let frames: usize = args.get(2).map(|a| a.parse().expect("FRAMES")).unwrap_or(60).max(1);
     let tol: Option<f64> = args.get(3).map(|a| a.parse().expect("TOL"));
 
-    let (device, queue, name, timestamps) = pollster::block_on(async {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let adapter = instance
-            .request_adapter(&wgpu::RequestAdapterOptions {
-                power_preference: wgpu::PowerPreference::HighPerformance,
-                ..Default::default()
-            })
-            .await
-            .expect("a GPU adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
-        let want = wgpu::Features::TIMESTAMP_QUERY;
-        let ts = adapter.features().contains(want);
-        let (device, queue) = adapter
-            .request_device(&wgpu::DeviceDescriptor {
-                label: Some("frame_times"),
-                required_features: if ts { want } else { wgpu::Features::empty() },
-                required_limits: airlight_gpu::device::required_limits(&adapter),
-                ..Default::default()
-            })
-            .await
-            .expect("a device");
-        let info = adapter.get_info();
-        (device, queue, format!("{} ({:?})", info.name, info.backend), ts)
-    });
+    let gpu = Gpu::with_timestamps().expect("a GPU adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let timer = FrameTimer::new(device, queue);
     println!(
-        "adapter: {name}; device time from {}",
-        if timestamps {
-            "timestamp queries"
-        } else {
-            "wall time around submit + poll (no TIMESTAMP_QUERY)"
-        }
+        "adapter: {}; device time from {}",
+        gpu.adapter_name,
+        timer.clock().describe()
     );
-    let query = timestamps.then(|| {
-        let set = device.create_query_set(&wgpu::QuerySetDescriptor {
-            label: Some("frame"),
-            ty: wgpu::QueryType::Timestamp,
-            count: 2,
-        });
-        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("timestamps"),
-            size: 16,
-            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let read = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("timestamps read"),
-            size: 16,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        (set, resolve, read)
-    });
-    let period_ns = queue.get_timestamp_period() as f64;
 
     let mut cache = Pipelines::new();
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples");
@@ -104,7 +56,7 @@ fn main() {
         let c0 = scene.camera;
         let opts = RenderOptions::default();
         let t = Instant::now();
-        let mut r = Renderer::with_pipelines(&device, &queue, &scene, &opts, &mut cache).expect("renderer");
+        let mut r = Renderer::with_pipelines(device, queue, &scene, &opts, &mut cache).expect("renderer");
         r.render_frame(&c0).expect("frame");
         r.wait().expect("wait");
         let first_s = t.elapsed().as_secs_f64();
@@ -117,31 +69,16 @@ fn main() {
             let pos = [p[0] + s * fw[0], p[1] + s * fw[1], p[2] + s * fw[2]];
             let at = [pos[0] + fw[0], pos[1] + fw[1], pos[2] + fw[2]];
             let cam = Camera::new(pos, at, [0.0, 1.0, 0.0], c0.fov_y(), w, h).expect("camera");
-            let th = Instant::now();
-            r.render_frame_timed(&cam, query.as_ref().map(|q| &q.0)).expect("frame");
-            host.push(th.elapsed().as_secs_f64());
-            if let Some((set, resolve, read)) = &query {
-                let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-                enc.resolve_query_set(set, 0..2, resolve, 0);
-                enc.copy_buffer_to_buffer(resolve, 0, read, 0, 16);
-                queue.submit([enc.finish()]);
-                let slice = read.slice(..);
-                slice.map_async(wgpu::MapMode::Read, |_| {});
-                r.wait().expect("wait");
-                let ts: [u64; 2] = bytemuck::pod_read_unaligned(&slice.get_mapped_range().unwrap()[..16]);
-                read.unmap();
-                dev.push(ts[1].wrapping_sub(ts[0]) as f64 * period_ns * 1e-9);
-            } else {
-                r.wait().expect("wait");
-                dev.push(th.elapsed().as_secs_f64());
-            }
+            let ft = timer.frame(device, queue, &mut r, &cam).expect("frame");
+            dev.push(ft.device_s);
+            host.push(ft.host_s);
         }
         println!(
             "{file} {w}x{h}, {} lights: first frame (compilation) {:.3} s; median over {frames} frames: device {:.3} ms, host {:.3} ms",
             scene.lights.len(),
             first_s,
-            median(dev) * 1e3,
-            median(host) * 1e3
+            median(&dev).expect("frames") * 1e3,
+            median(&host).expect("frames") * 1e3
         );
     }
 }

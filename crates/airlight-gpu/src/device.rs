@@ -29,6 +29,17 @@ impl Gpu {
     /// The first adapter wgpu finds (env `WGPU_BACKEND`, `WGPU_ADAPTER_NAME`
     /// are honoured), with no optional features: the shaders need none.
     pub fn new() -> Result<Gpu, GpuError> {
+        Gpu::with_optional_features(wgpu::Features::empty())
+    }
+
+    /// As [`Gpu::new`], with `TIMESTAMP_QUERY` where the adapter has it (for
+    /// [`crate::timing::FrameTimer`]; `device.features()` tells).
+    pub fn with_timestamps() -> Result<Gpu, GpuError> {
+        Gpu::with_optional_features(wgpu::Features::TIMESTAMP_QUERY)
+    }
+
+    /// As [`Gpu::new`], with those of `wanted` the adapter has.
+    fn with_optional_features(wanted: wgpu::Features) -> Result<Gpu, GpuError> {
         pollster::block_on(async {
             let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
             let adapter = instance
@@ -44,7 +55,7 @@ impl Gpu {
             let (device, queue) = adapter
                 .request_device(&wgpu::DeviceDescriptor {
                     label: Some("airlight-gpu"),
-                    required_features: wgpu::Features::empty(),
+                    required_features: adapter.features() & wanted,
                     required_limits: required_limits(&adapter),
                     ..Default::default()
                 })

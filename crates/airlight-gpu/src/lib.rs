@@ -14,6 +14,8 @@
 //!   into an rgba32float storage texture, `read_back()` copies it to the
 //!   host), [`Pipelines`] (compiled pipelines shared across renderers),
 //!   [`render()`] and [`render_scene_for_cli`] on top of them.
+//! - [`timing`]: per-frame device and host time ([`FrameTimer`]: timestamp
+//!   queries where the device has them, else wall time).
 //!
 //! The method on the GPU mirrors the core's: the dual variables, splits at
 //! the profile's kinks, dark pieces skipped, a Gauss-Legendre rule per
@@ -31,6 +33,7 @@ pub mod eval;
 pub mod frame;
 pub mod render;
 pub mod shader;
+pub mod timing;
 
 pub use device::{gpu_or_skip, Gpu};
 pub use error::GpuError;
@@ -39,3 +42,4 @@ pub use render::{
     render, render_scene_for_cli, render_with_device, CliRender, Image, Pipelines, RenderOptions, RenderStats,
     Rendered, Renderer,
 };
+pub use timing::{DeviceClock, FrameTime, FrameTimer};
