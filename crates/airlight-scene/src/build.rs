@@ -11,7 +11,7 @@ use airlight_core::Light;
 
 use crate::error::err;
 use crate::file::{parse, resolve_method, Format, ObjectField, SceneFile};
-use crate::spec::MethodField;
+use crate::spec::{MediumField, MethodField};
 use crate::{obj, SceneError};
 
 /// The embedded default scene (the concert stage, `examples/stage.toml`).
@@ -37,10 +37,16 @@ pub struct Overrides {
     pub frame: Option<u32>,
     /// `--no-volumetric-shadows`: off for every light.
     pub no_volumetric_shadows: bool,
+    /// `--medium`: replaces `[medium]` (the medium of a bare glTF file).
+    pub medium: Option<MediumField>,
+    /// `--camera NAME`: the glTF camera (node or camera name) to render
+    /// from; an error for a scene that does not come from a glTF file.
+    pub camera: Option<String>,
 }
 
 /// Reads, parses and builds the scene file at `path` (TOML or JSON by
-/// extension), meshes relative to its directory.
+/// extension; a glTF sidecar when it has a top-level `gltf` key; `.gltf` or
+/// `.glb`: a glTF file, [`gltf`](crate::gltf)), meshes relative to its directory.
 ///
 /// ```
 /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/stage.toml");
@@ -60,11 +66,15 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> Result<Scene, SceneError
         return from_str_with(DEFAULT_SCENE, Format::Toml, DEFAULT_SCENE_NAME, None, o);
     };
     let name = p.display().to_string();
+    let ext = p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if matches!(ext.as_deref(), Some("gltf" | "glb")) {
+        return crate::gltf::sidecar::build_gltf(p, o);
+    }
     let format = Format::of(p).ok_or_else(|| {
         err(
             &name,
             None,
-            "unknown scene format: the file name must end in .toml or .json",
+            "unknown scene format: the file name must end in .toml, .json, .gltf or .glb",
         )
     })?;
     let text = crate::read::text(p).map_err(|e| err(&name, None, format!("cannot read: {e}")))?;
@@ -112,6 +122,9 @@ pub fn from_str_with(
     dir: Option<&Path>,
     o: &Overrides,
 ) -> Result<Scene, SceneError> {
+    if crate::gltf::sidecar::is_sidecar(text, format) {
+        return crate::gltf::sidecar::build_sidecar(text, format, name, dir, o);
+    }
     let file = parse(text, format, name)?;
     build(file, dir, name, o)
 }
@@ -119,6 +132,13 @@ pub fn from_str_with(
 /// Builds the core scene from a parsed file, loading meshes relative to `dir`
 /// (`None`: the current directory); `name` names the file in errors.
 pub fn build(file: SceneFile, dir: Option<&Path>, name: &str, o: &Overrides) -> Result<Scene, SceneError> {
+    if let Some(c) = &o.camera {
+        return Err(err(
+            name,
+            Some("--camera".into()),
+            format!("{c:?}: only a glTF scene (.gltf, .glb, or a scene file with gltf = \"...\") has named cameras"),
+        ));
+    }
     let mut camera = file.camera.0;
     let (w0, h0) = (camera.width(), camera.height());
     let (w, h) = match (o.width, o.height) {
@@ -192,8 +212,8 @@ pub fn build(file: SceneFile, dir: Option<&Path>, name: &str, o: &Overrides) -> 
             }
         }
     }
-    let mut sc = Scene::new(camera, file.medium.medium, lights, objects, settings)
-        .map_err(|e| err(name, None, e.to_string()))?;
+    let medium = o.medium.map_or(file.medium.medium, |m| m.medium);
+    let mut sc = Scene::new(camera, medium, lights, objects, settings).map_err(|e| err(name, None, e.to_string()))?;
     for (k, l) in file.lights.iter().enumerate() {
         sc.set_light_volumetric_shadows(k, l.volumetric_shadows);
     }

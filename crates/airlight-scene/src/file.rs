@@ -277,45 +277,7 @@ impl Format {
 
 /// Parses and validates scene text; `file` names it in errors.
 pub fn parse(text: &str, format: Format, file: &str) -> Result<SceneFile, SceneError> {
-    let mut scene: SceneFile = match format {
-        Format::Toml => {
-            let de = toml::Deserializer::new(text);
-            serde_path_to_error::deserialize(de).map_err(|e| {
-                let path = path_of(e.path());
-                let inner = e.into_inner();
-                SceneError {
-                    file: file.to_string(),
-                    position: inner.span().map(|s| line_col(text, s.start)),
-                    path,
-                    message: tidy(inner.message()),
-                }
-            })?
-        }
-        Format::Json => {
-            let mut de = serde_json::Deserializer::from_str(text);
-            let r: Result<SceneFile, _> = serde_path_to_error::deserialize(&mut de);
-            let json_err = |path: Option<String>, e: serde_json::Error| {
-                let msg = e.to_string();
-                // serde_json appends " at line L column C"; we print it in front.
-                let msg = match msg.rfind(" at line ") {
-                    Some(k) if e.line() > 0 => msg[..k].to_string(),
-                    _ => msg,
-                };
-                SceneError {
-                    file: file.to_string(),
-                    position: (e.line() > 0).then(|| (e.line(), e.column())),
-                    path,
-                    message: tidy(&msg),
-                }
-            };
-            let s = r.map_err(|e| {
-                let path = path_of(e.path());
-                json_err(path, e.into_inner())
-            })?;
-            de.end().map_err(|e| json_err(None, e))?;
-            s
-        }
-    };
+    let mut scene: SceneFile = deserialize(text, format, file)?;
     if let Some(a) = &scene.animation {
         if let Some(&k) = a.lights.iter().find(|&&k| k >= scene.lights.len()) {
             return Err(err(
@@ -335,7 +297,7 @@ pub fn parse(text: &str, format: Format, file: &str) -> Result<SceneFile, SceneE
 /// Fills in where each mesh's `path` value stands in `text`: from the TOML
 /// parser's spans, or for JSON (whose parser keeps none) the next occurrence
 /// of the path as a JSON string after the previous mesh's.
-fn locate_mesh_paths(objects: &mut [ObjectField], text: &str, format: Format) {
+pub(crate) fn locate_mesh_paths(objects: &mut [ObjectField], text: &str, format: Format) {
     #[derive(Deserialize)]
     struct Spans {
         #[serde(default)]
@@ -371,4 +333,52 @@ fn locate_mesh_paths(objects: &mut [ObjectField], text: &str, format: Format) {
             *position = Some(line_col(text, at));
         }
     }
+}
+
+/// Deserialises TOML or JSON text into `T`, the error with the file, line,
+/// column and field path (the scene file and the glTF sidecar share it).
+pub(crate) fn deserialize<T: serde::de::DeserializeOwned>(
+    text: &str,
+    format: Format,
+    file: &str,
+) -> Result<T, SceneError> {
+    Ok(match format {
+        Format::Toml => {
+            let de = toml::Deserializer::new(text);
+            serde_path_to_error::deserialize(de).map_err(|e| {
+                let path = path_of(e.path());
+                let inner = e.into_inner();
+                SceneError {
+                    file: file.to_string(),
+                    position: inner.span().map(|s| line_col(text, s.start)),
+                    path,
+                    message: tidy(inner.message()),
+                }
+            })?
+        }
+        Format::Json => {
+            let mut de = serde_json::Deserializer::from_str(text);
+            let r: Result<T, _> = serde_path_to_error::deserialize(&mut de);
+            let json_err = |path: Option<String>, e: serde_json::Error| {
+                let msg = e.to_string();
+                // serde_json appends " at line L column C"; we print it in front.
+                let msg = match msg.rfind(" at line ") {
+                    Some(k) if e.line() > 0 => msg[..k].to_string(),
+                    _ => msg,
+                };
+                SceneError {
+                    file: file.to_string(),
+                    position: (e.line() > 0).then(|| (e.line(), e.column())),
+                    path,
+                    message: tidy(&msg),
+                }
+            };
+            let s = r.map_err(|e| {
+                let path = path_of(e.path());
+                json_err(path, e.into_inner())
+            })?;
+            de.end().map_err(|e| json_err(None, e))?;
+            s
+        }
+    })
 }

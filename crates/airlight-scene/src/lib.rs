@@ -23,6 +23,7 @@
 //! | [`error`] | [`SceneError`]: file, line and column, field path, message |
 //! | [`obj`] | OBJ meshes (through `tobj`, with the line of a malformed statement) |
 //! | [`ies`] | IES (LM-63) photometric files to a tabulated profile, errors with file and line |
+//! | [`gltf`](mod@gltf) | glTF 2.0 scenes (`.gltf`, `.glb`): cameras, `KHR_lights_punctual` lights, triangle meshes; the sidecar scene file (`gltf = "..."`) |
 //! | [`animation`] | the `[animation]` table: lights that spin for `--frame K` |
 //! | [`build`](mod@build) | reading, [`Overrides`], mesh loading, the core [`Scene`](airlight_core::scene::Scene) |
 //!
@@ -35,6 +36,7 @@ pub mod animation;
 pub mod build;
 pub mod error;
 pub mod file;
+pub mod gltf;
 pub mod ies;
 pub mod obj;
 mod read;

@@ -10,6 +10,17 @@ pub const MAX_FILE_BYTES: u64 = 512 << 20;
 
 /// The text of the regular file at `path`, or why not (without the file name).
 pub(crate) fn text(path: &Path) -> Result<String, String> {
+    let bytes = bytes(path)?;
+    String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        )
+    })
+}
+
+/// The bytes of the regular file at `path`, or why not (without the file name).
+pub(crate) fn bytes(path: &Path) -> Result<Vec<u8>, String> {
     let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
     if !meta.is_file() {
         return Err("not a regular file (a directory, device or pipe cannot be read as a scene or mesh)".into());
@@ -26,12 +37,7 @@ pub(crate) fn text(path: &Path) -> Result<String, String> {
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(too_big(bytes.len() as u64));
     }
-    String::from_utf8(bytes).map_err(|e| {
-        format!(
-            "not UTF-8 text (invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        )
-    })
+    Ok(bytes)
 }
 
 fn too_big(len: u64) -> String {

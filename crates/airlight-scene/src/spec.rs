@@ -82,6 +82,22 @@ pub struct MediumField {
     pub numbers: bool,
 }
 
+impl MediumField {
+    /// A command-line `--medium`: a JSON object with the fields of
+    /// `[medium]` (`sigma_s`, `sigma_t`, optional `phase`); the error starts
+    /// with `--medium: `.
+    ///
+    /// ```
+    /// use airlight_scene::spec::MediumField;
+    /// let m = MediumField::from_arg(r#"{"sigma_s": 0.04, "sigma_t": 0.05}"#).unwrap();
+    /// assert_eq!(m.medium.sigma_t(), [0.05; 3]);
+    /// assert!(MediumField::from_arg(r#"{"sigma_s": 0.1, "sigma_t": 0.05}"#).unwrap_err().starts_with("--medium: "));
+    /// ```
+    pub fn from_arg(s: &str) -> Result<MediumField, String> {
+        serde_json::from_str::<MediumField>(s).map_err(|e| format!("--medium: {e}"))
+    }
+}
+
 impl TryFrom<MediumSpec> for MediumField {
     type Error = String;
     fn try_from(m: MediumSpec) -> Result<Self, String> {
