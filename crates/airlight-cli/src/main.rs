@@ -18,7 +18,7 @@ struct Cli {
 enum Command {
     /// Evaluate JSON Lines queries (conventions.md section 5) from a file or standard input.
     Eval(eval::EvalArgs),
-    /// Render a scene file (TOML or JSON) to OpenEXR.
+    /// Render a scene file (TOML, JSON, glTF or GLB) to OpenEXR.
     Render(render::RenderArgs),
 }
 

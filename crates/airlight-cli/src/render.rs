@@ -1,4 +1,5 @@
-//! `airlight render`: a scene file (conventions.md section 6) to OpenEXR.
+//! `airlight render`: a scene file (conventions.md section 6) or a glTF
+//! scene (section 7) to OpenEXR.
 //!
 //! The scene is parsed and built (`airlight_scene`), both output files are
 //! created as temporaries before any work (so an unwritable path fails
@@ -20,13 +21,14 @@ use airlight_core::scene::Scene;
 use airlight_core::Method;
 use rayon::prelude::*;
 
-use airlight_scene::spec::MethodField;
+use airlight_scene::spec::{MediumField, MethodField};
 use airlight_scene::Overrides;
 use output::{AtomicFile, Image};
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
-    /// Scene file, .toml or .json (default: the embedded concert stage).
+    /// Scene file: .toml or .json (a glTF sidecar when it has gltf = "..."), or a .gltf / .glb file
+    /// (default: the embedded concert stage).
     pub scene: Option<PathBuf>,
     /// Output OpenEXR file (linear RGB, 32-bit float).
     #[arg(short, long, value_name = "OUT.exr")]
@@ -66,6 +68,14 @@ pub struct RenderArgs {
     /// Turn volumetric shadows off for every light (overrides [render] and the lights).
     #[arg(long)]
     pub no_volumetric_shadows: bool,
+    /// The medium, as a JSON object with the fields of [medium], e.g.
+    /// '{"sigma_s": 0.05, "sigma_t": 0.06, "phase": {"type": "hg", "g": 0.5}}'; overrides [medium]
+    /// (a bare .gltf / .glb file has no fog and needs it).
+    #[arg(long, value_name = "JSON")]
+    pub medium: Option<String>,
+    /// The glTF camera to render from, by node or camera name (default: the first perspective camera).
+    #[arg(long, value_name = "NAME")]
+    pub camera: Option<String>,
 }
 
 pub fn run(a: RenderArgs) -> ExitCode {
@@ -90,6 +100,8 @@ fn render(a: RenderArgs) -> Result<(), String> {
         samples_per_pixel: a.spp,
         frame: a.frame,
         no_volumetric_shadows: a.no_volumetric_shadows,
+        medium: a.medium.as_deref().map(MediumField::from_arg).transpose()?,
+        camera: a.camera.clone(),
     };
     let gpu = match a.backend.as_str() {
         "cpu" => false,
