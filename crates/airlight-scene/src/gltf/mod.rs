@@ -123,13 +123,13 @@ impl GltfScene {
     pub fn pick_camera(&self, name: Option<&str>) -> Result<&CameraNode, String> {
         match name {
             Some(n) => self.cameras.iter().find(|c| c.is_named(n)).ok_or_else(|| {
-                let names: Vec<String> = self
-                    .cameras
-                    .iter()
-                    .flat_map(|c| [c.node.1.clone(), c.camera.1.clone()])
-                    .flatten()
-                    .map(|s| format!("{s:?}"))
-                    .collect();
+                let mut names: Vec<String> = Vec::new();
+                for s in self.cameras.iter().flat_map(|c| [&c.node.1, &c.camera.1]).flatten() {
+                    let s = format!("{s:?}");
+                    if !names.contains(&s) {
+                        names.push(s);
+                    }
+                }
                 if names.is_empty() {
                     format!("no camera named {n:?}: the file has no named cameras")
                 } else {
