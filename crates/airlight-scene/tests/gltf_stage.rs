@@ -114,3 +114,41 @@ fn the_export_keeps_the_stage_where_it_was() {
         assert!(close(*ia, *ib, 1e-4));
     }
 }
+
+#[test]
+fn the_street_sidecar_turns_the_lanterns_into_ies_profiles() {
+    let street = airlight_scene::load_with(Some(&example("street.toml")), &small()).unwrap();
+    assert_eq!(street.lights.len(), 6);
+    for (l, i) in &street.lights {
+        assert!(
+            matches!(l.profile(), airlight_core::Profile::Tabulated(_)),
+            "{:?}",
+            l.profile()
+        );
+        assert_eq!(*i, [1.0f32, 0.73, 0.35].map(|c| c as f64 * 250.0)); // color * intensity, f32 colour
+        assert!((l.axis()[1] + 1.0).abs() < 1e-12, "{:?}", l.axis());
+    }
+    // A name that no glTF light has, and a profile on a point light.
+    let dir = std::env::temp_dir().join(format!("airlight-gltf-patch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(example("street.glb"), dir.join("street.glb")).unwrap();
+    let side = dir.join("s.toml");
+    let text = "gltf = \"street.glb\"\n[medium]\nsigma_s = 0.04\nsigma_t = 0.05\n[gltf_lights.lamp]\nvolumetric_shadows = false\n";
+    std::fs::write(&side, text).unwrap();
+    let e = airlight_scene::load(&side).unwrap_err().to_string();
+    assert!(
+        e.contains("gltf_lights.lamp: ") && e.contains("has no light named \"lamp\""),
+        "{e}"
+    );
+    let text = text.replace(
+        "[gltf_lights.lamp]\nvolumetric_shadows = false",
+        "[gltf_lights.lantern]\nprofile = { type = \"cone\", inner_angle = 50.0, outer_angle = 40.0 }",
+    );
+    std::fs::write(&side, text).unwrap();
+    let e = airlight_scene::load(&side).unwrap_err().to_string();
+    assert!(
+        e.contains("gltf_lights.lantern.profile: ") && e.contains("outer_angle"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

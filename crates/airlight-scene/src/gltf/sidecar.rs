@@ -22,6 +22,9 @@
 //!
 //! [[lights]]                     # more lights, after the glTF's
 //! [[objects]]                    # more objects, after the glTF's
+//!
+//! [gltf_lights.lantern]          # every glTF spot light named "lantern":
+//! profile = { type = "ies", file = "lamp.ies", scale = 1.0 }
 //! ```
 //!
 //! A bare `.gltf` / `.glb` is the same with no sidecar: the medium then
@@ -127,6 +130,23 @@ pub struct Sidecar {
     /// `[animation]` (light indices count the glTF's lights first).
     #[serde(default)]
     pub animation: Option<AnimationField>,
+    /// `[gltf_lights.NAME]`: changes to the glTF lights named `NAME`.
+    #[serde(default)]
+    pub gltf_lights: std::collections::BTreeMap<String, LightPatch>,
+}
+
+/// `[gltf_lights.NAME]`: a profile of conventions.md section 3 for every
+/// glTF spot light named `NAME` (an `ies` file relative to the sidecar;
+/// the glTF intensity still multiplies it), and its volumetric-shadow switch.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightPatch {
+    /// The profile object, replacing the glTF cone.
+    #[serde(default)]
+    pub profile: Option<serde_json::Value>,
+    /// `volumetric_shadows` of those lights.
+    #[serde(default)]
+    pub volumetric_shadows: Option<bool>,
 }
 
 /// True when `text` is a scene file with a top-level `gltf` key (a text
@@ -206,10 +226,59 @@ fn assemble(
     dir: Option<&Path>,
     o: &Overrides,
 ) -> Result<airlight_core::scene::Scene, SceneError> {
-    let (cam, medium, lights, objects, render, animation) = match sc {
-        Some(s) => (s.camera, s.medium, s.lights, s.objects, s.render, s.animation),
-        None => (None, None, Vec::new(), Vec::new(), RenderField::default(), None),
+    let (cam, medium, lights, objects, render, animation, patches) = match sc {
+        Some(s) => (
+            s.camera,
+            s.medium,
+            s.lights,
+            s.objects,
+            s.render,
+            s.animation,
+            s.gltf_lights,
+        ),
+        None => (
+            None,
+            None,
+            Vec::new(),
+            Vec::new(),
+            RenderField::default(),
+            None,
+            Default::default(),
+        ),
     };
+    let mut g = g;
+    for (n, patch) in &patches {
+        let field = format!("gltf_lights.{n}");
+        let mut found = false;
+        for (l, ln) in g.lights.iter_mut().zip(&g.light_names) {
+            if ln.as_deref() != Some(n.as_str()) {
+                continue;
+            }
+            found = true;
+            if let Some(p) = &patch.profile {
+                if matches!(l.light.profile(), airlight_core::Profile::Uniform) {
+                    return Err(err(name, Some(field), "is a point light; a profile needs a spot light"));
+                }
+                let spec = serde_json::json!({
+                    "type": "spot",
+                    "position": l.light.position(),
+                    "direction": l.light.axis(),
+                    "intensity": l.intensity,
+                    "profile": p,
+                });
+                let mut nl = LightField::deserialize(spec)
+                    .map_err(|e| err(name, Some(format!("{field}.profile")), e.to_string()))?;
+                nl.volumetric_shadows = l.volumetric_shadows;
+                *l = nl;
+            }
+            if let Some(v) = patch.volumetric_shadows {
+                l.volumetric_shadows = v;
+            }
+        }
+        if !found {
+            return Err(err(name, Some(field), format!("{gltf_name} has no light named {n:?}")));
+        }
+    }
     let camera = match (&o.camera, cam) {
         (None, Some(SidecarCamera::Own(c))) => c,
         (Some(n), Some(SidecarCamera::Gltf { width, height, .. })) => pick(&g, Some(n), width, height, gltf_name)?,
