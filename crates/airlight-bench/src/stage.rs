@@ -38,6 +38,8 @@ pub fn load(path: &Path, width: u32, height: u32, method: Method) -> Result<Scen
     scene.settings.method = method;
     // The benchmarks time the unshadowed air-light (the figures in docs/bench).
     scene.settings.volumetric_shadows = false;
+    // the lights prepared for the method just set (once per scene, not per ray)
+    scene.prepare();
     Ok(scene)
 }
 

@@ -25,6 +25,7 @@
 pub mod bvh;
 pub mod camera;
 pub mod cone;
+mod prepared;
 pub mod shadow;
 pub mod shapes;
 
@@ -38,6 +39,7 @@ use crate::medium::{MediumRgb, Ray};
 
 pub use bvh::{Aabb, Bvh, BvhNode, Triangle};
 pub use camera::{sample_offset, Camera, MAX_RESOLUTION};
+pub use prepared::PreparedLights;
 pub use shapes::{box_triangles, Transform};
 
 /// The most samples per pixel accepted.
@@ -143,6 +145,9 @@ pub struct Scene {
     pub settings: RenderSettings,
     /// Per light: the occluders that can shadow it, and its switch.
     pub light_shadows: Vec<shadow::LightShadow>,
+    /// Per light: its evaluator prepared for the medium and the method, built
+    /// once per scene ([`PreparedLights`]; [`Scene::prepare`] rebuilds it).
+    prepared: PreparedLights,
 }
 
 /// A surface hit.
@@ -295,6 +300,7 @@ impl Scene {
             .iter()
             .map(|(l, _)| shadow::LightShadow::build(l, &planes, &spheres, &bvh))
             .collect();
+        let prepared = PreparedLights::new(&medium, &lights, &settings.method);
         Ok(Scene {
             camera,
             medium,
@@ -305,6 +311,7 @@ impl Scene {
             albedo,
             settings,
             light_shadows,
+            prepared,
         })
     }
 

@@ -17,7 +17,6 @@ use alloc::vec::Vec;
 
 use super::{complement, mesh, normalize, plane, sphere, Span};
 use crate::error::EvalError;
-use crate::eval::airlight_rgb;
 use crate::light::{Light, Profile};
 use crate::math::{self, Vec3};
 use crate::medium::Ray;
@@ -222,7 +221,7 @@ impl Scene {
         d: Vec3,
         s: &mut Sample,
     ) -> Result<(), EvalError> {
-        let (light, intensity) = &self.lights[k];
+        let light = &self.lights[k].0;
         let lit = self.lit_spans(k, light, o, d, ray.t_min(), ray.t_max());
         let mut acc = [0.0; 3];
         for &(a, b) in &lit {
@@ -230,7 +229,7 @@ impl Scene {
                 continue;
             }
             let sub = super::eval::sub_ray(ray, a, b)?;
-            match airlight_rgb(&sub, &self.medium, light, *intensity, &self.settings.method) {
+            match self.light_airlight_rgb(k, &sub) {
                 Ok(v) => {
                     for c in 0..3 {
                         acc[c] += super::eval::attenuation(self.medium.sigma_t()[c], a - ray.t_min()) * v[c];

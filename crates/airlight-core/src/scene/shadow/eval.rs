@@ -21,7 +21,7 @@ use alloc::vec::Vec;
 
 use super::{lit_intervals, Occluder, Span};
 use crate::error::EvalError;
-use crate::eval::{airlight, Estimate, Method, Work};
+use crate::eval::{Estimate, Method, Prepared, Work};
 use crate::light::Light;
 use crate::math;
 use crate::medium::{Medium, Ray};
@@ -54,6 +54,13 @@ pub fn airlight_over_intervals(
     method: &Method,
 ) -> Result<Estimate, EvalError> {
     method.validate()?;
+    // the light prepared once for all the intervals (the same numbers as one
+    // `airlight` call each); preparing refuses what `airlight` would refuse
+    let prepared = if lit.is_empty() {
+        None
+    } else {
+        Some(Prepared::new(medium, light, method)?)
+    };
     let mut out = Estimate {
         value: 0.0,
         method: *method,
@@ -61,7 +68,8 @@ pub fn airlight_over_intervals(
         error_estimate: 0.0,
     };
     for (k, &(a, b)) in lit.iter().enumerate() {
-        let e = airlight(&sub_ray(ray, a, b)?, medium, light, method)?;
+        let Some(p) = &prepared else { break };
+        let e = p.airlight(&sub_ray(ray, a, b)?)?;
         let w = attenuation(medium.sigma_t(), a - ray.t_min());
         out.value += w * e.value;
         out.error_estimate += w * e.error_estimate;
