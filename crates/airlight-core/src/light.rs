@@ -549,7 +549,16 @@ impl Profile {
     pub fn eval_smooth<S: Scalar>(&self, c: S) -> S {
         match *self {
             Profile::Uniform => S::constant(1.0),
-            Profile::CosPower { exponent } => c.powf(exponent),
+            Profile::CosPower { exponent } => {
+                // a small integer exponent by repeated squaring (at most 2 log2(e)
+                // roundings: <= 12 eps relative for e <= 64, against the
+                // exponent's own amplification e eps of the rounding of cos_l)
+                if exponent <= 64.0 && math::floor(exponent) == exponent {
+                    powi_small(c, exponent as u32)
+                } else {
+                    c.powf(exponent)
+                }
+            }
             Profile::Cone(k) => {
                 let s = (c - k.cos_outer) * (1.0 / (k.cos_inner - k.cos_outer));
                 s * s
@@ -684,6 +693,26 @@ pub(crate) fn check_vec(field: &'static str, v: Vec3) -> Result<Vec3, ParamError
         finite(field, x)?;
     }
     Ok(v)
+}
+
+/// `c^n` for `n >= 1` by repeated squaring (values and series alike).
+#[inline]
+fn powi_small<S: Scalar>(c: S, mut n: u32) -> S {
+    let mut base = c;
+    let mut acc: Option<S> = None;
+    loop {
+        if n & 1 == 1 {
+            acc = Some(match acc {
+                Some(a) => a * base,
+                None => base,
+            });
+        }
+        n >>= 1;
+        if n == 0 {
+            return acc.unwrap_or(S::constant(1.0));
+        }
+        base = base * base;
+    }
 }
 
 #[cfg(test)]

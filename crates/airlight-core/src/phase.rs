@@ -171,7 +171,7 @@ impl Phase {
             Phase::CornetteShanks { g } => {
                 let base = hg_base(g, omm, opm);
                 let one_plus_mu2 = (omm * omm + opm * opm) * 0.5;
-                one_plus_mu2 * base.powf(-1.5) * (3.0 * (1.0 - g * g) / (8.0 * math::PI * (2.0 + g * g)))
+                one_plus_mu2 * base.pow_m3_2() * (3.0 * (1.0 - g * g) / (8.0 * math::PI * (2.0 + g * g)))
             }
         }
     }
@@ -191,7 +191,7 @@ fn hg_base<S: Scalar>(g: f64, omm: S, opm: S) -> S {
 
 #[inline]
 fn hg_split<S: Scalar>(g: f64, omm: S, opm: S) -> S {
-    hg_base(g, omm, opm).powf(-1.5) * ((1.0 - g * g) * FRAC_1_4PI)
+    hg_base(g, omm, opm).pow_m3_2() * ((1.0 - g * g) * FRAC_1_4PI)
 }
 
 #[cfg(test)]

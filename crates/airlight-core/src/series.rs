@@ -47,6 +47,10 @@ pub trait Scalar:
     fn ln(self) -> Self;
     /// `self^p` for a real `p`.
     fn powf(self, p: f64) -> Self;
+    /// `self^{-3/2}` (the Henyey-Greenstein family's power).
+    fn pow_m3_2(self) -> Self {
+        self.powf(-1.5)
+    }
     /// `1 / self`.
     fn recip(self) -> Self {
         Self::constant(1.0) / self
@@ -77,6 +81,17 @@ impl Scalar for f64 {
     #[inline]
     fn powf(self, p: f64) -> Self {
         math::powf(self, p)
+    }
+    /// `1 / (x sqrt(x))`: three correctly rounded operations, within 2 ulp
+    /// (libm's `pow` is within 1 ulp at several times the cost), for
+    /// `x` in `[1e-200, 1e200]` (no overflow or underflow of `x sqrt(x)`); `pow` elsewhere.
+    #[inline]
+    fn pow_m3_2(self) -> Self {
+        if self >= 1e-200 && self <= 1e200 {
+            1.0 / (self * math::sqrt(self))
+        } else {
+            math::powf(self, -1.5)
+        }
     }
 }
 

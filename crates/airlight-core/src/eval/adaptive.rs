@@ -241,8 +241,8 @@ fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
                 // auto's cost model: a plain Gauss rule on the whole
                 // kink-free interval when its a-priori bound says that at most
                 // MAX_GAUSS nodes meet the tolerance ([`super::bound`])
-                let gauss = if hybrid && regime == Regime::Full && len < MAX_PIECES {
-                    super::bound::gauss_piece(f, &plan.bounds, half.side, lo, x, GAUSS_SHARE * tolerance)
+                let gauss = if hybrid && regime != Regime::Dark && len < MAX_PIECES {
+                    super::bound::gauss_piece(f, &plan.bounds, half.side, regime, lo, x, GAUSS_SHARE * tolerance)
                 } else {
                     None
                 };

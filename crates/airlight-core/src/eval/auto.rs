@@ -9,18 +9,19 @@
 //! 3. Everything else: the adaptive method's kink split; then, by a cost
 //!    model with a-priori error bounds (`eval/bound.rs`): each kink-free
 //!    piece with a constant profile (point light, inside a cone's inner
-//!    angle) whose Bernstein-ellipse bound (from the distance to the
-//!    nearest singularity: the poles `+- i` and the phase's `+- i s`, the
-//!    kernel's growth `e^{-H z}` on the ellipse, `nu = 0`) says that a plain
+//!    angle), a cone's falloff or a `cos^e` profile whose Bernstein-ellipse
+//!    bound (from the distance to the nearest singularity: the poles `+- i`
+//!    and the phase's `+- i s`, a non-integer `cos^e`'s branch points, the
+//!    kernel's and the profile's growth on the ellipse, `nu = 0`) says that a plain
 //!    Gauss-Legendre rule of at most 64 nodes meets a quarter of the
 //!    tolerance gets the fewest such nodes, and nothing else (no estimate
 //!    computed and thrown away). Rigorous: the bound itself (for the
 //!    integrand in exact arithmetic). Not rigorous, so checked a posteriori:
 //!    the relative tolerance is measured against the rule's own value (a first
 //!    size guess picks the nodes; if the value says more are needed, one
-//!    retry, else the piece goes on below). The remaining pieces (profiles in
-//!    their smooth regime: `cos^e`, cone edges; pieces reaching `nu = 0`;
-//!    bounds asking for more than 64 nodes) keep the a-posteriori machinery:
+//!    retry, else the piece goes on below). The remaining pieces (tabulated
+//!    profiles; pieces reaching `nu = 0`; bounds asking for more than 64
+//!    nodes, e.g. a steep `cos^e`) keep the a-posteriori machinery:
 //!    the adaptive method's pieces (graded
 //!    mesh, error-driven bisection), each integrated by the analytic series
 //!    where the kernel is steep over it (`H R > 2`) and by one Gauss-Kronrod

@@ -5,18 +5,21 @@
 //! For `g` analytic inside the ellipse `E_rho` with foci at the ends of
 //! `[c - r, c + r]` (semi-axes `r a`, `r b`, `a = (rho + 1/rho)/2`,
 //! `b = (rho - 1/rho)/2`) and `|g| <= M` there (Trefethen, *Approximation
-//! Theory and Approximation Practice*, Thm. 19.3, scaled to the interval):
+//! Theory and Approximation Practice*, Thm. 19.3, scaled to the interval;
+//! ATAP's `I_n` is the rule of `n + 1` points, so an `n`-node rule has
+//! `rho^{2(n-1)}`: a first version used `rho^{2n}` and the test of all node
+//! counts below caught it, an error 2.8x its bound at 3 nodes):
 //!
 //! ```text
-//! |I - Q_n| <= r 64 M / (15 (rho^2 - 1) rho^{2n})
+//! |I - Q_n| <= r 64 M / (15 (rho^2 - 1) rho^{2 (n - 1)})
 //! ```
 //!
-//! The integrand of a piece in regime `Full` (constant profile: a point
-//! light, or inside a cone's inner angle) is `e^{kernel} P(x)` with
+//! The integrand of a piece is `e^{kernel} P(x) F(x)` with
 //! `P = phase(mu(x)) / (1 + x^2)` a product of powers of `|z^2 + y^2|` (`y`: the
 //! distances from 0 of the poles `+- i y` on the imaginary axis: `y = 1` from
 //! `1 + x^2`, `y = s` from the phase's peak, module docs of [`super::adaptive`]'s
-//! `peak_scale`) and of `1 + z^4` (Rayleigh, Cornette-Shanks). On `E_rho`:
+//! `peak_scale`) and of `1 + z^4` (Rayleigh, Cornette-Shanks), and `F` the
+//! profile on the piece's branch (`F = 1` in regime `Full`). On `E_rho`:
 //! - the distance from `+- i y` to the ellipse is at least
 //!   `(sqrt((c + r)^2 + y^2) + sqrt((c - r)^2 + y^2))/2 - r a` (the difference of
 //!   the semi-major axes of confocal ellipses; checked numerically on 20 000
@@ -26,6 +29,42 @@
 //!   `|e^{-H/z}| = e^{-H Re(1/z)}` with `Re(1/z) >= (c - r a)/(c + r a)^2`
 //!   (the ellipse must exclude the essential singularity at 0).
 //!
+//! **The profile factor** (regimes `Smooth` and `Interval`). In the candidate's
+//! variable `z` (`v`, or `nu`), the light's cosine is rational with the same
+//! poles `+- i` as `1/(1 + z^2)` (frame/integrand.rs):
+//!
+//! ```text
+//! cos_l(z) = N(z) / (1 + z^2),  N = d_el (z^2 - 1) + 2 d_c z  (v),  -d_el (z^2 - 1) + 2 d_c z  (nu)
+//! cos_l(z) - c0 = Q(z) / (1 + z^2),  Q = alpha z^2 + beta z + gamma,
+//!   v:  (alpha, beta, gamma) = (d_el - c0, 2 d_c, -(d_el + c0))
+//!   nu: (alpha, beta, gamma) = (-d_el - c0, 2 d_c, d_el - c0)
+//! ```
+//!
+//! (`Q = 0` are the kinks at `cos_l = c0`, frame/kinks.rs). On `E_rho`,
+//! `|z - c| <= r a` and `|1 + z^2| = |z - i||z + i| >= (s_1 - r a)^2` (`s_1` the
+//! semi-major axis through `+- i`, as above), and the quadratic's exact Taylor
+//! form at `c` gives
+//!
+//! ```text
+//! |cos_l(z) - c0| <= T(c0) = (|Q(c)| + |Q'(c)| r a + |alpha| (r a)^2 + delta) / (s_1 - r a)^2
+//! ```
+//!
+//! with `delta = 8 eps (|d_el| + |d_c| + |c0|)(1 + (|c| + r a)^2)` for the rounding of `Q(c)`
+//! (a narrow cone's `c0` near 1 cancels). The profile's branches:
+//! - cone falloff `F = s^2`, `s = (cos_l - cos_o)/(cos_i - cos_o)`: a polynomial in
+//!   `cos_l`, analytic wherever `cos_l` is (no new singularity):
+//!   `|F| <= (T(cos_o) / (cos_i - cos_o))^2`;
+//! - `cos^e`, `F = cos_l^e` with `cos_l > 0` on the piece: for integer `e` a
+//!   polynomial in `cos_l` again; otherwise `cos_l^e` has branch points at the
+//!   roots of `N` (complex, or real outside the piece: the `cos_l = 0` kinks),
+//!   so the ellipse is also kept inside the confocal ellipse through the
+//!   nearest root (`|p - (c - r)| + |p - (c + r)| = 2 r a`); inside it `cos_l` is
+//!   analytic and non-zero on a simply connected set, so the branch that is
+//!   real on the piece is analytic and `|cos_l^e| = |cos_l|^e <= T(0)^e`;
+//! - a tabulated profile's cubic `I = y_i + m_i t + A_i t^2 + B_i t^3`,
+//!   `t = cos_l - c_i` (light.rs, `Table`): `|I| <= |y_i| + T (|m_i| + T (|A_i| + T |B_i|))`,
+//!   `T = T(c_i)`.
+//!
 //! So `M` is a rigorous upper bound and the bound above is rigorous for the
 //! integrand in exact arithmetic. Not rigorous: the relative tolerance is
 //! measured against the computed `Q_n` (the integrand is positive, so the
@@ -33,15 +72,19 @@
 //! total, but `Q_n` itself carries the error it bounds, <= tolerance); and
 //! rounding (the rule's own `~ n eps` relative, far below any tolerance > 1e-13).
 //! `rho` is tried on a grid between 1 and the nearest singularity, so the node
-//! count is the cheapest on that grid, not the cheapest overall.
+//! count is the cheapest on that grid, not the cheapest overall. How loose
+//! the bound is, measured against composite quadrature (the tests below,
+//! `profile_bounds_hold_and_how_loose`): printed by the test; docs/numerics.md
+//! quotes the figures.
 //!
 //! Not covered (the caller keeps the a-posteriori series pieces there):
-//! profiles in their smooth regime (`cos^e` and cone edges: `|cos_l|^e` on
-//! the ellipse grows with `e`, no bound implemented), pieces touching
-//! `nu = 0`, and pieces needing more than [`MAX_GAUSS`] nodes.
+//! tabulated pieces (bounded here but not used by auto yet: [`gauss_piece`]),
+//! pieces touching `nu = 0`, pieces whose nearest singularity is too close
+//! (a non-integer `cos^e` next to its `cos_l = 0` kink, a steep `cos^e` whose
+//! `T^e` outgrows the menu), and pieces needing more than [`MAX_GAUSS`] nodes.
 
 use crate::frame::{Frame, Side};
-use crate::light::Regime;
+use crate::light::{Profile, Regime};
 use crate::math;
 use crate::phase::Phase;
 
@@ -197,6 +240,142 @@ fn semi_major(c: f64, r: f64, y: f64) -> f64 {
     0.5 * (math::sqrt((c + r) * (c + r) + y * y) + math::sqrt((c - r) * (c - r) + y * y))
 }
 
+/// The profile's factor `F` of the bound on a piece (module docs): `T(c0)`
+/// from the quadratic `Q = q[0] z^2 + q[1] z + q[2]` of `cos_l - c0` in the
+/// candidate's variable, then `(scale T)^power` or the cubic's majorant.
+#[derive(Clone, Copy)]
+pub(crate) struct ProfileFactor {
+    kind: FactorKind,
+    q: [f64; 3],
+    /// `8 eps (|d_el| + |d_c| + |c0|)`: the rounding allowance `delta / (1 + (|c| + r a)^2)`
+    round: f64,
+}
+
+#[derive(Clone, Copy)]
+enum FactorKind {
+    One,
+    /// `(scale T)^power`; `branch`: non-integer power, the roots of `N` are branch points
+    Power {
+        scale: f64,
+        power: f64,
+        branch: bool,
+    },
+    /// `|y| + T (|m| + T (|a| + T |b|))`
+    Cubic {
+        k: [f64; 4],
+    },
+}
+
+impl ProfileFactor {
+    /// The factor of `f`'s profile on a piece of `side` (the candidate's
+    /// variable) in `regime`; `None` where no bound is implemented.
+    pub(crate) fn new(f: &Frame, side: Side, regime: Regime) -> Option<ProfileFactor> {
+        let quad = |c0: f64| match side {
+            Side::V => [f.d_el - c0, 2.0 * f.d_c, -(f.d_el + c0)],
+            Side::Nu => [-f.d_el - c0, 2.0 * f.d_c, f.d_el - c0],
+        };
+        let round = |c0: f64| 8.0 * f64::EPSILON * (math::abs(f.d_el) + math::abs(f.d_c) + math::abs(c0));
+        let make = |c0: f64, kind: FactorKind| ProfileFactor {
+            kind,
+            q: quad(c0),
+            round: round(c0),
+        };
+        match (regime, f.profile) {
+            (Regime::Full, _) | (_, Profile::Uniform) => Some(make(0.0, FactorKind::One)),
+            (Regime::Dark, _) => None,
+            (Regime::Smooth, Profile::Cone(k)) => Some(make(
+                k.cos_outer(),
+                FactorKind::Power {
+                    scale: 1.0 / (k.omc_outer() - k.omc_inner()),
+                    power: 2.0,
+                    branch: false,
+                },
+            )),
+            (Regime::Smooth, Profile::CosPower { exponent }) => Some(make(
+                0.0,
+                FactorKind::Power {
+                    scale: 1.0,
+                    power: exponent,
+                    branch: math::floor(exponent) != exponent,
+                },
+            )),
+            (Regime::Interval(i), Profile::Tabulated(t)) => {
+                let i = i as usize;
+                let (c, y, m) = (t.cosines(), t.values(), t.slopes());
+                if i + 1 >= c.len() {
+                    return None;
+                }
+                let h = c[i + 1] - c[i];
+                let d = (y[i + 1] - y[i]) / h;
+                let a = (3.0 * d - 2.0 * m[i] - m[i + 1]) / h;
+                let b = (m[i] + m[i + 1] - 2.0 * d) / (h * h);
+                // each coefficient rounded up by a few ulps (they are computed)
+                let up = |x: f64| math::abs(x) * (1.0 + 16.0 * f64::EPSILON);
+                Some(make(
+                    c[i],
+                    FactorKind::Cubic {
+                        k: [up(y[i]), up(m[i]), up(a), up(b)],
+                    },
+                ))
+            }
+            _ => None,
+        }
+    }
+
+    /// The bound's `a` must stay below this (the semi-major axis over `r` of
+    /// the confocal ellipse through the nearest branch point), `inf` without one.
+    fn a_limit(&self, c: f64, r: f64) -> f64 {
+        let FactorKind::Power { branch: true, .. } = self.kind else {
+            return f64::INFINITY;
+        };
+        // roots of q[0] z^2 + q[1] z + q[2] (c0 = 0 for cos^e): the zeros of N
+        let [qa, qb, qc] = self.q;
+        let through = |re: f64, im: f64| {
+            0.5 * (math::sqrt((re - c + r) * (re - c + r) + im * im)
+                + math::sqrt((re - c - r) * (re - c - r) + im * im))
+                / r
+        };
+        if qa == 0.0 {
+            return if qb == 0.0 {
+                f64::INFINITY
+            } else {
+                through(-qc / qb, 0.0)
+            };
+        }
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc >= 0.0 {
+            let (roots, n) = crate::frame::quadratic_roots(qa, qb, qc);
+            roots[..n]
+                .iter()
+                .map(|&x| through(x, 0.0))
+                .fold(f64::INFINITY, f64::min)
+        } else {
+            let (re, im) = (-qb / (2.0 * qa), math::sqrt(-disc) / (2.0 * math::abs(qa)));
+            through(re, im)
+        }
+    }
+
+    /// `ln` of the factor's bound on the ellipse of semi-major axis `ra` about
+    /// `c`, with `lo_one = s_1 - r a` (rounded up); `-inf`: the profile vanishes.
+    fn log_bound(&self, c: f64, ra: f64, lo_one: f64) -> f64 {
+        if let FactorKind::One = self.kind {
+            return 0.0;
+        }
+        let [qa, qb, qc] = self.q;
+        let zc = math::abs(c) + ra;
+        let qb_up = math::abs((qa * c + qb) * c + qc)
+            + math::abs(2.0 * qa * c + qb) * ra
+            + math::abs(qa) * ra * ra
+            + self.round * (1.0 + zc * zc);
+        let t = qb_up / (lo_one * lo_one);
+        match self.kind {
+            FactorKind::One => 0.0,
+            FactorKind::Power { scale, power, .. } => power * (fast_ln(scale * t) + LN_MARGIN),
+            FactorKind::Cubic { k } => fast_ln(k[0] + t * (k[1] + t * (k[2] + t * k[3]))) + LN_MARGIN,
+        }
+    }
+}
+
 /// The bound's pieces on one interval in one form.
 struct Model {
     c: f64,
@@ -207,6 +386,7 @@ struct Model {
     nu: bool,
     terms: [Term; 2],
     n_terms: usize,
+    prof: ProfileFactor,
     /// semi-major axes through `+- i` and the terms' poles
     s_one: f64,
     s_y: [f64; 2],
@@ -220,7 +400,7 @@ struct Model {
 }
 
 impl Model {
-    fn new(f: &Frame, pb: &PhaseBound, c: f64, r: f64, nu: bool) -> Model {
+    fn new(f: &Frame, pb: &PhaseBound, prof: ProfileFactor, c: f64, r: f64, nu: bool) -> Model {
         let (terms, n_terms) = (pb.terms, pb.n);
         let s_one = semi_major(c, r, 1.0);
         let mut s_y = [0.0; 2];
@@ -235,6 +415,7 @@ impl Model {
             // the essential singularity at 0
             a_max = a_max.min(math::abs(c) / r);
         }
+        a_max = a_max.min(prof.a_limit(c, r));
         let rho_max = a_max + math::sqrt((a_max * a_max - 1.0).max(0.0));
         let mut m = Model {
             c,
@@ -244,6 +425,7 @@ impl Model {
             nu,
             terms,
             n_terms,
+            prof,
             s_one,
             s_y,
             c_one: math::sqrt(c * c + 1.0),
@@ -298,7 +480,10 @@ impl Model {
             } else {
                 -self.h * (c - ra)
             };
-        let lb = kernel + fast_ln(r * 64.0 * p / (15.0 * (rho * rho - 1.0))) + LN_MARGIN;
+        let lb = kernel
+            + fast_ln(r * 64.0 * p / (15.0 * (rho * rho - 1.0)))
+            + LN_MARGIN
+            + self.prof.log_bound(c, ra, lo_one);
         (lb, fast_ln(rho) * (1.0 - LN_MARGIN))
     }
 
@@ -307,7 +492,8 @@ impl Model {
     fn nodes(&self, log_target: f64) -> Option<usize> {
         let mut best = f64::INFINITY;
         for k in 0..self.n_rho {
-            let n = (self.lb[k] - log_target) / (2.0 * self.lr[k]);
+            // n nodes: the theorem's I_{n-1} (ATAP numbers rules by n + 1 points)
+            let n = 1.0 + (self.lb[k] - log_target) / (2.0 * self.lr[k]);
             if !n.is_nan() {
                 best = best.min(n);
             }
@@ -317,7 +503,7 @@ impl Model {
 
     /// Whether the bound for `n` nodes is below `e^{log_target}`.
     fn meets(&self, n: usize, log_target: f64) -> bool {
-        (0..self.n_rho).any(|k| self.lb[k] - 2.0 * n as f64 * self.lr[k] <= log_target)
+        (0..self.n_rho).any(|k| self.lb[k] - 2.0 * (n as f64 - 1.0) * self.lr[k] <= log_target)
     }
 }
 
@@ -345,32 +531,39 @@ const LN_MARGIN: f64 = 1e-4;
 /// `n`-node Gauss-Legendre of the piece's integrand without `pre`: in `v`
 /// form `e^{log_shift - H x} f(V, x) / (1 + x^2)` on `[c - r, c + r]`, in `nu`
 /// form `e^{log_shift - H/x} f(Nu, x) / (1 + x^2)`.
-fn rule(f: &Frame, side: Side, c: f64, r: f64, nu: bool, n: usize) -> f64 {
+fn rule(f: &Frame, side: Side, regime: Regime, c: f64, r: f64, nu: bool, n: usize) -> f64 {
     let (h, l) = (f.big_h, f.log_shift);
     super::gauss_legendre::with_rule(n, |x, w| {
         let mut s = 0.0;
         for i in 0..x.len() {
             let z = c + r * x[i];
             let k = if nu { l - h / z } else { l - h * z };
-            s += w[i] * math::exp(k) * f.f(side, z, Regime::Full) / (1.0 + z * z);
+            s += w[i] * math::exp(k) * f.f(side, z, regime) / (1.0 + z * z);
         }
         s * r
     })
 }
 
-/// A plain Gauss rule on the kink-free piece `[a, b]` of `side` in regime
-/// `Full`, when the bound says that at most [`MAX_GAUSS`] nodes give relative
+/// A plain Gauss rule on the kink-free piece `[a, b]` of `side` in `regime`
+/// (any but `Dark`), when the bound says that at most [`MAX_GAUSS`] nodes give relative
 /// error `tolerance`: `(value, error bound, nodes)` without the factor `f.pre`.
 /// A `nu` piece is taken in `nu` or as `[1/b, 1/a]` in `v`, whichever needs fewer nodes.
 pub(crate) fn gauss_piece(
     f: &Frame,
     bounds: &[PhaseBound; 2],
     side: Side,
+    regime: Regime,
     a: f64,
     b: f64,
     tolerance: f64,
 ) -> Option<(f64, f64, usize)> {
-    if !(b > a) {
+    // Tabulated cubics: the bound is implemented and tested
+    // (`profile_bounds_hold_and_how_loose`), but not used: with it, auto at
+    // 1e-9 missed tests/tabulated.rs's proptest (a table lit only behind the
+    // light, value 1.4e-12) by 1.1x the tolerance against `reference`; not yet
+    // told whether the rule or the reference is off, so those pieces stay on
+    // the series.
+    if !(b > a) || matches!(regime, Regime::Dark | Regime::Interval(_)) {
         return None;
     }
     // candidate forms: (side of f, c, r, nu form)
@@ -397,8 +590,9 @@ pub(crate) fn gauss_piece(
     let log_tol = fast_ln(tolerance) - LN_MARGIN;
     let mut best: Option<(usize, usize, Model, f64)> = None;
     for (i, &(s, c, r, nu)) in cands[..n_c].iter().enumerate() {
-        let m = Model::new(f, &bounds[side_index(s)], c, r, nu);
-        let p_mid = f.f(s, c, Regime::Full) / (1.0 + c * c);
+        let prof = ProfileFactor::new(f, s, regime)?;
+        let m = Model::new(f, &bounds[side_index(s)], prof, c, r, nu);
+        let p_mid = f.f(s, c, regime) / (1.0 + c * c);
         let log_k = if nu {
             f.log_shift - f.big_h / c + fast_ln(2.0 * r)
         } else {
@@ -414,7 +608,7 @@ pub(crate) fn gauss_piece(
     }
     let (mut n, i, m, _) = best?;
     let (s, c, r, nu) = cands[i];
-    let mut q = rule(f, s, c, r, nu, n);
+    let mut q = rule(f, s, regime, c, r, nu, n);
     let mut evals = n;
     // the check against the computed value (the first guess of the size may be off)
     let log_q = fast_ln(q) - LN_MARGIN;
@@ -423,7 +617,7 @@ pub(crate) fn gauss_piece(
     }
     if !m.meets(n, log_tol + log_q) {
         n = m.nodes(log_tol + log_q)?;
-        q = rule(f, s, c, r, nu, n);
+        q = rule(f, s, regime, c, r, nu, n);
         evals += n;
         if !(q > 0.0) || !q.is_finite() || !m.meets(n, log_tol + fast_ln(q) - LN_MARGIN) {
             return None;
@@ -500,9 +694,15 @@ mod tests {
                         panic!()
                     };
                     for half in f.halves() {
-                        let Some((q, err, _)) =
-                            gauss_piece(&f, &PhaseBound::both(phase), half.side, half.lo, half.hi, tol)
-                        else {
+                        let Some((q, err, _)) = gauss_piece(
+                            &f,
+                            &PhaseBound::both(phase),
+                            half.side,
+                            Regime::Full,
+                            half.lo,
+                            half.hi,
+                            tol,
+                        ) else {
                             continue;
                         };
                         chosen += 1;
@@ -516,5 +716,141 @@ mod tests {
             }
         }
         assert!(chosen > 50, "{chosen}");
+    }
+
+    /// The profile bounds (cone falloff, `cos^e` with integer and
+    /// non-integer `e`, tabulated cubics): on every kink-free piece of a
+    /// spread of frames, for both candidate forms and every node count of the
+    /// menu, the bound of the module docs is never below the error of the
+    /// `n`-node rule against composite quadrature of the same piece; and how
+    /// loose it is, as `log10(bound / error)` over the cases whose error is
+    /// above 1e-12 of the value (printed; asserted to stay under 1e6 at the
+    /// median, so that auto's choice is not wastefully expensive).
+    #[test]
+    fn profile_bounds_hold_and_how_loose() {
+        let mut seed = 20261216u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let profiles = [
+            Profile::cone(6.0, 11.0).unwrap(),
+            Profile::cone(20.0, 40.0).unwrap(),
+            Profile::cone(0.5, 1.0).unwrap(),
+            Profile::cos_power(1.0).unwrap(),
+            Profile::cos_power(2.5).unwrap(),
+            Profile::cos_power(8.0).unwrap(),
+            Profile::cos_power(30.0).unwrap(),
+            Profile::cos_power(100.5).unwrap(),
+            Profile::tabulated(
+                &[0.0, 10.0, 25.0, 40.0, 60.0, 90.0],
+                &[1.0, 0.9, 0.6, 0.5, 0.1, 0.0],
+                2.0,
+            )
+            .unwrap(),
+        ];
+        let phases = [
+            Phase::Isotropic,
+            Phase::Rayleigh,
+            Phase::HenyeyGreenstein { g: 0.55 },
+            Phase::HenyeyGreenstein { g: -0.8 },
+            Phase::Schlick { k: 0.4 },
+        ];
+        let (mut checked, mut logs) = (0usize, Vec::new());
+        for case in 0..400 {
+            let profile = profiles[case % profiles.len()];
+            let phase = phases[(case / profiles.len()) % phases.len()];
+            let sigma_t = 10f64.powf(-2.0 + 3.0 * rnd());
+            let pos = [4.0 * rnd() - 2.0, 1.0 + 3.0 * rnd(), 6.0 * rnd()];
+            let aim = [2.0 * rnd() - 1.0, 0.0, 8.0 * rnd()];
+            let axis = [aim[0] - pos[0], aim[1] - pos[1], aim[2] - pos[2]];
+            let Ok(light) = Light::spot(pos, axis, profile) else {
+                continue;
+            };
+            let ray = Ray::new([0.0; 3], [0.1 * rnd(), 0.05 * rnd(), 1.0], 0.0, 2.0 + 10.0 * rnd()).unwrap();
+            let medium = Medium::new(0.5 * sigma_t, sigma_t, phase).unwrap();
+            let Ok(Geometry::Frame(f)) = Geometry::new(&ray, &medium, &light) else {
+                continue;
+            };
+            let pbs = PhaseBound::both(phase);
+            let mut ks = [0.0; crate::frame::MAX_KINKS];
+            for half in f.halves() {
+                let nk = f.kinks(half, &mut ks);
+                let mut lo = half.lo;
+                for &x in ks[..nk].iter().chain(core::iter::once(&half.hi)) {
+                    if !(x > lo) {
+                        continue;
+                    }
+                    let (a, b) = (lo, x);
+                    lo = x;
+                    let regime = f.regime(half.side, 0.5 * (a + b));
+                    if matches!(regime, Regime::Dark | Regime::Full) {
+                        continue;
+                    }
+                    // the two forms of gauss_piece
+                    let mut forms = alloc::vec![];
+                    match half.side {
+                        Side::V => forms.push((Side::V, 0.5 * (a + b), 0.5 * (b - a), false)),
+                        Side::Nu if a > 0.0 => {
+                            forms.push((Side::V, 0.5 * (1.0 / a + 1.0 / b), 0.5 * (1.0 / a - 1.0 / b), false));
+                            forms.push((Side::Nu, 0.5 * (a + b), 0.5 * (b - a), true));
+                        }
+                        Side::Nu => {}
+                    }
+                    for (s, c, r, nu) in forms {
+                        let prof = ProfileFactor::new(&f, s, regime).unwrap();
+                        let m = Model::new(&f, &pbs[side_index(s)], prof, c, r, nu);
+                        if m.n_rho == 0 {
+                            continue;
+                        }
+                        let g = |z: f64| {
+                            let k = if nu {
+                                f.log_shift - f.big_h / z
+                            } else {
+                                f.log_shift - f.big_h * z
+                            };
+                            math::exp(k) * f.f(s, z, regime) / (1.0 + z * z)
+                        };
+                        let exact = composite(&g, c - r, c + r);
+                        for n in NODES {
+                            let q = rule(&f, s, regime, c, r, nu, n);
+                            let bound = (0..m.n_rho)
+                                .map(|k| m.lb[k] - 2.0 * (n - 1) as f64 * m.lr[k])
+                                .fold(f64::INFINITY, f64::min)
+                                .exp();
+                            let err = (q - exact).abs();
+                            assert!(
+                                err <= bound + 1e-13 * exact.abs(),
+                                "{profile:?} {phase:?} sigma_t {sigma_t} {s:?} nu-form {nu} [{}, {}] n {n}: \
+                                 error {err:e} above the bound {bound:e} (value {exact:e})",
+                                c - r,
+                                c + r
+                            );
+                            checked += 1;
+                            if err > 1e-12 * exact.abs() && bound.is_finite() {
+                                logs.push((bound / err).log10());
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        logs.sort_by(f64::total_cmp);
+        assert!(
+            checked > 2000 && logs.len() > 200,
+            "{checked} checked, {} above rounding",
+            logs.len()
+        );
+        let at = |p: f64| logs[((logs.len() - 1) as f64 * p) as usize];
+        std::println!(
+            "profile bounds: {checked} (piece, form, n) checked; log10(bound/error) over {} cases: \
+             min {:.1}, median {:.1}, p90 {:.1}, max {:.1}",
+            logs.len(),
+            logs[0],
+            at(0.5),
+            at(0.9),
+            logs[logs.len() - 1]
+        );
+        assert!(at(0.5) < 6.0, "median looseness 10^{:.1}", at(0.5));
     }
 }
