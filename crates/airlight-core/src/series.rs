@@ -82,13 +82,27 @@ impl Scalar for f64 {
     fn powf(self, p: f64) -> Self {
         math::powf(self, p)
     }
-    /// `1 / (x sqrt(x))`: three correctly rounded operations, within 2 ulp
-    /// (libm's `pow` is within 1 ulp at several times the cost), for
-    /// `x` in `[1e-200, 1e200]` (no overflow or underflow of `x sqrt(x)`); `pow` elsewhere.
+    /// `x^{-3/2}` as `1 / (x sqrt(x))` with its rounding errors recovered by
+    /// fused multiply-adds (error-free residuals of the square root, the
+    /// product and the reciprocal, then one first-order correction): about
+    /// half an ulp like libm's `pow`, at a fraction of its cost, for `x` in
+    /// `[1e-200, 1e200]` (no overflow or underflow of `x sqrt(x)`); `pow` elsewhere.
     #[inline]
     fn pow_m3_2(self) -> Self {
-        if self >= 1e-200 && self <= 1e200 {
-            1.0 / (self * math::sqrt(self))
+        if (1e-200..=1e200).contains(&self) {
+            let x = self;
+            let s = math::sqrt(x);
+            // sqrt(x) = s + rs / (2 s),  x s = p + ep  (both residuals exact)
+            let rs = math::fma(-s, s, x);
+            let p = x * s;
+            let ep = math::fma(x, s, -p);
+            // x sqrt(x) = p + e
+            // (x rs / (2 s) = s rs / 2 to first order, without overflowing x rs)
+            let e = ep + 0.5 * s * rs;
+            // 1/p = q (1 + eq) to first order, eq = 1 - q p exactly
+            let q = 1.0 / p;
+            let eq = math::fma(-q, p, 1.0);
+            q + q * (eq - e * q)
         } else {
             math::powf(self, -1.5)
         }
@@ -365,6 +379,25 @@ mod tests {
             let want = (-1f64).powi(k as i32 + 1) / (k as f64 * x0.powi(k as i32));
             assert!(close(y.c[k], want, 1e-13), "k={k}");
         }
+    }
+
+    #[test]
+    fn pow_m3_2_within_an_ulp_of_pow() {
+        // over 1e-205 to 1e205 (both branches, results normal): within 1 ulp of libm's pow,
+        // itself within an ulp of x^{-3/2}
+        let mut x = 1e-205;
+        let mut worst: f64 = 0.0;
+        while x < 1e205 {
+            for k in 0..13 {
+                let y = x * (1.0 + k as f64 / 13.0);
+                let (a, b) = (y.pow_m3_2(), y.powf(-1.5));
+                let u = ((a - b) / b).abs() / f64::EPSILON;
+                assert!(u <= 1.0, "x = {y:e}: {a:e} vs pow {b:e}, {u} ulp");
+                worst = worst.max(u);
+            }
+            x *= 1.37;
+        }
+        assert!(worst <= 1.0, "{worst} ulp");
     }
 
     #[test]
