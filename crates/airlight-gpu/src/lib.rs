@@ -6,6 +6,8 @@
 //!
 //! - [`shader`]: the WGSL modules (one concept each, in `src/shaders/`) and
 //!   their composition into variants specialised to a scene.
+//! - [`api`]: the per-ray air-light as a WGSL library for a user's own
+//!   shader (`airlight_segment`, composed by [`api::library`]).
 //! - [`device`]: adapter and device setup, kept apart from the work.
 //! - [`eval`]: batch evaluation of eval queries ([`eval_batch`]).
 //! - [`frame`](mod@frame): the ray-light frame in f32 on the device (frame.wgsl).
@@ -27,6 +29,7 @@
 
 #![warn(missing_docs)]
 
+pub mod api;
 pub mod device;
 pub mod error;
 pub mod eval;

@@ -62,7 +62,8 @@ pub const MODULES: &[Module] = &[
     module!("ei_entry", ["ei"]),
     module!("intersect", []),
     module!("render_entry", ["intersect"]),
-    module!("segment_entry", ["render_entry", "frame", "job"]),
+    module!("airlight_api", ["frame", "job"]),
+    module!("segment_entry", ["render_entry", "airlight_api"]),
     module!("resolve_entry", []),
 ];
 

@@ -192,3 +192,143 @@ fn random_query(g: &mut Lcg, data: &[EvalQuery]) -> EvalQuery {
         tolerance: base.tolerance,
     }
 }
+
+/// A user's own pipeline around `api::library` (closed-form variant: an
+/// isotropic RGB medium lit by point lights, cheap to compile on lavapipe;
+/// the series variants go through the same `airlight_segment` in every
+/// render test): per ray the sum over two lights from one origin, bounded
+/// and unbounded segments, against the f64 core.
+#[test]
+fn user_shader_around_the_library_matches_the_core() {
+    use airlight_gpu::api::{library, AirlightLight, AirlightMedium};
+    use wgpu::util::DeviceExt;
+    let Some(gpu) = airlight_gpu::gpu_or_skip("user_shader_around_the_library_matches_the_core") else {
+        return;
+    };
+    let (device, queue) = (&gpu.device, &gpu.queue);
+    let medium = MediumRgb::new([0.02, 0.05, 0.0], [0.03, 0.08, 0.01], airlight_core::Phase::Isotropic).unwrap();
+    let lights = [
+        (Light::point([1.0, 2.0, 4.0]).unwrap(), [40.0, 30.0, 20.0]),
+        (Light::point([-2.0, 0.5, 12.0]).unwrap(), [5.0, 0.0, 9.0]),
+    ];
+    let origin = [0.25, -0.5, 1.0];
+    let user = r#"
+@group(0) @binding(0) var<storage, read> user_rays: array<vec4f>;
+@group(0) @binding(1) var<storage, read> user_lights: array<AirlightLight>;
+@group(0) @binding(2) var<storage, read> user_medium: AirlightMedium;
+@group(0) @binding(3) var<storage, read_write> user_out: array<vec4f>;
+@compute @workgroup_size(64)
+fn user_main(@builtin(global_invocation_id) id: vec3u) {
+    if (id.x >= arrayLength(&user_rays)) {
+        return;
+    }
+    let r = user_rays[id.x];
+    var rgb = vec3f(0.0);
+    for (var k = 0u; k < arrayLength(&user_lights); k++) {
+        rgb = rgb + airlight_segment(r.xyz, 0.0, r.w, user_lights[k], user_medium);
+    }
+    user_out[id.x] = vec4f(rgb, 0.0);
+}
+"#;
+    let only: Vec<Light> = lights.iter().map(|(l, _)| *l).collect();
+    let src = format!("{}\n{user}", library(&medium, &only, 1e-4).unwrap());
+    let pipeline = airlight_gpu::device::pipeline(device, &src, "user_main", "user shader").unwrap();
+    let mut g = Lcg(11);
+    let rays: Vec<([f64; 3], f64)> = (0..200)
+        .map(|i| {
+            let d = g.unit();
+            // every fourth unbounded; raw (unnormalised) directions are fine
+            let t = if i % 4 == 0 {
+                f64::INFINITY
+            } else {
+                0.5 + 40.0 * g.next()
+            };
+            ([2.0 * d[0], 2.0 * d[1], 2.0 * d[2]], t)
+        })
+        .collect();
+    let data: Vec<[f32; 4]> = rays
+        .iter()
+        .map(|(d, t)| {
+            [
+                d[0] as f32,
+                d[1] as f32,
+                d[2] as f32,
+                if t.is_finite() { *t as f32 } else { -1.0 },
+            ]
+        })
+        .collect();
+    let packed: Vec<AirlightLight> = lights
+        .iter()
+        .map(|(l, i)| AirlightLight::new(l, *i, origin).unwrap())
+        .collect();
+    let m = AirlightMedium::new(&medium);
+    let init = |bytes: &[u8], usage| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: None,
+            contents: bytes,
+            usage,
+        })
+    };
+    let size = (data.len() * 16) as u64;
+    let s = wgpu::BufferUsages::STORAGE;
+    let bufs = [
+        init(bytemuck::cast_slice(&data), s),
+        init(bytemuck::cast_slice(&packed), s),
+        init(bytemuck::bytes_of(&m), s),
+        init(&vec![0u8; size as usize], s | wgpu::BufferUsages::COPY_SRC),
+    ];
+    let read = init(
+        &vec![0u8; size as usize],
+        wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+    );
+    let entries: Vec<wgpu::BindGroupEntry> = bufs
+        .iter()
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupEntry {
+            binding: i as u32,
+            resource: b.as_entire_binding(),
+        })
+        .collect();
+    let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &entries,
+    });
+    let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+    {
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind, &[]);
+        pass.dispatch_workgroups((data.len() as u32).div_ceil(64), 1, 1);
+    }
+    enc.copy_buffer_to_buffer(&bufs[3], 0, &read, 0, size);
+    queue.submit([enc.finish()]);
+    read.slice(..).map_async(wgpu::MapMode::Read, |r| r.unwrap());
+    device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    let out: Vec<[f32; 4]> = bytemuck::cast_slice(&read.slice(..).get_mapped_range().unwrap()).to_vec();
+    let method = Method::Auto { tolerance: 1e-10 };
+    let mut worst = 0.0f64;
+    for ((d, t), got) in rays.iter().zip(&out) {
+        let ray = Ray::new(origin, *d, 0.0, *t).unwrap();
+        let mut want = [0.0; 3];
+        for (l, i) in &lights {
+            let v = airlight_rgb(&ray, &medium, l, *i, &method).unwrap();
+            (0..3).for_each(|c| want[c] += v[c]);
+        }
+        for c in 0..3 {
+            let g = got[c] as f64;
+            if want[c] > 1e-30 {
+                let e = (g - want[c]).abs() / want[c];
+                worst = worst.max(e);
+                assert!(
+                    e <= 1e-3 && g != 0.0,
+                    "ray {d:?} t {t} channel {c}: got {g:e} want {:e}",
+                    want[c]
+                );
+            } else {
+                assert!(g.abs() <= 1e-30, "channel {c} has no light: got {g:e}");
+            }
+        }
+    }
+    eprintln!("user shader: {} rays, worst relative error {worst:.2e}", rays.len());
+}

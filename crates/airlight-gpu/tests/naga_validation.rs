@@ -15,6 +15,7 @@ fn context(name: &str) -> &'static [&'static str] {
         "eval_entry" => &["closed_form"],
         "frame_entry" => &["closed_form"],
         "segment_entry" => &["closed_form"],
+        "airlight_api" => &["closed_form"],
         _ => &[],
     }
 }
@@ -114,4 +115,98 @@ fn every_variant_validates_and_translates() {
 fn f64_is_rejected() {
     let src = "fn f(x: f64) -> f64 { return x * 2.0lf; }";
     assert!(shader::validate(src).is_err());
+}
+
+/// A user's kernel after `api::library`: its own bindings and entry point,
+/// calling the stable entry `airlight_segment`.
+const USER: &str = r#"
+@group(0) @binding(0) var<storage, read> user_rays: array<vec4f>;
+@group(0) @binding(1) var<storage, read> user_lights: array<AirlightLight>;
+@group(0) @binding(2) var<uniform> user_medium: AirlightMedium;
+@group(0) @binding(3) var<storage, read_write> user_out: array<vec4f>;
+@compute @workgroup_size(64)
+fn user_main(@builtin(global_invocation_id) id: vec3u) {
+    let r = user_rays[id.x];
+    user_out[id.x] = vec4f(airlight_segment(r.xyz, 0.0, r.w, user_lights[0], user_medium), 1.0);
+}
+"#;
+
+#[test]
+fn the_library_composes_into_a_user_shader_for_every_variant() {
+    use airlight_core::{Light, MediumRgb, Phase, Profile};
+    let phases = [
+        Phase::Isotropic,
+        Phase::Rayleigh,
+        Phase::HenyeyGreenstein { g: 0.5 },
+        Phase::DoubleHg {
+            g1: 0.7,
+            g2: -0.3,
+            weight: 0.8,
+        },
+        Phase::Schlick { k: 0.4 },
+        Phase::CornetteShanks { g: 0.6 },
+    ];
+    let point = Light::point([0.0, 3.0, 2.0]).unwrap();
+    let cos = Light::spot([0.0, 3.0, 2.0], [0.0, -1.0, 0.0], Profile::CosPower { exponent: 8.0 }).unwrap();
+    let cone = Light::spot([0.0, 3.0, 2.0], [0.0, -1.0, 0.0], Profile::cone(10.0, 20.0).unwrap()).unwrap();
+    let mut n = 0;
+    for phase in phases {
+        let m = MediumRgb::new([0.02, 0.03, 0.04], [0.05; 3], phase).unwrap();
+        for lights in [vec![point], vec![point, cos], vec![cone], vec![cos, cone]] {
+            for tol in [1e-3, 1e-6] {
+                let lib = airlight_gpu::api::library(&m, &lights, tol).unwrap();
+                // a library: no bindings, no entry points of its own
+                let (module, _) = shader::validate(&lib).unwrap_or_else(|e| panic!("{phase:?}: {e}"));
+                assert!(module.entry_points.is_empty() && module.global_variables.is_empty());
+                let f = module
+                    .functions
+                    .iter()
+                    .find(|(_, f)| f.name.as_deref() == Some("airlight_segment"))
+                    .map(|(_, f)| f)
+                    .expect("airlight_segment");
+                assert_eq!(f.arguments.len(), 5);
+                let ret = f.result.as_ref().expect("a result").ty;
+                assert!(
+                    matches!(
+                        module.types[ret].inner,
+                        naga::TypeInner::Vector {
+                            size: naga::VectorSize::Tri,
+                            scalar: naga::Scalar::F32
+                        }
+                    ),
+                    "airlight_segment must return vec3f"
+                );
+                let src = format!("{lib}\n{USER}");
+                let (module, info) = shader::validate(&src).unwrap_or_else(|e| panic!("{phase:?}: {e}"));
+                write_all_backends(&format!("user shader {phase:?} tol {tol}"), "user_main", &module, &info);
+                n += 1;
+            }
+        }
+    }
+    eprintln!("composed, validated and translated {n} user shaders");
+    // the library's names are not the user's to redefine: naga says so
+    let m = MediumRgb::new([0.02; 3], [0.05; 3], Phase::Isotropic).unwrap();
+    let lib = airlight_gpu::api::library(&m, &[point], 1e-4).unwrap();
+    let clash = format!("{lib}\n{USER}\nfn airlight_segment(x: f32) -> f32 {{ return x; }}");
+    assert!(shader::validate(&clash).is_err());
+    // the renderer's own air-light pass goes through the same entry
+    let v = Variant {
+        entry: shader::Entry::Eval,
+        phase: shader::PhaseKind::Hg,
+        cos_power: true,
+        cone: true,
+        series: SeriesParams::for_tolerance(1e-4),
+    };
+    let frame = shader::frame_source(v).unwrap();
+    let (module, _) = shader::validate(&frame).unwrap();
+    assert!(module
+        .functions
+        .iter()
+        .any(|(_, f)| f.name.as_deref() == Some("airlight_segment")));
+    assert!(frame.contains("airlight_segment(d, 0.0, t_max, light, medium)"));
+    // and a tabulated profile is refused with the light named
+    let table = Profile::tabulated(&[0.0, 30.0, 60.0, 90.0], &[1.0, 0.8, 0.2, 0.0], 1.0).unwrap();
+    let ies = Light::spot([0.0, 3.0, 0.0], [0.0, -1.0, 0.0], table).unwrap();
+    let e = airlight_gpu::api::library(&m, &[point, ies], 1e-4).unwrap_err();
+    assert!(e.to_string().contains("light 1"), "{e}");
 }

@@ -3,51 +3,17 @@
 // [0, t_hit] of its ray (camera_dir, the same f32 ray as render_main; t_hit
 // from out[k].w, -1: unbounded), per light and medium channel the f32 frame
 // (frame.wgsl: relative to the light, q = l - camera from the host in f64)
-// and the air-light (the variant's airlight()), added to out[k].xyz; a light
-// whose lit cone the segment misses costs only segment_may_be_lit.
-// seg_lights: [0] sigma_s (rgb, w: 1 grey), [1] sigma_t, [2] phase params,
-// then per light 4 vec4: (q, kind), (axis, 0), profile params, (intensity, 0).
+// and the air-light, through the library's public entry airlight_segment
+// (airlight_api.wgsl: the cone cull, the frame, the variant's airlight()),
+// added to out[k].xyz; a light whose lit cone the segment misses costs only
+// segment_may_be_lit.
+// seg_lights: an AirlightMedium ([0] sigma_s, [1] sigma_t, [2] phase params),
+// then per light an AirlightLight of 4 vec4: (q, kind), (axis, 0), profile
+// params, (intensity, 0).
 // A ray whose cross product with q rounds to 0 (aimed at the light) gets no
 // frame (frame.wgsl) and that light's air-light is left out of the sample,
 // as the CPU renderer does for a ray through a light.
 @group(0) @binding(3) var<storage, read> seg_lights: array<vec4f>;
-
-// Does the segment [0, t1] (t1 < 0: unbounded) of o + t d meet the lit cone
-// of the light at o + q? airlight-core's scene::cone::segment_may_be_lit in
-// f32: f(t) = (p - l).a - c |p - l| (c = cos_outer for the cone, 0 for cos^e)
-// is concave; its maximum is at the clamped stationary point
-// t* = x_h + h k / sqrt(1 - k^2), k = (d.a)/c, or at an end. Dark (false)
-// only when that maximum is below -1e-5 (1 + |q| + t): a margin a hundred
-// times f32's rounding, so the test errs towards "lit" (which costs time, not
-// accuracy: airlight() skips dark pieces exactly).
-fn segment_may_be_lit(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof: vec4f) -> bool {
-    if (kind == 0u) {
-        return true;
-    }
-    var c = 0.0;
-    if (kind == 2u) {
-        c = max(1.0 - prof.y, 0.0);
-    }
-    let x_h = dot(q, d);
-    let h = length(q - d * x_h);
-    let b = dot(d, axis);
-    let a0 = -dot(q, axis);
-    let unbounded = t1 < 0.0;
-    if (unbounded && b >= c) {
-        return true;
-    }
-    var ts = 0.0;
-    if (c > 0.0 && abs(b) < c) {
-        let k = b / c;
-        ts = x_h + h * k / sqrt(1.0 - k * k);
-    } else if (b >= c) {
-        ts = t1;
-    }
-    let t = clamp(ts, 0.0, select(t1, 3.0e38, unbounded));
-    let dt = t - x_h;
-    let f = a0 + t * b - c * sqrt(dt * dt + h * h);
-    return f > -1e-5 * (1.0 + length(q) + abs(t));
-}
 
 @compute @workgroup_size(64)
 fn segment_main(@builtin(global_invocation_id) id: vec3u) {
@@ -59,41 +25,15 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u) {
     let d = camera_dir(k);
     let prev = out[k];
     let t_max = prev.w;
-    let sig_s = seg_lights[0];
-    let sig_t = seg_lights[1];
-    let grey = sig_s.w > 0.5;
-    var fi: FrameIn;
-    fi.d = vec4f(d, t_max);
-    fi.phase = seg_lights[2];
+    var medium: AirlightMedium;
+    medium.sigma_s = seg_lights[0];
+    medium.sigma_t = seg_lights[1];
+    medium.phase = seg_lights[2];
     var sum = vec3f(0.0);
     for (var li = 0u; li < params.counts2.x; li++) {
         let b = 3u + 4u * li;
-        let inten = seg_lights[b + 3u].xyz;
-        if (all(inten == vec3f(0.0))) {
-            continue;
-        }
-        fi.q = vec4f(seg_lights[b].xyz, 0.0);
-        fi.axis = vec4f(seg_lights[b + 1u].xyz, seg_lights[b].w);
-        fi.prof = seg_lights[b + 2u];
-        if (!segment_may_be_lit(fi.q.xyz, d, t_max, fi.axis.xyz, u32(fi.axis.w), fi.prof)) {
-            continue;
-        }
-        for (var c = 0u; c < select(3u, 1u, grey); c++) {
-            if (sig_s[c] == 0.0 || (!grey && inten[c] == 0.0)) {
-                continue;
-            }
-            fi.medium = vec4f(sig_s[c], sig_t[c], 0.0, 0.0);
-            let j = frame_job(fi);
-            if (!(j.geo0.x > 0.0)) {
-                continue;
-            }
-            let v = airlight(j);
-            if (grey) {
-                sum = sum + v * inten;
-            } else {
-                sum[c] = sum[c] + v * inten[c];
-            }
-        }
+        let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
+        sum = sum + airlight_segment(d, 0.0, t_max, light, medium);
     }
     out[k] = vec4f(prev.xyz + sum, t_max);
 }

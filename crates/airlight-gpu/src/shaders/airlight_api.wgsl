@@ -1,0 +1,121 @@
+// airlight_api: the public per-ray entry of the library, for a user's own
+// shader (airlight_gpu::api::library composes it with what it calls; no
+// bindings, no entry points). Stable: these two structs and this function.
+//
+//   fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32,
+//                       light: AirlightLight, medium: AirlightMedium) -> vec3f
+//
+// The single-scattered radiance (W sr^-1 m^-2, RGB) that reaches the ray's
+// origin o from the segment [t_min, t_max] of o + t dir (dir any non-zero
+// length; t in units of |dir| = 1, i.e. t is a distance along the unit
+// direction; t_max < 0: unbounded), lit by one light in a homogeneous medium:
+//   L = Int_{t_min}^{t_max} sigma_s e^{-sigma_t t} I(w_l) p(cos) e^{-sigma_t |p - l|} / |p - l|^2 dt
+// per channel (conventions.md sections 1-3), with no visibility term (the
+// caller splits the segment where it is shadowed: the sum over lit intervals
+// is the shadowed air-light). The light's position enters relative to the
+// ray's origin, `light.to_light.xyz = l - o`, which the caller should form in
+// f64 on the host (per frame, relative to the camera) or as the difference
+// of two f32 positions: the frame is then exact for the f32 inputs and its
+// error is bounded as in frame.wgsl, relative error of order
+// eps |l - o| / h (h: the distance from the light to the ray's line).
+// A ray whose line passes through the light (h rounds to 0) gets 0 from that
+// light (the integral diverges there), as the renderer does. The light's cone
+// is culled first (segment_may_be_lit): a light whose cone the segment misses
+// costs only that test.
+struct AirlightLight {
+    // xyz: l - o (the light relative to the ray's origin); w: profile kind
+    // (0 uniform, 1 cos^e, 2 cone) as a float
+    to_light: vec4f,
+    // xyz: the spot's unit axis (any unit vector for a uniform light)
+    axis: vec4f,
+    // the profile's constants (airlight_gpu::shader::profile_params)
+    profile: vec4f,
+    // xyz: RGB radiant intensity on the axis, W/sr
+    intensity: vec4f,
+}
+
+struct AirlightMedium {
+    // xyz: RGB scattering coefficient sigma_s, 1/m
+    sigma_s: vec4f,
+    // xyz: RGB extinction coefficient sigma_t >= sigma_s, 1/m
+    sigma_t: vec4f,
+    // the phase function's parameters (airlight_gpu::shader::PhaseKind::of);
+    // the family is fixed when the library is composed
+    phase: vec4f,
+}
+
+// Does the segment [0, t1] (t1 < 0: unbounded) of o + t d meet the lit cone
+// of the light at o + q? airlight-core's scene::cone::segment_may_be_lit in
+// f32: f(t) = (p - l).a - c |p - l| (c = cos_outer for the cone, 0 for cos^e)
+// is concave; its maximum is at the clamped stationary point
+// t* = x_h + h k / sqrt(1 - k^2), k = (d.a)/c, or at an end. Dark (false)
+// only when that maximum is below -1e-5 (1 + |q| + t): a margin a hundred
+// times f32's rounding, so the test errs towards "lit" (which costs time, not
+// accuracy: airlight() skips dark pieces exactly).
+fn segment_may_be_lit(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof: vec4f) -> bool {
+    if (kind == 0u) {
+        return true;
+    }
+    var c = 0.0;
+    if (kind == 2u) {
+        c = max(1.0 - prof.y, 0.0);
+    }
+    let x_h = dot(q, d);
+    let h = length(q - d * x_h);
+    let b = dot(d, axis);
+    let a0 = -dot(q, axis);
+    let unbounded = t1 < 0.0;
+    if (unbounded && b >= c) {
+        return true;
+    }
+    var ts = 0.0;
+    if (c > 0.0 && abs(b) < c) {
+        let k = b / c;
+        ts = x_h + h * k / sqrt(1.0 - k * k);
+    } else if (b >= c) {
+        ts = t1;
+    }
+    let t = clamp(ts, 0.0, select(t1, 3.0e38, unbounded));
+    let dt = t - x_h;
+    let f = a0 + t * b - c * sqrt(dt * dt + h * h);
+    return f > -1e-5 * (1.0 + length(q) + abs(t));
+}
+
+fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium: AirlightMedium) -> vec3f {
+    let inten = light.intensity.xyz;
+    let kind = u32(light.to_light.w);
+    if (all(inten == vec3f(0.0))
+        || !segment_may_be_lit(light.to_light.xyz, normalize(dir), t_max, light.axis.xyz, kind, light.profile)) {
+        return vec3f(0.0);
+    }
+    var fi: FrameIn;
+    fi.q = vec4f(light.to_light.xyz, t_min);
+    // the direction as given: frame_job forms the cross product with it and
+    // divides by its length (a rounded unit vector would be another ray)
+    fi.d = vec4f(dir, t_max);
+    fi.axis = vec4f(light.axis.xyz, light.to_light.w);
+    fi.prof = light.profile;
+    fi.phase = medium.phase;
+    let s = medium.sigma_s.xyz;
+    let t = medium.sigma_t.xyz;
+    // a grey medium: one evaluation for the three channels
+    let grey = s.x == s.y && s.x == s.z && t.x == t.y && t.x == t.z;
+    var sum = vec3f(0.0);
+    for (var c = 0u; c < select(3u, 1u, grey); c++) {
+        if (s[c] == 0.0 || (!grey && inten[c] == 0.0)) {
+            continue;
+        }
+        fi.medium = vec4f(s[c], t[c], 0.0, 0.0);
+        let j = frame_job(fi);
+        if (!(j.geo0.x > 0.0)) {
+            continue;
+        }
+        let v = airlight(j);
+        if (grey) {
+            sum = v * inten;
+        } else {
+            sum[c] = v * inten[c];
+        }
+    }
+    return sum;
+}
