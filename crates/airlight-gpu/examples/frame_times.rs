@@ -52,6 +52,7 @@ fn main() {
         let mut scene: Scene = airlight_scene::load_with(Some(&root.join(file)), &o).unwrap_or_else(|e| panic!("{e}"));
         if let Some(t) = tol {
             scene.settings.method = Method::Auto { tolerance: t };
+            scene.prepare();
         }
         let c0 = scene.camera;
         let opts = RenderOptions::default();

@@ -53,6 +53,7 @@ pub fn scene(name: &str, width: u32, height: u32, method: Method) -> airlight_co
     let mut scene = airlight_scene::load_with(Some(&example(name)), &o).unwrap_or_else(|e| panic!("{e}"));
     method.validate().unwrap();
     scene.settings.method = method;
+    scene.prepare();
     scene
 }
 
