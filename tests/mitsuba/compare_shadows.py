@@ -2,7 +2,7 @@
 """Volumetric shadows against an independent renderer: Mitsuba 3 (issue 11).
 
     python3 tests/mitsuba/compare_shadows.py [SCENE.toml ...] [--airlight target/release/airlight]
-                                             [--mitsuba-spp 1024] [--seeds 1 2] [--out DIR]
+                                             [--mitsuba-spp 4096] [--seeds 1 2] [--out DIR]
 
 For each scene (default: tests/mitsuba/shadows.toml and shadows_hg.toml) this renders
 
@@ -13,9 +13,9 @@ For each scene (default: tests/mitsuba/shadows.toml and shadows_hg.toml) this re
     medium plus direct light on surfaces, both with shadow rays through the scene) twice, with two
     seeds, so that the difference of the two shows Mitsuba's own noise,
 
-and prints, for each pair, three measures (without the 8x8 pixels around each light's image, where
-neither renderer's pixel mean is converged: see `light_mask`): the relative L1 error `sum |a - b| / sum |b|` over all
-pixels and channels; the same over the means of 8x8 pixel blocks (Mitsuba's noise drops about 8x,
+and prints, for each pair, three measures (without the 8x8 pixels around each light's image,
+where neither renderer's pixel mean is converged: see `light_mask`): the relative L1 error
+`sum |a - b| / sum |b|` over all pixels and channels; the same over the means of 8x8 pixel blocks (Mitsuba's noise drops about 8x,
 the shadows, tens of pixels across, stay); and the relative difference of the image means.
 The two Mitsuba images are independent, so `M1 vs M2` has about sqrt(2) times the noise of one
 Mitsuba image against the truth: an exact renderer should land near `(M1 vs M2) / sqrt(2)` against
@@ -31,7 +31,8 @@ The scene is translated to Mitsuba with the conventions of docs/conventions.md:
     the plane becomes a `rectangle` of half-size 400 (the fog, e^{-sigma_t 400}, hides its edge),
     the box a scaled `cube`, the sphere a `sphere`;
   * camera: `perspective`, `fov_axis = "y"`, `fov = fov_y`, `look_at` from position, look_at, up
-    (right = forward x up in both: checked by an asymmetric scene);
+    (right = forward x up in both; each run warns if the brighter half of the asymmetric image
+    differs between ours and Mitsuba's, as a mirrored camera would make it);
   * pixels: Mitsuba's `box` reconstruction filter averages uniform samples over the pixel square;
     ours averages samples_per_pixel stratified samples over the same square.
 
@@ -40,7 +41,7 @@ Mitsuba is not a dependency of CI: this is a script-based check (`pip install mi
 figures are recorded in docs/validation.md.
 
 Mitsuba's sample count is set in the sensor's sampler and the seed passed to `mi.render`
-(passing `spp=` to a later `mi.render` call corrupted the renders in our tests).
+(passing `spp=` to `mi.render` after a first render is reported to corrupt later renders).
 """
 
 import argparse
@@ -211,7 +212,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenes", nargs="*", default=[os.path.join(HERE, "shadows.toml"), os.path.join(HERE, "shadows_hg.toml")])
     ap.add_argument("--airlight", default=os.path.join(ROOT, "target", "release", "airlight"))
-    ap.add_argument("--mitsuba-spp", type=int, default=1024)
+    ap.add_argument("--mitsuba-spp", type=int, default=4096)
     ap.add_argument("--seeds", type=int, nargs=2, default=[1, 2])
     ap.add_argument("--out", default=None, help="directory for the EXR images (default: a temporary one)")
     ap.add_argument("--reuse", action="store_true", help="read the images already in --out instead of rendering")
