@@ -38,7 +38,7 @@ fn methods() -> Vec<(&'static str, Method)> {
 fn verify(c: &Category, name: &str, m: &Method) {
     if let Some(bound) = claimed_bound(m) {
         let e = errors(m, &c.queries);
-        let bad = e.iter().filter(|&&x| !(x <= bound)).count();
+        let bad = e.iter().filter(|&&x| x.is_nan() || x > bound).count();
         assert!(
             bad == 0,
             "{name} fails its claimed error {bound:e} on {bad}/{} queries of {}: not timing a wrong answer",

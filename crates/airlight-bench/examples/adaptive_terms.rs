@@ -33,7 +33,7 @@ fn main() {
                         pieces += u64::from(e.work.pieces);
                         let r = rel_err(e.value, q.reference);
                         maxe = maxe.max(r);
-                        if !(r <= tol) {
+                        if r.is_nan() || r > tol {
                             over += 1;
                         }
                     }

@@ -125,7 +125,7 @@ pub fn check(lines: &[Line], method: &Method, bound: f64) -> Check {
             Err(_) => f64::INFINITY,
         };
         max_err = max_err.max(e);
-        if !(e <= bound) {
+        if e.is_nan() || e > bound {
             failing.push((l.line, e));
         }
     }

@@ -72,7 +72,7 @@ pub fn plot(
         .flat_map(|s| s.points.iter().map(|p| p.0))
         .filter(|x| x.is_finite() && *x > 0.0);
     let (mut xlo, mut xhi) = xs.fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
-    if !(xlo < xhi) {
+    if xlo.is_nan() || xhi.is_nan() || xlo >= xhi {
         xlo = 1.0;
         xhi = 10.0;
     }

@@ -225,7 +225,7 @@ pub fn measure(p: &Point, cat: &Category, s: &Settings) -> Stats {
         .iter()
         .map(|q| airlight(&q.ray, &q.medium, &q.light, &p.method).map_or(0.0, |e| e.work.total() as f64))
         .collect();
-    let failing = claimed_bound(&p.method).map(|b| err.iter().filter(|&&e| !(e <= b)).count());
+    let failing = claimed_bound(&p.method).map(|b| err.iter().filter(|&&e| e.is_nan() || e > b).count());
     let mut times: Vec<f64> = q
         .iter()
         .map(|q| {
