@@ -134,7 +134,9 @@ fn bad_ies_files_are_refused_with_file_and_line() {
 }
 
 #[test]
-fn the_gpu_backend_refuses_ies_lights() {
+fn the_gpu_backend_renders_ies_lights() {
+    // With an adapter (lavapipe) the scene renders; without one the only
+    // refusal is the missing adapter, never the profile.
     let d = scratch("gpu");
     fs::write(d.join("lamp.ies"), LAMP).unwrap();
     fs::write(d.join("s.toml"), scene("lamp.ies")).unwrap();
@@ -151,9 +153,13 @@ fn the_gpu_backend_refuses_ies_lights() {
         b"",
     );
     let e = String::from_utf8_lossy(&o.stderr).into_owned();
-    assert!(!o.status.success());
-    assert!(e.contains("does not support the tabulated (ies) profile"), "{e}");
-    assert!(!out.exists());
+    assert!(!e.contains("tabulated"), "{e}");
+    if o.status.success() {
+        assert!(out.exists());
+    } else {
+        assert!(e.contains("no GPU adapter"), "{e}");
+        assert!(std::env::var_os("AIRLIGHT_REQUIRE_GPU").is_none(), "no adapter: {e}");
+    }
 }
 
 #[test]

@@ -5,7 +5,10 @@
 //! given), printing per scene the median device time per frame and the
 //! median host time per frame:
 //!
-//!     cargo run --release -p airlight-gpu --example frame_times [-- WIDTH HEIGHT [FRAMES [TOL]]]
+//!     cargo run --release -p airlight-gpu --example frame_times [-- WIDTH HEIGHT [FRAMES [TOL [SCENES]]]]
+//!
+//! SCENES: comma-separated files of examples/ (default `stage.toml,street.toml`;
+//! `road.toml,road_ies.toml` compares the road's cone lamps with IES lanterns).
 //!
 //! Device time: timestamp queries around the frame's compute pass where the
 //! adapter has `wgpu::Features::TIMESTAMP_QUERY`, else the wall time from the
@@ -35,6 +38,10 @@ fn main() {
     };
     let frames: usize = args.get(2).map(|a| a.parse().expect("FRAMES")).unwrap_or(60).max(1);
     let tol: Option<f64> = args.get(3).map(|a| a.parse().expect("TOL"));
+    let scenes: Vec<String> = args
+        .get(4)
+        .map(|a| a.split(',').map(str::to_string).collect())
+        .unwrap_or_else(|| vec!["stage.toml".into(), "street.toml".into()]);
 
     let (device, queue, name, timestamps) = pollster::block_on(async {
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
@@ -91,7 +98,7 @@ fn main() {
 
     let mut cache = Pipelines::new();
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples");
-    for file in ["stage.toml", "street.toml"] {
+    for file in &scenes {
         let o = airlight_scene::Overrides {
             width: Some(w),
             height: Some(h),

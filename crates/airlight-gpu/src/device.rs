@@ -102,6 +102,22 @@ pub fn run_compute(
     out_bytes: u64,
     groups: (u32, u32),
 ) -> Result<Vec<u8>, GpuError> {
+    run_compute_with(device, queue, pipeline, inputs, uniform, out_bytes, groups, &[])
+}
+
+/// As [`run_compute`], with `extra` read-only storage buffers bound at the
+/// given binding numbers (after the output and the uniform).
+#[allow(clippy::too_many_arguments)]
+pub fn run_compute_with(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    pipeline: &wgpu::ComputePipeline,
+    inputs: &[&[u8]],
+    uniform: Option<&[u8]>,
+    out_bytes: u64,
+    groups: (u32, u32),
+    extra: &[(u32, &[u8])],
+) -> Result<Vec<u8>, GpuError> {
     use wgpu::util::DeviceExt;
     let mut buffers = Vec::new();
     for (i, bytes) in inputs.iter().enumerate() {
@@ -137,6 +153,22 @@ pub fn run_compute(
             usage: wgpu::BufferUsages::UNIFORM,
         })
     });
+    let extra_bufs: Vec<(u32, wgpu::Buffer)> = extra
+        .iter()
+        .map(|(b, bytes)| {
+            let data: Vec<u8> = if bytes.is_empty() {
+                vec![0u8; 16]
+            } else {
+                bytes.to_vec()
+            };
+            let buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(&format!("binding {b}")),
+                contents: &data,
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+            (*b, buf)
+        })
+        .collect();
     let layout = pipeline.get_bind_group_layout(0);
     let mut entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
@@ -154,6 +186,12 @@ pub fn run_compute(
         entries.push(wgpu::BindGroupEntry {
             binding: buffers.len() as u32 + 1,
             resource: u.as_entire_binding(),
+        });
+    }
+    for (b, buf) in &extra_bufs {
+        entries.push(wgpu::BindGroupEntry {
+            binding: *b,
+            resource: buf.as_entire_binding(),
         });
     }
     let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {

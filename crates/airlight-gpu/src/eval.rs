@@ -16,7 +16,7 @@ use airlight_core::frame::{Frame, Geometry};
 use airlight_core::{EvalError, Light, Medium, MediumRgb, Ray};
 use bytemuck::{Pod, Zeroable};
 
-use crate::device::{groups_for, pipeline, run_compute, Gpu};
+use crate::device::{groups_for, pipeline, run_compute_with, Gpu};
 use crate::error::GpuError;
 use crate::shader::{profile_params, Entry, PhaseKind, SeriesParams, Variant};
 
@@ -83,7 +83,8 @@ pub fn job_of(f: &Frame, light: &Light) -> Job {
     } else {
         1.0 - f.d_el
     };
-    let cone = kind == crate::shader::LIGHT_CONE;
+    // the cone and a table plan in 1 - cos_l, relative to the crossing
+    let cone = kind == crate::shader::LIGHT_CONE || kind == crate::shader::LIGHT_TABLE;
     // uncentred where the ray is parallel to the axis (A = 0): K = 1 + d_el, w = d_c
     let (x_c, k, w) = if a > 1e-20 {
         (f.d_c / a, f.d_out * f.d_out / a, 0.0)
@@ -128,6 +129,7 @@ pub fn eval_variant(phase: &airlight_core::Phase, light: &Light, series: SeriesP
         phase,
         cos_power: kind == crate::shader::LIGHT_COS_POWER,
         cone: kind == crate::shader::LIGHT_CONE,
+        tabulated: kind == crate::shader::LIGHT_TABLE,
         series,
     }
 }
@@ -135,12 +137,6 @@ pub fn eval_variant(phase: &airlight_core::Phase, light: &Light, series: SeriesP
 /// Plans one channel.
 pub fn plan(ray: &Ray, medium: &Medium, light: &Light, tolerance: f64) -> Result<Planned, EvalError> {
     let series = SeriesParams::for_tolerance(tolerance);
-    if let airlight_core::Profile::Tabulated(_) = light.profile() {
-        return Err(EvalError::Unsupported {
-            method: "gpu",
-            reason: "the GPU backend does not support the tabulated (ies) profile yet; use the CPU backend",
-        });
-    }
     match Geometry::new(ray, medium, light)? {
         Geometry::Zero => Ok(Planned::Host(0.0)),
         Geometry::OnLine(l) => Ok(Planned::Host(l.value())),
@@ -171,18 +167,26 @@ impl Evaluator {
     }
 
     /// Runs `jobs` through `variant`: the unit-intensity air-light of each.
+    /// `tables`: the tabulated profiles' records (table.wgsl) the jobs'
+    /// profile parameters point into, bound at 2 in a tabulated variant.
     pub fn execute(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         variant: Variant,
         jobs: &[Job],
+        tables: &[[f32; 4]],
     ) -> Result<Vec<f32>, GpuError> {
         if jobs.is_empty() {
             return Ok(Vec::new());
         }
         let p = self.pipeline(device, variant)?;
-        let out = run_compute(
+        let extra: Vec<(u32, &[u8])> = if variant.tabulated {
+            vec![(2, bytemuck::cast_slice(tables))]
+        } else {
+            Vec::new()
+        };
+        let out = run_compute_with(
             device,
             queue,
             p,
@@ -190,6 +194,7 @@ impl Evaluator {
             None,
             (jobs.len() * 4) as u64,
             groups_for(jobs.len()),
+            &extra,
         )?;
         Ok(bytemuck::cast_slice::<u8, f32>(&out).to_vec())
     }
@@ -207,6 +212,9 @@ impl Evaluator {
             Gpu(Variant, usize),
         }
         let mut groups: BTreeMap<Variant, Vec<Job>> = BTreeMap::new();
+        // the batch's distinct tables, each once (table.wgsl's records)
+        let mut tables: Vec<[f32; 4]> = Vec::new();
+        let mut seen: Vec<(Vec<[f32; 4]>, u32)> = Vec::new();
         let mut slots: Vec<Result<[Slot; 3], EvalError>> = Vec::with_capacity(queries.len());
         for q in queries {
             let grey = q.medium.is_grey();
@@ -226,7 +234,20 @@ impl Evaluator {
                 }
                 match plan(&q.ray, &q.medium.channel(c), &q.light, q.tolerance) {
                     Ok(Planned::Host(v)) => chans.push(Slot::Host(v)),
-                    Ok(Planned::Gpu(var, job)) => {
+                    Ok(Planned::Gpu(var, mut job)) => {
+                        if let airlight_core::Profile::Tabulated(t) = q.light.profile() {
+                            let r = crate::shader::table_records(&t);
+                            let base = match seen.iter().find(|(x, _)| *x == r) {
+                                Some((_, b)) => *b,
+                                None => {
+                                    let b = tables.len() as u32;
+                                    tables.extend_from_slice(&r);
+                                    seen.push((r, b));
+                                    b
+                                }
+                            };
+                            job.prof[0] = base as f32;
+                        }
                         let g = groups.entry(var).or_default();
                         g.push(job);
                         chans.push(Slot::Gpu(var, g.len() - 1));
@@ -247,7 +268,7 @@ impl Evaluator {
         }
         let mut results: BTreeMap<Variant, Vec<f32>> = BTreeMap::new();
         for (v, jobs) in &groups {
-            results.insert(*v, self.execute(device, queue, *v, jobs)?);
+            results.insert(*v, self.execute(device, queue, *v, jobs, &tables)?);
         }
         Ok(slots
             .into_iter()

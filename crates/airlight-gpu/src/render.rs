@@ -92,17 +92,31 @@ pub fn scene_tolerance(m: &Method) -> f64 {
         .unwrap_or(airlight_core::scene::RenderSettings::DEFAULT_TOLERANCE)
 }
 
-/// The GPU path has no tabulated (IES) profile yet: such a scene is refused
-/// before any device work (`GpuError::Input`, naming the light).
-pub fn check_profiles(scene: &Scene) -> Result<(), GpuError> {
-    for (k, (l, _)) in scene.lights.iter().enumerate() {
-        if let Profile::Tabulated(_) = l.profile() {
-            return Err(GpuError::Input(format!(
-                "light {k}: the GPU backend does not support the tabulated (ies) profile yet; use the CPU backend"
-            )));
-        }
+/// The tabulated profiles' records of a scene (table.wgsl's layout), each
+/// distinct table once, and per light the base of its records (0 for a
+/// light without a table).
+pub fn scene_tables(scene: &Scene) -> (Vec<[f32; 4]>, Vec<u32>) {
+    let mut recs: Vec<[f32; 4]> = Vec::new();
+    let mut seen: Vec<(Vec<[f32; 4]>, u32)> = Vec::new();
+    let mut bases = Vec::with_capacity(scene.lights.len());
+    for (l, _) in &scene.lights {
+        let Profile::Tabulated(t) = l.profile() else {
+            bases.push(0);
+            continue;
+        };
+        let r = shader::table_records(&t);
+        let base = match seen.iter().find(|(x, _)| *x == r) {
+            Some((_, b)) => *b,
+            None => {
+                let b = recs.len() as u32;
+                recs.extend_from_slice(&r);
+                seen.push((r, b));
+                b
+            }
+        };
+        bases.push(base);
     }
-    Ok(())
+    (recs, bases)
 }
 
 /// The eval variant of a scene: its phase function and the profiles present.
@@ -110,13 +124,13 @@ pub fn scene_variant(scene: &Scene, tolerance: f64) -> Variant {
     let (phase, _) = PhaseKind::of(&scene.medium.phase());
     let mut cos_power = false;
     let mut cone = false;
+    let mut tabulated = false;
     for (l, _) in &scene.lights {
         match l.profile() {
             Profile::Uniform => {}
             Profile::CosPower { .. } => cos_power = true,
             Profile::Cone { .. } => cone = true,
-            // refused by `check_profiles` before any variant is built
-            Profile::Tabulated(_) => {}
+            Profile::Tabulated(_) => tabulated = true,
         }
     }
     Variant {
@@ -124,6 +138,7 @@ pub fn scene_variant(scene: &Scene, tolerance: f64) -> Variant {
         phase,
         cos_power,
         cone,
+        tabulated,
         series: SeriesParams::for_tolerance(tolerance),
     }
 }
@@ -192,14 +207,14 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
         buf.push(v4(t.e1, 0.0));
         buf.push(v4(t.e2, 0.0));
     }
+    let (tables, bases) = scene_tables(scene);
     p.offs2[0] = buf.len() as u32;
-    for (l, i) in &scene.lights {
+    for (k, (l, i)) in scene.lights.iter().enumerate() {
         let (kind, p0, p1) = match l.profile() {
             Profile::Uniform => (0.0, 0.0, 0.0),
             Profile::CosPower { exponent } => (1.0, exponent as f32, 0.0),
             Profile::Cone(c) => (2.0, c.omc_inner() as f32, c.omc_outer() as f32),
-            // refused by `check_profiles` before packing
-            Profile::Tabulated(_) => (0.0, 0.0, 0.0),
+            Profile::Tabulated(t) => (3.0, bases[k] as f32, t.len() as f32),
         };
         buf.push(v4(l.position(), kind));
         buf.push(v4(l.axis(), p0));
@@ -214,6 +229,8 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
         let (sx, sy) = sample_offset(s, spp);
         buf.push([sx as f32, sy as f32, 0.0, 0.0]);
     }
+    p.offs2[3] = buf.len() as u32;
+    buf.extend_from_slice(&tables);
     (buf, p)
 }
 
@@ -229,8 +246,12 @@ fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
         PhaseKind::of(&m.phase()).1,
     ];
     let o = scene.camera.position();
-    for (l, i) in &scene.lights {
-        let (kind, prof) = profile_params(&l.profile());
+    let (_, bases) = scene_tables(scene);
+    for (k, (l, i)) in scene.lights.iter().enumerate() {
+        let (kind, mut prof) = profile_params(&l.profile());
+        if kind == shader::LIGHT_TABLE {
+            prof[0] = bases[k] as f32;
+        }
         let q = [l.position()[0] - o[0], l.position()[1] - o[1], l.position()[2] - o[2]];
         out.push(v4(q, kind as f32));
         out.push(v4(l.axis(), 0.0));
@@ -376,7 +397,6 @@ impl Renderer {
         opts: &RenderOptions,
         cache: &mut Pipelines,
     ) -> Result<Renderer, GpuError> {
-        check_profiles(scene)?;
         let tol = opts
             .tolerance
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
@@ -418,7 +438,6 @@ impl Renderer {
     /// their sizes differ (else rewritten in place), new bind groups only
     /// when a buffer was replaced.
     pub fn set_scene(&mut self, scene: &Scene) -> Result<(), GpuError> {
-        check_profiles(scene)?;
         let mut cache = std::mem::take(&mut self.pipelines);
         let r = self.set_scene_inner(scene, &mut cache);
         self.pipelines = cache;
@@ -731,7 +750,6 @@ pub fn render_with_device(
 /// Renders `scene` on a device of the crate's choosing: the image and the
 /// adapter's name. `Err(GpuError::NoAdapter)` when there is no GPU.
 pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<(Image, String), GpuError> {
-    check_profiles(scene)?;
     let gpu = Gpu::new()?;
     let img = render_with_device(&gpu.device, &gpu.queue, scene, opts)?;
     Ok((img, gpu.adapter_name))
@@ -741,7 +759,6 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<(Image, String), Gp
 /// (overrides applied), the image, the number of camera samples that met a
 /// light, the adapter's name and the seconds spent (device setup excluded).
 pub fn render_scene_for_cli(scene: &Scene) -> Result<CliRender, GpuError> {
-    check_profiles(scene)?;
     let gpu = Gpu::new()?;
     let t = Instant::now();
     let r = Pipelines::new().render(&gpu.device, &gpu.queue, scene, &RenderOptions::default())?;

@@ -14,7 +14,7 @@
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
-use airlight_core::{Phase, Profile};
+use airlight_core::{Phase, Profile, Table};
 
 use crate::error::GpuError;
 
@@ -48,6 +48,9 @@ pub const MODULES: &[Module] = &[
     module!("phase_cornette_shanks", ["phase_hg_core"]),
     module!("profile_cos_power", ["series"]),
     module!("profile_cone", ["series"]),
+    module!("table", []),
+    module!("table_eval", []),
+    module!("profile_table", ["series", "table"]),
     module!("job", []),
     module!("moments", ["series", "e1_real", "mathf"]),
     module!("airlight", ["job", "series", "moments", "mathf"]),
@@ -58,7 +61,7 @@ pub const MODULES: &[Module] = &[
     module!("frame_entry", ["job", "frame"]),
     module!("ei_entry", ["ei"]),
     module!("intersect", []),
-    module!("render_entry", ["intersect"]),
+    module!("render_entry", ["intersect", "table"]),
     module!("segment_entry", ["render_entry", "frame", "job"]),
     module!("resolve_entry", []),
 ];
@@ -161,6 +164,36 @@ impl PhaseKind {
 pub const LIGHT_POINT: u32 = 0;
 pub const LIGHT_COS_POWER: u32 = 1;
 pub const LIGHT_CONE: u32 = 2;
+pub const LIGHT_TABLE: u32 = 3;
+
+/// A tabulated profile's records in table.wgsl's layout (vec4f each):
+/// `(n, open_lo, open_hi, 0)`, then per knot `i` (increasing cosine)
+/// `(1 - c_i, y_i, s_i, A_i)` and `(B_i, dark_i, 0, 0)`, the cubic
+/// `y_i + s_i t + A_i t^2 + B_i t^3` in `t = c - c_i` of light.rs's `Table`
+/// (coefficients formed in f64, then rounded).
+pub fn table_records(t: &Table) -> Vec<[f32; 4]> {
+    let (c, y, m) = (t.cosines(), t.values(), t.slopes());
+    let n = c.len();
+    let mut out = Vec::with_capacity(1 + 2 * n);
+    let open_lo = c[0] == -1.0;
+    let open_hi = c[n - 1] == 1.0;
+    out.push([n as f32, open_lo as u8 as f32, open_hi as u8 as f32, 0.0]);
+    for i in 0..n {
+        let (a, b, dark) = if i + 1 < n {
+            let h = c[i + 1] - c[i];
+            let d = (y[i + 1] - y[i]) / h;
+            let a = (3.0 * d - 2.0 * m[i] - m[i + 1]) / h;
+            let b = (m[i] + m[i + 1] - 2.0 * d) / (h * h);
+            let dark = y[i] == 0.0 && y[i + 1] == 0.0 && m[i] == 0.0 && m[i + 1] == 0.0;
+            (a, b, dark)
+        } else {
+            (0.0, 0.0, true)
+        };
+        out.push([(1.0 - c[i]) as f32, y[i] as f32, m[i] as f32, a as f32]);
+        out.push([b as f32, dark as u8 as f32, 0.0, 0.0]);
+    }
+    out
+}
 
 /// A profile's kind and shader parameters.
 pub fn profile_params(p: &Profile) -> (u32, [f32; 4]) {
@@ -170,8 +203,8 @@ pub fn profile_params(p: &Profile) -> (u32, [f32; 4]) {
         // the cone in `1 - cos` form end to end (a 0.001 degree cone has
         // 1 - cos = 1.5e-10, which f32's cos rounds to 0)
         Profile::Cone(c) => (LIGHT_CONE, [c.omc_inner() as f32, c.omc_outer() as f32, 0.0, 0.0]),
-        // refused before any job is built (`eval::plan`, `render::check_profiles`)
-        Profile::Tabulated(_) => (LIGHT_POINT, [0.0; 4]),
+        // p.x: the base of its records (table_records), set by the caller
+        Profile::Tabulated(ref t) => (LIGHT_TABLE, [0.0, t.len() as f32, t.cos_dark_below() as f32, 0.0]),
     }
 }
 
@@ -278,13 +311,16 @@ pub struct Variant {
     pub phase: PhaseKind,
     pub cos_power: bool,
     pub cone: bool,
+    /// A tabulated (IES) profile is present (profile_table.wgsl; its records
+    /// in a buffer).
+    pub tabulated: bool,
     pub series: SeriesParams,
 }
 
 impl Variant {
     /// True when the closed form replaces the series machinery.
     pub fn closed_form(&self) -> bool {
-        self.phase == PhaseKind::Isotropic && !self.cos_power && !self.cone
+        self.phase == PhaseKind::Isotropic && !self.cos_power && !self.cone && !self.tabulated
     }
 
     pub fn entry_point(&self) -> &'static str {
@@ -302,16 +338,18 @@ impl Variant {
             phase: PhaseKind::Isotropic,
             cos_power: false,
             cone: false,
+            tabulated: false,
             series,
         }];
         for entry in [Entry::Eval] {
             for phase in PhaseKind::ALL {
-                for (cos_power, cone) in [(false, false), (true, false), (false, true), (true, true)] {
+                for k in 0..8u32 {
                     v.push(Variant {
                         entry,
                         phase,
-                        cos_power,
-                        cone,
+                        cos_power: k & 1 != 0,
+                        cone: k & 2 != 0,
+                        tabulated: k & 4 != 0,
                         series,
                     });
                 }
@@ -322,7 +360,17 @@ impl Variant {
 
     /// The generated header: consts and the profile dispatch.
     pub fn header(&self) -> String {
-        let mut h = self.series.consts();
+        // a table adds up to two pieces per knot crossed (light.rs MAX_KNOTS)
+        let series = SeriesParams {
+            max_pieces: self.series.max_pieces
+                + if self.tabulated {
+                    2 * airlight_core::MAX_KNOTS as u32
+                } else {
+                    0
+                },
+            ..self.series
+        };
+        let mut h = series.consts();
         if self.entry != Entry::Eval || self.closed_form() {
             return h;
         }
@@ -334,9 +382,12 @@ impl Variant {
         if self.cone {
             kinds.push(("cone", LIGHT_CONE));
         }
-        let sw = |name: &str, args: &str, ret: &str, default: &str| -> String {
+        if self.tabulated {
+            kinds.push(("table", LIGHT_TABLE));
+        }
+        let sw = |kinds: &[(&str, u32)], name: &str, args: &str, ret: &str, default: &str| -> String {
             let mut f = format!("fn profile_{name}(kind: u32, {args}) -> {ret} {{\n    switch kind {{\n");
-            for (k, id) in &kinds {
+            for (k, id) in kinds {
                 let call_args: Vec<&str> = args.split(", ").map(|a| a.split(':').next().unwrap()).collect();
                 let _ = writeln!(
                     f,
@@ -347,11 +398,17 @@ impl Variant {
             let _ = writeln!(f, "        default: {{ return {default}; }}\n    }}\n}}");
             f
         };
-        h.push_str(&sw("series", "c: S, p: vec4f", "S", "s_const(1.0)"));
-        h.push_str(&sw("regime", "c: f32, p: vec4f", "u32", "REG_FULL"));
-        h.push_str(&sw("kinks", "p: vec4f", "vec3f", "vec3f(0.0)"));
-        h.push_str(&sw("weight", "p: vec4f", "f32", "1.0"));
-        h.push_str(&sw("value", "c: f32, p: vec4f", "f32", "1.0"));
+        h.push_str(&sw(&kinds, "series", "c: S, p: vec4f, reg: u32", "S", "s_const(1.0)"));
+        h.push_str(&sw(&kinds, "regime", "c: f32, p: vec4f", "u32", "REG_FULL"));
+        h.push_str(&sw(&kinds, "kinks", "p: vec4f", "vec3f", "vec3f(0.0)"));
+        h.push_str(&sw(&kinds, "weight", "p: vec4f", "f32", "1.0"));
+        h.push_str(&sw(&kinds, "value", "c: f32, p: vec4f, reg: u32", "f32", "1.0"));
+        // knots walked along the ray (airlight.wgsl integrate_knots): tables only
+        let walked: Vec<(&str, u32)> = kinds.iter().copied().filter(|k| k.1 == LIGHT_TABLE).collect();
+        h.push_str(&sw(&walked, "nknots", "p: vec4f", "u32", "0u"));
+        h.push_str(&sw(&walked, "knot", "p: vec4f, i: u32", "f32", "0.0"));
+        h.push_str(&sw(&walked, "above", "p: vec4f, m: f32", "u32", "0u"));
+        h.push_str(&sw(&walked, "gap", "p: vec4f, g: i32", "u32", "REG_DARK"));
         h
     }
 
@@ -375,6 +432,10 @@ impl Variant {
             }
             if self.cone {
                 r.push("profile_cone");
+            }
+            if self.tabulated {
+                r.push("profile_table");
+                r.push("table_eval");
             }
         }
         r
@@ -406,7 +467,12 @@ pub fn frame_source(v: Variant) -> Result<String, GpuError> {
         ..v
     };
     let mut roots = vec!["segment_entry"];
-    roots.extend(ev.roots().into_iter().filter(|r| *r != "eval_entry"));
+    // the frame path reads its tables from the scene buffer (intersect.wgsl)
+    roots.extend(
+        ev.roots()
+            .into_iter()
+            .filter(|r| *r != "eval_entry" && *r != "table_eval"),
+    );
     compose(&roots, &ev.header())
 }
 
@@ -446,6 +512,7 @@ mod tests {
             phase: PhaseKind::Isotropic,
             cos_power: false,
             cone: false,
+            tabulated: false,
             series: SeriesParams::for_tolerance(1e-6),
         };
         let src = v.source().unwrap();
@@ -460,5 +527,12 @@ mod tests {
         assert!(src2.contains("module phase_hg") && src2.contains("module profile_cone"));
         assert!(!src2.contains("module profile_cos_power") && !src2.contains("module phase_schlick"));
         assert!(!src2.contains("cos_power_series"));
+        assert!(!src2.contains("module profile_table") && !src2.contains("table_eval"));
+        let v3 = Variant { tabulated: true, ..v };
+        assert!(!v3.closed_form());
+        let src3 = v3.source().unwrap();
+        assert!(src3.contains("module profile_table") && src3.contains("module table_eval"));
+        let frame = frame_source(v3).unwrap();
+        assert!(frame.contains("module profile_table") && !frame.contains("module table_eval"));
     }
 }

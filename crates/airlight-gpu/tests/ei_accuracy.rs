@@ -56,6 +56,7 @@ fn ei_f32_matches_reference() {
         phase: PhaseKind::Isotropic,
         cos_power: false,
         cone: false,
+        tabulated: false,
         series: SeriesParams::for_tolerance(1e-6),
     };
     let p = pipeline(&gpu.device, &v.source().unwrap(), v.entry_point(), "ei test").unwrap();

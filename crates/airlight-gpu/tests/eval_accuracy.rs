@@ -4,7 +4,7 @@
 //! or infinite; then, with the same pipelines (only the variants the data
 //! already compiled), random queries against airlight-core's
 //! `Method::Reference` (f64) under the same bounds, never 0 where the
-//! reference is not.
+//! reference is not; then tabulated (IES) profiles the same way.
 
 mod common;
 
@@ -141,6 +141,125 @@ fn gpu_eval_matches_mpmath() {
         within as f64 >= tol::EVAL_MOST_SHARE * n as f64,
         "only {within}/{n} random queries within 1e-4"
     );
+
+    tabulated_queries_match_the_reference(&mut ev, &gpu);
+}
+
+/// Tabulated (IES) profiles, one more variant (HG, tables) at the default
+/// tolerance: the three example files and random tables (2 to 40 knots,
+/// ending at 90 or 180 degrees or earlier, with zero runs), random geometry
+/// as `random_query`, against `Method::Reference` of the same interpolated
+/// profile, under the same bounds.
+fn tabulated_queries_match_the_reference(ev: &mut airlight_gpu::Evaluator, gpu: &airlight_gpu::Gpu) {
+    let mut profiles = Vec::new();
+    for f in ["narrow_spot.ies", "street_lantern.ies", "wall_washer.ies"] {
+        let text = std::fs::read_to_string(common::example(&format!("ies/{f}"))).unwrap();
+        let ies = airlight_scene::ies::parse(f, &text).unwrap();
+        profiles.push(ies.profile(1e-3).unwrap());
+    }
+    let mut g = Lcg(0x1e5_7ab1e);
+    while profiles.len() < 40 {
+        let n = 2 + (g.next() * 39.0) as usize;
+        let end = [90.0, 180.0, 60.0 + 100.0 * g.next()][(g.next() * 3.0) as usize % 3];
+        let start = if g.next() < 0.7 { 0.0 } else { 10.0 * g.next() };
+        let angles: Vec<f64> = (0..n)
+            .map(|k| start + (end - start) * k as f64 / (n - 1) as f64)
+            .collect();
+        let mut values: Vec<f64> = (0..n).map(|_| g.next()).collect();
+        // zero runs and a dark end
+        for v in values.iter_mut() {
+            if g.next() < 0.15 {
+                *v = 0.0;
+            }
+        }
+        if g.next() < 0.5 {
+            values[n - 1] = 0.0;
+        }
+        if values.iter().all(|&v| v == 0.0) {
+            values[0] = 1.0;
+        }
+        profiles.push(Profile::tabulated(&angles, &values, 1.0).unwrap());
+    }
+    let phase = airlight_core::Phase::HenyeyGreenstein { g: 0.7 };
+    let mut rq = Vec::new();
+    for k in 0..300 {
+        let l = [20.0 * g.next() - 10.0, 20.0 * g.next() - 10.0, 20.0 * g.next() - 10.0];
+        let d = g.unit();
+        let t_max = if g.next() < 0.5 {
+            f64::INFINITY
+        } else {
+            30.0 * g.next() + 0.01
+        };
+        let ray = Ray::new([0.0; 3], d, 0.0, t_max).unwrap();
+        let sigma_t = 10f64.powf(-3.0 + 2.5 * g.next());
+        let sigma_s = sigma_t * (0.1 + 0.9 * g.next());
+        let medium = MediumRgb::new([sigma_s; 3], [sigma_t; 3], phase).unwrap();
+        let axis = if g.next() < 0.5 {
+            g.unit()
+        } else {
+            let t = 10.0 * g.next();
+            let p = [d[0] * t - l[0], d[1] * t - l[1], d[2] * t - l[2]];
+            let n = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+            [p[0] / n, p[1] / n, p[2] / n]
+        };
+        let light = Light::spot(l, axis, profiles[k % profiles.len()]).unwrap();
+        rq.push(EvalQuery {
+            ray,
+            medium,
+            light,
+            intensity: [1.0; 3],
+            tolerance: Method::DEFAULT_TOLERANCE,
+        });
+    }
+    let t0 = std::time::Instant::now();
+    let out = ev.eval_batch(&gpu.device, &gpu.queue, &rq).unwrap();
+    let dt = t0.elapsed();
+    let mut errs = Vec::new();
+    let mut bad = Vec::new();
+    let mut lit = 0;
+    for (i, (q, o)) in rq.iter().zip(&out).enumerate() {
+        let want = airlight_rgb(&q.ray, &q.medium, &q.light, q.intensity, &Method::Reference).unwrap()[0];
+        let got = o.as_ref().unwrap()[0] as f64;
+        assert!(got.is_finite(), "table {i}: {got}");
+        let e = if want <= tol::EVAL_FLOOR {
+            if got <= tol::EVAL_FLOOR {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        } else if got == 0.0 {
+            f64::INFINITY
+        } else {
+            lit += 1;
+            (got - want).abs() / want
+        };
+        if e > tol::EVAL_REL_MOST {
+            bad.push(format!("table {i}: got {got:.6e} want {want:.6e} rel {e:.2e}: {q:?}"));
+        }
+        errs.push(e);
+    }
+    let n = errs.len();
+    let within = errs.iter().filter(|&&e| e <= tol::EVAL_REL_MOST).count();
+    let (med, max, _) = common::quantiles(errs.clone());
+    println!(
+        "GPU eval, {n} tabulated-profile queries ({lit} lit, {} tables) against Method::Reference: {:.1} ms (compilation included), median rel err {med:.2e}, max {max:.2e}, {within}/{n} within {:.0e}",
+        profiles.len(),
+        dt.as_secs_f64() * 1e3,
+        tol::EVAL_REL_MOST
+    );
+    for b in &bad {
+        println!("  {b}");
+    }
+    assert!(lit > n / 2, "only {lit}/{n} tabulated queries are lit");
+    assert!(
+        errs.iter().all(|&e| e <= tol::EVAL_REL_ALL),
+        "a tabulated query exceeds {:.0e}",
+        tol::EVAL_REL_ALL
+    );
+    assert!(
+        within as f64 >= tol::EVAL_MOST_SHARE * n as f64,
+        "only {within}/{n} tabulated queries within 1e-4"
+    );
 }
 
 /// A random ray, light and medium; the phase and light kind of a random line
@@ -182,7 +301,7 @@ fn random_query(g: &mut Lcg, data: &[EvalQuery]) -> EvalQuery {
             let outer = 1.0 + 60.0 * g.next();
             Light::spot(l, axis, Profile::cone(outer * g.next(), outer).unwrap()).unwrap()
         }
-        p => panic!("the reference data has no {} light (the GPU refuses tables)", p.name()),
+        p => panic!("the reference data has no {} light", p.name()),
     };
     EvalQuery {
         ray,

@@ -11,7 +11,14 @@ use airlight_gpu::shader::{self, compose, SeriesParams, Variant, MODULES};
 /// it), validated with a stand-in.
 fn context(name: &str) -> &'static [&'static str] {
     match name {
-        "airlight" => &["phase_hg", "profile_cos_power", "profile_cone"],
+        "airlight" => &[
+            "phase_hg",
+            "profile_cos_power",
+            "profile_cone",
+            "profile_table",
+            "table_eval",
+        ],
+        "table" | "profile_table" => &["table_eval"],
         "eval_entry" => &["closed_form"],
         "frame_entry" => &["closed_form"],
         "segment_entry" => &["closed_form"],
@@ -25,6 +32,7 @@ fn header() -> String {
         phase: shader::PhaseKind::Hg,
         cos_power: true,
         cone: true,
+        tabulated: true,
         series: SeriesParams::for_tolerance(1e-6),
     };
     v.header()

@@ -1,6 +1,6 @@
 //! The GPU renderer against the CPU renderer (airlight-core's
-//! `Scene::pixel`, method auto, tolerance 1e-4) on the four example scenes at
-//! 64x36, one sample per pixel and, for the stage, 3 stratified samples per
+//! `Scene::pixel`, method auto, tolerance 1e-4) on the example scenes
+//! (road_ies: IES lanterns, tabulated profiles) at 64x36, one sample per pixel and, for the stage, 3 stratified samples per
 //! pixel (the lattice path of `sample_offset`).
 //!
 //! Per pixel and channel: `|gpu - cpu| / max(|cpu|, FLOOR)`; the pixel's
@@ -86,6 +86,7 @@ fn example_scenes_match_the_cpu_renderer() {
         ("park.toml", 1),
         ("lighthouse.toml", 1),
         ("road.toml", 1),
+        ("road_ies.toml", 1),
         ("street.toml", 1),
         ("stage.toml", 3),
     ] {

@@ -55,14 +55,17 @@ fn cos_l_at(nu_side: bool, x: f32, d_el: f32, d_c: f32) -> f32 {
     return n / (1.0 + x2);
 }
 
-fn is_cone(j: Job) -> bool {
-    return u32(j.geo1.w) == 2u;
+// the cone (kind 2) and a tabulated profile (kind 3) take m = 1 - cos_l in
+// the centred form; cos^e takes cos_l
+fn omc_form(j: Job) -> bool {
+    let k = u32(j.geo1.w);
+    return k == 2u || k == 3u;
 }
 
 // the profile's argument at v = x_ref + y (v side) or at nu = y (nu side):
-// 1 - cos_l for the cone, cos_l otherwise
+// 1 - cos_l for the cone and a table, cos_l otherwise
 fn profile_arg_at(nu_side: bool, y: f32, j: Job) -> f32 {
-    if (!is_cone(j)) {
+    if (!omc_form(j)) {
         return cos_l_at(nu_side, select(j.geo2.x + y, y, nu_side), j.geo1.y, j.geo1.z);
     }
     let a = j.geo2.w;
@@ -95,7 +98,7 @@ fn f_series(nu_side: bool, y0: f32, scale: f32, regime: u32, j: Job) -> S {
     let d_el = j.geo1.y;
     let d_c = j.geo1.z;
     var num: S;
-    if (is_cone(j)) {
+    if (omc_form(j)) {
         // 1 - cos_l
         let a = j.geo2.w;
         if (nu_side) {
@@ -112,7 +115,7 @@ fn f_series(nu_side: bool, y0: f32, scale: f32, regime: u32, j: Job) -> S {
         num = s_add(num, s_scale(x, 2.0 * d_c));
     }
     let c = s_mul(num, inv_d);
-    return s_mul(ph, profile_series(u32(j.geo1.w), c, j.prof));
+    return s_mul(ph, profile_series(u32(j.geo1.w), c, j.prof, regime));
 }
 
 // real roots of a x^2 + b x + c, cancellation-free; (count, r1, r2)
@@ -134,6 +137,16 @@ fn quad_roots(a: f32, b: f32, c: f32) -> vec3f {
     return vec3f(2.0, q / a, c / q);
 }
 
+// the offsets y = v - x_ref where 1 - cos_l = c (a cone's or a table's
+// kink): in dl = v - x_c the roots of
+//   (A - c) dl^2 - 2 (c x_c + w) dl + (K - c (1 + x_c^2)) = 0,  y = dl + (x_c - x_ref)
+// (count, y1, y2)
+fn omc_roots(c: f32, j: Job) -> vec3f {
+    let x_c = j.geo2.x + j.geo3.z;
+    let r = quad_roots(j.geo2.w - c, -2.0 * (c * x_c + j.geo3.w), j.geo3.x - c * (1.0 + x_c * x_c));
+    return vec3f(r.x, r.y + j.geo3.z, r.z + j.geo3.z);
+}
+
 struct Kinks {
     n: i32,
     x: vec4f,
@@ -151,14 +164,12 @@ fn kinks_v(j: Job) -> Kinks {
     let cs = profile_kinks(u32(j.geo1.w), j.prof);
     let d_el = j.geo1.y;
     let d_c = j.geo1.z;
-    let cone = is_cone(j);
-    let x_c = j.geo2.x + j.geo3.z;
+    let cone = omc_form(j);
     for (var i = 0; i < i32(cs.x); i++) {
         let c = select(cs.y, cs.z, i == 1);
         var r: vec3f;
         if (cone) {
-            r = quad_roots(j.geo2.w - c, -2.0 * (c * x_c + j.geo3.w), j.geo3.x - c * (1.0 + x_c * x_c));
-            r = vec3f(r.x, r.y + j.geo3.z, r.z + j.geo3.z);
+            r = omc_roots(c, j);
         } else {
             r = quad_roots(d_el - c, 2.0 * d_c, -(d_el + c));
             r = vec3f(r.x, r.y - j.geo2.x, r.z - j.geo2.x);
@@ -191,7 +202,7 @@ fn f_value_v(y: f32, regime: u32, j: Job) -> f32 {
     if (regime == REG_FULL) {
         return ph;
     }
-    return ph * profile_value(u32(j.geo1.w), profile_arg_at(false, y, j), j.prof);
+    return ph * profile_value(u32(j.geo1.w), profile_arg_at(false, y, j), j.prof, regime);
 }
 
 // Int over [y0 - r, y0 + r] of e^{-H (y - a)} f / (1 + v^2) dy, a = y0 - r,
@@ -244,6 +255,82 @@ fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, sv: f32, wp: f32, count: p
     return total;
 }
 
+// The v-side pieces of [lo, hi] for a profile with knots in m = 1 - cos_l (a
+// table, profile_table.wgsl): cos_l(v) = ((v^2 - 1) d_el + 2 d_c v)/(1 + v^2)
+// has one extremum on v > 0 (d/dv: d_c v^2 - 2 d_el v - d_c = 0, roots of
+// product -1), so m is monotone on [lo, y_e] and [y_e, hi], and the knots a
+// monotone part crosses are the consecutive knots between m at its ends: each
+// is crossed once, at the root of omc_roots inside the part (the nearer one,
+// clamped into the part, so that f32 rounding cannot reorder the pieces).
+// The walk keeps the gap (between knots g and g + 1) it is in, hence the
+// piece's cubic; dark gaps are skipped. Cost: the knots crossed, plus one
+// binary search per part.
+fn integrate_knots(lo: f32, hi: f32, j: Job, sv: f32, wp: f32, count: ptr<function, i32>) -> f32 {
+    let kind = u32(j.geo1.w);
+    let n = i32(profile_nknots(kind, j.prof));
+    let d_el = j.geo1.y;
+    let d_c = j.geo1.z;
+    var ye = hi;
+    if (d_c != 0.0) {
+        let s = sqrt(d_el * d_el + d_c * d_c);
+        let q = d_el + select(-s, s, d_el >= 0.0);
+        var ve = q / d_c;
+        if (!(ve > 0.0)) {
+            ve = -d_c / q;
+        }
+        ye = clamp(ve - j.geo2.x, lo, hi);
+    }
+    var total = 0.0;
+    var x = lo;
+    for (var part = 0; part < 2; part++) {
+        let pb = select(hi, ye, part == 0);
+        if (!(pb > x)) {
+            continue;
+        }
+        let ma = profile_arg_at(false, x, j);
+        let mb = profile_arg_at(false, pb, j);
+        let down = mb < ma;
+        let above = i32(profile_above(kind, j.prof, ma));
+        var g = above - 1;
+        var next = select(above - 1, above, down);
+        loop {
+            var xb = pb;
+            var cross = false;
+            if (next >= 0 && next < n) {
+                let mk = profile_knot(kind, j.prof, u32(next));
+                if ((down && mk > mb) || (!down && mk < mb)) {
+                    let r = omc_roots(mk, j);
+                    var dist = 3.0e38;
+                    for (var m = 0; m < i32(r.x); m++) {
+                        let y = select(r.y, r.z, m == 1);
+                        let dd = max(max(x - y, y - pb), 0.0);
+                        if (dd < dist) {
+                            dist = dd;
+                            xb = y;
+                        }
+                    }
+                    xb = clamp(xb, x, pb);
+                    cross = true;
+                }
+            }
+            if (xb > x) {
+                let reg = profile_gap(kind, j.prof, g);
+                if (reg != REG_DARK) {
+                    total = total + integrate_v(x, xb, reg, j, sv, wp, count);
+                }
+            }
+            x = xb;
+            if (!cross) {
+                break;
+            }
+            g = select(next - 1, next, down);
+            next = select(next - 1, next + 1, down);
+        }
+        x = pb;
+    }
+    return total;
+}
+
 // Int_0^b of the nu-side integrand, expanded at nu = 0
 fn tail_piece(b: f32, regime: u32, j: Job) -> f32 {
     let big_h = j.geo0.z;
@@ -267,6 +354,20 @@ fn airlight(j: Job) -> f32 {
     if (ks.n > 0) {
         b_tail = min(b_tail, 0.999 / (x_ref + ks.x[ks.n - 1]));
     }
+    // a table's knots: the tail [0, b] in nu stays short of the last one
+    let nk = profile_nknots(kind, j.prof);
+    for (var i = 0u; i < nk; i++) {
+        let mk = profile_knot(kind, j.prof, i);
+        if (mk > 0.0 && mk < 2.0) {
+            let r = omc_roots(mk, j);
+            for (var m = 0; m < i32(r.x); m++) {
+                let v = x_ref + select(r.y, r.z, m == 1);
+                if (v > 0.0) {
+                    b_tail = min(b_tail, 0.999 / v);
+                }
+            }
+        }
+    }
     let v_t = 1.0 / b_tail;
     var total = 0.0;
     var count = 0;
@@ -287,6 +388,12 @@ fn airlight(j: Job) -> f32 {
         }
     }
     var a = j.geo2.y;
+    if (nk > 0u) {
+        if (y_end > a) {
+            total = total + integrate_knots(a, y_end, j, sv, wp, &count);
+        }
+        return max(total, 0.0);
+    }
     for (var i = 0; i <= ks.n; i++) {
         var b = y_end;
         if (i < ks.n) {

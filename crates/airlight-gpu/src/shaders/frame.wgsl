@@ -102,7 +102,8 @@ fn frame_job(fi: FrameIn) -> Job {
         k = d_out * d_out / big_a;
         w = 0.0;
     }
-    let cone = u32(kind) == 2u;
+    // the cone and a table (kinks in 1 - cos_l) plan relative to the crossing
+    let cone = u32(kind) == 2u || u32(kind) == 3u;
     let near = cone && big_a > 1e-20 && x_c >= 0.5 * v_lo && (v_hi < 0.0 || x_c <= 2.0 * v_hi) && x_c <= 1e4;
     let x_ref = select(0.0, x_c, near);
     let y_hi = select(v_hi - x_ref, 3.0e38, v_hi < 0.0);

@@ -14,6 +14,8 @@
 //   light k:    [li + 3k] = (position, kind), [li + 3k + 1] = (axis, p0),
 //               [li + 3k + 2] = (intensity rgb, p1)
 //   albedo k:   [al + k];  sample offset s: [so + s] = (sx, sy, 0, 0)
+//   tables:     [tb + i], the tabulated profiles' records (table.wgsl),
+//               a light's p0 its base relative to tb
 
 struct Params {
     cam_pos: vec4f,    // position, tan(fov_y / 2)
@@ -25,11 +27,16 @@ struct Params {
     counts: vec4u,     // planes, spheres, nodes, triangles
     counts2: vec4u,    // lights, samples per pixel, width, height
     offs: vec4u,       // offsets of planes, spheres, nodes, triangles
-    offs2: vec4u,      // offsets of lights, albedos, sample offsets, 0
+    offs2: vec4u,      // offsets of lights, albedos, sample offsets, tables
 }
 
 @group(0) @binding(0) var<storage, read> scene: array<vec4f>;
 @group(0) @binding(2) var<uniform> params: Params;
+
+// the tabulated profiles' records (table.wgsl) of the frame path
+fn table_data(i: u32) -> vec4f {
+    return scene[params.offs2.w + i];
+}
 
 const T_INF: f32 = 3.0e38;
 const NO_HIT: f32 = -1.0;

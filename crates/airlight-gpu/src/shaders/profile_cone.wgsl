@@ -14,12 +14,12 @@ fn cone_regime(m: f32, p: vec4f) -> u32 {
     }
     return 2u;
 }
-fn cone_series(m: S, p: vec4f) -> S {
+fn cone_series(m: S, p: vec4f, reg: u32) -> S {
     let inv = 1.0 / (p.y - p.x);
     let s = s_affine(m, -inv, p.y * inv);
     return s_mul(s, s);
 }
-fn cone_value(m: f32, p: vec4f) -> f32 {
+fn cone_value(m: f32, p: vec4f, reg: u32) -> f32 {
     let s = clamp((p.y - m) / (p.y - p.x), 0.0, 1.0);
     return s * s;
 }

@@ -10,7 +10,7 @@ fn cos_power_regime(c: f32, p: vec4f) -> u32 {
 // (a spot seen nearly edge-on), which products do not mind. Higher powers
 // use the recurrence (their value near such a zero is negligible).
 // (Products in a loop were miscompiled on lavapipe: see docs/gpu.md.)
-fn cos_power_series(c: S, p: vec4f) -> S {
+fn cos_power_series(c: S, p: vec4f, reg: u32) -> S {
     let e = p.x;
     if (e == 1.0) {
         return c;
@@ -27,7 +27,7 @@ fn cos_power_series(c: S, p: vec4f) -> S {
     }
     return s_pow(c, e);
 }
-fn cos_power_value(c: f32, p: vec4f) -> f32 {
+fn cos_power_value(c: f32, p: vec4f, reg: u32) -> f32 {
     return select(0.0, pow(c, p.x), c > 0.0);
 }
 fn cos_power_kinks(p: vec4f) -> vec3f {

@@ -12,7 +12,8 @@ const R_PI: f32 = 0.31830988618379067;
 
 // the profile towards p: kind 0 uniform, 1 cos^e (p0 = e), 2 cone from
 // omc = 1 - cos_l = |u - axis|^2 / 2 (p0 = omc_inner, p1 = omc_outer), no
-// difference of two numbers near 1
+// difference of two numbers near 1; 3 a table (table.wgsl, p0 = its base)
+// from the same omc
 fn light_profile(k: u32, p: vec3f) -> f32 {
     let b = params.offs2.x + 3u * k;
     let kind = u32(scene[b].w);
@@ -35,6 +36,9 @@ fn light_profile(k: u32, p: vec3f) -> f32 {
     }
     let w = u - axis;
     let omc = 0.5 * dot(w, w);
+    if (kind == 3u) {
+        return tab_at(u32(scene[b + 1u].w), omc);
+    }
     let omc_in = scene[b + 1u].w;
     let omc_out = scene[b + 2u].w;
     if (omc >= omc_out) {

@@ -6,7 +6,8 @@
 // and the air-light (the variant's airlight()), added to out[k].xyz; a light
 // whose lit cone the segment misses costs only segment_may_be_lit.
 // seg_lights: [0] sigma_s (rgb, w: 1 grey), [1] sigma_t, [2] phase params,
-// then per light 4 vec4: (q, kind), (axis, 0), profile params, (intensity, 0).
+// then per light 4 vec4: (q, kind), (axis, 0), profile params, (intensity, 0);
+// a table's records (table.wgsl) are in the scene buffer (intersect.wgsl's table_data).
 // A ray whose cross product with q rounds to 0 (aimed at the light) gets no
 // frame (frame.wgsl) and that light's air-light is left out of the sample,
 // as the CPU renderer does for a ray through a light.
@@ -27,6 +28,14 @@ fn segment_may_be_lit(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof:
     var c = 0.0;
     if (kind == 2u) {
         c = max(1.0 - prof.y, 0.0);
+    }
+    if (kind == 3u) {
+        // a table: dark for cos_l <= prof.z (Table::cos_dark_below); lit
+        // beyond 90 degrees, the test's concavity fails: never culled
+        if (prof.z < 0.0) {
+            return true;
+        }
+        c = prof.z;
     }
     let x_h = dot(q, d);
     let h = length(q - d * x_h);
