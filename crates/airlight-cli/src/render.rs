@@ -108,11 +108,6 @@ fn render(a: RenderArgs) -> Result<(), String> {
             scene.settings.method.name()
         ));
     }
-    // The GPU renderer has no volumetric shadows yet: say so before and after.
-    let unshadowed = gpu && scene.has_volumetric_shadows();
-    if unshadowed {
-        eprintln!("{GPU_NO_SHADOWS}");
-    }
     let exr_out = AtomicFile::create(&a.output)?;
     let png_out = a.png.as_deref().map(AtomicFile::create).transpose()?;
 
@@ -155,9 +150,6 @@ fn render(a: RenderArgs) -> Result<(), String> {
         on,
         a.output.display()
     );
-    if unshadowed {
-        eprintln!("{GPU_NO_SHADOWS}");
-    }
     if diverged > 0 {
         eprintln!(
             "note: {diverged} camera rays passed exactly through a light; that light's air-light was left out of them"
@@ -165,10 +157,6 @@ fn render(a: RenderArgs) -> Result<(), String> {
     }
     Ok(())
 }
-
-/// The note of a GPU render of a scene with volumetric shadows on.
-const GPU_NO_SHADOWS: &str = "note: volumetric shadows are not rendered on the GPU backend yet: the fog is lit as if \
-the objects were not there (surfaces keep their shadows); --backend cpu renders them";
 
 fn write_outputs(exr_out: AtomicFile, png_out: Option<AtomicFile>, img: &Image, exposure: f32) -> Result<(), String> {
     output::write_exr(exr_out, img)?;

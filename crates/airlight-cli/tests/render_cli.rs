@@ -531,20 +531,20 @@ fn backend_flag_is_checked_before_rendering() {
 }
 
 #[test]
-fn gpu_backend_says_it_renders_no_volumetric_shadows() {
-    // The note comes before the render, so it is there with or without an adapter.
+fn gpu_backend_renders_volumetric_shadows_without_a_note() {
+    // The GPU renders the volumetric shadows (shadow.wgsl): no note, with or without an adapter.
     let dir = scratch("gpu-note");
     let out = dir.join("x.exr");
     let args = ["--backend", "gpu", "--width", "8", "-o", out.to_str().unwrap()];
     let o = render(&args);
-    let note = "volumetric shadows are not rendered on the GPU backend";
-    assert!(stderr(&o).contains(note), "{}", stderr(&o));
-    if o.status.success() {
-        // and again after the summary
-        assert_eq!(stderr(&o).matches(note).count(), 2, "{}", stderr(&o));
+    assert!(
+        !stderr(&o).contains("volumetric shadows are not rendered"),
+        "{}",
+        stderr(&o)
+    );
+    if !o.status.success() {
+        assert!(stderr(&o).contains("no GPU adapter"), "{}", stderr(&o));
     }
-    let o = render(&[&args[..], &["--no-volumetric-shadows"]].concat());
-    assert!(!stderr(&o).contains(note), "{}", stderr(&o));
 }
 
 #[test]

@@ -8,7 +8,9 @@
 //!     cargo run --release -p airlight-gpu --example frame_times [-- WIDTH HEIGHT [FRAMES [TOL [SCENES]]]]
 //!
 //! SCENES: comma-separated files of examples/ (default `stage.toml,street.toml`;
-//! `road.toml,road_ies.toml` compares the road's cone lamps with IES lanterns).
+//! `road.toml,road_ies.toml` compares the road's cone lamps with IES lanterns;
+//! a name ending in `:open` renders that scene with `volumetric_shadows = false`,
+//! so `stage.toml,stage.toml:open` gives the cost of the volumetric shadows).
 //!
 //! Device time: timestamp queries around the frame's compute pass where the
 //! adapter has `wgpu::Features::TIMESTAMP_QUERY`, else the wall time from the
@@ -98,7 +100,11 @@ fn main() {
 
     let mut cache = Pipelines::new();
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples");
-    for file in &scenes {
+    for entry in &scenes {
+        let (file, open) = match entry.strip_suffix(":open") {
+            Some(f) => (f, true),
+            None => (entry.as_str(), false),
+        };
         let o = airlight_scene::Overrides {
             width: Some(w),
             height: Some(h),
@@ -107,6 +113,9 @@ fn main() {
         let mut scene: Scene = airlight_scene::load_with(Some(&root.join(file)), &o).unwrap_or_else(|e| panic!("{e}"));
         if let Some(t) = tol {
             scene.settings.method = Method::Auto { tolerance: t };
+        }
+        if open {
+            scene.settings.volumetric_shadows = false;
         }
         let c0 = scene.camera.clone();
         let opts = RenderOptions::default();
@@ -144,8 +153,9 @@ fn main() {
             }
         }
         println!(
-            "{file} {w}x{h}, {} lights: first frame (compilation) {:.3} s; median over {frames} frames: device {:.3} ms, host {:.3} ms",
+            "{entry} {w}x{h}, {} lights{}: first frame (compilation) {:.3} s; median over {frames} frames: device {:.3} ms, host {:.3} ms",
             scene.lights.len(),
+            if scene.has_volumetric_shadows() { ", volumetric shadows" } else { "" },
             first_s,
             median(dev) * 1e3,
             median(host) * 1e3

@@ -253,8 +253,15 @@ fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
             prof[0] = bases[k] as f32;
         }
         let q = [l.position()[0] - o[0], l.position()[1] - o[1], l.position()[2] - o[2]];
+        // volumetric shadows of this light (shadow.wgsl): on where the
+        // scene and the light switch them on and an occluder may reach its cone
+        let shadowed = scene.volumetric_shadows_of(k)
+            && scene.light_shadows.get(k).filter(|s| s.light == *l).map_or(
+                !(scene.planes.is_empty() && scene.spheres.is_empty() && scene.bvh.triangles.is_empty()),
+                |s| !s.is_empty(&scene.bvh),
+            );
         out.push(v4(q, kind as f32));
-        out.push(v4(l.axis(), 0.0));
+        out.push(v4(l.axis(), if shadowed { 1.0 } else { 0.0 }));
         out.push(prof);
         out.push(v4(*i, 0.0));
     }

@@ -62,7 +62,8 @@ pub const MODULES: &[Module] = &[
     module!("ei_entry", ["ei"]),
     module!("intersect", []),
     module!("render_entry", ["intersect", "table"]),
-    module!("segment_entry", ["render_entry", "frame", "job"]),
+    module!("shadow", ["intersect"]),
+    module!("segment_entry", ["render_entry", "frame", "job", "shadow"]),
     module!("resolve_entry", []),
 ];
 

@@ -118,6 +118,32 @@ fn every_variant_validates_and_translates() {
     eprintln!("validated and translated {n} variants");
 }
 
+/// The frame modules (render pass, air-light pass with the shadow walk) of
+/// the scene variants the examples use, through the same back ends (the
+/// SPIR-V writer is what wgpu runs on Vulkan).
+#[test]
+fn frame_sources_validate_and_translate() {
+    for (phase, cos_power, cone, tabulated) in [
+        (shader::PhaseKind::Isotropic, false, false, false),
+        (shader::PhaseKind::Hg, true, true, false),
+        (shader::PhaseKind::DoubleHg, true, false, true),
+    ] {
+        let v = Variant {
+            entry: shader::Entry::Eval,
+            phase,
+            cos_power,
+            cone,
+            tabulated,
+            series: SeriesParams::for_tolerance(1e-4),
+        };
+        let src = shader::frame_source(v).unwrap();
+        let (module, info) = shader::validate(&src).unwrap_or_else(|e| panic!("frame {v:?}: {e}"));
+        for entry in ["render_main", "segment_main"] {
+            write_all_backends(&format!("frame {v:?} {entry}"), entry, &module, &info);
+        }
+    }
+}
+
 #[test]
 fn f64_is_rejected() {
     let src = "fn f(x: f64) -> f64 { return x * 2.0lf; }";

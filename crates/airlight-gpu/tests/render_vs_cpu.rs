@@ -1,3 +1,5 @@
+//! Volumetric shadows on (shadow.wgsl; the CPU's exact lit intervals).
+//!
 //! The GPU renderer against the CPU renderer (airlight-core's
 //! `Scene::pixel`, method auto, tolerance 1e-4) on the example scenes
 //! (road_ies: IES lanterns, tabulated profiles) at 64x36, one sample per pixel and, for the stage, 3 stratified samples per
@@ -23,24 +25,34 @@ const SHARE: f64 = 0.999;
 /// as black (the example scenes' lit pixels are 1e-3 and brighter).
 const FLOOR: f64 = 1e-6;
 
-fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> (f64, f64) {
+/// Returns the share of pixels within REL, the largest error and the number
+/// of pixels whose CPU radiance the volumetric shadows change by more than REL
+/// (so that the comparison is not one of unshadowed images).
+fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> (f64, f64, usize) {
     let mut scene = common::scene(name, 64, 36, Method::Auto { tolerance: 1e-4 });
     scene.settings.samples_per_pixel = spp;
-    // The GPU renderer has no volumetric shadows yet (issue 11): compare with the CPU's unshadowed air-light.
-    scene.settings.volumetric_shadows = false;
+    // volumetric shadows on (the scenes' default; shadow.wgsl on the device)
+    assert!(scene.settings.volumetric_shadows);
     let t = std::time::Instant::now();
     let got = r
         .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
         .unwrap();
     let gpu_s = t.elapsed().as_secs_f64();
+    let mut open = scene.clone();
+    open.settings.volumetric_shadows = false;
     let t = std::time::Instant::now();
     let (w, h) = (64usize, 36usize);
+    let mut shadowed = 0;
     let mut errs = Vec::with_capacity(w * h);
     let mut worst = (0.0f64, 0usize, [0.0f64; 3], [0.0f32; 3]);
     let mut peak = 0.0f64;
     for j in 0..h {
         for i in 0..w {
             let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
+            let unlit = open.pixel(i as u32, j as u32).unwrap().radiance();
+            if (0..3).any(|c| (unlit[c] - want[c]).abs() > REL * want[c].abs().max(FLOOR)) {
+                shadowed += 1;
+            }
             let g = got.image.pixels[j * w + i];
             let mut e = 0.0f64;
             for c in 0..3 {
@@ -62,7 +74,7 @@ fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> 
     let within = errs.iter().filter(|&&e| e <= REL).count();
     eprintln!(
         "{name} spp {spp}: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e} \
-         (pixel ({}, {}): cpu {:?} gpu {:?}); peak {peak:.3e}; gpu {gpu_s:.2} s ({} jobs, eval {:.2} s), cpu {cpu_s:.2} s",
+         (pixel ({}, {}): cpu {:?} gpu {:?}); peak {peak:.3e}; {shadowed} pixels changed by the shadows; gpu {gpu_s:.2} s ({} jobs, eval {:.2} s), cpu {cpu_s:.2} s",
         worst.1 % w,
         worst.1 / w,
         worst.2,
@@ -70,7 +82,7 @@ fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> 
         got.stats.gpu_jobs,
         got.stats.eval_s,
     );
-    (within as f64 / n as f64, max)
+    (within as f64 / n as f64, max, shadowed)
 }
 
 #[test]
@@ -90,9 +102,13 @@ fn example_scenes_match_the_cpu_renderer() {
         ("street.toml", 1),
         ("stage.toml", 3),
     ] {
-        let (share, _) = compare(name, spp, &mut r, &gpu);
+        let (share, _, shadowed) = compare(name, spp, &mut r, &gpu);
         if share < SHARE {
             failed.push(format!("{name} (spp {spp}): {:.4} within {REL:e}", share));
+        }
+        // the stage's sphere, box and meshes and the park's tree shadow the fog
+        if (name == "stage.toml" || name == "park.toml") && shadowed == 0 {
+            failed.push(format!("{name}: no pixel is changed by the volumetric shadows"));
         }
     }
     assert!(failed.is_empty(), "below {SHARE} of pixels: {failed:?}");

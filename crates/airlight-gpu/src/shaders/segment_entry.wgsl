@@ -6,7 +6,8 @@
 // and the air-light (the variant's airlight()), added to out[k].xyz; a light
 // whose lit cone the segment misses costs only segment_may_be_lit.
 // seg_lights: [0] sigma_s (rgb, w: 1 grey), [1] sigma_t, [2] phase params,
-// then per light 4 vec4: (q, kind), (axis, 0), profile params, (intensity, 0);
+// then per light 4 vec4: (q, kind), (axis, shadows: 1 when the light's air-light
+// is shadowed, shadow.wgsl), profile params, (intensity, 0);
 // a table's records (table.wgsl) are in the scene buffer (intersect.wgsl's table_data).
 // A ray whose cross product with q rounds to 0 (aimed at the light) gets no
 // frame (frame.wgsl) and that light's air-light is left out of the sample,
@@ -58,6 +59,94 @@ fn segment_may_be_lit(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof:
     return f > -1e-5 * (1.0 + length(q) + abs(t));
 }
 
+// The lit pieces of a light's segment [0, t_max], one per call of
+// walk_next (shadow.wgsl's windows of the occluded union, the gaps between
+// its intervals longer than SH_EPS), so that segment_main evaluates every
+// piece at one call site of airlight() (the shader compiler inlines each
+// call site: four of them took lavapipe over ten minutes to compile).
+// Without shadows the walk gives [0, t_max] once.
+struct Walk {
+    sp: Spans,
+    k: i32,
+    a: f32,
+    t1: f32,
+    // 0: collect the window from sp.s, 1: walking its list, 2: done
+    state: i32,
+    shadowed: bool,
+    unbounded: bool,
+}
+
+fn walk_start(w: ptr<function, Walk>, t_max: f32, shadowed: bool, scale: f32) {
+    (*w).unbounded = t_max < 0.0;
+    (*w).t1 = select(t_max, SH_INF, t_max < 0.0);
+    (*w).shadowed = shadowed;
+    (*w).state = 0;
+    (*w).sp.s = 0.0;
+    (*w).sp.scale = scale;
+}
+
+// the next lit piece (ok, a, b), b < 0: unbounded
+fn walk_next(w: ptr<function, Walk>, l: vec3f, o: vec3f, d: vec3f) -> vec3f {
+    if (!(*w).shadowed) {
+        if ((*w).state == 2) {
+            return vec3f(0.0);
+        }
+        (*w).state = 2;
+        return vec3f(1.0, 0.0, select((*w).t1, -1.0, (*w).unbounded));
+    }
+    let scale = (*w).sp.scale;
+    loop {
+        if ((*w).state == 2) {
+            return vec3f(0.0);
+        }
+        if ((*w).state == 0) {
+            var sp = (*w).sp;
+            sp.n = 0;
+            sp.e = (*w).t1;
+            sh_collect(&sp, l, o, d);
+            (*w).sp = sp;
+            (*w).k = 0;
+            (*w).a = sp.s;
+            (*w).state = 1;
+        }
+        loop {
+            let k = (*w).k;
+            if (k >= (*w).sp.n) {
+                break;
+            }
+            let lo = (*w).sp.lo[k];
+            let hi = (*w).sp.hi[k];
+            (*w).k = k + 1;
+            if (hi - lo <= sh_eps_at(scale, hi)) {
+                continue;
+            }
+            let a = (*w).a;
+            (*w).a = max(a, hi);
+            if (lo - a > sh_eps_at(scale, lo)) {
+                return vec3f(1.0, a, lo);
+            }
+        }
+        let a = (*w).a;
+        let e = (*w).sp.e;
+        if (e >= (*w).t1) {
+            (*w).state = 2;
+            if ((*w).unbounded) {
+                return vec3f(1.0, a, -1.0);
+            }
+            if ((*w).t1 - a > sh_eps_at(scale, (*w).t1)) {
+                return vec3f(1.0, a, (*w).t1);
+            }
+            return vec3f(0.0);
+        }
+        (*w).sp.s = e;
+        (*w).state = 0;
+        if (e - a > sh_eps_at(scale, e)) {
+            return vec3f(1.0, a, e);
+        }
+    }
+    return vec3f(0.0);
+}
+
 @compute @workgroup_size(64)
 fn segment_main(@builtin(global_invocation_id) id: vec3u) {
     let k = id.x + id.y * 65535u * 64u;
@@ -87,20 +176,36 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u) {
         if (!segment_may_be_lit(fi.q.xyz, d, t_max, fi.axis.xyz, u32(fi.axis.w), fi.prof)) {
             continue;
         }
-        for (var c = 0u; c < select(3u, 1u, grey); c++) {
-            if (sig_s[c] == 0.0 || (!grey && inten[c] == 0.0)) {
-                continue;
+        // the lit pieces (shadow.wgsl; [0, t_max] itself without shadows),
+        // each attenuated from the camera (its job folds the exponent from a)
+        let lw = scene[params.offs2.x + 3u * li].xyz;
+        var walk: Walk;
+        walk_start(&walk, t_max, seg_lights[b + 1u].w > 0.5, length(fi.q.xyz));
+        loop {
+            let pc = walk_next(&walk, lw, params.cam_pos.xyz, d);
+            if (pc.x == 0.0) {
+                break;
             }
-            fi.medium = vec4f(sig_s[c], sig_t[c], 0.0, 0.0);
-            let j = frame_job(fi);
-            if (!(j.geo0.x > 0.0)) {
-                continue;
-            }
-            let v = airlight(j);
-            if (grey) {
-                sum = sum + v * inten;
-            } else {
-                sum[c] = sum[c] + v * inten[c];
+            fi.q.w = pc.y;
+            fi.d.w = pc.z;
+            for (var c = 0u; c < select(3u, 1u, grey); c++) {
+                if (sig_s[c] == 0.0 || (!grey && inten[c] == 0.0)) {
+                    continue;
+                }
+                fi.medium = vec4f(sig_s[c], sig_t[c], 0.0, 0.0);
+                let j = frame_job(fi);
+                if (!(j.geo0.x > 0.0)) {
+                    continue;
+                }
+                var v = airlight(j);
+                if (pc.y > 0.0 && sig_t[c] > 0.0) {
+                    v = v * exp(-sig_t[c] * pc.y);
+                }
+                if (grey) {
+                    sum = sum + v * inten;
+                } else {
+                    sum[c] = sum[c] + v * inten[c];
+                }
             }
         }
     }

@@ -1,0 +1,381 @@
+// shadow: volumetric shadows in the air-light pass (airlight-core's
+// scene/shadow, in f32): the lit part of a camera segment [s, t1] for a
+// light at l is the segment minus the union of the occluded intervals of
+// the scene's planes, spheres and triangles (boxes and meshes are the
+// BVH's triangles), each in closed form:
+//   plane:    the far side from the light, a + b t <= 0 (plane.rs);
+//   sphere:   (tangent cone from l beyond the plane of tangency) union the
+//             chord, the light inside: outside the chord, on it: the open
+//             half-space minus the chord (sphere.rs);
+//   triangle: the far side of its plane inside the three planes through l
+//             and its edges: four linear inequalities (polyhedron.rs),
+//             visited through the BVH where a node's box (grown by a
+//             margin) meets the visibility sheet (l, p(s), p(t1)): its
+//             bounding box and its plane (mesh.rs's test on 4 of its axes;
+//             conservative, so the union is the linear scan's).
+// Bounded registers: the union is built in a sorted, disjoint list of at
+// most SHK intervals (Spans). An interval that would make it SHK + 1 long
+// drops the last one and ends the window there (e = its start): the list
+// then holds the exact union on [s, e] (every interval meeting [s, e) was
+// merged in; a dropped one starts at or after e). The caller integrates the
+// lit pieces of [s, e] and runs the occluders again from s = e: exact for
+// any number of intervals, at one more pass over the occluders per SHK - 1
+// intervals (shadows.wgsl's cost grows only where the list overflows).
+// Interval ends: f32, each to a few ulps of its geometry times its
+// conditioning (a line grazing a shadow boundary at angle a: about
+// u |p - l| / sin a, u = 2^-24); gaps and pieces no longer than
+// SH_EPS (|o - l| + |t|) are closed / dropped (the CPU: 1e-10), which moves
+// each end by at most that length.
+
+const SHK: i32 = 8;
+const SH_EPS: f32 = 1e-5;
+const SH_INF: f32 = 3.0e38;
+
+struct Spans {
+    n: i32,
+    lo: array<f32, SHK>,
+    hi: array<f32, SHK>,
+    // the window [s, e] and |o - l|
+    s: f32,
+    e: f32,
+    scale: f32,
+}
+
+fn sh_eps_at(scale: f32, t: f32) -> f32 {
+    return SH_EPS * (scale + select(abs(t), 0.0, t >= SH_INF));
+}
+
+fn sh_eps(sp: ptr<function, Spans>, t: f32) -> f32 {
+    return sh_eps_at((*sp).scale, t);
+}
+
+// merges [lo, hi] into the list (clipped to the window)
+fn sh_insert(sp: ptr<function, Spans>, lo_in: f32, hi_in: f32) {
+    var lo = max(lo_in, (*sp).s);
+    var hi = min(hi_in, (*sp).e);
+    if (!(lo <= hi)) {
+        return;
+    }
+    let n = (*sp).n;
+    var i0 = 0;
+    while (i0 < n && (*sp).hi[i0] + sh_eps(sp, (*sp).hi[i0]) < lo) {
+        i0 = i0 + 1;
+    }
+    var i1 = i0;
+    while (i1 < n && (*sp).lo[i1] <= hi + sh_eps(sp, hi)) {
+        lo = min(lo, (*sp).lo[i1]);
+        hi = max(hi, (*sp).hi[i1]);
+        i1 = i1 + 1;
+    }
+    if (i1 > i0) {
+        // replace entries i0 .. i1 - 1 by [lo, hi]
+        (*sp).lo[i0] = lo;
+        (*sp).hi[i0] = hi;
+        let gone = i1 - i0 - 1;
+        for (var k = i0 + 1; k + gone < n; k++) {
+            (*sp).lo[k] = (*sp).lo[k + gone];
+            (*sp).hi[k] = (*sp).hi[k + gone];
+        }
+        (*sp).n = n - gone;
+        return;
+    }
+    var m = n;
+    if (n == SHK) {
+        if (i0 == SHK) {
+            // after every entry: the window ends where it starts
+            (*sp).e = lo;
+            return;
+        }
+        // drop the last entry; the window ends at its start
+        (*sp).e = (*sp).lo[SHK - 1];
+        m = SHK - 1;
+    }
+    for (var k = m; k > i0; k--) {
+        (*sp).lo[k] = (*sp).lo[k - 1];
+        (*sp).hi[k] = (*sp).hi[k - 1];
+    }
+    (*sp).lo[i0] = lo;
+    (*sp).hi[i0] = min(hi, (*sp).e);
+    (*sp).n = m + 1;
+}
+
+// [lo, hi] clipped to a + b t <= 0: (ok, lo, hi)
+fn sh_clip(lo: f32, hi: f32, a: f32, b: f32) -> vec3f {
+    var l = lo;
+    var h = hi;
+    if (b == 0.0) {
+        if (a > 0.0) {
+            return vec3f(0.0, l, h);
+        }
+    } else {
+        let t = -a / b;
+        if (b > 0.0) {
+            h = min(h, t);
+        } else {
+            l = max(l, t);
+        }
+    }
+    return vec3f(select(0.0, 1.0, l <= h), l, h);
+}
+
+fn sh_plane(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
+    let b = params.offs.x + 2u * k;
+    let p = scene[b].xyz;
+    let n = scene[b + 1u].xyz;
+    let s = dot(n, l - p);
+    if (s == 0.0) {
+        return;
+    }
+    let sg = select(-1.0, 1.0, s > 0.0);
+    let c = sh_clip((*sp).s, (*sp).e, sg * dot(n, o - p), sg * dot(n, d));
+    if (c.x > 0.0) {
+        sh_insert(sp, c.y, c.z);
+    }
+}
+
+// the chord of the ball (c, r) on o + t d: (count, t0, t1), intersect.wgsl's root formulas
+fn sh_chord(o: vec3f, d: vec3f, c: vec3f, r: f32) -> vec3f {
+    let oc = c - o;
+    let b = dot(oc, d);
+    let cc = dot(oc, oc) - r * r;
+    let perp = oc - d * b;
+    let disc = r * r - dot(perp, perp);
+    if (disc < 0.0) {
+        return vec3f(0.0);
+    }
+    let q = b + select(-sqrt(disc), sqrt(disc), b >= 0.0);
+    var t0 = 0.0;
+    var t1 = 0.0;
+    if (q != 0.0) {
+        t0 = cc / q;
+        t1 = q;
+    }
+    return vec3f(1.0, min(t0, t1), max(t0, t1));
+}
+
+// [lo, hi] minus the chord
+fn sh_outside(sp: ptr<function, Spans>, lo: f32, hi: f32, ch: vec3f) {
+    if (ch.x == 0.0) {
+        sh_insert(sp, lo, hi);
+        return;
+    }
+    if (ch.y > lo) {
+        sh_insert(sp, lo, min(ch.y, hi));
+    }
+    if (ch.z < hi) {
+        sh_insert(sp, max(ch.z, lo), hi);
+    }
+}
+
+// [lo, hi] within the window and beyond the plane of tangency (pa + pb t <= 0)
+fn sh_cone_piece(sp: ptr<function, Spans>, lo: f32, hi: f32, pa: f32, pb: f32) {
+    let c = sh_clip(max(lo, (*sp).s), min(hi, (*sp).e), pa, pb);
+    if (c.x > 0.0) {
+        sh_insert(sp, c.y, c.z);
+    }
+}
+
+fn sh_sphere(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
+    let sph = scene[params.offs.y + 2u * k];
+    let c = sph.xyz;
+    let r = sph.w;
+    let e = c - l;
+    let dist = length(e);
+    let f = (dist - r) * (dist + r);
+    let ch = sh_chord(o, d, c, r);
+    let w = o - l;
+    if (!(f > 0.0)) {
+        if (f < 0.0) {
+            sh_outside(sp, (*sp).s, (*sp).e, ch);
+        } else {
+            let cl = sh_clip((*sp).s, (*sp).e, -dot(e, w), -dot(e, d));
+            if (cl.x > 0.0) {
+                sh_outside(sp, cl.y, cl.z, ch);
+            }
+        }
+        return;
+    }
+    if (ch.x > 0.0) {
+        sh_insert(sp, ch.y, ch.z);
+    }
+    let exd = cross(e, d);
+    let exw = cross(e, w);
+    let r2 = r * r;
+    let qa = r2 * dot(d, d) - dot(exd, exd);
+    let qb = r2 * dot(w, d) - dot(exw, exd);
+    let qc = r2 * dot(w, w) - dot(exw, exw);
+    let pa = f - dot(e, w);
+    let pb = -dot(e, d);
+    if (qa == 0.0) {
+        if (qb == 0.0) {
+            if (qc >= 0.0) {
+                sh_cone_piece(sp, -SH_INF, SH_INF, pa, pb);
+            }
+        } else {
+            let t = -qc / (2.0 * qb);
+            if (qb > 0.0) {
+                sh_cone_piece(sp, t, SH_INF, pa, pb);
+            } else {
+                sh_cone_piece(sp, -SH_INF, t, pa, pb);
+            }
+        }
+        return;
+    }
+    let disc = qb * qb - qa * qc;
+    if (disc < 0.0) {
+        if (qa > 0.0) {
+            sh_cone_piece(sp, -SH_INF, SH_INF, pa, pb);
+        }
+        return;
+    }
+    let q = -(qb + select(-sqrt(disc), sqrt(disc), qb >= 0.0));
+    var r1 = 0.0;
+    var r2b = 0.0;
+    if (q != 0.0) {
+        r1 = q / qa;
+        r2b = qc / q;
+    }
+    let lo = min(r1, r2b);
+    let hi = max(r1, r2b);
+    if (qa < 0.0) {
+        sh_cone_piece(sp, lo, hi, pa, pb);
+    } else {
+        sh_cone_piece(sp, -SH_INF, lo, pa, pb);
+        sh_cone_piece(sp, hi, SH_INF, pa, pb);
+    }
+}
+
+fn sh_triangle(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
+    let b = params.offs.w + 3u * k;
+    let v0 = scene[b].xyz;
+    let e1 = scene[b + 1u].xyz;
+    let e2 = scene[b + 2u].xyz;
+    let n = cross(e1, e2);
+    let s = dot(n, l - v0);
+    if (s == 0.0) {
+        return;
+    }
+    let sg = select(-1.0, 1.0, s > 0.0);
+    var c = sh_clip((*sp).s, (*sp).e, sg * dot(n, o - v0), sg * dot(n, d));
+    if (c.x == 0.0) {
+        return;
+    }
+    let w = o - l;
+    let a0 = v0 - l;
+    let a1 = v0 + e1 - l;
+    let a2 = v0 + e2 - l;
+    for (var i = 0; i < 3; i++) {
+        var m = cross(a0, a1);
+        if (i == 1) {
+            m = cross(a1, a2);
+        }
+        if (i == 2) {
+            m = cross(a2, a0);
+        }
+        c = sh_clip(c.y, c.z, sg * dot(m, w), sg * dot(m, d));
+        if (c.x == 0.0) {
+            return;
+        }
+    }
+    sh_insert(sp, c.y, c.z);
+}
+
+// does node k's box (grown by mg) meet the sheet: its bounding box [bmin,
+// bmax] and its plane (normal sn, offset so = sn . l)?
+fn sh_node_meets(k: u32, bmin: vec3f, bmax: vec3f, sn: vec3f, so: f32, mg: f32) -> bool {
+    let nb = params.offs.z + 2u * k;
+    let lo = scene[nb].xyz - vec3f(mg);
+    let hi = scene[nb + 1u].xyz + vec3f(mg);
+    if (any(bmin > hi) || any(bmax < lo)) {
+        return false;
+    }
+    let c = 0.5 * (lo + hi);
+    let h = 0.5 * (hi - lo);
+    let rr = dot(h, abs(sn));
+    let x = dot(sn, c) - so;
+    return abs(x) <= rr + mg * (abs(sn.x) + abs(sn.y) + abs(sn.z));
+}
+
+fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
+    if (params.counts.z == 0u) {
+        return;
+    }
+    let p0 = o + d * (*sp).s;
+    var p1: vec3f;
+    var p2: vec3f;
+    var quad = false;
+    if ((*sp).e < SH_INF) {
+        p1 = o + d * (*sp).e;
+        p2 = p1;
+    } else {
+        // the wedge inside the root box: the quadrilateral l, p0, p0 + T d, l + T d
+        let rb = params.offs.z;
+        let rmin = scene[rb].xyz;
+        let rmax = scene[rb + 1u].xyz;
+        var far = 0.0;
+        for (var c = 0u; c < 8u; c++) {
+            let x = select(rmin, rmax, vec3<bool>((c & 1u) != 0u, (c & 2u) != 0u, (c & 4u) != 0u));
+            far = max(far, length(x - l));
+        }
+        let big = 1.01 * (far + length(p0 - l)) + 1.0;
+        p1 = p0 + d * big;
+        p2 = l + d * big;
+        quad = true;
+    }
+    let bmin = min(min(l, p0), min(p1, p2));
+    let bmax = max(max(l, p0), max(p1, p2));
+    var sn = cross(p0 - l, p1 - l);
+    if (quad) {
+        sn = cross(p0 - l, d);
+    }
+    let size = max(max(max(abs(bmin.x), abs(bmin.y)), max(abs(bmin.z), abs(bmax.x))), max(abs(bmax.y), abs(bmax.z)));
+    // margin: f32 rounding of the sheet and the boxes, with room (1e-5 relative)
+    let mg = 1e-5 * (1.0 + size);
+    let so = dot(sn, l);
+    var snn = sn;
+    var son = so;
+    if (all(sn == vec3f(0.0))) {
+        // a degenerate sheet (the segment points at the light): boxes only
+        snn = vec3f(0.0);
+        son = 0.0;
+    }
+    var stack: array<u32, BVH_STACK>;
+    var top = 0;
+    if (sh_node_meets(0u, bmin, bmax, snn, son, mg)) {
+        stack[0] = 0u;
+        top = 1;
+    }
+    loop {
+        if (top == 0) {
+            break;
+        }
+        top = top - 1;
+        let node = stack[top];
+        let nb = params.offs.z + 2u * node;
+        let first = u32(scene[nb].w);
+        let count = u32(scene[nb + 1u].w);
+        if (count > 0u) {
+            for (var k = first; k < first + count; k++) {
+                sh_triangle(sp, l, o, d, k);
+            }
+            continue;
+        }
+        for (var c = 0u; c < 2u; c++) {
+            if (top < BVH_STACK && sh_node_meets(first + c, bmin, bmax, snn, son, mg)) {
+                stack[top] = first + c;
+                top = top + 1;
+            }
+        }
+    }
+}
+
+// the occluded union on the window [s, e] of sp (e may shrink: see above)
+fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
+    for (var k = 0u; k < params.counts.x; k++) {
+        sh_plane(sp, l, o, d, k);
+    }
+    for (var k = 0u; k < params.counts.y; k++) {
+        sh_sphere(sp, l, o, d, k);
+    }
+    sh_mesh(sp, l, o, d);
+}
