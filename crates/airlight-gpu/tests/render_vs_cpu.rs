@@ -112,7 +112,111 @@ fn example_scenes_match_the_cpu_renderer() {
         }
     }
     assert!(failed.is_empty(), "below {SHARE} of pixels: {failed:?}");
+    many_occluded_intervals_per_segment(&mut r, &gpu);
     frame_renderer_reuses_its_resources(&mut r, &gpu);
+}
+
+/// A row of 24 balls and 12 thin slabs (boxes) under two spots, seen along
+/// the row: camera segments with up to ~40 occluded intervals, more than
+/// shadow.wgsl's list of 8, so that the window restarts (its exactness) are
+/// exercised; the stage's variant (HG, cone + cos^e), so no new pipeline.
+fn many_occluded_intervals_per_segment(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) {
+    let mut text = String::from(
+        r#"[camera]
+position = [0.0, 0.3, -3.0]
+look_at  = [0.0, 0.6, 20.0]
+fov_y    = 40.0
+width    = 48
+height   = 27
+[medium]
+sigma_s = 0.08
+sigma_t = 0.1
+phase   = { type = "hg", g = 0.5 }
+[[lights]]
+type = "spot"
+position  = [0.0, 6.0, 8.0]
+direction = [0.0, -1.0, 0.1]
+intensity = 40.0
+profile   = { type = "cone", inner_angle = 50.0, outer_angle = 70.0 }
+[[lights]]
+type = "spot"
+position  = [1.0, 5.0, 2.0]
+direction = [0.0, -1.0, 0.4]
+intensity = 25.0
+profile   = { type = "cos_power", exponent = 2.0 }
+[render]
+method = "auto"
+tolerance = 1e-4
+"#,
+    );
+    for k in 0..24 {
+        let z = 0.8 * k as f64;
+        let x = if k % 2 == 0 { -0.3 } else { 0.3 };
+        text.push_str(&format!(
+            "[[objects]]\ntype = \"sphere\"\ncenter = [{x}, 2.5, {z}]\nradius = 0.22\nalbedo = 0.5\n"
+        ));
+    }
+    for k in 0..12 {
+        let z = 0.4 + 1.6 * k as f64;
+        text.push_str(&format!(
+            "[[objects]]\ntype = \"box\"\nmin = [-1.5, 3.5, {z}]\nmax = [1.5, 3.55, {}]\nalbedo = 0.5\n",
+            z + 0.5
+        ));
+    }
+    let scene = airlight_scene::from_str(&text, airlight_scene::Format::Toml).unwrap_or_else(|e| panic!("{e}"));
+    let got = cache
+        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
+        .unwrap()
+        .image;
+    let mut open = scene.clone();
+    open.settings.volumetric_shadows = false;
+    let (w, h) = (48usize, 27usize);
+    let (mut errs, mut shadowed) = (Vec::new(), 0);
+    // the most lit intervals of one camera segment (the CPU's), over the pixels
+    let mut most = 0;
+    let o = scene.camera.position();
+    for j in 0..h as u32 {
+        for i in 0..w as u32 {
+            let d = scene.camera.direction(i, j, 0.5, 0.5);
+            let t1 = scene.intersect(o, d, 0.0, f64::INFINITY).map_or(f64::INFINITY, |x| x.t);
+            for (k, (l, _)) in scene.lights.iter().enumerate() {
+                most = most.max(scene.lit_spans(k, l, o, d, 0.0, t1).len());
+            }
+        }
+    }
+    for j in 0..h {
+        for i in 0..w {
+            let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
+            let unlit = open.pixel(i as u32, j as u32).unwrap().radiance();
+            let g = got.pixels[j * w + i];
+            let mut e = 0.0f64;
+            for c in 0..3 {
+                e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
+                if (unlit[c] - want[c]).abs() > 0.05 * want[c].abs().max(FLOOR) {
+                    shadowed += 1;
+                }
+            }
+            if e > REL {
+                eprintln!("  row of occluders: pixel ({i}, {j}) error {e:.2e}: cpu {want:?} gpu {g:?}");
+            }
+            errs.push(e);
+        }
+    }
+    let (median, max, n) = common::quantiles(errs.clone());
+    let within = errs.iter().filter(|&&e| e <= REL).count();
+    eprintln!(
+        "row of 24 balls and 12 slabs: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e}; \
+         {shadowed} channel values changed by > 5% by the shadows; up to {most} lit intervals a segment"
+    );
+    assert!(
+        most > 8,
+        "no segment overflows shadow.wgsl's list of 8: {most} lit intervals at most"
+    );
+    assert!(shadowed > n / 4, "the occluders barely shadow the fog: {shadowed}");
+    assert!(
+        within as f64 >= SHARE * n as f64,
+        "row of occluders: {within}/{n} within {REL:e}"
+    );
 }
 
 /// The frame API on one `Renderer`: a second frame from a moved camera of
