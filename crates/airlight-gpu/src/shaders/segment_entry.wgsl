@@ -164,6 +164,8 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u) {
     fi.d = vec4f(d, t_max);
     fi.phase = seg_lights[2];
     var sum = vec3f(0.0);
+    // one walk for every light (declared here: zeroed once, not per light)
+    var walk: Walk;
     for (var li = 0u; li < params.counts2.x; li++) {
         let b = 3u + 4u * li;
         let inten = seg_lights[b + 3u].xyz;
@@ -179,7 +181,6 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u) {
         // the lit pieces (shadow.wgsl; [0, t_max] itself without shadows),
         // each attenuated from the camera (its job folds the exponent from a)
         let lw = scene[params.offs2.x + 3u * li].xyz;
-        var walk: Walk;
         walk_start(&walk, t_max, seg_lights[b + 1u].w > 0.5, length(fi.q.xyz));
         loop {
             let pc = walk_next(&walk, lw, params.cam_pos.xyz, d);
