@@ -20,7 +20,7 @@
 // merged in; a dropped one starts at or after e). The caller integrates the
 // lit pieces of [s, e] and runs the occluders again from s = e: exact for
 // any number of intervals, at one more pass over the occluders per SHK - 1
-// intervals (shadows.wgsl's cost grows only where the list overflows).
+// intervals (the cost grows only where the list overflows).
 // Interval ends: f32, each to a few ulps of its geometry times its
 // conditioning (a line grazing a shadow boundary at angle a: about
 // u |p - l| / sin a, u = 2^-24); gaps and pieces no longer than
