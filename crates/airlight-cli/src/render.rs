@@ -125,11 +125,6 @@ fn render(a: RenderArgs) -> Result<(), String> {
     }
     let scene = airlight_scene::load_with(a.scene.as_deref(), &overrides).map_err(|e| e.to_string())?;
     check_gpu_method(gpu, &scene)?;
-    // The GPU renderer has no volumetric shadows yet: say so before and after.
-    let unshadowed = gpu && scene.has_volumetric_shadows();
-    if unshadowed {
-        eprintln!("{GPU_NO_SHADOWS}");
-    }
     let exr_out = AtomicFile::create(&a.output)?;
     let png_out = a.png.as_deref().map(AtomicFile::create).transpose()?;
 
@@ -172,9 +167,6 @@ fn render(a: RenderArgs) -> Result<(), String> {
         on,
         a.output.display()
     );
-    if unshadowed {
-        eprintln!("{GPU_NO_SHADOWS}");
-    }
     if diverged > 0 {
         eprintln!(
             "note: {diverged} camera rays passed exactly through a light; that light's air-light was left out of them"
@@ -270,9 +262,6 @@ fn render_sequence(a: &RenderArgs, overrides: Overrides, frames: Range<u32>, gpu
     };
     let mut scene = load(frames.start)?;
     check_gpu_method(gpu, &scene)?;
-    if gpu && scene.has_volumetric_shadows() {
-        eprintln!("{GPU_NO_SHADOWS}");
-    }
     let outputs = |k: u32| -> Result<(PathBuf, AtomicFile, Option<AtomicFile>), String> {
         let exr = frame_path(&a.output, k);
         let png = a
@@ -389,10 +378,6 @@ fn render_sequence(a: &RenderArgs, overrides: Overrides, frames: Range<u32>, gpu
     }
     Ok(())
 }
-
-/// The note of a GPU render of a scene with volumetric shadows on.
-const GPU_NO_SHADOWS: &str = "note: volumetric shadows are not rendered on the GPU backend yet: the fog is lit as if \
-the objects were not there (surfaces keep their shadows); --backend cpu renders them";
 
 fn write_outputs(exr_out: AtomicFile, png_out: Option<AtomicFile>, img: &Image, exposure: f32) -> Result<(), String> {
     output::write_exr(exr_out, img)?;

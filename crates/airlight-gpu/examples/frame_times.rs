@@ -5,7 +5,12 @@
 //! given), printing per scene the median device time per frame and the
 //! median host time per frame:
 //!
-//!     cargo run --release -p airlight-gpu --example frame_times [-- WIDTH HEIGHT [FRAMES [TOL]]]
+//!     cargo run --release -p airlight-gpu --example frame_times [-- WIDTH HEIGHT [FRAMES [TOL [SCENES]]]]
+//!
+//! SCENES: comma-separated files of examples/ (default `stage.toml,street.toml`;
+//! `road.toml,road_ies.toml` compares the road's cone lamps with IES lanterns;
+//! a name ending in `:open` renders that scene with `volumetric_shadows = false`,
+//! so `stage.toml,stage.toml:open` gives the cost of the volumetric shadows).
 //!
 //! Device time: timestamp queries around the frame's compute pass where the
 //! adapter has `wgpu::Features::TIMESTAMP_QUERY`, else the wall time from the
@@ -31,6 +36,10 @@ fn main() {
     };
     let frames: usize = args.get(2).map(|a| a.parse().expect("FRAMES")).unwrap_or(60).max(1);
     let tol: Option<f64> = args.get(3).map(|a| a.parse().expect("TOL"));
+    let scenes: Vec<String> = args
+        .get(4)
+        .map(|a| a.split(',').map(str::to_string).collect())
+        .unwrap_or_else(|| vec!["stage.toml".into(), "street.toml".into()]);
 
     let gpu = Gpu::with_timestamps().expect("a GPU adapter (lavapipe: apt-get install mesa-vulkan-drivers)");
     let (device, queue) = (&gpu.device, &gpu.queue);
@@ -43,7 +52,11 @@ fn main() {
 
     let mut cache = Pipelines::new();
     let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples");
-    for file in ["stage.toml", "street.toml"] {
+    for entry in &scenes {
+        let (file, open) = match entry.strip_suffix(":open") {
+            Some(f) => (f, true),
+            None => (entry.as_str(), false),
+        };
         let o = airlight_scene::Overrides {
             width: Some(w),
             height: Some(h),
@@ -53,6 +66,9 @@ fn main() {
         if let Some(t) = tol {
             scene.settings.method = Method::Auto { tolerance: t };
             scene.prepare();
+        }
+        if open {
+            scene.settings.volumetric_shadows = false;
         }
         let c0 = scene.camera;
         let opts = RenderOptions::default();
@@ -75,8 +91,9 @@ fn main() {
             host.push(ft.host_s);
         }
         println!(
-            "{file} {w}x{h}, {} lights: first frame (compilation) {:.3} s; median over {frames} frames: device {:.3} ms, host {:.3} ms",
+            "{entry} {w}x{h}, {} lights{}: first frame (compilation) {:.3} s; median over {frames} frames: device {:.3} ms, host {:.3} ms",
             scene.lights.len(),
+            if scene.has_volumetric_shadows() { ", volumetric shadows" } else { "" },
             first_s,
             median(&dev).expect("frames") * 1e3,
             median(&host).expect("frames") * 1e3

@@ -79,6 +79,7 @@ pub fn library(medium: &MediumRgb, lights: &[Light], tolerance: f64) -> Result<S
         phase,
         cos_power,
         cone,
+        tabulated: false,
         series: SeriesParams::for_tolerance(tolerance),
     };
     let mut roots = vec!["airlight_api"];

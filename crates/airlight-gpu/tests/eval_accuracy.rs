@@ -4,7 +4,7 @@
 //! or infinite; then, with the same pipelines (only the variants the data
 //! already compiled), random queries against airlight-core's
 //! `Method::Reference` (f64) under the same bounds, never 0 where the
-//! reference is not.
+//! reference is not; then tabulated (IES) profiles the same way.
 
 mod common;
 
@@ -141,6 +141,125 @@ fn gpu_eval_matches_mpmath() {
         within as f64 >= tol::EVAL_MOST_SHARE * n as f64,
         "only {within}/{n} random queries within 1e-4"
     );
+
+    tabulated_queries_match_the_reference(&mut ev, &gpu);
+}
+
+/// Tabulated (IES) profiles, one more variant (HG, tables) at the default
+/// tolerance: the three example files and random tables (2 to 40 knots,
+/// ending at 90 or 180 degrees or earlier, with zero runs), random geometry
+/// as `random_query`, against `Method::Reference` of the same interpolated
+/// profile, under the same bounds.
+fn tabulated_queries_match_the_reference(ev: &mut airlight_gpu::Evaluator, gpu: &airlight_gpu::Gpu) {
+    let mut profiles = Vec::new();
+    for f in ["narrow_spot.ies", "street_lantern.ies", "wall_washer.ies"] {
+        let text = std::fs::read_to_string(common::example(&format!("ies/{f}"))).unwrap();
+        let ies = airlight_scene::ies::parse(f, &text).unwrap();
+        profiles.push(ies.profile(1e-3).unwrap());
+    }
+    let mut g = Lcg(0x1e5_7ab1e);
+    while profiles.len() < 40 {
+        let n = 2 + (g.next() * 39.0) as usize;
+        let end = [90.0, 180.0, 60.0 + 100.0 * g.next()][(g.next() * 3.0) as usize % 3];
+        let start = if g.next() < 0.7 { 0.0 } else { 10.0 * g.next() };
+        let angles: Vec<f64> = (0..n)
+            .map(|k| start + (end - start) * k as f64 / (n - 1) as f64)
+            .collect();
+        let mut values: Vec<f64> = (0..n).map(|_| g.next()).collect();
+        // zero runs and a dark end
+        for v in values.iter_mut() {
+            if g.next() < 0.15 {
+                *v = 0.0;
+            }
+        }
+        if g.next() < 0.5 {
+            values[n - 1] = 0.0;
+        }
+        if values.iter().all(|&v| v == 0.0) {
+            values[0] = 1.0;
+        }
+        profiles.push(Profile::tabulated(&angles, &values, 1.0).unwrap());
+    }
+    let phase = airlight_core::Phase::HenyeyGreenstein { g: 0.7 };
+    let mut rq = Vec::new();
+    for k in 0..300 {
+        let l = [20.0 * g.next() - 10.0, 20.0 * g.next() - 10.0, 20.0 * g.next() - 10.0];
+        let d = g.unit();
+        let t_max = if g.next() < 0.5 {
+            f64::INFINITY
+        } else {
+            30.0 * g.next() + 0.01
+        };
+        let ray = Ray::new([0.0; 3], d, 0.0, t_max).unwrap();
+        let sigma_t = 10f64.powf(-3.0 + 2.5 * g.next());
+        let sigma_s = sigma_t * (0.1 + 0.9 * g.next());
+        let medium = MediumRgb::new([sigma_s; 3], [sigma_t; 3], phase).unwrap();
+        let axis = if g.next() < 0.5 {
+            g.unit()
+        } else {
+            let t = 10.0 * g.next();
+            let p = [d[0] * t - l[0], d[1] * t - l[1], d[2] * t - l[2]];
+            let n = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+            [p[0] / n, p[1] / n, p[2] / n]
+        };
+        let light = Light::spot(l, axis, profiles[k % profiles.len()]).unwrap();
+        rq.push(EvalQuery {
+            ray,
+            medium,
+            light,
+            intensity: [1.0; 3],
+            tolerance: Method::DEFAULT_TOLERANCE,
+        });
+    }
+    let t0 = std::time::Instant::now();
+    let out = ev.eval_batch(&gpu.device, &gpu.queue, &rq).unwrap();
+    let dt = t0.elapsed();
+    let mut errs = Vec::new();
+    let mut bad = Vec::new();
+    let mut lit = 0;
+    for (i, (q, o)) in rq.iter().zip(&out).enumerate() {
+        let want = airlight_rgb(&q.ray, &q.medium, &q.light, q.intensity, &Method::Reference).unwrap()[0];
+        let got = o.as_ref().unwrap()[0] as f64;
+        assert!(got.is_finite(), "table {i}: {got}");
+        let e = if want <= tol::EVAL_FLOOR {
+            if got <= tol::EVAL_FLOOR {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        } else if got == 0.0 {
+            f64::INFINITY
+        } else {
+            lit += 1;
+            (got - want).abs() / want
+        };
+        if e > tol::EVAL_REL_MOST {
+            bad.push(format!("table {i}: got {got:.6e} want {want:.6e} rel {e:.2e}: {q:?}"));
+        }
+        errs.push(e);
+    }
+    let n = errs.len();
+    let within = errs.iter().filter(|&&e| e <= tol::EVAL_REL_MOST).count();
+    let (med, max, _) = common::quantiles(errs.clone());
+    println!(
+        "GPU eval, {n} tabulated-profile queries ({lit} lit, {} tables) against Method::Reference: {:.1} ms (compilation included), median rel err {med:.2e}, max {max:.2e}, {within}/{n} within {:.0e}",
+        profiles.len(),
+        dt.as_secs_f64() * 1e3,
+        tol::EVAL_REL_MOST
+    );
+    for b in &bad {
+        println!("  {b}");
+    }
+    assert!(lit > n / 2, "only {lit}/{n} tabulated queries are lit");
+    assert!(
+        errs.iter().all(|&e| e <= tol::EVAL_REL_ALL),
+        "a tabulated query exceeds {:.0e}",
+        tol::EVAL_REL_ALL
+    );
+    assert!(
+        within as f64 >= tol::EVAL_MOST_SHARE * n as f64,
+        "only {within}/{n} tabulated queries within 1e-4"
+    );
 }
 
 /// A random ray, light and medium; the phase and light kind of a random line
@@ -182,7 +301,7 @@ fn random_query(g: &mut Lcg, data: &[EvalQuery]) -> EvalQuery {
             let outer = 1.0 + 60.0 * g.next();
             Light::spot(l, axis, Profile::cone(outer * g.next(), outer).unwrap()).unwrap()
         }
-        p => panic!("the reference data has no {} light (the GPU refuses tables)", p.name()),
+        p => panic!("the reference data has no {} light", p.name()),
     };
     EvalQuery {
         ray,
@@ -197,7 +316,8 @@ fn random_query(g: &mut Lcg, data: &[EvalQuery]) -> EvalQuery {
 /// isotropic RGB medium lit by point lights, cheap to compile on lavapipe;
 /// the series variants go through the same `airlight_segment` in every
 /// render test): per ray the sum over two lights from one origin, bounded
-/// and unbounded segments, against the f64 core.
+/// and unbounded segments, some starting away from the origin, against the
+/// f64 core.
 #[test]
 fn user_shader_around_the_library_matches_the_core() {
     use airlight_gpu::api::{library, AirlightLight, AirlightMedium};
@@ -219,13 +339,15 @@ fn user_shader_around_the_library_matches_the_core() {
 @group(0) @binding(3) var<storage, read_write> user_out: array<vec4f>;
 @compute @workgroup_size(64)
 fn user_main(@builtin(global_invocation_id) id: vec3u) {
-    if (id.x >= arrayLength(&user_rays)) {
+    if (2u * id.x >= arrayLength(&user_rays)) {
         return;
     }
-    let r = user_rays[id.x];
+    // per ray: (direction, t_min), (t_max, -, -, -)
+    let r = user_rays[2u * id.x];
+    let t_max = user_rays[2u * id.x + 1u].x;
     var rgb = vec3f(0.0);
     for (var k = 0u; k < arrayLength(&user_lights); k++) {
-        rgb = rgb + airlight_segment(r.xyz, 0.0, r.w, user_lights[k], user_medium);
+        rgb = rgb + airlight_segment(r.xyz, r.w, t_max, user_lights[k], user_medium);
     }
     user_out[id.x] = vec4f(rgb, 0.0);
 }
@@ -234,27 +356,30 @@ fn user_main(@builtin(global_invocation_id) id: vec3u) {
     let src = format!("{}\n{user}", library(&medium, &only, 1e-4).unwrap());
     let pipeline = airlight_gpu::device::pipeline(device, &src, "user_main", "user shader").unwrap();
     let mut g = Lcg(11);
-    let rays: Vec<([f64; 3], f64)> = (0..200)
+    let rays: Vec<([f64; 3], f64, f64)> = (0..200)
         .map(|i| {
             let d = g.unit();
-            // every fourth unbounded; raw (unnormalised) directions are fine
-            let t = if i % 4 == 0 {
+            // every fourth unbounded, every third starting away from the
+            // origin (a lit piece of a shadowed segment); raw (unnormalised)
+            // directions are fine
+            let t1 = if i % 4 == 0 {
                 f64::INFINITY
             } else {
                 0.5 + 40.0 * g.next()
             };
-            ([2.0 * d[0], 2.0 * d[1], 2.0 * d[2]], t)
+            let t0 = if i % 3 == 0 {
+                (0.7 * g.next() * t1.min(30.0)) as f32 as f64
+            } else {
+                0.0
+            };
+            ([2.0 * d[0], 2.0 * d[1], 2.0 * d[2]], t0, t1)
         })
         .collect();
     let data: Vec<[f32; 4]> = rays
         .iter()
-        .map(|(d, t)| {
-            [
-                d[0] as f32,
-                d[1] as f32,
-                d[2] as f32,
-                if t.is_finite() { *t as f32 } else { -1.0 },
-            ]
+        .flat_map(|(d, t0, t1)| {
+            let t1 = if t1.is_finite() { *t1 as f32 } else { -1.0 };
+            [[d[0] as f32, d[1] as f32, d[2] as f32, *t0 as f32], [t1, 0.0, 0.0, 0.0]]
         })
         .collect();
     let packed: Vec<AirlightLight> = lights
@@ -269,7 +394,7 @@ fn user_main(@builtin(global_invocation_id) id: vec3u) {
             usage,
         })
     };
-    let size = (data.len() * 16) as u64;
+    let size = (rays.len() * 16) as u64;
     let s = wgpu::BufferUsages::STORAGE;
     let bufs = [
         init(bytemuck::cast_slice(&data), s),
@@ -299,7 +424,7 @@ fn user_main(@builtin(global_invocation_id) id: vec3u) {
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor::default());
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &bind, &[]);
-        pass.dispatch_workgroups((data.len() as u32).div_ceil(64), 1, 1);
+        pass.dispatch_workgroups((rays.len() as u32).div_ceil(64), 1, 1);
     }
     enc.copy_buffer_to_buffer(&bufs[3], 0, &read, 0, size);
     queue.submit([enc.finish()]);
@@ -308,8 +433,8 @@ fn user_main(@builtin(global_invocation_id) id: vec3u) {
     let out: Vec<[f32; 4]> = bytemuck::cast_slice(&read.slice(..).get_mapped_range().unwrap()).to_vec();
     let method = Method::Auto { tolerance: 1e-10 };
     let mut worst = 0.0f64;
-    for ((d, t), got) in rays.iter().zip(&out) {
-        let ray = Ray::new(origin, *d, 0.0, *t).unwrap();
+    for ((d, t0, t), got) in rays.iter().zip(&out) {
+        let ray = Ray::new(origin, *d, *t0, *t).unwrap();
         let mut want = [0.0; 3];
         for (l, i) in &lights {
             let v = airlight_rgb(&ray, &medium, l, *i, &method).unwrap();

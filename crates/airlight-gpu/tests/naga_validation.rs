@@ -11,7 +11,14 @@ use airlight_gpu::shader::{self, compose, SeriesParams, Variant, MODULES};
 /// it), validated with a stand-in.
 fn context(name: &str) -> &'static [&'static str] {
     match name {
-        "airlight" => &["phase_hg", "profile_cos_power", "profile_cone"],
+        "airlight" => &[
+            "phase_hg",
+            "profile_cos_power",
+            "profile_cone",
+            "profile_table",
+            "table_eval",
+        ],
+        "table" | "profile_table" => &["table_eval"],
         "eval_entry" => &["closed_form"],
         "frame_entry" => &["closed_form"],
         "segment_entry" => &["closed_form"],
@@ -26,6 +33,7 @@ fn header() -> String {
         phase: shader::PhaseKind::Hg,
         cos_power: true,
         cone: true,
+        tabulated: true,
         series: SeriesParams::for_tolerance(1e-6),
     };
     v.header()
@@ -109,6 +117,32 @@ fn every_variant_validates_and_translates() {
     }
     assert!(n > 0, "no variant found");
     eprintln!("validated and translated {n} variants");
+}
+
+/// The frame modules (render pass, air-light pass with the shadow walk) of
+/// the scene variants the examples use, through the same back ends (the
+/// SPIR-V writer is what wgpu runs on Vulkan).
+#[test]
+fn frame_sources_validate_and_translate() {
+    for (phase, cos_power, cone, tabulated) in [
+        (shader::PhaseKind::Isotropic, false, false, false),
+        (shader::PhaseKind::Hg, true, true, false),
+        (shader::PhaseKind::DoubleHg, true, false, true),
+    ] {
+        let v = Variant {
+            entry: shader::Entry::Eval,
+            phase,
+            cos_power,
+            cone,
+            tabulated,
+            series: SeriesParams::for_tolerance(1e-4),
+        };
+        let src = shader::frame_source(v).unwrap();
+        let (module, info) = shader::validate(&src).unwrap_or_else(|e| panic!("frame {v:?}: {e}"));
+        for entry in ["render_main", "segment_main"] {
+            write_all_backends(&format!("frame {v:?} {entry}"), entry, &module, &info);
+        }
+    }
 }
 
 #[test]

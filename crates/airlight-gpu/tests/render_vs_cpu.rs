@@ -1,6 +1,8 @@
+//! Volumetric shadows on (shadow.wgsl; the CPU's exact lit intervals).
+//!
 //! The GPU renderer against the CPU renderer (airlight-core's
-//! `Scene::pixel`, method auto, tolerance 1e-4) on the four example scenes at
-//! 64x36, one sample per pixel and, for the stage, 3 stratified samples per
+//! `Scene::pixel`, method auto, tolerance 1e-4) on the example scenes
+//! (road_ies: IES lanterns, tabulated profiles) at 64x36, one sample per pixel and, for the stage, 3 stratified samples per
 //! pixel (the lattice path of `sample_offset`).
 //!
 //! Per pixel and channel: `|gpu - cpu| / max(|cpu|, FLOOR)`; the pixel's
@@ -23,24 +25,34 @@ const SHARE: f64 = 0.999;
 /// as black (the example scenes' lit pixels are 1e-3 and brighter).
 const FLOOR: f64 = 1e-6;
 
-fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> (f64, f64) {
+/// Returns the share of pixels within REL, the largest error and the number
+/// of pixels whose CPU radiance the volumetric shadows change by more than REL
+/// (so that the comparison is not one of unshadowed images).
+fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> (f64, f64, usize) {
     let mut scene = common::scene(name, 64, 36, Method::Auto { tolerance: 1e-4 });
     scene.settings.samples_per_pixel = spp;
-    // The GPU renderer has no volumetric shadows yet (issue 11): compare with the CPU's unshadowed air-light.
-    scene.settings.volumetric_shadows = false;
+    // volumetric shadows on (the scenes' default; shadow.wgsl on the device)
+    assert!(scene.settings.volumetric_shadows);
     let t = std::time::Instant::now();
     let got = r
         .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
         .unwrap();
     let gpu_s = t.elapsed().as_secs_f64();
+    let mut open = scene.clone();
+    open.settings.volumetric_shadows = false;
     let t = std::time::Instant::now();
     let (w, h) = (64usize, 36usize);
+    let mut shadowed = 0;
     let mut errs = Vec::with_capacity(w * h);
     let mut worst = (0.0f64, 0usize, [0.0f64; 3], [0.0f32; 3]);
     let mut peak = 0.0f64;
     for j in 0..h {
         for i in 0..w {
             let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
+            let unlit = open.pixel(i as u32, j as u32).unwrap().radiance();
+            if (0..3).any(|c| (unlit[c] - want[c]).abs() > REL * want[c].abs().max(FLOOR)) {
+                shadowed += 1;
+            }
             let g = got.image.pixels[j * w + i];
             let mut e = 0.0f64;
             for c in 0..3 {
@@ -62,7 +74,7 @@ fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> 
     let within = errs.iter().filter(|&&e| e <= REL).count();
     eprintln!(
         "{name} spp {spp}: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e} \
-         (pixel ({}, {}): cpu {:?} gpu {:?}); peak {peak:.3e}; gpu {gpu_s:.2} s ({} jobs, eval {:.2} s), cpu {cpu_s:.2} s",
+         (pixel ({}, {}): cpu {:?} gpu {:?}); peak {peak:.3e}; {shadowed} pixels changed by the shadows; gpu {gpu_s:.2} s ({} jobs, eval {:.2} s), cpu {cpu_s:.2} s",
         worst.1 % w,
         worst.1 / w,
         worst.2,
@@ -70,7 +82,7 @@ fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> 
         got.stats.gpu_jobs,
         got.stats.eval_s,
     );
-    (within as f64 / n as f64, max)
+    (within as f64 / n as f64, max, shadowed)
 }
 
 #[test]
@@ -86,16 +98,125 @@ fn example_scenes_match_the_cpu_renderer() {
         ("park.toml", 1),
         ("lighthouse.toml", 1),
         ("road.toml", 1),
+        ("road_ies.toml", 1),
         ("street.toml", 1),
         ("stage.toml", 3),
     ] {
-        let (share, _) = compare(name, spp, &mut r, &gpu);
+        let (share, _, shadowed) = compare(name, spp, &mut r, &gpu);
         if share < SHARE {
             failed.push(format!("{name} (spp {spp}): {:.4} within {REL:e}", share));
         }
+        // the stage's sphere, box and meshes and the park's tree shadow the fog
+        if (name == "stage.toml" || name == "park.toml") && shadowed == 0 {
+            failed.push(format!("{name}: no pixel is changed by the volumetric shadows"));
+        }
     }
     assert!(failed.is_empty(), "below {SHARE} of pixels: {failed:?}");
+    many_occluded_intervals_per_segment(&mut r, &gpu);
     frame_renderer_reuses_its_resources(&mut r, &gpu);
+}
+
+/// A row of 24 balls and 12 thin slabs (boxes) under two spots, seen along
+/// the row: camera segments with up to ~40 occluded intervals, more than
+/// shadow.wgsl's list of 8, so that the window restarts (its exactness) are
+/// exercised; the stage's variant (HG, cone + cos^e), so no new pipeline.
+fn many_occluded_intervals_per_segment(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) {
+    let mut text = String::from(
+        r#"[camera]
+position = [0.0, 0.3, -3.0]
+look_at  = [0.0, 0.6, 20.0]
+fov_y    = 40.0
+width    = 48
+height   = 27
+[medium]
+sigma_s = 0.08
+sigma_t = 0.1
+phase   = { type = "hg", g = 0.5 }
+[[lights]]
+type = "spot"
+position  = [0.0, 6.0, 8.0]
+direction = [0.0, -1.0, 0.1]
+intensity = 40.0
+profile   = { type = "cone", inner_angle = 50.0, outer_angle = 70.0 }
+[[lights]]
+type = "spot"
+position  = [1.0, 5.0, 2.0]
+direction = [0.0, -1.0, 0.4]
+intensity = 25.0
+profile   = { type = "cos_power", exponent = 2.0 }
+[render]
+method = "auto"
+tolerance = 1e-4
+"#,
+    );
+    for k in 0..24 {
+        let z = 0.8 * k as f64;
+        let x = if k % 2 == 0 { -0.3 } else { 0.3 };
+        text.push_str(&format!(
+            "[[objects]]\ntype = \"sphere\"\ncenter = [{x}, 2.5, {z}]\nradius = 0.22\nalbedo = 0.5\n"
+        ));
+    }
+    for k in 0..12 {
+        let z = 0.4 + 1.6 * k as f64;
+        text.push_str(&format!(
+            "[[objects]]\ntype = \"box\"\nmin = [-1.5, 3.5, {z}]\nmax = [1.5, 3.55, {}]\nalbedo = 0.5\n",
+            z + 0.5
+        ));
+    }
+    let scene = airlight_scene::from_str(&text, airlight_scene::Format::Toml).unwrap_or_else(|e| panic!("{e}"));
+    let got = cache
+        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
+        .unwrap()
+        .image;
+    let mut open = scene.clone();
+    open.settings.volumetric_shadows = false;
+    let (w, h) = (48usize, 27usize);
+    let (mut errs, mut shadowed) = (Vec::new(), 0);
+    // the most lit intervals of one camera segment (the CPU's), over the pixels
+    let mut most = 0;
+    let o = scene.camera.position();
+    for j in 0..h as u32 {
+        for i in 0..w as u32 {
+            let d = scene.camera.direction(i, j, 0.5, 0.5);
+            let t1 = scene.intersect(o, d, 0.0, f64::INFINITY).map_or(f64::INFINITY, |x| x.t);
+            for (k, (l, _)) in scene.lights.iter().enumerate() {
+                most = most.max(scene.lit_spans(k, l, o, d, 0.0, t1).len());
+            }
+        }
+    }
+    for j in 0..h {
+        for i in 0..w {
+            let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
+            let unlit = open.pixel(i as u32, j as u32).unwrap().radiance();
+            let g = got.pixels[j * w + i];
+            let mut e = 0.0f64;
+            for c in 0..3 {
+                e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
+                if (unlit[c] - want[c]).abs() > 0.05 * want[c].abs().max(FLOOR) {
+                    shadowed += 1;
+                }
+            }
+            if e > REL {
+                eprintln!("  row of occluders: pixel ({i}, {j}) error {e:.2e}: cpu {want:?} gpu {g:?}");
+            }
+            errs.push(e);
+        }
+    }
+    let (median, max, n) = common::quantiles(errs.clone());
+    let within = errs.iter().filter(|&&e| e <= REL).count();
+    eprintln!(
+        "row of 24 balls and 12 slabs: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e}; \
+         {shadowed} channel values changed by > 5% by the shadows; up to {most} lit intervals a segment"
+    );
+    assert!(
+        most > 8,
+        "no segment overflows shadow.wgsl's list of 8: {most} lit intervals at most"
+    );
+    assert!(shadowed > n / 4, "the occluders barely shadow the fog: {shadowed}");
+    assert!(
+        within as f64 >= SHARE * n as f64,
+        "row of occluders: {within}/{n} within {REL:e}"
+    );
 }
 
 /// The frame API on one `Renderer`: a second frame from a moved camera of

@@ -24,9 +24,11 @@
 // costs only that test.
 struct AirlightLight {
     // xyz: l - o (the light relative to the ray's origin); w: profile kind
-    // (0 uniform, 1 cos^e, 2 cone) as a float
+    // (0 uniform, 1 cos^e, 2 cone; 3 table, in the crate's renderer only,
+    // whose scene buffer holds the records) as a float
     to_light: vec4f,
-    // xyz: the spot's unit axis (any unit vector for a uniform light)
+    // xyz: the spot's unit axis (any unit vector for a uniform light); w:
+    // ignored here (the renderer's volumetric-shadow flag)
     axis: vec4f,
     // the profile's constants (airlight_gpu::shader::profile_params)
     profile: vec4f,
@@ -59,6 +61,14 @@ fn segment_may_be_lit(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof:
     var c = 0.0;
     if (kind == 2u) {
         c = max(1.0 - prof.y, 0.0);
+    }
+    if (kind == 3u) {
+        // a table: dark for cos_l <= prof.z (Table::cos_dark_below); lit
+        // beyond 90 degrees, the test's concavity fails: never culled
+        if (prof.z < 0.0) {
+            return true;
+        }
+        c = prof.z;
     }
     let x_h = dot(q, d);
     let h = length(q - d * x_h);
@@ -110,7 +120,12 @@ fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, me
         if (!(j.geo0.x > 0.0)) {
             continue;
         }
-        let v = airlight(j);
+        // the job's exponent starts at the segment's start: the attenuation
+        // from the origin to it, e^{-sigma_t t_min}, is a factor
+        var v = airlight(j);
+        if (t_min > 0.0 && t[c] > 0.0) {
+            v = v * exp(-t[c] * t_min);
+        }
         if (grey) {
             sum = v * inten;
         } else {

@@ -4,16 +4,106 @@
 // from out[k].w, -1: unbounded), per light and medium channel the f32 frame
 // (frame.wgsl: relative to the light, q = l - camera from the host in f64)
 // and the air-light, through the library's public entry airlight_segment
-// (airlight_api.wgsl: the cone cull, the frame, the variant's airlight()),
-// added to out[k].xyz; a light whose lit cone the segment misses costs only
-// segment_may_be_lit.
-// seg_lights: an AirlightMedium ([0] sigma_s, [1] sigma_t, [2] phase params),
-// then per light an AirlightLight of 4 vec4: (q, kind), (axis, 0), profile
-// params, (intensity, 0).
+// (airlight_api.wgsl: the cone cull, the frame, the variant's airlight()) on
+// each lit piece of the segment (shadow.wgsl), added to out[k].xyz; a light
+// whose lit cone the segment misses costs only segment_may_be_lit.
+// seg_lights: an AirlightMedium ([0] sigma_s (w: 1 grey), [1] sigma_t, [2]
+// phase params), then per light an AirlightLight of 4 vec4: (q, kind), (axis,
+// shadows: 1 when the light's air-light is shadowed, shadow.wgsl), profile
+// params, (intensity, 0); a table's records (table.wgsl) are in the scene
+// buffer (intersect.wgsl's table_data).
 // A ray whose cross product with q rounds to 0 (aimed at the light) gets no
 // frame (frame.wgsl) and that light's air-light is left out of the sample,
 // as the CPU renderer does for a ray through a light.
 @group(0) @binding(3) var<storage, read> seg_lights: array<vec4f>;
+
+// The lit pieces of a light's segment [0, t_max], one per call of
+// walk_next (shadow.wgsl's windows of the occluded union, the gaps between
+// its intervals longer than SH_EPS), so that segment_main evaluates every
+// piece at one call site of airlight() (the shader compiler inlines each
+// call site: four of them took lavapipe over ten minutes to compile).
+// Without shadows the walk gives [0, t_max] once.
+struct Walk {
+    sp: Spans,
+    k: i32,
+    a: f32,
+    t1: f32,
+    // 0: collect the window from sp.s, 1: walking its list, 2: done
+    state: i32,
+    shadowed: bool,
+    unbounded: bool,
+}
+
+fn walk_start(w: ptr<function, Walk>, t_max: f32, shadowed: bool, scale: f32) {
+    (*w).unbounded = t_max < 0.0;
+    (*w).t1 = select(t_max, SH_INF, t_max < 0.0);
+    (*w).shadowed = shadowed;
+    (*w).state = 0;
+    (*w).sp.s = 0.0;
+    (*w).sp.scale = scale;
+}
+
+// the next lit piece (ok, a, b), b < 0: unbounded
+fn walk_next(w: ptr<function, Walk>, l: vec3f, o: vec3f, d: vec3f) -> vec3f {
+    if (!(*w).shadowed) {
+        if ((*w).state == 2) {
+            return vec3f(0.0);
+        }
+        (*w).state = 2;
+        return vec3f(1.0, 0.0, select((*w).t1, -1.0, (*w).unbounded));
+    }
+    let scale = (*w).sp.scale;
+    loop {
+        if ((*w).state == 2) {
+            return vec3f(0.0);
+        }
+        if ((*w).state == 0) {
+            var sp = (*w).sp;
+            sp.n = 0;
+            sp.e = (*w).t1;
+            sh_collect(&sp, l, o, d);
+            (*w).sp = sp;
+            (*w).k = 0;
+            (*w).a = sp.s;
+            (*w).state = 1;
+        }
+        loop {
+            let k = (*w).k;
+            if (k >= (*w).sp.n) {
+                break;
+            }
+            let lo = (*w).sp.lo[k];
+            let hi = (*w).sp.hi[k];
+            (*w).k = k + 1;
+            if (hi - lo <= sh_eps_at(scale, hi)) {
+                continue;
+            }
+            let a = (*w).a;
+            (*w).a = max(a, hi);
+            if (lo - a > sh_eps_at(scale, lo)) {
+                return vec3f(1.0, a, lo);
+            }
+        }
+        let a = (*w).a;
+        let e = (*w).sp.e;
+        if (e >= (*w).t1) {
+            (*w).state = 2;
+            if ((*w).unbounded) {
+                return vec3f(1.0, a, -1.0);
+            }
+            if ((*w).t1 - a > sh_eps_at(scale, (*w).t1)) {
+                return vec3f(1.0, a, (*w).t1);
+            }
+            return vec3f(0.0);
+        }
+        (*w).sp.s = e;
+        (*w).state = 0;
+        if (e - a > sh_eps_at(scale, e)) {
+            return vec3f(1.0, a, e);
+        }
+    }
+    return vec3f(0.0);
+}
 
 @compute @workgroup_size(64)
 fn segment_main(@builtin(global_invocation_id) id: vec3u) {
@@ -30,10 +120,28 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u) {
     medium.sigma_t = seg_lights[1];
     medium.phase = seg_lights[2];
     var sum = vec3f(0.0);
+    // one walk for every light (declared here: zeroed once, not per light)
+    var walk: Walk;
     for (var li = 0u; li < params.counts2.x; li++) {
         let b = 3u + 4u * li;
         let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
-        sum = sum + airlight_segment(d, 0.0, t_max, light, medium);
+        if (all(light.intensity.xyz == vec3f(0.0))
+            || !segment_may_be_lit(light.to_light.xyz, d, t_max, light.axis.xyz, u32(light.to_light.w), light.profile)) {
+            continue;
+        }
+        // the lit pieces (shadow.wgsl; [0, t_max] itself without shadows),
+        // each through the one call site of airlight_segment (the shader
+        // compiler inlines each call site of airlight(): four of them took
+        // lavapipe over ten minutes to compile)
+        let lw = scene[params.offs2.x + 3u * li].xyz;
+        walk_start(&walk, t_max, light.axis.w > 0.5, length(light.to_light.xyz));
+        loop {
+            let pc = walk_next(&walk, lw, params.cam_pos.xyz, d);
+            if (pc.x == 0.0) {
+                break;
+            }
+            sum = sum + airlight_segment(d, pc.y, pc.z, light, medium);
+        }
     }
     out[k] = vec4f(prev.xyz + sum, t_max);
 }
