@@ -229,6 +229,7 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
         phase: shader::PhaseKind::Hg,
         cos_power: true,
         cone: true,
+        tabulated: true,
         series: SeriesParams::for_tolerance(1e-4),
     };
     let frame = shader::frame_source(v).unwrap();
@@ -237,7 +238,7 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
         .functions
         .iter()
         .any(|(_, f)| f.name.as_deref() == Some("airlight_segment")));
-    assert!(frame.contains("airlight_segment(d, 0.0, t_max, light, medium)"));
+    assert!(frame.contains("airlight_segment(d, pc.y, pc.z, light, medium)"));
     // and a tabulated profile is refused with the light named
     let table = Profile::tabulated(&[0.0, 30.0, 60.0, 90.0], &[1.0, 0.8, 0.2, 0.0], 1.0).unwrap();
     let ies = Light::spot([0.0, 3.0, 0.0], [0.0, -1.0, 0.0], table).unwrap();
