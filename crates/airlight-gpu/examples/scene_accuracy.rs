@@ -42,8 +42,6 @@ fn main() {
             let mut scene = airlight_scene::load_with(Some(&path), &o).unwrap_or_else(|e| panic!("{e}"));
             scene.settings.method = Method::Auto { tolerance };
             scene.prepare();
-            // the GPU renders no volumetric shadows yet (issue 11): both sides without
-            scene.settings.volumetric_shadows = false;
             scene
         };
         let (gs, cs) = (load(gpu_tol), load(cpu_tol));

@@ -3,7 +3,10 @@
 //! renderer in the same run, alternating GPU and CPU frames REPEATS times (3
 //! unless given) and printing the medians:
 //!
-//!     cargo run --release -p airlight-gpu --example stage_timing [-- WIDTH HEIGHT [TOL [REPEATS]]]
+//!     cargo run --release -p airlight-gpu --example stage_timing [-- WIDTH HEIGHT [TOL [REPEATS [shadows|open]]]]
+//!
+//! Both renderers draw volumetric shadows (the scene's default) unless the
+//! fifth argument is `open`.
 //!
 //! The GPU frames go through the frame API: one [`Renderer`] built once,
 //! then per frame `render_frame` (one submission) and `read_back`. The GPU
@@ -29,6 +32,11 @@ fn main() {
     };
     let tol: f64 = args.get(2).map(|a| a.parse().expect("TOL")).unwrap_or(1e-4);
     let repeats: usize = args.get(3).map(|a| a.parse().expect("REPEATS")).unwrap_or(3);
+    let shadows = match args.get(4).map(String::as_str) {
+        None | Some("shadows") => true,
+        Some("open") => false,
+        Some(other) => panic!("SHADOWS: shadows or open, not {other:?}"),
+    };
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/stage.toml");
     let method = Method::Auto { tolerance: tol };
     let load = |width, height| {
@@ -40,8 +48,7 @@ fn main() {
         let mut scene = airlight_scene::load_with(Some(&path), &o).unwrap_or_else(|e| panic!("{e}"));
         scene.settings.method = method;
         scene.prepare();
-        // the GPU renders no volumetric shadows yet (issue 11): both sides without
-        scene.settings.volumetric_shadows = false;
+        scene.settings.volumetric_shadows = shadows;
         scene
     };
     let scene = load(w, h);
