@@ -12,8 +12,10 @@
 //! returns the single-scattered RGB radiance that reaches the ray's origin
 //! from the segment `[t_min, t_max]` (`t_max < 0`: unbounded) of the ray
 //! along `dir`, lit by one light, with no visibility term (sum it over the
-//! lit intervals for volumetric shadows). It is the function the crate's own
-//! renderer calls per camera sample and light (segment_entry.wgsl).
+//! lit intervals for volumetric shadows): `e^{-sigma_t t_min}` times the
+//! eval contract's `L_m`, which arrives at `p(t_min)` (conventions.md
+//! section 1). It is the function the crate's own renderer calls per camera
+//! sample, light and lit piece (segment_entry.wgsl).
 //!
 //! [`library`] composes the WGSL a shader needs for one medium phase family,
 //! a set of light profiles and a tolerance, the way Bevy's shader imports

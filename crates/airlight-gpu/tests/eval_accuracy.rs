@@ -438,7 +438,10 @@ fn user_main(@builtin(global_invocation_id) id: vec3u) {
         let mut want = [0.0; 3];
         for (l, i) in &lights {
             let v = airlight_rgb(&ray, &medium, l, *i, &method).unwrap();
-            (0..3).for_each(|c| want[c] += v[c]);
+            // the contract's L_m arrives at p(t_min); airlight_segment's at
+            // the origin, through e^{-sigma_t t_min} more fog
+            let st = medium.sigma_t();
+            (0..3).for_each(|c| want[c] += v[c] * (-st[c] * t0).exp());
         }
         for c in 0..3 {
             let g = got[c] as f64;

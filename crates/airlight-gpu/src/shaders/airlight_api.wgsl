@@ -10,7 +10,9 @@
 // length; t in units of |dir| = 1, i.e. t is a distance along the unit
 // direction; t_max < 0: unbounded), lit by one light in a homogeneous medium:
 //   L = Int_{t_min}^{t_max} sigma_s e^{-sigma_t t} I(w_l) p(cos) e^{-sigma_t |p - l|} / |p - l|^2 dt
-// per channel (conventions.md sections 1-3), with no visibility term (the
+// per channel (conventions.md sections 1-3): e^{-sigma_t t_min} times the
+// contract's L_m of the segment, which arrives at p(t_min); the same for
+// t_min = 0. With no visibility term (the
 // caller splits the segment where it is shadowed: the sum over lit intervals
 // is the shadowed air-light). The light's position enters relative to the
 // ray's origin, `light.to_light.xyz = l - o`, which the caller should form in
