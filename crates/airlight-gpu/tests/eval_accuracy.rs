@@ -104,43 +104,19 @@ fn gpu_eval_matches_mpmath() {
         let want = airlight_rgb(&q.ray, &q.medium, &q.light, q.intensity, &Method::Reference).unwrap()[0];
         let got = o.as_ref().unwrap()[0] as f64;
         assert!(got.is_finite(), "random {i}: {got}");
-        let e = if want <= tol::EVAL_FLOOR {
-            if got <= tol::EVAL_FLOOR {
-                0.0
-            } else {
-                f64::INFINITY
-            }
-        } else if got == 0.0 {
-            f64::INFINITY
-        } else {
-            (got - want).abs() / want
-        };
+        let e = common::rel_err_never_zero(got, want);
         if e > tol::EVAL_REL_MOST {
             bad.push(format!("random {i}: got {got:.6e} want {want:.6e} rel {e:.2e}: {q:?}"));
         }
         errs.push(e);
     }
-    let n = errs.len();
-    let within = errs.iter().filter(|&&e| e <= tol::EVAL_REL_MOST).count();
-    let (med, max, _) = common::quantiles(errs.clone());
-    println!(
-        "GPU eval, {n} random queries in {} variants against Method::Reference: {:.1} ms, median rel err {med:.2e}, max {max:.2e}, {within}/{n} within {:.0e}",
+    let head = format!(
+        "GPU eval, {} random queries in {} variants against Method::Reference: {:.1} ms",
+        errs.len(),
         variants.len(),
-        dt.as_secs_f64() * 1e3,
-        tol::EVAL_REL_MOST
+        dt.as_secs_f64() * 1e3
     );
-    for b in &bad {
-        println!("  {b}");
-    }
-    assert!(
-        errs.iter().all(|&e| e <= tol::EVAL_REL_ALL),
-        "a random query exceeds {:.0e}",
-        tol::EVAL_REL_ALL
-    );
-    assert!(
-        within as f64 >= tol::EVAL_MOST_SHARE * n as f64,
-        "only {within}/{n} random queries within 1e-4"
-    );
+    assert_error_bounds("random", &head, &errs, &bad);
 
     tabulated_queries_match_the_reference(&mut ev, &gpu);
 }
@@ -221,44 +197,49 @@ fn tabulated_queries_match_the_reference(ev: &mut airlight_gpu::Evaluator, gpu: 
         let want = airlight_rgb(&q.ray, &q.medium, &q.light, q.intensity, &Method::Reference).unwrap()[0];
         let got = o.as_ref().unwrap()[0] as f64;
         assert!(got.is_finite(), "table {i}: {got}");
-        let e = if want <= tol::EVAL_FLOOR {
-            if got <= tol::EVAL_FLOOR {
-                0.0
-            } else {
-                f64::INFINITY
-            }
-        } else if got == 0.0 {
-            f64::INFINITY
-        } else {
+        if want > tol::EVAL_FLOOR && got != 0.0 {
             lit += 1;
-            (got - want).abs() / want
-        };
+        }
+        let e = common::rel_err_never_zero(got, want);
         if e > tol::EVAL_REL_MOST {
             bad.push(format!("table {i}: got {got:.6e} want {want:.6e} rel {e:.2e}: {q:?}"));
         }
         errs.push(e);
     }
     let n = errs.len();
-    let within = errs.iter().filter(|&&e| e <= tol::EVAL_REL_MOST).count();
-    let (med, max, _) = common::quantiles(errs.clone());
-    println!(
-        "GPU eval, {n} tabulated-profile queries ({lit} lit, {} tables) against Method::Reference: {:.1} ms (compilation included), median rel err {med:.2e}, max {max:.2e}, {within}/{n} within {:.0e}",
+    let head = format!(
+        "GPU eval, {n} tabulated-profile queries ({lit} lit, {} tables) against Method::Reference: {:.1} ms (compilation included)",
         profiles.len(),
-        dt.as_secs_f64() * 1e3,
+        dt.as_secs_f64() * 1e3
+    );
+    assert_error_bounds("tabulated", &head, &errs, &bad);
+    assert!(lit > n / 2, "only {lit}/{n} tabulated queries are lit");
+}
+
+/// Prints `head` with the median and the largest of `errs` (relative errors
+/// of `what` queries, [`common::rel_err_never_zero`]) and the `bad` lines,
+/// then asserts the random-query bounds: every error within
+/// `tol::EVAL_REL_ALL`, a share `tol::EVAL_MOST_SHARE` within
+/// `tol::EVAL_REL_MOST`.
+fn assert_error_bounds(what: &str, head: &str, errs: &[f64], bad: &[String]) {
+    let n = errs.len();
+    let within = errs.iter().filter(|&&e| e <= tol::EVAL_REL_MOST).count();
+    let (med, max, _) = common::quantiles(errs.to_vec());
+    println!(
+        "{head}, median rel err {med:.2e}, max {max:.2e}, {within}/{n} within {:.0e}",
         tol::EVAL_REL_MOST
     );
-    for b in &bad {
+    for b in bad {
         println!("  {b}");
     }
-    assert!(lit > n / 2, "only {lit}/{n} tabulated queries are lit");
     assert!(
         errs.iter().all(|&e| e <= tol::EVAL_REL_ALL),
-        "a tabulated query exceeds {:.0e}",
+        "a {what} query exceeds {:.0e}",
         tol::EVAL_REL_ALL
     );
     assert!(
         within as f64 >= tol::EVAL_MOST_SHARE * n as f64,
-        "only {within}/{n} tabulated queries within 1e-4"
+        "only {within}/{n} {what} queries within 1e-4"
     );
 }
 

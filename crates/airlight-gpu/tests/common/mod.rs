@@ -22,6 +22,25 @@ pub fn data(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// The relative error of a GPU answer `got` against the f64 reference
+/// `want`, as the random-query bounds read it: where the reference is at or
+/// below `tol::EVAL_FLOOR` any answer at or below it is right (0) and a
+/// larger one infinitely wrong; above it, 0 is infinitely wrong (never 0
+/// where the truth is not).
+pub fn rel_err_never_zero(got: f64, want: f64) -> f64 {
+    if want <= tol::EVAL_FLOOR {
+        if got <= tol::EVAL_FLOOR {
+            0.0
+        } else {
+            f64::INFINITY
+        }
+    } else if got == 0.0 {
+        f64::INFINITY
+    } else {
+        (got - want).abs() / want
+    }
+}
+
 pub fn quantiles(mut v: Vec<f64>) -> (f64, f64, usize) {
     if v.is_empty() {
         return (0.0, 0.0, 0);
