@@ -128,10 +128,7 @@ fn render(a: RenderArgs) -> Result<(), String> {
     let exr_out = AtomicFile::create(&a.output)?;
     let png_out = a.png.as_deref().map(AtomicFile::create).transpose()?;
 
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| format!("--threads: {e}"))?;
+    let pool = thread_pool(&a)?;
     let start = Instant::now();
     let mut device = None;
     let (img, diverged) = if gpu {
@@ -173,6 +170,14 @@ fn render(a: RenderArgs) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// The CPU renderer's workers: `--threads`, or one per core.
+fn thread_pool(a: &RenderArgs) -> Result<rayon::ThreadPool, String> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(a.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| format!("--threads: {e}"))
 }
 
 fn check_gpu_method(gpu: bool, scene: &Scene) -> Result<(), String> {
@@ -327,10 +332,7 @@ fn render_sequence(a: &RenderArgs, overrides: Overrides, frames: Range<u32>, gpu
             host_s.push(ft.host_s);
         }
     } else {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(a.threads.unwrap_or(0))
-            .build()
-            .map_err(|e| format!("--threads: {e}"))?;
+        let pool = thread_pool(a)?;
         for k in frames.clone() {
             let (path, exr, png) = match first.take() {
                 Some(o) => o,

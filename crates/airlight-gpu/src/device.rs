@@ -224,7 +224,15 @@ pub fn run_compute_with(
     }
     enc.copy_buffer_to_buffer(&out, 0, &readback, 0, out_size);
     queue.submit([enc.finish()]);
-    let slice = readback.slice(..);
+    let mut bytes = read_mapped(device, &readback)?;
+    bytes.truncate(out_bytes as usize);
+    Ok(bytes)
+}
+
+/// The bytes of `buffer` (`MAP_READ`, its copies already submitted): maps
+/// it, waits for the device, copies the bytes out and unmaps it.
+pub fn read_mapped(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
+    let slice = buffer.slice(..);
     let (tx, rx) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |r| {
         let _ = tx.send(r);
@@ -239,8 +247,8 @@ pub fn run_compute_with(
         .get_mapped_range()
         .map_err(|e| GpuError::Readback(e.to_string()))?
         .to_vec();
-    readback.unmap();
-    Ok(bytes[..out_bytes as usize].to_vec())
+    buffer.unmap();
+    Ok(bytes)
 }
 
 /// Workgroup counts for `n` invocations of 64, as (x, y) with x <= 65535.

@@ -714,20 +714,7 @@ impl Renderer {
             t.texture.size(),
         );
         self.queue.submit([enc.finish()]);
-        let slice = buf.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        self.wait()?;
-        rx.recv()
-            .map_err(|e| GpuError::Readback(e.to_string()))?
-            .map_err(|e| GpuError::Readback(e.to_string()))?;
-        let bytes = slice
-            .get_mapped_range()
-            .map_err(|e| GpuError::Readback(e.to_string()))?
-            .to_vec();
-        buf.unmap();
+        let bytes = crate::device::read_mapped(&self.device, &buf)?;
         let mut pixels = Vec::with_capacity(w * h);
         for j in 0..h {
             let r: &[[f32; 4]] = bytemuck::cast_slice(&bytes[j * row..j * row + w * 16]);

@@ -124,22 +124,11 @@ impl FrameTimer {
         enc.resolve_query_set(&q.set, 0..2, &q.resolve, 0);
         enc.copy_buffer_to_buffer(&q.resolve, 0, &q.read, 0, 16);
         queue.submit([enc.finish()]);
-        let slice = q.read.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        renderer.wait()?;
-        rx.recv()
-            .map_err(|e| GpuError::Readback(format!("timestamps: {e}")))?
-            .map_err(|e| GpuError::Readback(format!("timestamps: {e}")))?;
-        let ts: [u64; 2] = {
-            let view = slice
-                .get_mapped_range()
-                .map_err(|e| GpuError::Readback(format!("timestamps: {e}")))?;
-            bytemuck::pod_read_unaligned(&view[..16])
-        };
-        q.read.unmap();
+        let bytes = crate::device::read_mapped(device, &q.read).map_err(|e| match e {
+            GpuError::Readback(m) => GpuError::Readback(format!("timestamps: {m}")),
+            e => e,
+        })?;
+        let ts: [u64; 2] = bytemuck::pod_read_unaligned(&bytes[..16]);
         Ok(FrameTime {
             device_s: ts[1].wrapping_sub(ts[0]) as f64 * self.period_ns * 1e-9,
             host_s,
