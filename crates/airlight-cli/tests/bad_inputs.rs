@@ -4,41 +4,10 @@
 //! not UTF-8 (it used to end the whole batch).
 
 use std::fs;
-use std::io::Write;
-use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_airlight");
+mod common;
 
-fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("airlight-bad-inputs-{tag}-{}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
-}
-
-/// Runs the binary with `input` on standard input; fails the test (and
-/// kills the child) if it has not finished within 60 s.
-fn run(args: &[&str], input: &[u8]) -> Output {
-    let mut child = Command::new(BIN)
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run airlight");
-    child.stdin.take().unwrap().write_all(input).unwrap();
-    let start = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > Duration::from_secs(60) {
-            child.kill().unwrap();
-            panic!("airlight {args:?} did not finish within 60 s");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    child.wait_with_output().unwrap()
-}
+use common::{run, scratch};
 
 /// A scene whose only object is a mesh at `path` (its value at line 14, column 8 of the TOML).
 fn scene(path: &str) -> String {
@@ -69,7 +38,7 @@ fn rejected(scene_file: &std::path::Path, needles: &[&str]) {
         &["render", scene_file.to_str().unwrap(), "-o", out.to_str().unwrap()],
         b"",
     );
-    let e = String::from_utf8_lossy(&o.stderr).into_owned();
+    let e = common::stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert_eq!(e.trim_end().lines().count(), 1, "not one line: {e}");
     for n in needles {
@@ -149,7 +118,7 @@ fn eval_answers_a_line_that_is_not_utf8_and_goes_on() {
     input.push(b'\n');
     {
         let o = run(&["eval"], &input);
-        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        let e = common::stderr(&o);
         assert_eq!(o.status.code(), Some(1), "{e}");
         let lines: Vec<serde_json::Value> = String::from_utf8(o.stdout)
             .unwrap()

@@ -8,18 +8,14 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_airlight");
+mod common;
+
+use common::{scratch, BIN};
+
 const MEDIUM: &str = r#"{"sigma_s": 0.05, "sigma_t": 0.06, "phase": {"type": "hg", "g": 0.55}}"#;
 
 fn examples() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/gltf")
-}
-
-fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("airlight-gltf-cli-{tag}-{}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
+    common::examples().join("gltf")
 }
 
 fn run(args: &[&str]) -> Output {
@@ -44,7 +40,7 @@ fn render(scene: &Path, out: &Path, extra: &[&str]) -> Output {
 fn rejected(scene: &Path, extra: &[&str], needles: &[&str]) {
     let out = scene.with_extension("exr");
     let o = render(scene, &out, extra);
-    let e = String::from_utf8_lossy(&o.stderr).into_owned();
+    let e = common::stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert_eq!(e.trim_end().lines().count(), 1, "not one line: {e}");
     for n in needles {

@@ -3,34 +3,10 @@
 //! the file and the line (render: exit status 2; eval: the line's answer).
 
 use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
 
-const BIN: &str = env!("CARGO_BIN_EXE_airlight");
+mod common;
 
-fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("airlight-ies-{tag}-{}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn examples() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
-
-fn run(args: &[&str], input: &[u8]) -> Output {
-    let mut child = Command::new(BIN)
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run airlight");
-    child.stdin.take().unwrap().write_all(input).unwrap();
-    child.wait_with_output().unwrap()
-}
+use common::{examples, run, scratch};
 
 fn scene(ies: &str) -> String {
     format!(
@@ -60,7 +36,7 @@ const LAMP: &str =
 
 fn rejected(args: &[&str], needles: &[&str]) {
     let o = run(args, b"");
-    let e = String::from_utf8_lossy(&o.stderr).into_owned();
+    let e = common::stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{e}");
     assert_eq!(e.trim_end().lines().count(), 1, "not one line: {e}");
     for n in needles {
@@ -152,7 +128,7 @@ fn the_gpu_backend_renders_ies_lights() {
         ],
         b"",
     );
-    let e = String::from_utf8_lossy(&o.stderr).into_owned();
+    let e = common::stderr(&o);
     assert!(!e.contains("tabulated"), "{e}");
     if o.status.success() {
         assert!(out.exists());

@@ -5,19 +5,9 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_airlight");
+mod common;
 
-/// A fresh scratch folder for one test.
-fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("airlight-render-cli-{tag}-{}", std::process::id()));
-    let _ = fs::remove_dir_all(&d);
-    fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn examples() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
+use common::{examples, scratch, stderr, BIN};
 
 fn render(args: &[&str]) -> Output {
     Command::new(BIN)
@@ -25,10 +15,6 @@ fn render(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("run airlight")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 /// Reads an EXR back: (width, height, channel names, RGB pixels top row first).
