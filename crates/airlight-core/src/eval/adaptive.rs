@@ -33,6 +33,7 @@
 //! total. Measured against the mpmath data (tests/reference_airlight.rs):
 //! relative error below the tolerance on every line for 1e-3, 1e-6, 1e-9.
 
+use crate::eval::cut::{Cut, CUT_SHARE};
 use crate::eval::taylor::with_order;
 use crate::eval::{Estimate, Method, Work};
 use crate::frame::{Frame, Side, MAX_KINKS};
@@ -168,7 +169,24 @@ pub fn evaluate_hybrid(f: &Frame, tolerance: f64) -> Estimate {
 
 /// [`evaluate`] or [`evaluate_hybrid`] by a plan made for `f`'s phase.
 pub(crate) fn evaluate_planned(f: &Frame, plan: &Plan) -> Estimate {
-    let mut e = with_order!(plan.terms, N => run::<N>(f, plan));
+    // auto's cut of the kernel's tail (`eval/cut.rs`): chosen a priori,
+    // checked against the computed total a posteriori, else redone without
+    let cut = if plan.hybrid {
+        Cut::new(f, plan.tolerance)
+    } else {
+        Cut::NONE
+    };
+    let mut e = with_order!(plan.terms, N => run::<N>(f, plan, &cut));
+    if cut.v_cut != f64::INFINITY {
+        let dropped = cut.dropped(f) * f.pre;
+        if dropped <= CUT_SHARE * plan.tolerance * math::abs(e.value) {
+            e.error_estimate += dropped;
+        } else {
+            let work = e.work;
+            e = with_order!(plan.terms, N => run::<N>(f, plan, &Cut::NONE));
+            e.work = e.work + work;
+        }
+    }
     if plan.hybrid {
         e.method = Method::Auto {
             tolerance: plan.tolerance,
@@ -197,9 +215,11 @@ struct Scratch {
 /// Recurrence length bound for adaptive pieces (`rho <= 0.6`, <= 32 terms).
 const WS_LEN: usize = 128;
 
-fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
+fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
     let (tolerance, terms, hybrid) = (plan.tolerance, plan.terms, plan.hybrid);
-    let mut sc = Scratch {
+    // made on the first series piece (4 kB to zero: auto's Gauss pieces need none)
+    let mut scratch: Option<Scratch> = None;
+    let new_scratch = || Scratch {
         eps: (tolerance * 1e-2).clamp(1e-17, 1e-5),
         ws: Workspace::new(),
         m: [0.0; 40],
@@ -235,9 +255,17 @@ fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
             0
         };
         let mut lo = half.lo;
-        for &x in kinks[..k].iter().chain(core::iter::once(&half.hi)) {
-            if x > lo {
-                let regime = f.regime(half.side, 0.5 * (lo + x));
+        for &end in kinks[..k].iter().chain(core::iter::once(&half.hi)) {
+            let next = if end > lo {
+                let regime = f.regime(half.side, 0.5 * (lo + end));
+                let zero_ok = half.side == Side::Nu && lo == half.lo && kinks_below == 0;
+                // the part [lo, x] of the kink-free interval that the kernel's
+                // cut keeps (all of it without a cut)
+                let Some((lo_kept, x)) = cut.clip(half.side, lo, end) else {
+                    lo = end;
+                    continue;
+                };
+                let lo = lo_kept;
                 // auto's cost model: a plain Gauss rule on the whole
                 // kink-free interval when its a-priori bound says that at most
                 // MAX_GAUSS nodes meet the tolerance ([`super::bound`])
@@ -252,7 +280,7 @@ fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
                         a: lo,
                         b: x,
                         regime,
-                        zero_ok: half.side == Side::Nu && lo == half.lo && kinks_below == 0,
+                        zero_ok,
                         value,
                         err,
                     });
@@ -260,7 +288,6 @@ fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
                     gauss_evals += nodes as u32;
                     gauss_pieces += 1;
                 } else if regime != Regime::Dark {
-                    let zero_ok = half.side == Side::Nu && lo == half.lo && kinks_below == 0;
                     // graded towards a forward (or backward) peak at x = 0,
                     // by the ratio `grade` that the tolerance allows
                     let mut a = lo;
@@ -292,7 +319,7 @@ fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
                                 value: 0.0,
                                 err: 0.0,
                             };
-                            eval_any::<N>(f, &mut p, plan, &mut sc);
+                            eval_any::<N>(f, &mut p, plan, scratch.get_or_insert_with(new_scratch));
                             store[len].write(p);
                             len += 1;
                             a = b;
@@ -303,8 +330,11 @@ fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
                         edge *= ratio;
                     }
                 }
-                lo = x;
-            }
+                end
+            } else {
+                lo
+            };
+            lo = next;
         }
     }
     let target = 0.5 * tolerance;
@@ -337,8 +367,9 @@ fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
         }
         let mut left = Piece { b: mid, ..p };
         let mut right = Piece { a: mid, ..p };
-        eval_any::<N>(f, &mut left, plan, &mut sc);
-        eval_any::<N>(f, &mut right, plan, &mut sc);
+        let sc = scratch.get_or_insert_with(new_scratch);
+        eval_any::<N>(f, &mut left, plan, sc);
+        eval_any::<N>(f, &mut right, plan, sc);
         *piece!(worst) = left;
         store[len].write(right);
         len += 1;

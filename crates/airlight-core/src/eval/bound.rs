@@ -96,6 +96,11 @@ const NODES: [usize; 10] = [3, 4, 6, 8, 12, 16, 24, 32, 48, 64];
 /// media gauss_legendre with 64 nodes a half beat the series pieces).
 pub const MAX_GAUSS: usize = 64;
 
+/// A `nu` piece's second candidate form is bounded only when the first
+/// needs more nodes than this ([`gauss_piece`]): the second can save at most
+/// the difference to the menu's smallest rule, and costs about 8-10 nodes.
+const SECOND_FORM_ABOVE: usize = 16;
+
 /// Fractions `t` of the way from 1 to the nearest singularity's `rho`.
 const RHO_T: [f64; 5] = [0.1, 0.25, 0.45, 0.7, 0.9];
 
@@ -576,10 +581,16 @@ pub(crate) fn gauss_piece(
         }
         Side::Nu => {
             if a > 0.0 {
-                cands[n_c] = (Side::V, 0.5 * (1.0 / a + 1.0 / b), 0.5 * (1.0 / a - 1.0 / b), false);
-                n_c += 1;
-                cands[n_c] = (Side::Nu, 0.5 * (a + b), 0.5 * (b - a), true);
-                n_c += 1;
+                // the form likelier to win first: `v` where the kernel is
+                // steep (H > 1; in `nu` its bound is loose), else `nu`
+                let v_form = (Side::V, 0.5 * (1.0 / a + 1.0 / b), 0.5 * (1.0 / a - 1.0 / b), false);
+                let nu_form = (Side::Nu, 0.5 * (a + b), 0.5 * (b - a), true);
+                cands = if f.big_h > 1.0 {
+                    [v_form, nu_form]
+                } else {
+                    [nu_form, v_form]
+                };
+                n_c = 2;
             }
         }
     }
@@ -604,6 +615,12 @@ pub(crate) fn gauss_piece(
             if best.as_ref().is_none_or(|b| n < b.0) {
                 best = Some((n, i, m, log_est));
             }
+        }
+        // a second form's bound costs about as much as 8 to 10 evaluations
+        // of the integrand (measured, thick-rayleigh): not tried unless it
+        // could save more than that
+        if best.as_ref().is_some_and(|b| b.0 <= SECOND_FORM_ABOVE) {
+            break;
         }
     }
     let (mut n, i, m, _) = best?;

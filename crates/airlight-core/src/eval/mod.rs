@@ -19,6 +19,7 @@ pub mod adaptive;
 pub mod auto;
 pub(crate) mod bound;
 pub mod closed_form;
+pub(crate) mod cut;
 pub mod dual;
 pub mod equiangular;
 pub mod first;
