@@ -161,8 +161,10 @@ pub fn evaluate(f: &Frame, tolerance: f64, terms: usize) -> Estimate {
 /// phase: `gentle_f`) is integrated by one Gauss-Kronrod 7-15
 /// panel instead of the series (15 plain evaluations cost less than one
 /// series piece; both come with an error estimate); steep-kernel pieces and
-/// the pieces next to `nu = 0` stay analytic; and a kink-free piece whose
-/// a-priori bound allows it gets a plain Gauss rule (`eval/bound.rs`). Used by `auto`.
+/// the pieces next to `nu = 0` stay analytic; a kink-free piece whose
+/// a-priori bound allows it gets a plain Gauss rule (`eval/bound.rs`); and in
+/// a thick medium the kernel's negligible tail is cut off first (`eval/cut.rs`).
+/// Used by `auto`.
 pub fn evaluate_hybrid(f: &Frame, tolerance: f64) -> Estimate {
     evaluate_planned(f, &Plan::new(f.phase, tolerance, 0, true))
 }

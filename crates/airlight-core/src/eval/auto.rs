@@ -6,7 +6,13 @@
 //!    evaluations), exact but for rounding, unless its own rounding estimate
 //!    (the two Ei terms cancel on a short or distant segment) exceeds a tenth
 //!    of the tolerance (then 3).
-//! 3. Everything else: the adaptive method's kink split; then, by a cost
+//! 3. Everything else: the adaptive method's kink split, each kink-free
+//!    interval first clipped to where the kernel matters (`eval/cut.rs`: in a
+//!    thick medium the tail where `e^{log_shift - H v}` has fallen below a
+//!    level set from the tolerance is dropped, with a rigorous bound of what
+//!    is dropped, at most a quarter of the tolerance of the computed total,
+//!    checked a posteriori, else the evaluation is redone uncut; the bound is
+//!    added to the error estimate); then, by a cost
 //!    model with a-priori error bounds (`eval/bound.rs`): each kink-free
 //!    piece with a constant profile (point light, inside a cone's inner
 //!    angle), a cone's falloff or a `cos^e` profile whose Bernstein-ellipse

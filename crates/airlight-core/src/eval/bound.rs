@@ -88,8 +88,9 @@ use crate::light::{Profile, Regime};
 use crate::math;
 use crate::phase::Phase;
 
-/// Node counts a piece's plain Gauss rule may use (the cost model's menu).
-const NODES: [usize; 10] = [3, 4, 6, 8, 12, 16, 24, 32, 48, 64];
+/// Node counts a piece's plain Gauss rule may use (the cost model's menu;
+/// steps of at most 25%, each rule's table computed once with `std`).
+const NODES: [usize; 18] = [3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24, 28, 32, 40, 48, 56, 64];
 
 /// The most nodes a plain Gauss rule on one piece may take before the
 /// series pieces are cheaper (docs/bench: at rendering tolerances in thick
@@ -465,19 +466,20 @@ impl Model {
         let mut p = 0.0;
         for k in 0..self.n_terms {
             let t = self.terms[k];
-            let mut v = t.coef;
+            // numerator and denominator apart: one division a term
+            let (mut num, mut den) = (t.coef, 1.0);
             if t.p2 > 0 {
-                v /= math::powi(self.s_y[k] - ra, t.p2);
+                den = ipow(self.s_y[k] - ra, t.p2 as u32);
             }
             if t.q2 > 0 {
-                v *= math::powi(hi_one, t.q2);
+                num *= ipow(hi_one, t.q2 as u32);
             } else if t.q2 < 0 {
-                v /= math::powi(lo_one, -t.q2);
+                den *= ipow(lo_one, (-t.q2) as u32);
             }
             if t.z4 {
-                v *= 1.0 + zmax * zmax * zmax * zmax;
+                num *= 1.0 + zmax * zmax * zmax * zmax;
             }
-            p += v;
+            p += num / den;
         }
         let kernel = self.log_shift
             + if self.nu {
@@ -510,6 +512,18 @@ impl Model {
     fn meets(&self, n: usize, log_target: f64) -> bool {
         (0..self.n_rho).any(|k| self.lb[k] - 2.0 * (n as f64 - 1.0) * self.lr[k] <= log_target)
     }
+}
+
+/// `x^n` for the small powers of the bound's terms (`n <= 6`) by repeated
+/// multiplication (`powi`'s library call costs more than the rest of a
+/// term; at most `n eps` relative, far inside [`LN_MARGIN`]).
+#[inline]
+fn ipow(x: f64, n: u32) -> f64 {
+    let mut y = 1.0;
+    for _ in 0..n {
+        y *= x;
+    }
+    y
 }
 
 /// `ln x` to 1.4e-5 absolute for positive normal `x` (and `ln x >= 0`: to
@@ -552,7 +566,9 @@ fn rule(f: &Frame, side: Side, regime: Regime, c: f64, r: f64, nu: bool, n: usiz
 /// A plain Gauss rule on the kink-free piece `[a, b]` of `side` in `regime`
 /// (any but `Dark`), when the bound says that at most [`MAX_GAUSS`] nodes give relative
 /// error `tolerance`: `(value, error bound, nodes)` without the factor `f.pre`.
-/// A `nu` piece is taken in `nu` or as `[1/b, 1/a]` in `v`, whichever needs fewer nodes.
+/// A `nu` piece is taken in `nu` or as `[1/b, 1/a]` in `v`, whichever needs
+/// fewer nodes; the form likelier to win (`v` where `H > 1`) is bounded first
+/// and the other only when the first needs more than [`SECOND_FORM_ABOVE`] nodes.
 pub(crate) fn gauss_piece(
     f: &Frame,
     bounds: &[PhaseBound; 2],
@@ -665,6 +681,9 @@ mod tests {
             x *= 3.7;
         }
     }
+
+    /// The node counts of the looseness statistic (the menu before it was refined).
+    const LOOSENESS_NODES: [usize; 10] = [3, 4, 6, 8, 12, 16, 24, 32, 48, 64];
 
     /// 64 panels of 64-node Gauss-Legendre, graded towards `lo` (where a
     /// forward peak sits): far below every bound tested.
@@ -844,7 +863,10 @@ mod tests {
                                 c + r
                             );
                             checked += 1;
-                            if err > 1e-12 * exact.abs() && bound.is_finite() {
+                            // the looseness statistic over the first menu's node
+                            // counts, so that it compares with the figures quoted
+                            // in docs/numerics.md (the bound is checked at all)
+                            if err > 1e-12 * exact.abs() && bound.is_finite() && LOOSENESS_NODES.contains(&n) {
                                 logs.push((bound / err).log10());
                             }
                         }
