@@ -102,8 +102,11 @@ pub const MAX_GAUSS: usize = 64;
 /// the difference to the menu's smallest rule, and costs about 8-10 nodes.
 const SECOND_FORM_ABOVE: usize = 16;
 
-/// Fractions `t` of the way from 1 to the nearest singularity's `rho`.
-const RHO_T: [f64; 5] = [0.1, 0.25, 0.45, 0.7, 0.9];
+/// The `rho` grid as powers `rho_max^tau` of the nearest singularity's
+/// `rho_max` (equal steps in `ln rho` towards it, then halving the rest:
+/// the kernel-dominated optimum lies low, the pole-dominated one close to
+/// `rho_max`); square roots and products make all five with one logarithm.
+const RHO_T: [f64; 5] = [0.25, 0.5, 0.75, 0.875, 0.9375];
 
 /// One factor of the bound of `|P|`: `coef |z^2 + y^2|^{-p2/2} |1 + z^2|^{q2/2} (1 + |z|^4)^{z4}`.
 #[derive(Clone, Copy)]
@@ -440,11 +443,23 @@ impl Model {
             n_rho: 0,
         };
         if rho_max > 1.0 && rho_max.is_finite() {
-            for t in RHO_T {
-                let rho = 1.0 + (rho_max - 1.0) * t;
-                if rho > 1.0 {
-                    let (lb, lr) = m.log_b0(rho);
-                    if lb.is_finite() && lr > 0.0 {
+            // rho_max^tau for tau = 1/4, 1/2, 3/4, 7/8, 15/16 (RHO_T) by square
+            // roots and products, and ln rho = tau ln rho_max: one logarithm
+            // for the five (rounded down: fast_ln's relative error, the
+            // roundings of the roots and products, a few eps absolute)
+            let l = fast_ln(rho_max) * (1.0 - LN_MARGIN);
+            let r2 = math::sqrt(rho_max);
+            let r4 = math::sqrt(r2);
+            let r8 = math::sqrt(r4);
+            let r16 = math::sqrt(r8);
+            let r34 = r2 * r4;
+            let r78 = r34 * r8;
+            let rhos = [r4, r2, r34, r78, r78 * r16];
+            for (k, &rho) in rhos.iter().enumerate() {
+                let lr = RHO_T[k] * l - 8.0 * f64::EPSILON;
+                if rho > 1.0 && lr > 0.0 {
+                    let lb = m.log_b0(rho);
+                    if lb.is_finite() {
                         m.lb[m.n_rho] = lb;
                         m.lr[m.n_rho] = lr;
                         m.n_rho += 1;
@@ -455,8 +470,8 @@ impl Model {
         m
     }
 
-    /// `ln` of `r 64 M / (15 (rho^2 - 1))` and `ln rho`.
-    fn log_b0(&self, rho: f64) -> (f64, f64) {
+    /// `ln` of `r 64 M / (15 (rho^2 - 1))`.
+    fn log_b0(&self, rho: f64) -> f64 {
         let (c, r) = (self.c, self.r);
         let a = 0.5 * (rho + 1.0 / rho);
         let ra = r * a;
@@ -491,7 +506,7 @@ impl Model {
             + fast_ln(r * 64.0 * p / (15.0 * (rho * rho - 1.0)))
             + LN_MARGIN
             + self.prof.log_bound(c, ra, lo_one);
-        (lb, fast_ln(rho) * (1.0 - LN_MARGIN))
+        lb
     }
 
     /// The fewest nodes on the menu whose bound is below `e^{log_target}`,
@@ -532,7 +547,8 @@ fn ipow(x: f64, n: u32) -> f64 {
 /// The callers add [`LN_MARGIN`] where a bound must stay an upper bound.
 #[inline]
 fn fast_ln(x: f64) -> f64 {
-    if !(x > 0.0) || !x.is_finite() || x < f64::MIN_POSITIVE {
+    // (one range test: NaN, zero, negative, subnormal and infinite all fail it)
+    if !(x >= f64::MIN_POSITIVE && x <= f64::MAX) {
         return math::ln(x);
     }
     let bits = x.to_bits();
@@ -568,7 +584,8 @@ fn rule(f: &Frame, side: Side, regime: Regime, c: f64, r: f64, nu: bool, n: usiz
 /// error `tolerance`: `(value, error bound, nodes)` without the factor `f.pre`.
 /// A `nu` piece is taken in `nu` or as `[1/b, 1/a]` in `v`, whichever needs
 /// fewer nodes; the form likelier to win (`v` where `H > 1`) is bounded first
-/// and the other only when the first needs more than [`SECOND_FORM_ABOVE`] nodes.
+/// and, where `H > 1`, the other only when the first needs more than
+/// [`SECOND_FORM_ABOVE`] nodes.
 pub(crate) fn gauss_piece(
     f: &Frame,
     bounds: &[PhaseBound; 2],
@@ -633,9 +650,10 @@ pub(crate) fn gauss_piece(
             }
         }
         // a second form's bound costs about as much as 8 to 10 evaluations
-        // of the integrand (measured, thick-rayleigh): not tried unless it
-        // could save more than that
-        if best.as_ref().is_some_and(|b| b.0 <= SECOND_FORM_ABOVE) {
+        // of the integrand (measured, thick-rayleigh): where the kernel is
+        // steep (H > 1) not tried unless it could save more than that (in
+        // thin media both forms are bounded, as measured cheaper there)
+        if f.big_h > 1.0 && best.as_ref().is_some_and(|b| b.0 <= SECOND_FORM_ABOVE) {
             break;
         }
     }
