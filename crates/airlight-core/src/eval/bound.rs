@@ -502,11 +502,7 @@ impl Model {
             } else {
                 -self.h * (c - ra)
             };
-        let lb = kernel
-            + fast_ln(r * 64.0 * p / (15.0 * (rho * rho - 1.0)))
-            + LN_MARGIN
-            + self.prof.log_bound(c, ra, lo_one);
-        lb
+        kernel + fast_ln(r * 64.0 * p / (15.0 * (rho * rho - 1.0))) + LN_MARGIN + self.prof.log_bound(c, ra, lo_one)
     }
 
     /// The fewest nodes on the menu whose bound is below `e^{log_target}`,
@@ -548,7 +544,7 @@ fn ipow(x: f64, n: u32) -> f64 {
 #[inline]
 fn fast_ln(x: f64) -> f64 {
     // (one range test: NaN, zero, negative, subnormal and infinite all fail it)
-    if !(x >= f64::MIN_POSITIVE && x <= f64::MAX) {
+    if !(f64::MIN_POSITIVE..=f64::MAX).contains(&x) {
         return math::ln(x);
     }
     let bits = x.to_bits();
