@@ -88,16 +88,25 @@ use crate::light::{Profile, Regime};
 use crate::math;
 use crate::phase::Phase;
 
-/// Node counts a piece's plain Gauss rule may use (the cost model's menu).
-const NODES: [usize; 10] = [3, 4, 6, 8, 12, 16, 24, 32, 48, 64];
+/// Node counts a piece's plain Gauss rule may use (the cost model's menu;
+/// steps of at most 25%, each rule's table computed once with `std`).
+const NODES: [usize; 18] = [3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24, 28, 32, 40, 48, 56, 64];
 
 /// The most nodes a plain Gauss rule on one piece may take before the
 /// series pieces are cheaper (docs/bench: at rendering tolerances in thick
 /// media gauss_legendre with 64 nodes a half beat the series pieces).
 pub const MAX_GAUSS: usize = 64;
 
-/// Fractions `t` of the way from 1 to the nearest singularity's `rho`.
-const RHO_T: [f64; 5] = [0.1, 0.25, 0.45, 0.7, 0.9];
+/// A `nu` piece's second candidate form is bounded only when the first
+/// needs more nodes than this ([`gauss_piece`]): the second can save at most
+/// the difference to the menu's smallest rule, and costs about 8-10 nodes.
+const SECOND_FORM_ABOVE: usize = 16;
+
+/// The `rho` grid as powers `rho_max^tau` of the nearest singularity's
+/// `rho_max` (equal steps in `ln rho` towards it, then halving the rest:
+/// the kernel-dominated optimum lies low, the pole-dominated one close to
+/// `rho_max`); square roots and products make all five with one logarithm.
+const RHO_T: [f64; 5] = [0.25, 0.5, 0.75, 0.875, 0.9375];
 
 /// One factor of the bound of `|P|`: `coef |z^2 + y^2|^{-p2/2} |1 + z^2|^{q2/2} (1 + |z|^4)^{z4}`.
 #[derive(Clone, Copy)]
@@ -434,11 +443,23 @@ impl Model {
             n_rho: 0,
         };
         if rho_max > 1.0 && rho_max.is_finite() {
-            for t in RHO_T {
-                let rho = 1.0 + (rho_max - 1.0) * t;
-                if rho > 1.0 {
-                    let (lb, lr) = m.log_b0(rho);
-                    if lb.is_finite() && lr > 0.0 {
+            // rho_max^tau for tau = 1/4, 1/2, 3/4, 7/8, 15/16 (RHO_T) by square
+            // roots and products, and ln rho = tau ln rho_max: one logarithm
+            // for the five (rounded down: fast_ln's relative error, the
+            // roundings of the roots and products, a few eps absolute)
+            let l = fast_ln(rho_max) * (1.0 - LN_MARGIN);
+            let r2 = math::sqrt(rho_max);
+            let r4 = math::sqrt(r2);
+            let r8 = math::sqrt(r4);
+            let r16 = math::sqrt(r8);
+            let r34 = r2 * r4;
+            let r78 = r34 * r8;
+            let rhos = [r4, r2, r34, r78, r78 * r16];
+            for (k, &rho) in rhos.iter().enumerate() {
+                let lr = RHO_T[k] * l - 8.0 * f64::EPSILON;
+                if rho > 1.0 && lr > 0.0 {
+                    let lb = m.log_b0(rho);
+                    if lb.is_finite() {
                         m.lb[m.n_rho] = lb;
                         m.lr[m.n_rho] = lr;
                         m.n_rho += 1;
@@ -449,8 +470,8 @@ impl Model {
         m
     }
 
-    /// `ln` of `r 64 M / (15 (rho^2 - 1))` and `ln rho`.
-    fn log_b0(&self, rho: f64) -> (f64, f64) {
+    /// `ln` of `r 64 M / (15 (rho^2 - 1))`.
+    fn log_b0(&self, rho: f64) -> f64 {
         let (c, r) = (self.c, self.r);
         let a = 0.5 * (rho + 1.0 / rho);
         let ra = r * a;
@@ -460,19 +481,20 @@ impl Model {
         let mut p = 0.0;
         for k in 0..self.n_terms {
             let t = self.terms[k];
-            let mut v = t.coef;
+            // numerator and denominator apart: one division a term
+            let (mut num, mut den) = (t.coef, 1.0);
             if t.p2 > 0 {
-                v /= math::powi(self.s_y[k] - ra, t.p2);
+                den = ipow(self.s_y[k] - ra, t.p2 as u32);
             }
             if t.q2 > 0 {
-                v *= math::powi(hi_one, t.q2);
+                num *= ipow(hi_one, t.q2 as u32);
             } else if t.q2 < 0 {
-                v /= math::powi(lo_one, -t.q2);
+                den *= ipow(lo_one, (-t.q2) as u32);
             }
             if t.z4 {
-                v *= 1.0 + zmax * zmax * zmax * zmax;
+                num *= 1.0 + zmax * zmax * zmax * zmax;
             }
-            p += v;
+            p += num / den;
         }
         let kernel = self.log_shift
             + if self.nu {
@@ -480,11 +502,7 @@ impl Model {
             } else {
                 -self.h * (c - ra)
             };
-        let lb = kernel
-            + fast_ln(r * 64.0 * p / (15.0 * (rho * rho - 1.0)))
-            + LN_MARGIN
-            + self.prof.log_bound(c, ra, lo_one);
-        (lb, fast_ln(rho) * (1.0 - LN_MARGIN))
+        kernel + fast_ln(r * 64.0 * p / (15.0 * (rho * rho - 1.0))) + LN_MARGIN + self.prof.log_bound(c, ra, lo_one)
     }
 
     /// The fewest nodes on the menu whose bound is below `e^{log_target}`,
@@ -507,13 +525,26 @@ impl Model {
     }
 }
 
+/// `x^n` for the small powers of the bound's terms (`n <= 6`) by repeated
+/// multiplication (`powi`'s library call costs more than the rest of a
+/// term; at most `n eps` relative, far inside [`LN_MARGIN`]).
+#[inline]
+fn ipow(x: f64, n: u32) -> f64 {
+    let mut y = 1.0;
+    for _ in 0..n {
+        y *= x;
+    }
+    y
+}
+
 /// `ln x` to 1.4e-5 absolute for positive normal `x` (and `ln x >= 0`: to
 /// 2e-5 relative): exponent bits and `2 atanh(s)` to `s^7`, `s = (m - 1)/(m + 1)`,
 /// `m` in [1, 2) (truncation `<= 2 s^9 / (9 (1 - s^2)) <= 1.3e-5`, `|s| <= 1/3`).
 /// The callers add [`LN_MARGIN`] where a bound must stay an upper bound.
 #[inline]
 fn fast_ln(x: f64) -> f64 {
-    if !(x > 0.0) || !x.is_finite() || x < f64::MIN_POSITIVE {
+    // (one range test: NaN, zero, negative, subnormal and infinite all fail it)
+    if !(f64::MIN_POSITIVE..=f64::MAX).contains(&x) {
         return math::ln(x);
     }
     let bits = x.to_bits();
@@ -547,7 +578,10 @@ fn rule(f: &Frame, side: Side, regime: Regime, c: f64, r: f64, nu: bool, n: usiz
 /// A plain Gauss rule on the kink-free piece `[a, b]` of `side` in `regime`
 /// (any but `Dark`), when the bound says that at most [`MAX_GAUSS`] nodes give relative
 /// error `tolerance`: `(value, error bound, nodes)` without the factor `f.pre`.
-/// A `nu` piece is taken in `nu` or as `[1/b, 1/a]` in `v`, whichever needs fewer nodes.
+/// A `nu` piece is taken in `nu` or as `[1/b, 1/a]` in `v`, whichever needs
+/// fewer nodes; the form likelier to win (`v` where `H > 1`) is bounded first
+/// and, where `H > 1`, the other only when the first needs more than
+/// [`SECOND_FORM_ABOVE`] nodes.
 pub(crate) fn gauss_piece(
     f: &Frame,
     bounds: &[PhaseBound; 2],
@@ -576,10 +610,16 @@ pub(crate) fn gauss_piece(
         }
         Side::Nu => {
             if a > 0.0 {
-                cands[n_c] = (Side::V, 0.5 * (1.0 / a + 1.0 / b), 0.5 * (1.0 / a - 1.0 / b), false);
-                n_c += 1;
-                cands[n_c] = (Side::Nu, 0.5 * (a + b), 0.5 * (b - a), true);
-                n_c += 1;
+                // the form likelier to win first: `v` where the kernel is
+                // steep (H > 1; in `nu` its bound is loose), else `nu`
+                let v_form = (Side::V, 0.5 * (1.0 / a + 1.0 / b), 0.5 * (1.0 / a - 1.0 / b), false);
+                let nu_form = (Side::Nu, 0.5 * (a + b), 0.5 * (b - a), true);
+                cands = if f.big_h > 1.0 {
+                    [v_form, nu_form]
+                } else {
+                    [nu_form, v_form]
+                };
+                n_c = 2;
             }
         }
     }
@@ -604,6 +644,13 @@ pub(crate) fn gauss_piece(
             if best.as_ref().is_none_or(|b| n < b.0) {
                 best = Some((n, i, m, log_est));
             }
+        }
+        // a second form's bound costs about as much as 8 to 10 evaluations
+        // of the integrand (measured, thick-rayleigh): where the kernel is
+        // steep (H > 1) not tried unless it could save more than that (in
+        // thin media both forms are bounded, as measured cheaper there)
+        if f.big_h > 1.0 && best.as_ref().is_some_and(|b| b.0 <= SECOND_FORM_ABOVE) {
+            break;
         }
     }
     let (mut n, i, m, _) = best?;
@@ -648,6 +695,9 @@ mod tests {
             x *= 3.7;
         }
     }
+
+    /// The node counts of the looseness statistic (the menu before it was refined).
+    const LOOSENESS_NODES: [usize; 10] = [3, 4, 6, 8, 12, 16, 24, 32, 48, 64];
 
     /// 64 panels of 64-node Gauss-Legendre, graded towards `lo` (where a
     /// forward peak sits): far below every bound tested.
@@ -827,7 +877,10 @@ mod tests {
                                 c + r
                             );
                             checked += 1;
-                            if err > 1e-12 * exact.abs() && bound.is_finite() {
+                            // the looseness statistic over the first menu's node
+                            // counts, so that it compares with the figures quoted
+                            // in docs/numerics.md (the bound is checked at all)
+                            if err > 1e-12 * exact.abs() && bound.is_finite() && LOOSENESS_NODES.contains(&n) {
                                 logs.push((bound / err).log10());
                             }
                         }
