@@ -234,6 +234,23 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     (buf, p)
 }
 
+/// Volumetric shadows of light `k` on the device (shadow.wgsl): on where the
+/// scene and the light switch them on and an occluder may reach its cone.
+fn light_shadowed(scene: &Scene, k: usize) -> bool {
+    let l = &scene.lights[k].0;
+    scene.volumetric_shadows_of(k)
+        && scene.light_shadows.get(k).filter(|s| s.light == *l).map_or(
+            !(scene.planes.is_empty() && scene.spheres.is_empty() && scene.bvh.triangles.is_empty()),
+            |s| !s.is_empty(&scene.bvh),
+        )
+}
+
+/// Whether the scene's air-light pass needs the shadow walk (some light is
+/// shadowed): the frame module's `SHADOWS`.
+fn scene_shadows(scene: &Scene) -> bool {
+    (0..scene.lights.len()).any(|k| light_shadowed(scene, k))
+}
+
 /// The per-light constants of the air-light pass (segment_entry.wgsl):
 /// medium (sigma_s with the grey flag, sigma_t, phase parameters), then per
 /// light its position relative to the camera (formed in f64), kind, axis,
@@ -253,13 +270,7 @@ fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
             prof[0] = bases[k] as f32;
         }
         let q = [l.position()[0] - o[0], l.position()[1] - o[1], l.position()[2] - o[2]];
-        // volumetric shadows of this light (shadow.wgsl): on where the
-        // scene and the light switch them on and an occluder may reach its cone
-        let shadowed = scene.volumetric_shadows_of(k)
-            && scene.light_shadows.get(k).filter(|s| s.light == *l).map_or(
-                !(scene.planes.is_empty() && scene.spheres.is_empty() && scene.bvh.triangles.is_empty()),
-                |s| !s.is_empty(&scene.bvh),
-            );
+        let shadowed = light_shadowed(scene, k);
         out.push(v4(q, kind as f32));
         out.push(v4(l.axis(), if shadowed { 1.0 } else { 0.0 }));
         out.push(prof);
@@ -273,7 +284,8 @@ fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
 /// and reused across frames and scenes.
 #[derive(Default)]
 pub struct Pipelines {
-    frames: BTreeMap<Variant, (wgpu::ComputePipeline, wgpu::ComputePipeline)>,
+    /// Keyed by the variant and whether the walk of shadowed lights is in.
+    frames: BTreeMap<(Variant, bool), (wgpu::ComputePipeline, wgpu::ComputePipeline)>,
     resolve: Option<wgpu::ComputePipeline>,
 }
 
@@ -283,15 +295,16 @@ impl Pipelines {
         Self::default()
     }
 
-    /// The render and air-light pipelines of `variant` and the resolve
-    /// pipeline, compiled on first use.
+    /// The render and air-light pipelines of `variant` (with the shadow
+    /// walk where `shadows`) and the resolve pipeline, compiled on first use.
     fn get(
         &mut self,
         device: &wgpu::Device,
         variant: Variant,
+        shadows: bool,
     ) -> Result<(wgpu::ComputePipeline, wgpu::ComputePipeline, wgpu::ComputePipeline), GpuError> {
-        if let btree_map::Entry::Vacant(e) = self.frames.entry(variant) {
-            let src = shader::frame_source(variant)?;
+        if let btree_map::Entry::Vacant(e) = self.frames.entry((variant, shadows)) {
+            let src = shader::frame_source(variant, shadows)?;
             let shade = pipeline(device, &src, "render_main", "airlight render")?;
             let seg = pipeline(device, &src, "segment_main", "airlight air-light")?;
             e.insert((shade, seg));
@@ -300,7 +313,7 @@ impl Pipelines {
             let src = shader::resolve_source()?;
             self.resolve = Some(pipeline(device, &src, "resolve_main", "airlight resolve")?);
         }
-        let (a, b) = &self.frames[&variant];
+        let (a, b) = &self.frames[&(variant, shadows)];
         Ok((a.clone(), b.clone(), self.resolve.clone().expect("compiled above")))
     }
 
@@ -357,6 +370,7 @@ pub struct Renderer {
     queue: wgpu::Queue,
     tolerance_opt: Option<f64>,
     variant: Variant,
+    shadows: bool,
     shade: wgpu::ComputePipeline,
     segment: wgpu::ComputePipeline,
     resolve: wgpu::ComputePipeline,
@@ -410,9 +424,10 @@ impl Renderer {
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
         airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
         let variant = scene_variant(scene, tol);
-        let (shade, segment, resolve) = cache.get(device, variant)?;
+        let shadows = scene_shadows(scene);
+        let (shade, segment, resolve) = cache.get(device, variant, shadows)?;
         let mut pipelines = Pipelines::new();
-        pipelines.frames.insert(variant, (shade.clone(), segment.clone()));
+        pipelines.frames.insert((variant, shadows), (shade.clone(), segment.clone()));
         pipelines.resolve = Some(resolve.clone());
         let u = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
         let uni = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
@@ -421,6 +436,7 @@ impl Renderer {
             queue: queue.clone(),
             tolerance_opt: opts.tolerance,
             variant,
+            shadows,
             shade,
             segment,
             resolve,
@@ -458,13 +474,15 @@ impl Renderer {
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
         airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
         let variant = scene_variant(scene, tol);
+        let shadows = scene_shadows(scene);
         let mut rebind = false;
-        if variant != self.variant || self.target.is_none() {
-            let (a, b, c) = cache.get(&self.device, variant)?;
+        if variant != self.variant || shadows != self.shadows || self.target.is_none() {
+            let (a, b, c) = cache.get(&self.device, variant, shadows)?;
             self.shade = a;
             self.segment = b;
             self.resolve = c;
             self.variant = variant;
+            self.shadows = shadows;
             rebind = true;
         }
         let (buf, params) = pack(scene);

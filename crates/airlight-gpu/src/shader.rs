@@ -485,8 +485,11 @@ pub fn resolve_source() -> Result<String, GpuError> {
 
 /// The WGSL of a frame on the device: the render pass (`render_main`) and
 /// the air-light pass (`segment_main`: frame.wgsl and the eval variant's
-/// airlight()) in one module, specialised like `v` (phase, profiles, tolerance).
-pub fn frame_source(v: Variant) -> Result<String, GpuError> {
+/// airlight()) in one module, specialised like `v` (phase, profiles,
+/// tolerance) and by `shadows`: whether any light's air-light is shadowed
+/// (the generated `const SHADOWS`; without, the shadow walk compiles away and
+/// each light's segment is one `airlight_segment` call).
+pub fn frame_source(v: Variant, shadows: bool) -> Result<String, GpuError> {
     let ev = Variant {
         entry: Entry::Eval,
         ..v
@@ -498,7 +501,8 @@ pub fn frame_source(v: Variant) -> Result<String, GpuError> {
             .into_iter()
             .filter(|r| *r != "eval_entry" && *r != "table_eval"),
     );
-    compose(&roots, &ev.header())
+    let header = format!("{}const SHADOWS: bool = {shadows};\n", ev.header());
+    compose(&roots, &header)
 }
 
 /// Parses and validates WGSL with naga, with exactly the capabilities the
@@ -557,7 +561,7 @@ mod tests {
         assert!(!v3.closed_form());
         let src3 = v3.source().unwrap();
         assert!(src3.contains("module profile_table") && src3.contains("module table_eval"));
-        let frame = frame_source(v3).unwrap();
+        let frame = frame_source(v3, true).unwrap();
         assert!(frame.contains("module profile_table") && !frame.contains("module table_eval"));
     }
 }

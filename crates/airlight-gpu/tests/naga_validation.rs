@@ -59,11 +59,15 @@ fn every_module_file_is_registered_and_validates() {
         assert_eq!(disk, m.source, "{}", m.name);
         let mut roots = vec![m.name];
         roots.extend_from_slice(context(m.name));
-        let hdr = if m.name == "airlight" {
+        let mut hdr = if m.name == "airlight" {
             h.clone()
         } else {
             SeriesParams::for_tolerance(1e-6).consts()
         };
+        if m.name == "segment_entry" {
+            // frame_source's const, the shadow walk compiled in
+            hdr.push_str("const SHADOWS: bool = true;\n");
+        }
         let src = compose(&roots, &hdr).unwrap();
         if let Err(e) = shader::validate(&src) {
             panic!("module {}: {e}", m.name);
@@ -137,10 +141,12 @@ fn frame_sources_validate_and_translate() {
             tabulated,
             series: SeriesParams::for_tolerance(1e-4),
         };
-        let src = shader::frame_source(v).unwrap();
-        let (module, info) = shader::validate(&src).unwrap_or_else(|e| panic!("frame {v:?}: {e}"));
-        for entry in ["render_main", "segment_main"] {
-            write_all_backends(&format!("frame {v:?} {entry}"), entry, &module, &info);
+        for shadows in [false, true] {
+            let src = shader::frame_source(v, shadows).unwrap();
+            let (module, info) = shader::validate(&src).unwrap_or_else(|e| panic!("frame {v:?} {shadows}: {e}"));
+            for entry in ["render_main", "segment_main"] {
+                write_all_backends(&format!("frame {v:?} shadows {shadows} {entry}"), entry, &module, &info);
+            }
         }
     }
 }
@@ -232,7 +238,7 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
         tabulated: true,
         series: SeriesParams::for_tolerance(1e-4),
     };
-    let frame = shader::frame_source(v).unwrap();
+    let frame = shader::frame_source(v, true).unwrap();
     let (module, _) = shader::validate(&frame).unwrap();
     assert!(module
         .functions

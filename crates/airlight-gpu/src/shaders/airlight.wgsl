@@ -206,29 +206,29 @@ fn f_value_v(y: f32, regime: u32, j: Job) -> f32 {
 }
 
 // Int over [y0 - r, y0 + r] of e^{-H (y - a)} f / (1 + v^2) dy, a = y0 - r,
-// by Gauss-Legendre with the generated GLH node pairs (generated header)
-fn piece_gauss(y0: f32, r: f32, regime: u32, j: Job) -> f32 {
-    let big_h = j.geo0.z;
-    var sum = 0.0;
+// by Gauss-Legendre with the generated GLH node pairs (generated header),
+// for the three channels' H at once (f and 1 / (1 + v^2) once per node)
+fn piece_gauss(y0: f32, r: f32, regime: u32, j: Job, hs: vec3f) -> vec3f {
+    var sum = vec3f(0.0);
     for (var k = 0; k < GLH; k++) {
         let s = GL_X[k];
         let yp = y0 + r * s;
         let ym = y0 - r * s;
         let xp = j.geo2.x + yp;
         let xm = j.geo2.x + ym;
-        let gp = exp(-big_h * r * (1.0 + s)) * f_value_v(yp, regime, j) / (1.0 + xp * xp);
-        let gm = exp(-big_h * r * (1.0 - s)) * f_value_v(ym, regime, j) / (1.0 + xm * xm);
-        sum = sum + GL_W[k] * (gp + gm);
+        let gp = f_value_v(yp, regime, j) / (1.0 + xp * xp);
+        let gm = f_value_v(ym, regime, j) / (1.0 + xm * xm);
+        sum = sum + GL_W[k] * (exp(-hs * (r * (1.0 + s))) * gp + exp(-hs * (r * (1.0 - s))) * gm);
     }
     return r * sum;
 }
 
 // graded pieces of a kink-free interval [lo, hi] of the v side (offsets y)
 // in one regime
-fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, sv: f32, wp: f32, count: ptr<function, i32>) -> f32 {
+fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, ch: Chan, sv: f32, wp: f32, count: ptr<function, i32>) -> vec3f {
     let big_h = j.geo0.z;
     let x_ref = j.geo2.x;
-    var total = 0.0;
+    var total = vec3f(0.0);
     var a = lo;
     loop {
         if (a >= hi || *count >= MAXP) {
@@ -248,7 +248,7 @@ fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, sv: f32, wp: f32, count: p
             r = 0.5 * j.geo3.y;
         }
         let y0 = a + r;
-        total = total + exp(j.geo1.x + j.geo0.w - big_h * (a - j.geo2.y)) * piece_gauss(y0, r, regime, j);
+        total = total + exp(ch.ln_pre + ch.e_lo - ch.h * (a - j.geo2.y)) * piece_gauss(y0, r, regime, j, ch.h);
         *count = *count + 1;
         a = b;
     }
@@ -265,7 +265,7 @@ fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, sv: f32, wp: f32, count: p
 // The walk keeps the gap (between knots g and g + 1) it is in, hence the
 // piece's cubic; dark gaps are skipped. Cost: the knots crossed, plus one
 // binary search per part.
-fn integrate_knots(lo: f32, hi: f32, j: Job, sv: f32, wp: f32, count: ptr<function, i32>) -> f32 {
+fn integrate_knots(lo: f32, hi: f32, j: Job, ch: Chan, sv: f32, wp: f32, count: ptr<function, i32>) -> vec3f {
     let kind = u32(j.geo1.w);
     let n = i32(profile_nknots(kind, j.prof));
     let d_el = j.geo1.y;
@@ -280,7 +280,7 @@ fn integrate_knots(lo: f32, hi: f32, j: Job, sv: f32, wp: f32, count: ptr<functi
         }
         ye = clamp(ve - j.geo2.x, lo, hi);
     }
-    var total = 0.0;
+    var total = vec3f(0.0);
     var x = lo;
     for (var part = 0; part < 2; part++) {
         let pb = select(hi, ye, part == 0);
@@ -316,7 +316,7 @@ fn integrate_knots(lo: f32, hi: f32, j: Job, sv: f32, wp: f32, count: ptr<functi
             if (xb > x) {
                 let reg = profile_gap(kind, j.prof, g);
                 if (reg != REG_DARK) {
-                    total = total + integrate_v(x, xb, reg, j, sv, wp, count);
+                    total = total + integrate_v(x, xb, reg, j, ch, sv, wp, count);
                 }
             }
             x = xb;
@@ -331,16 +331,31 @@ fn integrate_knots(lo: f32, hi: f32, j: Job, sv: f32, wp: f32, count: ptr<functi
     return total;
 }
 
-// Int_0^b of the nu-side integrand, expanded at nu = 0
-fn tail_piece(b: f32, regime: u32, j: Job) -> f32 {
-    let big_h = j.geo0.z;
+// Int_0^b of the nu-side integrand, expanded at nu = 0: the series of f
+// once, the moments per channel (once when the channels agree: grey)
+fn tail_piece(b: f32, regime: u32, j: Job, ch: Chan) -> vec3f {
     let c = f_series(true, 0.0, b, regime, j);
-    let m = moments_tail(b, big_h);
-    let e = j.geo1.x + j.geo0.w - big_h * (1.0 / b - j.geo0.x);
-    return exp(e) * b * s_dot(c, m);
+    var out = vec3f(0.0);
+    // a run-time trip count (1 or 3): the shader compiler keeps one copy of
+    // the moments instead of unrolling three (14 s more compilation on lavapipe)
+    let nch = chan_count(ch);
+    for (var i = 0; i < nch; i++) {
+        let big_h = ch.h[i];
+        let m = moments_tail(b, big_h);
+        let e = ch.ln_pre[i] + ch.e_lo[i] - big_h * (1.0 / b - j.geo0.x);
+        out[i] = exp(e) * b * s_dot(c, m);
+    }
+    return select(out, vec3f(out.x), nch == 1);
 }
 
+// one channel: the job's own (eval, tests)
 fn airlight(j: Job) -> f32 {
+    return airlight_rgb(j, chan_of(j)).x;
+}
+
+// the air-light of the job for the three channels of ch (the job's geo0.z:
+// the largest H, which the planner grades for)
+fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
     let v_lo = j.geo0.x;
     let unbounded = j.geo0.y < 0.0;
     let v_hi = j.geo0.y;
@@ -369,7 +384,7 @@ fn airlight(j: Job) -> f32 {
         }
     }
     let v_t = 1.0 / b_tail;
-    var total = 0.0;
+    var total = vec3f(0.0);
     var count = 0;
     var y_end = j.geo2.z;
     if (unbounded || v_hi > 3.0 * v_t) {
@@ -378,9 +393,9 @@ fn airlight(j: Job) -> f32 {
         if (nu_lo * 3.0 <= top) {
             let reg = profile_regime(kind, profile_arg_at(true, 0.5 * top, j), j.prof);
             if (reg != REG_DARK) {
-                total = tail_piece(top, reg, j);
+                total = tail_piece(top, reg, j, ch);
                 if (nu_lo > 0.0) {
-                    total = total - tail_piece(nu_lo, reg, j);
+                    total = total - tail_piece(nu_lo, reg, j, ch);
                 }
             }
             y_end = 1.0 / top - x_ref;
@@ -390,9 +405,9 @@ fn airlight(j: Job) -> f32 {
     var a = j.geo2.y;
     if (nk > 0u) {
         if (y_end > a) {
-            total = total + integrate_knots(a, y_end, j, sv, wp, &count);
+            total = total + integrate_knots(a, y_end, j, ch, sv, wp, &count);
         }
-        return max(total, 0.0);
+        return max(total, vec3f(0.0));
     }
     for (var i = 0; i <= ks.n; i++) {
         var b = y_end;
@@ -402,10 +417,10 @@ fn airlight(j: Job) -> f32 {
         if (b > a) {
             let reg = profile_regime(kind, profile_arg_at(false, 0.5 * (a + b), j), j.prof);
             if (reg != REG_DARK) {
-                total = total + integrate_v(a, b, reg, j, sv, wp, &count);
+                total = total + integrate_v(a, b, reg, j, ch, sv, wp, &count);
             }
             a = b;
         }
     }
-    return max(total, 0.0);
+    return max(total, vec3f(0.0));
 }

@@ -110,29 +110,19 @@ fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, me
     fi.phase = medium.phase;
     let s = medium.sigma_s.xyz;
     let t = medium.sigma_t.xyz;
-    // a grey medium: one evaluation for the three channels
-    let grey = s.x == s.y && s.x == s.z && t.x == t.y && t.x == t.z;
-    var sum = vec3f(0.0);
-    for (var c = 0u; c < select(3u, 1u, grey); c++) {
-        if (s[c] == 0.0 || (!grey && inten[c] == 0.0)) {
-            continue;
-        }
-        fi.medium = vec4f(s[c], t[c], 0.0, 0.0);
-        let j = frame_job(fi);
-        if (!(j.geo0.x > 0.0)) {
-            continue;
-        }
-        // the job's exponent starts at the segment's start: the attenuation
-        // from the origin to it, e^{-sigma_t t_min}, is a factor
-        var v = airlight(j);
-        if (t_min > 0.0 && t[c] > 0.0) {
-            v = v * exp(-t[c] * t_min);
-        }
-        if (grey) {
-            sum = v * inten;
-        } else {
-            sum[c] = v * inten[c];
-        }
+    // one frame and one evaluation for the three channels (the geometry is
+    // theirs in common; the job's own H is the largest, for the planner)
+    fi.medium = vec4f(max(max(s.x, s.y), s.z), max(max(t.x, t.y), t.z), 0.0, 0.0);
+    let fo = frame_res(fi);
+    if (!(fo.j.geo0.x > 0.0)) {
+        return vec3f(0.0);
     }
+    // the job's exponent starts at the segment's start: the attenuation
+    // from the origin to it, e^{-sigma_t t_min}, is a factor
+    var v = airlight_rgb(fo.j, frame_chan(fo, s, t));
+    if (t_min > 0.0) {
+        v = v * exp(-t * t_min);
+    }
+    let sum = v * inten;
     return sum;
 }

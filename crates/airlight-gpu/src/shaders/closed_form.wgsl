@@ -54,3 +54,18 @@ fn airlight(j: Job) -> f32 {
     }
     return max(val, 0.0) * FRAC_1_4PI_F;
 }
+
+// the three channels of ch, one closed form each (once when the channels
+// agree: grey); the job's geometry is shared
+fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
+    var out = vec3f(0.0);
+    var jc = j;
+    let nch = chan_count(ch);
+    for (var i = 0; i < nch; i++) {
+        jc.geo0.z = ch.h[i];
+        jc.geo0.w = ch.e_lo[i];
+        jc.geo1.x = ch.ln_pre[i];
+        out[i] = airlight(jc);
+    }
+    return select(out, vec3f(out.x), nch == 1);
+}

@@ -50,7 +50,28 @@ fn frame_v(h: f32, dt: f32, r: f32) -> f32 {
     return h / (r - dt);
 }
 
+// the job, with h and r_lo = |p(t_min) - l| for the per-channel numbers
+// (frame_chan)
+struct FrameRes {
+    j: Job,
+    h: f32,
+    r_lo: f32,
+}
+
 fn frame_job(fi: FrameIn) -> Job {
+    return frame_res(fi).j;
+}
+
+// H, E_lo and ln_pre of the RGB channels (sigma_s s, sigma_t t) on the
+// frame of fo (whose job was built for the largest sigma_t: the planner's H).
+// A channel that does not scatter gets ln_pre = -1e4 (its exp is 0; no
+// infinities in a shader).
+fn frame_chan(fo: FrameRes, s: vec3f, t: vec3f) -> Chan {
+    let lp = log(2.0 * max(s, vec3f(1e-37)) / fo.h);
+    return Chan(t * fo.h, -t * fo.r_lo, select(lp, vec3f(-1e4), s <= vec3f(0.0)));
+}
+
+fn frame_res(fi: FrameIn) -> FrameRes {
     var j: Job;
     // the cross product and the foot from the direction as given
     let dn = length(fi.d.xyz);
@@ -63,7 +84,7 @@ fn frame_job(fi: FrameIn) -> Job {
     let h = length(c);
     if (!(h > 0.0)) {
         j.geo0 = vec4f(-1.0, 0.0, 0.0, 0.0);
-        return j;
+        return FrameRes(j, 0.0, 0.0);
     }
     let x_h = dot(q, fi.d.xyz) / dn;
     let sigma_s = fi.medium.x;
@@ -113,5 +134,5 @@ fn frame_job(fi: FrameIn) -> Job {
     j.geo3 = vec4f(k, dv, x_c - x_ref, w);
     j.phase = fi.phase;
     j.prof = fi.prof;
-    return j;
+    return FrameRes(j, h, r_lo);
 }

@@ -28,3 +28,28 @@ struct Job {
     phase: vec4f,
     prof: vec4f,
 }
+
+// The channel-dependent numbers of a job, per RGB channel of the medium:
+// H = sigma_t h, E_lo = -sigma_t |p(t_min) - l|, ln_pre = ln(2 sigma_s I / h)
+// (a channel that does not scatter: a large negative ln_pre, whose exp is 0).
+// The geometry (v, the profile and phase arguments) is the same for the
+// three, so airlight_rgb evaluates f = profile x phase once per node and
+// applies the three kernels; the planner grades the pieces for the largest
+// H (geo0.z), which keeps H r <= 1 for every channel.
+struct Chan {
+    h: vec3f,
+    e_lo: vec3f,
+    ln_pre: vec3f,
+}
+
+// the job's own channel, repeated (one-channel callers: eval, tests)
+fn chan_of(j: Job) -> Chan {
+    return Chan(vec3f(j.geo0.z), vec3f(j.geo0.w), vec3f(j.geo1.x));
+}
+
+// 1 where the three channels agree (a grey medium: one evaluation serves
+// all), else 3
+fn chan_count(ch: Chan) -> i32 {
+    let same = all(ch.h == vec3f(ch.h.x)) && all(ch.e_lo == vec3f(ch.e_lo.x)) && all(ch.ln_pre == vec3f(ch.ln_pre.x));
+    return select(3, 1, same);
+}

@@ -133,6 +133,12 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u) {
         // each through the one call site of airlight_segment (the shader
         // compiler inlines each call site of airlight(): four of them took
         // lavapipe over ten minutes to compile)
+        if (!SHADOWS) {
+            // no light of the scene is shadowed (the generated const): the
+            // segment in one piece, and the walk below compiles away
+            sum = sum + airlight_segment(d, 0.0, t_max, light, medium);
+            continue;
+        }
         let lw = scene[params.offs2.x + 3u * li].xyz;
         walk_start(&walk, t_max, light.axis.w > 0.5, length(light.to_light.xyz));
         loop {
