@@ -65,11 +65,13 @@ fn main() {
     let (wu, hu) = (w as usize, h as usize);
     let cpu_frame = || common::cpu_image(&scene, threads);
     let (mut gpu_times, mut cpu_times) = (Vec::new(), Vec::new());
+    let (mut gpu_cpu_s, mut cpu_cpu_s) = (Vec::new(), Vec::new());
     let mut fr = Renderer::with_pipelines(&gpu.device, &gpu.queue, &scene, &RenderOptions::default(), &mut r).unwrap();
     let mut g = None;
     let mut rows = Vec::new();
     let (mut host_s, mut submit_s) = (0.0, 0.0);
     for _ in 0..repeats.max(1) {
+        let c0 = common::process_cpu_s();
         let t = Instant::now();
         fr.render_frame(&scene.camera).unwrap();
         host_s = fr.stats.build_s;
@@ -77,9 +79,12 @@ fn main() {
         submit_s = t.elapsed().as_secs_f64();
         g = Some(fr.read_back().unwrap());
         gpu_times.push(t.elapsed().as_secs_f64());
+        let c1 = common::process_cpu_s();
         let t = Instant::now();
         rows = cpu_frame();
         cpu_times.push(t.elapsed().as_secs_f64());
+        gpu_cpu_s.push(c1 - c0);
+        cpu_cpu_s.push(common::process_cpu_s() - c1);
     }
     let g = g.unwrap();
     let median = |v: &mut Vec<f64>| {
@@ -88,6 +93,8 @@ fn main() {
     };
     let gpu_s = median(&mut gpu_times);
     let cpu_s = median(&mut cpu_times);
+    let gpu_c = median(&mut gpu_cpu_s);
+    let cpu_c = median(&mut cpu_cpu_s);
 
     let mut n_ok = 0usize;
     let mut worst = 0.0f64;
@@ -110,6 +117,11 @@ fn main() {
     );
     println!("cpu frame (median, {threads} threads, Scene::pixel): {cpu_s:.3} s\ncpu frames: {cpu_times:.3?}");
     println!("cpu / gpu: {:.2}x", cpu_s / gpu_s);
+    println!(
+        "processor time (user + system, all threads; less sensitive to other load than wall time): \
+         gpu frame {gpu_c:.3} s, cpu frame {cpu_c:.3} s, cpu / gpu {:.2}x",
+        cpu_c / gpu_c
+    );
     println!(
         "agreement: {n_ok}/{} pixels within 1e-3 relative (floor 1e-6), max {worst:.2e}",
         wu * hu

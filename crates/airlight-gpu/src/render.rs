@@ -157,6 +157,7 @@ struct Params {
     counts2: [u32; 4],
     offs: [u32; 4],
     offs2: [u32; 4],
+    offs3: [u32; 4],
 }
 
 /// Relative size of the shadow rays' offset from the surface (f32: the CPU
@@ -231,7 +232,55 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     }
     p.offs2[3] = buf.len() as u32;
     buf.extend_from_slice(&tables);
+    pack_casters(scene, &mut buf, &mut p);
     (buf, p)
+}
+
+/// Per light, the occluders of its volumetric shadows (shadow.wgsl's
+/// `sh_collect`): the core's selection ([`airlight_core::scene::LightShadow`]:
+/// the planes and spheres that may reach the light's cone, a BVH of the
+/// triangles inside it) where the scene holds one for this light, else all
+/// of the scene's. Records at `offs3.x` (two vec4 a light), then the index
+/// lists and the lights' own BVHs (nodes, triangles) they point at.
+fn pack_casters(scene: &Scene, buf: &mut Vec<[f32; 4]>, p: &mut Params) {
+    let n = scene.lights.len();
+    let cs = buf.len();
+    p.offs3[0] = cs as u32;
+    buf.resize(cs + 2 * n, [0.0; 4]);
+    for (k, (l, _)) in scene.lights.iter().enumerate() {
+        let sel = scene.light_shadows.get(k).filter(|s| s.light == *l);
+        let all_planes: Vec<u32> = (0..scene.planes.len() as u32).collect();
+        let all_spheres: Vec<u32> = (0..scene.spheres.len() as u32).collect();
+        let planes = sel.map_or(&all_planes, |s| &s.planes);
+        let spheres = sel.map_or(&all_spheres, |s| &s.spheres);
+        let pl = buf.len();
+        buf.extend(planes.iter().map(|&i| [i as f32, 0.0, 0.0, 0.0]));
+        let sl = buf.len();
+        buf.extend(spheres.iter().map(|&i| [i as f32, 0.0, 0.0, 0.0]));
+        let (nb, tb, nn) = match sel.and_then(|s| s.mesh.as_ref()) {
+            Some(bvh) => {
+                let nb = buf.len();
+                for nd in &bvh.nodes {
+                    buf.push(v4(nd.bounds.min, nd.left_first as f32));
+                    buf.push(v4(nd.bounds.max, nd.count as f32));
+                }
+                let tb = buf.len();
+                for t in &bvh.triangles {
+                    buf.push(v4(t.v0, t.object as f32));
+                    buf.push(v4(t.e1, 0.0));
+                    buf.push(v4(t.e2, 0.0));
+                }
+                (nb, tb, if bvh.triangles.is_empty() { 0 } else { bvh.nodes.len() })
+            }
+            None => (
+                p.offs[2] as usize,
+                p.offs[3] as usize,
+                if scene.bvh.triangles.is_empty() { 0 } else { scene.bvh.nodes.len() },
+            ),
+        };
+        buf[cs + 2 * k] = [pl as f32, planes.len() as f32, sl as f32, spheres.len() as f32];
+        buf[cs + 2 * k + 1] = [nb as f32, tb as f32, nn as f32, 0.0];
+    }
 }
 
 /// Volumetric shadows of light `k` on the device (shadow.wgsl): on where the

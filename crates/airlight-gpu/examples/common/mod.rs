@@ -45,3 +45,22 @@ pub fn pixel_error(gpu: [f32; 3], cpu: [f64; 3]) -> f64 {
         e.max((gpu[c] as f64 - cpu[c]).abs() / cpu[c].abs().max(1e-6))
     })
 }
+
+/// The processor time (user + system, all threads) this process has used,
+/// in seconds, from /proc/self/stat (Linux; 0 elsewhere): on a shared
+/// machine a fairer measure of work than wall time.
+#[allow(dead_code)]
+pub fn process_cpu_s() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // the fields after the command name (which may hold spaces) in parentheses
+    let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else {
+        return 0.0;
+    };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    // utime and stime: fields 14 and 15 of proc(5), 12 and 13 after the name
+    let ticks = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(0.0);
+    // USER_HZ is 100 on every Linux ABI
+    (ticks(11) + ticks(12)) / 100.0
+}

@@ -393,9 +393,13 @@ fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
         if (nu_lo * 3.0 <= top) {
             let reg = profile_regime(kind, profile_arg_at(true, 0.5 * top, j), j.prof);
             if (reg != REG_DARK) {
-                total = tail_piece(top, reg, j, ch);
-                if (nu_lo > 0.0) {
-                    total = total - tail_piece(nu_lo, reg, j, ch);
+                // [0, top] minus [0, nu_lo]: one copy of the tail's code in
+                // a loop (both copies would run on lavapipe, where a branch
+                // does not skip its code)
+                let n_ends = select(1, 2, nu_lo > 0.0);
+                for (var q = 0; q < n_ends; q++) {
+                    let tq = tail_piece(select(top, nu_lo, q == 1), reg, j, ch);
+                    total = total + select(tq, -tq, q == 1);
                 }
             }
             y_end = 1.0 / top - x_ref;

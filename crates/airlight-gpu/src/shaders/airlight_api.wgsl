@@ -57,6 +57,12 @@ struct AirlightMedium {
 // times f32's rounding, so the test errs towards "lit" (which costs time, not
 // accuracy: airlight() skips dark pieces exactly).
 fn segment_may_be_lit(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof: vec4f) -> bool {
+    return segment_may_be_lit_m(q, d, t1, axis, kind, prof, 0.0);
+}
+
+// the same, the margin grown by 1e-5 extra (a q formed as a difference of
+// numbers of size extra: airlight_segment's piece [t_min, t_max])
+fn segment_may_be_lit_m(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof: vec4f, extra: f32) -> bool {
     if (kind == 0u) {
         return true;
     }
@@ -90,14 +96,18 @@ fn segment_may_be_lit(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof:
     let t = clamp(ts, 0.0, select(t1, 3.0e38, unbounded));
     let dt = t - x_h;
     let f = a0 + t * b - c * sqrt(dt * dt + h * h);
-    return f > -1e-5 * (1.0 + length(q) + abs(t));
+    return f > -1e-5 * (1.0 + length(q) + abs(t) + extra);
 }
 
 fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium: AirlightMedium) -> vec3f {
     let inten = light.intensity.xyz;
     let kind = u32(light.to_light.w);
+    let dn = normalize(dir);
+    // the piece itself [t_min, t_max] against the cone (a lit piece of a
+    // shadowed segment may lie outside it): from p(t_min), q - t_min d
+    let t1 = select(t_max - t_min, -1.0, t_max < 0.0);
     if (all(inten == vec3f(0.0))
-        || !segment_may_be_lit(light.to_light.xyz, normalize(dir), t_max, light.axis.xyz, kind, light.profile)) {
+        || !segment_may_be_lit_m(light.to_light.xyz - dn * t_min, dn, t1, light.axis.xyz, kind, light.profile, t_min)) {
         return vec3f(0.0);
     }
     var fi: FrameIn;

@@ -16,6 +16,8 @@
 //   albedo k:   [al + k];  sample offset s: [so + s] = (sx, sy, 0, 0)
 //   tables:     [tb + i], the tabulated profiles' records (table.wgsl),
 //               a light's p0 its base relative to tb
+//   occluders:  [cs + 2k], [cs + 2k + 1]: light k's record (shadow.wgsl
+//               sh_collect), then the lists and per-light BVHs it points at
 
 struct Params {
     cam_pos: vec4f,    // position, tan(fov_y / 2)
@@ -28,6 +30,7 @@ struct Params {
     counts2: vec4u,    // lights, samples per pixel, width, height
     offs: vec4u,       // offsets of planes, spheres, nodes, triangles
     offs2: vec4u,      // offsets of lights, albedos, sample offsets, tables
+    offs3: vec4u,      // offset of the lights' occluder records (shadow.wgsl), 0, 0, 0
 }
 
 @group(0) @binding(0) var<storage, read> scene: array<vec4f>;

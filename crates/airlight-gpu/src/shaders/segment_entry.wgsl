@@ -44,7 +44,7 @@ fn walk_start(w: ptr<function, Walk>, t_max: f32, shadowed: bool, scale: f32) {
 }
 
 // the next lit piece (ok, a, b), b < 0: unbounded
-fn walk_next(w: ptr<function, Walk>, l: vec3f, o: vec3f, d: vec3f) -> vec3f {
+fn walk_next(w: ptr<function, Walk>, l: vec3f, o: vec3f, d: vec3f, li: u32) -> vec3f {
     if (!(*w).shadowed) {
         if ((*w).state == 2) {
             return vec3f(0.0);
@@ -61,7 +61,7 @@ fn walk_next(w: ptr<function, Walk>, l: vec3f, o: vec3f, d: vec3f) -> vec3f {
             var sp = (*w).sp;
             sp.n = 0;
             sp.e = (*w).t1;
-            sh_collect(&sp, l, o, d);
+            sh_collect(&sp, l, o, d, li);
             (*w).sp = sp;
             (*w).k = 0;
             (*w).a = sp.s;
@@ -72,8 +72,8 @@ fn walk_next(w: ptr<function, Walk>, l: vec3f, o: vec3f, d: vec3f) -> vec3f {
             if (k >= (*w).sp.n) {
                 break;
             }
-            let lo = (*w).sp.lo[k];
-            let hi = (*w).sp.hi[k];
+            let lo = sh_lo[sh_id][k];
+            let hi = sh_hi[sh_id][k];
             (*w).k = k + 1;
             if (hi - lo <= sh_eps_at(scale, hi)) {
                 continue;
@@ -105,8 +105,14 @@ fn walk_next(w: ptr<function, Walk>, l: vec3f, o: vec3f, d: vec3f) -> vec3f {
     return vec3f(0.0);
 }
 
+// the lights a sample's segment may see, per invocation (shadow.wgsl's
+// sh_id); 8 x 4 bytes x 64 = 2 KiB of workgroup memory
+const LIT_CAP: u32 = 8u;
+var<workgroup> seg_lit: array<array<u32, LIT_CAP>, SH_WG>;
+
 @compute @workgroup_size(64)
-fn segment_main(@builtin(global_invocation_id) id: vec3u) {
+fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocation_index) lid: u32) {
+    sh_id = lid;
     let k = id.x + id.y * 65535u * 64u;
     let n = params.counts2.y * params.counts2.z * params.counts2.w;
     if (k >= n) {
@@ -122,31 +128,57 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u) {
     var sum = vec3f(0.0);
     // one walk for every light (declared here: zeroed once, not per light)
     var walk: Walk;
-    for (var li = 0u; li < params.counts2.x; li++) {
-        let b = 3u + 4u * li;
-        let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
-        if (all(light.intensity.xyz == vec3f(0.0))
-            || !segment_may_be_lit(light.to_light.xyz, d, t_max, light.axis.xyz, u32(light.to_light.w), light.profile)) {
-            continue;
-        }
-        // the lit pieces (shadow.wgsl; [0, t_max] itself without shadows),
-        // each through the one call site of airlight_segment (the shader
-        // compiler inlines each call site of airlight(): four of them took
-        // lavapipe over ten minutes to compile)
-        if (!SHADOWS) {
-            // no light of the scene is shadowed (the generated const): the
-            // segment in one piece, and the walk below compiles away
-            sum = sum + airlight_segment(d, 0.0, t_max, light, medium);
-            continue;
-        }
-        let lw = scene[params.offs2.x + 3u * li].xyz;
-        walk_start(&walk, t_max, light.axis.w > 0.5, length(light.to_light.xyz));
+    let n_lights = params.counts2.x;
+    var next = 0u;
+    loop {
+        // the lights whose lit cone the segment may meet (segment_may_be_lit),
+        // up to LIT_CAP at a time (this invocation's row of workgroup
+        // memory); the loop below runs over these only. On lavapipe (Mesa
+        // 22.3) a branch is a mask, not a jump: every line of a loop body
+        // runs for the whole SIMD group, so a culled light left in the
+        // loop cost its whole air-light code; a loop runs as often as its
+        // busiest lane needs (at least once)
+        var n_lit = 0u;
         loop {
-            let pc = walk_next(&walk, lw, params.cam_pos.xyz, d);
-            if (pc.x == 0.0) {
+            if (next >= n_lights || n_lit == LIT_CAP) {
                 break;
             }
-            sum = sum + airlight_segment(d, pc.y, pc.z, light, medium);
+            let b = 3u + 4u * next;
+            let q = seg_lights[b];
+            let ax = seg_lights[b + 1u];
+            if (any(seg_lights[b + 3u].xyz != vec3f(0.0))
+                && segment_may_be_lit(q.xyz, d, t_max, ax.xyz, u32(q.w), seg_lights[b + 2u])) {
+                seg_lit[sh_id][n_lit] = next;
+                n_lit = n_lit + 1u;
+            }
+            next = next + 1u;
+        }
+        for (var i = 0u; i < n_lit; i++) {
+            let li = seg_lit[sh_id][i];
+            let b = 3u + 4u * li;
+            let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
+            // the lit pieces (shadow.wgsl; [0, t_max] itself without shadows),
+            // each through the one call site of airlight_segment (the shader
+            // compiler inlines each call site of airlight(): four of them took
+            // lavapipe over ten minutes to compile)
+            if (!SHADOWS) {
+                // no light of the scene is shadowed (the generated const): the
+                // segment in one piece, and the walk below compiles away
+                sum = sum + airlight_segment(d, 0.0, t_max, light, medium);
+                continue;
+            }
+            let lw = scene[params.offs2.x + 3u * li].xyz;
+            walk_start(&walk, t_max, light.axis.w > 0.5, length(light.to_light.xyz));
+            loop {
+                let pc = walk_next(&walk, lw, params.cam_pos.xyz, d, li);
+                if (pc.x == 0.0) {
+                    break;
+                }
+                sum = sum + airlight_segment(d, pc.y, pc.z, light, medium);
+            }
+        }
+        if (next >= n_lights) {
+            break;
         }
     }
     out[k] = vec4f(prev.xyz + sum, t_max);

@@ -31,10 +31,20 @@ const SHK: i32 = 8;
 const SH_EPS: f32 = 1e-5;
 const SH_INF: f32 = 3.0e38;
 
+// The list's ends live in workgroup memory, one row per invocation of the
+// 64-wide air-light pass (sh_id: its local index, set by segment_main), not
+// in the invocation's private arrays: a private array indexed at run time
+// and live across the inlined airlight() cost lavapipe more than the
+// air-light itself (the stage at 480x270 without shadowed lights: 1.0 s a
+// frame with the walk's arrays in the pass, 0.42 s without). 2 x 8 x 64 f32
+// = 4 KiB of the 16 KiB WebGPU guarantees.
+const SH_WG: u32 = 64u;
+var<workgroup> sh_lo: array<array<f32, SHK>, SH_WG>;
+var<workgroup> sh_hi: array<array<f32, SHK>, SH_WG>;
+var<private> sh_id: u32;
+
 struct Spans {
     n: i32,
-    lo: array<f32, SHK>,
-    hi: array<f32, SHK>,
     // the window [s, e] and |o - l|
     s: f32,
     e: f32,
@@ -58,23 +68,23 @@ fn sh_insert(sp: ptr<function, Spans>, lo_in: f32, hi_in: f32) {
     }
     let n = (*sp).n;
     var i0 = 0;
-    while (i0 < n && (*sp).hi[i0] + sh_eps(sp, (*sp).hi[i0]) < lo) {
+    while (i0 < n && sh_hi[sh_id][i0] + sh_eps(sp, sh_hi[sh_id][i0]) < lo) {
         i0 = i0 + 1;
     }
     var i1 = i0;
-    while (i1 < n && (*sp).lo[i1] <= hi + sh_eps(sp, hi)) {
-        lo = min(lo, (*sp).lo[i1]);
-        hi = max(hi, (*sp).hi[i1]);
+    while (i1 < n && sh_lo[sh_id][i1] <= hi + sh_eps(sp, hi)) {
+        lo = min(lo, sh_lo[sh_id][i1]);
+        hi = max(hi, sh_hi[sh_id][i1]);
         i1 = i1 + 1;
     }
     if (i1 > i0) {
         // replace entries i0 .. i1 - 1 by [lo, hi]
-        (*sp).lo[i0] = lo;
-        (*sp).hi[i0] = hi;
+        sh_lo[sh_id][i0] = lo;
+        sh_hi[sh_id][i0] = hi;
         let gone = i1 - i0 - 1;
         for (var k = i0 + 1; k + gone < n; k++) {
-            (*sp).lo[k] = (*sp).lo[k + gone];
-            (*sp).hi[k] = (*sp).hi[k + gone];
+            sh_lo[sh_id][k] = sh_lo[sh_id][k + gone];
+            sh_hi[sh_id][k] = sh_hi[sh_id][k + gone];
         }
         (*sp).n = n - gone;
         return;
@@ -87,15 +97,15 @@ fn sh_insert(sp: ptr<function, Spans>, lo_in: f32, hi_in: f32) {
             return;
         }
         // drop the last entry; the window ends at its start
-        (*sp).e = (*sp).lo[SHK - 1];
+        (*sp).e = sh_lo[sh_id][SHK - 1];
         m = SHK - 1;
     }
     for (var k = m; k > i0; k--) {
-        (*sp).lo[k] = (*sp).lo[k - 1];
-        (*sp).hi[k] = (*sp).hi[k - 1];
+        sh_lo[sh_id][k] = sh_lo[sh_id][k - 1];
+        sh_hi[sh_id][k] = sh_hi[sh_id][k - 1];
     }
-    (*sp).lo[i0] = lo;
-    (*sp).hi[i0] = min(hi, (*sp).e);
+    sh_lo[sh_id][i0] = lo;
+    sh_hi[sh_id][i0] = min(hi, (*sp).e);
     (*sp).n = m + 1;
 }
 
@@ -245,8 +255,9 @@ fn sh_sphere(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
     }
 }
 
-fn sh_triangle(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
-    let b = params.offs.w + 3u * k;
+// triangle k of the triangle array at tb
+fn sh_triangle(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, tb: u32, k: u32) {
+    let b = tb + 3u * k;
     let v0 = scene[b].xyz;
     let e1 = scene[b + 1u].xyz;
     let e2 = scene[b + 2u].xyz;
@@ -280,10 +291,11 @@ fn sh_triangle(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
     sh_insert(sp, c.y, c.z);
 }
 
-// does node k's box (grown by mg) meet the sheet: its bounding box [bmin,
-// bmax] and its plane (normal sn, offset so = sn . l)?
-fn sh_node_meets(k: u32, bmin: vec3f, bmax: vec3f, sn: vec3f, so: f32, mg: f32) -> bool {
-    let nb = params.offs.z + 2u * k;
+// does node k (of the node array at nb0) meet the sheet, its box grown by
+// mg: the sheet's bounding box [bmin, bmax] and its plane (normal sn,
+// offset so = sn . l)?
+fn sh_node_meets(nb0: u32, k: u32, bmin: vec3f, bmax: vec3f, sn: vec3f, so: f32, mg: f32) -> bool {
+    let nb = nb0 + 2u * k;
     let lo = scene[nb].xyz - vec3f(mg);
     let hi = scene[nb + 1u].xyz + vec3f(mg);
     if (any(bmin > hi) || any(bmax < lo)) {
@@ -296,8 +308,10 @@ fn sh_node_meets(k: u32, bmin: vec3f, bmax: vec3f, sn: vec3f, so: f32, mg: f32) 
     return abs(x) <= rr + mg * (abs(sn.x) + abs(sn.y) + abs(sn.z));
 }
 
-fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
-    if (params.counts.z == 0u) {
+// the triangles of the BVH whose nodes are at nb0 (nn of them) and
+// triangles at tb0 (the scene's, or a light's own selection)
+fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, nb0: u32, tb0: u32, nn: u32) {
+    if (nn == 0u) {
         return;
     }
     let p0 = o + d * (*sp).s;
@@ -309,7 +323,7 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
         p2 = p1;
     } else {
         // the wedge inside the root box: the quadrilateral l, p0, p0 + T d, l + T d
-        let rb = params.offs.z;
+        let rb = nb0;
         let rmin = scene[rb].xyz;
         let rmax = scene[rb + 1u].xyz;
         var far = 0.0;
@@ -341,7 +355,7 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
     }
     var stack: array<u32, BVH_STACK>;
     var top = 0;
-    if (sh_node_meets(0u, bmin, bmax, snn, son, mg)) {
+    if (sh_node_meets(nb0, 0u, bmin, bmax, snn, son, mg)) {
         stack[0] = 0u;
         top = 1;
     }
@@ -351,17 +365,17 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
         }
         top = top - 1;
         let node = stack[top];
-        let nb = params.offs.z + 2u * node;
+        let nb = nb0 + 2u * node;
         let first = u32(scene[nb].w);
         let count = u32(scene[nb + 1u].w);
         if (count > 0u) {
             for (var k = first; k < first + count; k++) {
-                sh_triangle(sp, l, o, d, k);
+                sh_triangle(sp, l, o, d, tb0, k);
             }
             continue;
         }
         for (var c = 0u; c < 2u; c++) {
-            if (top < BVH_STACK && sh_node_meets(first + c, bmin, bmax, snn, son, mg)) {
+            if (top < BVH_STACK && sh_node_meets(nb0, first + c, bmin, bmax, snn, son, mg)) {
                 stack[top] = first + c;
                 top = top + 1;
             }
@@ -370,12 +384,22 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
 }
 
 // the occluded union on the window [s, e] of sp (e may shrink: see above)
-fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
-    for (var k = 0u; k < params.counts.x; k++) {
-        sh_plane(sp, l, o, d, k);
+// for light li, over its own occluders (airlight-core's LightShadow: the
+// planes and spheres that may reach its cone, and a BVH of the triangles
+// inside it): the record [cs + 2 li] = (plane list, planes, sphere list,
+// spheres), [cs + 2 li + 1] = (nodes, triangles, node count, 0), buffer
+// offsets, the lists one index per vec4 (x)
+fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, li: u32) {
+    let cb = params.offs3.x + 2u * li;
+    let c0 = scene[cb];
+    let c1 = scene[cb + 1u];
+    let pl = u32(c0.x);
+    for (var i = 0u; i < u32(c0.y); i++) {
+        sh_plane(sp, l, o, d, u32(scene[pl + i].x));
     }
-    for (var k = 0u; k < params.counts.y; k++) {
-        sh_sphere(sp, l, o, d, k);
+    let sl = u32(c0.z);
+    for (var i = 0u; i < u32(c0.w); i++) {
+        sh_sphere(sp, l, o, d, u32(scene[sl + i].x));
     }
-    sh_mesh(sp, l, o, d);
+    sh_mesh(sp, l, o, d, u32(c1.x), u32(c1.y), u32(c1.z));
 }
