@@ -865,6 +865,6 @@ mod tests {
 
     #[test]
     fn params_layout_is_vec4_aligned() {
-        assert_eq!(std::mem::size_of::<Params>(), 10 * 16);
+        assert_eq!(std::mem::size_of::<Params>(), 11 * 16);
     }
 }

@@ -169,12 +169,33 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
             }
             let lw = scene[params.offs2.x + 3u * li].xyz;
             walk_start(&walk, t_max, light.axis.w > 0.5, length(light.to_light.xyz));
+            // the lit pieces, up to LIT_MAX at a time, into this invocation's
+            // row of lit_t (lit_shadow.wgsl), then one airlight_segment over
+            // them all: one frame, kink split and tail for the pieces of a
+            // shadowed segment
             loop {
-                let pc = walk_next(&walk, lw, params.cam_pos.xyz, d, li);
-                if (pc.x == 0.0) {
+                var cnt = 0;
+                var done = false;
+                loop {
+                    if (cnt == LIT_MAX) {
+                        break;
+                    }
+                    let pc = walk_next(&walk, lw, params.cam_pos.xyz, d, li);
+                    if (pc.x == 0.0) {
+                        done = true;
+                        break;
+                    }
+                    lit_t[sh_id][cnt] = vec4f(pc.y, pc.z, 0.0, 0.0);
+                    cnt = cnt + 1;
+                }
+                if (cnt > 0) {
+                    lit_cnt = cnt;
+                    sum = sum + airlight_segment(d, lit_t[sh_id][0].x, lit_t[sh_id][cnt - 1].y, light, medium);
+                    lit_cnt = 0;
+                }
+                if (done) {
                     break;
                 }
-                sum = sum + airlight_segment(d, pc.y, pc.z, light, medium);
             }
         }
         if (next >= n_lights) {
