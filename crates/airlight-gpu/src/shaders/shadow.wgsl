@@ -163,28 +163,19 @@ fn sh_chord(o: vec3f, d: vec3f, c: vec3f, r: f32) -> vec3f {
     return vec3f(1.0, min(t0, t1), max(t0, t1));
 }
 
-// [lo, hi] minus the chord
-fn sh_outside(sp: ptr<function, Spans>, lo: f32, hi: f32, ch: vec3f) {
-    if (ch.x == 0.0) {
-        sh_insert(sp, lo, hi);
-        return;
-    }
-    if (ch.y > lo) {
-        sh_insert(sp, lo, min(ch.y, hi));
-    }
-    if (ch.z < hi) {
-        sh_insert(sp, max(ch.z, lo), hi);
-    }
+// the piece [lo, hi] of the window beyond the plane of tangency
+// (pa + pb t <= 0): (ok, lo, hi)
+fn sh_cone_iv(sp: ptr<function, Spans>, lo: f32, hi: f32, pa: f32, pb: f32) -> vec3f {
+    return sh_clip(max(lo, (*sp).s), min(hi, (*sp).e), pa, pb);
 }
 
-// [lo, hi] within the window and beyond the plane of tangency (pa + pb t <= 0)
-fn sh_cone_piece(sp: ptr<function, Spans>, lo: f32, hi: f32, pa: f32, pb: f32) {
-    let c = sh_clip(max(lo, (*sp).s), min(hi, (*sp).e), pa, pb);
-    if (c.x > 0.0) {
-        sh_insert(sp, c.y, c.z);
-    }
-}
-
+// A ball's occluded set is at most three intervals: (light inside or on it)
+// the window (or its part beyond the light's tangent plane) minus the chord,
+// two pieces; (light outside) the chord and the tangent cone's one or two
+// pieces beyond the plane of tangency. They are formed first and inserted at
+// one call site of sh_insert (a loop of run-time length): on lavapipe, where
+// a branch does not skip its code, each of the former fourteen inlined
+// sh_insert calls ran for every ball.
 fn sh_sphere(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
     let sph = scene[params.offs.y + 2u * k];
     let c = sph.xyz;
@@ -194,64 +185,85 @@ fn sh_sphere(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
     let f = (dist - r) * (dist + r);
     let ch = sh_chord(o, d, c, r);
     let w = o - l;
+    var iv0 = vec3f(0.0);
+    var iv1 = vec3f(0.0);
+    var iv2 = vec3f(0.0);
     if (!(f > 0.0)) {
-        if (f < 0.0) {
-            sh_outside(sp, (*sp).s, (*sp).e, ch);
-        } else {
+        // the light inside (f < 0: the whole window) or on the sphere (the
+        // open half-space beyond the tangent plane), minus the chord
+        var lo0 = (*sp).s;
+        var hi0 = (*sp).e;
+        var ok = true;
+        if (f == 0.0) {
             let cl = sh_clip((*sp).s, (*sp).e, -dot(e, w), -dot(e, d));
-            if (cl.x > 0.0) {
-                sh_outside(sp, cl.y, cl.z, ch);
+            ok = cl.x > 0.0;
+            lo0 = cl.y;
+            hi0 = cl.z;
+        }
+        if (ok) {
+            if (ch.x == 0.0) {
+                iv0 = vec3f(1.0, lo0, hi0);
+            } else {
+                if (ch.y > lo0) {
+                    iv0 = vec3f(1.0, lo0, min(ch.y, hi0));
+                }
+                if (ch.z < hi0) {
+                    iv1 = vec3f(1.0, max(ch.z, lo0), hi0);
+                }
             }
         }
-        return;
-    }
-    if (ch.x > 0.0) {
-        sh_insert(sp, ch.y, ch.z);
-    }
-    let exd = cross(e, d);
-    let exw = cross(e, w);
-    let r2 = r * r;
-    let qa = r2 * dot(d, d) - dot(exd, exd);
-    let qb = r2 * dot(w, d) - dot(exw, exd);
-    let qc = r2 * dot(w, w) - dot(exw, exw);
-    let pa = f - dot(e, w);
-    let pb = -dot(e, d);
-    if (qa == 0.0) {
-        if (qb == 0.0) {
-            if (qc >= 0.0) {
-                sh_cone_piece(sp, -SH_INF, SH_INF, pa, pb);
+    } else {
+        if (ch.x > 0.0) {
+            iv0 = vec3f(1.0, ch.y, ch.z);
+        }
+        let exd = cross(e, d);
+        let exw = cross(e, w);
+        let r2 = r * r;
+        let qa = r2 * dot(d, d) - dot(exd, exd);
+        let qb = r2 * dot(w, d) - dot(exw, exd);
+        let qc = r2 * dot(w, w) - dot(exw, exw);
+        let pa = f - dot(e, w);
+        let pb = -dot(e, d);
+        if (qa == 0.0) {
+            if (qb == 0.0) {
+                if (qc >= 0.0) {
+                    iv1 = sh_cone_iv(sp, -SH_INF, SH_INF, pa, pb);
+                }
+            } else {
+                let t = -qc / (2.0 * qb);
+                iv1 = sh_cone_iv(sp, select(-SH_INF, t, qb > 0.0), select(t, SH_INF, qb > 0.0), pa, pb);
             }
         } else {
-            let t = -qc / (2.0 * qb);
-            if (qb > 0.0) {
-                sh_cone_piece(sp, t, SH_INF, pa, pb);
+            let disc = qb * qb - qa * qc;
+            if (disc < 0.0) {
+                if (qa > 0.0) {
+                    iv1 = sh_cone_iv(sp, -SH_INF, SH_INF, pa, pb);
+                }
             } else {
-                sh_cone_piece(sp, -SH_INF, t, pa, pb);
+                let q = -(qb + select(-sqrt(disc), sqrt(disc), qb >= 0.0));
+                var r1 = 0.0;
+                var r2b = 0.0;
+                if (q != 0.0) {
+                    r1 = q / qa;
+                    r2b = qc / q;
+                }
+                let lo = min(r1, r2b);
+                let hi = max(r1, r2b);
+                if (qa < 0.0) {
+                    iv1 = sh_cone_iv(sp, lo, hi, pa, pb);
+                } else {
+                    iv1 = sh_cone_iv(sp, -SH_INF, lo, pa, pb);
+                    iv2 = sh_cone_iv(sp, hi, SH_INF, pa, pb);
+                }
             }
         }
-        return;
     }
-    let disc = qb * qb - qa * qc;
-    if (disc < 0.0) {
-        if (qa > 0.0) {
-            sh_cone_piece(sp, -SH_INF, SH_INF, pa, pb);
+    let n_iv = select(2, 3, f > 0.0);
+    for (var i = 0; i < n_iv; i++) {
+        let iv = select(select(iv2, iv1, i == 1), iv0, i == 0);
+        if (iv.x > 0.0) {
+            sh_insert(sp, iv.y, iv.z);
         }
-        return;
-    }
-    let q = -(qb + select(-sqrt(disc), sqrt(disc), qb >= 0.0));
-    var r1 = 0.0;
-    var r2b = 0.0;
-    if (q != 0.0) {
-        r1 = q / qa;
-        r2b = qc / q;
-    }
-    let lo = min(r1, r2b);
-    let hi = max(r1, r2b);
-    if (qa < 0.0) {
-        sh_cone_piece(sp, lo, hi, pa, pb);
-    } else {
-        sh_cone_piece(sp, -SH_INF, lo, pa, pb);
-        sh_cone_piece(sp, hi, SH_INF, pa, pb);
     }
 }
 
