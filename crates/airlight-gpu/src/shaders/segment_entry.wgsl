@@ -17,92 +17,95 @@
 // as the CPU renderer does for a ray through a light.
 @group(0) @binding(3) var<storage, read> seg_lights: array<vec4f>;
 
-// The lit pieces of a light's segment [0, t_max], one per call of
-// walk_next (shadow.wgsl's windows of the occluded union, the gaps between
-// its intervals longer than SH_EPS), so that segment_main evaluates every
-// piece at one call site of airlight() (the shader compiler inlines each
-// call site: four of them took lavapipe over ten minutes to compile).
-// Without shadows the walk gives [0, t_max] once.
-struct Walk {
-    sp: Spans,
-    k: i32,
-    a: f32,
-    t1: f32,
-    // 0: collect the window from sp.s, 1: walking its list, 2: done
-    state: i32,
-    shadowed: bool,
-    unbounded: bool,
-}
-
-fn walk_start(w: ptr<function, Walk>, t_max: f32, shadowed: bool, scale: f32) {
-    (*w).unbounded = t_max < 0.0;
-    (*w).t1 = select(t_max, SH_INF, t_max < 0.0);
-    (*w).shadowed = shadowed;
-    (*w).state = 0;
-    (*w).sp.s = 0.0;
-    (*w).sp.scale = scale;
-}
-
-// the next lit piece (ok, a, b), b < 0: unbounded
-fn walk_next(w: ptr<function, Walk>, l: vec3f, o: vec3f, d: vec3f, li: u32) -> vec3f {
-    if (!(*w).shadowed) {
-        if ((*w).state == 2) {
-            return vec3f(0.0);
-        }
-        (*w).state = 2;
-        return vec3f(1.0, 0.0, select((*w).t1, -1.0, (*w).unbounded));
-    }
-    let scale = (*w).sp.scale;
+// the next lit piece (ok, a, b; b < 0: unbounded) of the window [a, e] whose
+// occluded intervals are the n entries of this invocation's list (shadow.wgsl),
+// from entry *m on (*m == n: the piece up to the window's end e; last: e is
+// the segment's end t1); gaps and pieces no longer than SH_EPS are skipped
+fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last: bool, unbounded: bool, scale: f32) -> vec3f {
     loop {
-        if ((*w).state == 2) {
-            return vec3f(0.0);
+        let k = *m;
+        if (k > n) {
+            break;
         }
-        if ((*w).state == 0) {
-            var sp = (*w).sp;
-            sp.n = 0;
-            sp.e = (*w).t1;
-            sh_collect(&sp, l, o, d, li);
-            (*w).sp = sp;
-            (*w).k = 0;
-            (*w).a = sp.s;
-            (*w).state = 1;
-        }
-        loop {
-            let k = (*w).k;
-            if (k >= (*w).sp.n) {
-                break;
-            }
+        *m = k + 1;
+        let pa = *a;
+        if (k < n) {
             let lo = sh_lo[sh_id][k];
             let hi = sh_hi[sh_id][k];
-            (*w).k = k + 1;
             if (hi - lo <= sh_eps_at(scale, hi)) {
                 continue;
             }
-            let a = (*w).a;
-            (*w).a = max(a, hi);
-            if (lo - a > sh_eps_at(scale, lo)) {
-                return vec3f(1.0, a, lo);
+            *a = max(pa, hi);
+            if (lo - pa > sh_eps_at(scale, lo)) {
+                return vec3f(1.0, pa, lo);
             }
-        }
-        let a = (*w).a;
-        let e = (*w).sp.e;
-        if (e >= (*w).t1) {
-            (*w).state = 2;
-            if ((*w).unbounded) {
-                return vec3f(1.0, a, -1.0);
-            }
-            if ((*w).t1 - a > sh_eps_at(scale, (*w).t1)) {
-                return vec3f(1.0, a, (*w).t1);
-            }
-            return vec3f(0.0);
-        }
-        (*w).sp.s = e;
-        (*w).state = 0;
-        if (e - a > sh_eps_at(scale, e)) {
-            return vec3f(1.0, a, e);
+        } else if (last && unbounded) {
+            return vec3f(1.0, pa, -1.0);
+        } else if (e - pa > sh_eps_at(scale, e)) {
+            return vec3f(1.0, pa, e);
         }
     }
     return vec3f(0.0);
+}
+
+// light li's air-light on the lit pieces of [0, t_max] (t_max < 0:
+// unbounded): per window of the occluded union (shadow.wgsl: one, unless
+// more than SHK intervals overflow the list) the occluders once, then its
+// lit pieces (the gaps between its intervals longer than SH_EPS, and the
+// last one up to the window's end), up to LIT_MAX at a time, into this
+// invocation's row of lit_t (lit_shadow.wgsl) and one airlight_segment over
+// them: one frame, kink split and tail for the pieces of a shadowed segment.
+// A light that is not shadowed has the one piece [0, t_max].
+fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium) -> vec3f {
+    let lw = scene[params.offs2.x + 3u * li].xyz;
+    let shadowed = light.axis.w > 0.5;
+    let unbounded = t_max < 0.0;
+    let t1 = select(t_max, SH_INF, unbounded);
+    let scale = length(light.to_light.xyz);
+    var sum = vec3f(0.0);
+    var sp: Spans;
+    sp.s = 0.0;
+    sp.scale = scale;
+    loop {
+        sp.n = 0;
+        sp.e = t1;
+        if (shadowed) {
+            sh_collect(&sp, lw, params.cam_pos.xyz, d, li);
+        }
+        let e = sp.e;
+        let last = e >= t1;
+        var a = sp.s;
+        var m = 0;
+        loop {
+            var cnt = 0;
+            var done = false;
+            loop {
+                if (cnt == LIT_MAX) {
+                    break;
+                }
+                let pc = next_piece(&a, &m, sp.n, e, last, unbounded, scale);
+                if (pc.x == 0.0) {
+                    done = true;
+                    break;
+                }
+                lit_t[sh_id][cnt] = vec4f(pc.y, pc.z, 0.0, 0.0);
+                cnt = cnt + 1;
+            }
+            if (cnt > 0) {
+                lit_cnt = cnt;
+                sum = sum + airlight_segment(d, lit_t[sh_id][0].x, lit_t[sh_id][cnt - 1].y, light, medium);
+                lit_cnt = 0;
+            }
+            if (done) {
+                break;
+            }
+        }
+        if (last) {
+            break;
+        }
+        sp.s = e;
+    }
+    return sum;
 }
 
 // the lights a sample's segment may see, per invocation (shadow.wgsl's
@@ -126,8 +129,6 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
     medium.sigma_t = seg_lights[1];
     medium.phase = seg_lights[2];
     var sum = vec3f(0.0);
-    // one walk for every light (declared here: zeroed once, not per light)
-    var walk: Walk;
     let n_lights = params.counts2.x;
     var next = 0u;
     loop {
@@ -157,45 +158,16 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
             let li = seg_lit[sh_id][i];
             let b = 3u + 4u * li;
             let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
-            // the lit pieces (shadow.wgsl; [0, t_max] itself without shadows),
-            // each through the one call site of airlight_segment (the shader
-            // compiler inlines each call site of airlight(): four of them took
-            // lavapipe over ten minutes to compile)
+            // the shader compiler inlines each call site of airlight(): one
+            // is live per module (SHADOWS, a generated const, removes the
+            // other; four live sites took lavapipe over ten minutes to compile)
             if (!SHADOWS) {
-                // no light of the scene is shadowed (the generated const): the
-                // segment in one piece, and the walk below compiles away
+                // no light of the scene is shadowed: the segment in one piece
                 sum = sum + airlight_segment(d, 0.0, t_max, light, medium);
-                continue;
-            }
-            let lw = scene[params.offs2.x + 3u * li].xyz;
-            walk_start(&walk, t_max, light.axis.w > 0.5, length(light.to_light.xyz));
-            // the lit pieces, up to LIT_MAX at a time, into this invocation's
-            // row of lit_t (lit_shadow.wgsl), then one airlight_segment over
-            // them all: one frame, kink split and tail for the pieces of a
-            // shadowed segment
-            loop {
-                var cnt = 0;
-                var done = false;
-                loop {
-                    if (cnt == LIT_MAX) {
-                        break;
-                    }
-                    let pc = walk_next(&walk, lw, params.cam_pos.xyz, d, li);
-                    if (pc.x == 0.0) {
-                        done = true;
-                        break;
-                    }
-                    lit_t[sh_id][cnt] = vec4f(pc.y, pc.z, 0.0, 0.0);
-                    cnt = cnt + 1;
-                }
-                if (cnt > 0) {
-                    lit_cnt = cnt;
-                    sum = sum + airlight_segment(d, lit_t[sh_id][0].x, lit_t[sh_id][cnt - 1].y, light, medium);
-                    lit_cnt = 0;
-                }
-                if (done) {
-                    break;
-                }
+            } else {
+                // the lit pieces (shadow.wgsl; [0, t_max] itself for a light
+                // that is not shadowed)
+                sum = sum + shadowed_airlight(d, t_max, li, light, medium);
             }
         }
         if (next >= n_lights) {
