@@ -68,8 +68,6 @@ pub const MODULES: &[Module] = &[
     module!("shadow", ["intersect"]),
     module!("airlight_api", ["frame", "job"]),
     module!("segment_entry", ["render_entry", "airlight_api", "shadow"]),
-    module!("lit_full", []),
-    module!("lit_shadow", ["frame", "shadow"]),
     module!("resolve_entry", []),
 ];
 
@@ -449,8 +447,6 @@ impl Variant {
             Entry::Render => return vec!["render_entry"],
             Entry::Eval => r.push("eval_entry"),
         }
-        // the lit pieces of a job: all of it (the frame path swaps in lit_shadow)
-        r.push("lit_full");
         if self.closed_form() {
             r.push("closed_form");
         } else {
@@ -503,10 +499,8 @@ pub fn frame_source(v: Variant, shadows: bool) -> Result<String, GpuError> {
     roots.extend(
         ev.roots()
             .into_iter()
-            .filter(|r| *r != "eval_entry" && *r != "table_eval" && *r != "lit_full"),
+            .filter(|r| *r != "eval_entry" && *r != "table_eval"),
     );
-    // the lit pieces of a shadowed segment, from one frame
-    roots.push("lit_shadow");
     let header = format!("{}const SHADOWS: bool = {shadows};\n", ev.header());
     compose(&roots, &header)
 }

@@ -17,14 +17,12 @@ fn context(name: &str) -> &'static [&'static str] {
             "profile_cone",
             "profile_table",
             "table_eval",
-            "lit_full",
         ],
         "table" | "profile_table" => &["table_eval"],
-        "closed_form" => &["lit_full"],
-        "eval_entry" => &["closed_form", "lit_full"],
-        "frame_entry" => &["closed_form", "lit_full"],
-        "segment_entry" => &["closed_form", "lit_shadow"],
-        "airlight_api" => &["closed_form", "lit_full"],
+        "eval_entry" => &["closed_form"],
+        "frame_entry" => &["closed_form"],
+        "segment_entry" => &["closed_form"],
+        "airlight_api" => &["closed_form"],
         _ => &[],
     }
 }
@@ -246,7 +244,7 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
         .functions
         .iter()
         .any(|(_, f)| f.name.as_deref() == Some("airlight_segment")));
-    assert!(frame.contains("airlight_segment(d, lit_t[sh_id][0].x, lit_t[sh_id][cnt - 1].y, light, medium)"));
+    assert!(frame.contains("airlight_segment(d, pc.y, pc.z, light, medium)"));
     // and a tabulated profile is refused with the light named
     let table = Profile::tabulated(&[0.0, 30.0, 60.0, 90.0], &[1.0, 0.8, 0.2, 0.0], 1.0).unwrap();
     let ies = Light::spot([0.0, 3.0, 0.0], [0.0, -1.0, 0.0], table).unwrap();

@@ -225,9 +225,7 @@ fn piece_gauss(y0: f32, r: f32, regime: u32, j: Job, hs: vec3f) -> vec3f {
 
 // graded pieces of a kink-free interval [lo, hi] of the v side (offsets y)
 // in one regime
-// (pc: the lit piece [pc.x, pc.y] that [lo, hi] lies in, pc.z its length
-// in v from the frame, < 0: unknown)
-fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, ch: Chan, sv: f32, wp: f32, count: ptr<function, i32>, pc: vec4f) -> vec3f {
+fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, ch: Chan, sv: f32, wp: f32, count: ptr<function, i32>) -> vec3f {
     let big_h = j.geo0.z;
     let x_ref = j.geo2.x;
     var total = vec3f(0.0);
@@ -245,10 +243,9 @@ fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, ch: Chan, sv: f32, wp: f32
             b = hi;
         }
         var r = 0.5 * (b - a);
-        if (a == pc.x && b == pc.y && pc.z >= 0.0) {
-            // a whole lit piece (the segment) in one piece: its length from
-            // the frame (no difference of two v's)
-            r = 0.5 * pc.z;
+        if (a == j.geo2.y && b == j.geo2.z && j.geo3.y >= 0.0) {
+            // the whole segment in one piece: its length from the host (f64)
+            r = 0.5 * j.geo3.y;
         }
         let y0 = a + r;
         total = total + exp(ch.ln_pre + ch.e_lo - ch.h * (a - j.geo2.y)) * piece_gauss(y0, r, regime, j, ch.h);
@@ -268,7 +265,7 @@ fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, ch: Chan, sv: f32, wp: f32
 // The walk keeps the gap (between knots g and g + 1) it is in, hence the
 // piece's cubic; dark gaps are skipped. Cost: the knots crossed, plus one
 // binary search per part.
-fn integrate_knots(lo: f32, hi: f32, j: Job, ch: Chan, sv: f32, wp: f32, count: ptr<function, i32>, pc: vec4f) -> vec3f {
+fn integrate_knots(lo: f32, hi: f32, j: Job, ch: Chan, sv: f32, wp: f32, count: ptr<function, i32>) -> vec3f {
     let kind = u32(j.geo1.w);
     let n = i32(profile_nknots(kind, j.prof));
     let d_el = j.geo1.y;
@@ -319,7 +316,7 @@ fn integrate_knots(lo: f32, hi: f32, j: Job, ch: Chan, sv: f32, wp: f32, count: 
             if (xb > x) {
                 let reg = profile_gap(kind, j.prof, g);
                 if (reg != REG_DARK) {
-                    total = total + integrate_v(x, xb, reg, j, ch, sv, wp, count, pc);
+                    total = total + integrate_v(x, xb, reg, j, ch, sv, wp, count);
                 }
             }
             x = xb;
@@ -390,16 +387,8 @@ fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
     var total = vec3f(0.0);
     var count = 0;
     var y_end = j.geo2.z;
-    // the lit pieces (lit_full / lit_shadow: 0, the job's whole range)
-    let n_lit = lit_count();
-    var y_last = j.geo2.y;
-    if (n_lit > 0) {
-        y_last = lit_y(n_lit - 1).x;
-    }
     if (unbounded || v_hi > 3.0 * v_t) {
-        // the tail starts no earlier than the last lit piece, so that the
-        // pieces before it are all on the v side
-        let top = min(b_tail, 1.0 / max(v_lo, x_ref + y_last));
+        let top = min(b_tail, 1.0 / v_lo);
         let nu_lo = select(1.0 / v_hi, 0.0, unbounded);
         if (nu_lo * 3.0 <= top) {
             let reg = profile_regime(kind, profile_arg_at(true, 0.5 * top, j), j.prof);
@@ -417,59 +406,24 @@ fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
             count = 1;
         }
     }
-    var pr = vec4f(j.geo2.y, j.geo2.z, j.geo3.y, 0.0);
-    if (n_lit > 0) {
-        pr = lit_y(0);
-    }
+    var a = j.geo2.y;
     if (nk > 0u) {
-        // a table: integrate_knots over each lit piece's part of [y_lo, y_end]
-        var p = 0;
-        loop {
-            let lo = max(pr.x, j.geo2.y);
-            let hi = min(pr.y, y_end);
-            if (hi > lo) {
-                total = total + integrate_knots(lo, hi, j, ch, sv, wp, &count, pr);
-            }
-            p = p + 1;
-            if (p >= n_lit) {
-                break;
-            }
-            pr = lit_y(p);
+        if (y_end > a) {
+            total = total + integrate_knots(a, y_end, j, ch, sv, wp, &count);
         }
         return max(total, vec3f(0.0));
     }
-    // the kink-free intervals [a, kb] (ks.n + 1 of them, up to y_end) met with
-    // the lit pieces pr in one sorted walk: each overlap is one integrate_v
-    var a = j.geo2.y;
-    var i = 0;
-    var p = 0;
-    loop {
-        var kb = y_end;
+    for (var i = 0; i <= ks.n; i++) {
+        var b = y_end;
         if (i < ks.n) {
-            kb = min(ks.x[i], y_end);
+            b = min(ks.x[i], y_end);
         }
-        let lo = max(a, pr.x);
-        let hi = min(kb, pr.y);
-        if (hi > lo) {
-            let reg = profile_regime(kind, profile_arg_at(false, 0.5 * (lo + hi), j), j.prof);
+        if (b > a) {
+            let reg = profile_regime(kind, profile_arg_at(false, 0.5 * (a + b), j), j.prof);
             if (reg != REG_DARK) {
-                total = total + integrate_v(lo, hi, reg, j, ch, sv, wp, &count, pr);
+                total = total + integrate_v(a, b, reg, j, ch, sv, wp, &count);
             }
-        }
-        if (pr.y <= kb) {
-            // the lit piece ends first: the next one, same kink interval
-            p = p + 1;
-            if (p >= n_lit) {
-                break;
-            }
-            pr = lit_y(p);
-        } else {
-            // the kink interval ends first
-            if (i >= ks.n || kb >= y_end) {
-                break;
-            }
-            a = max(a, kb);
-            i = i + 1;
+            a = b;
         }
     }
     return max(total, vec3f(0.0));

@@ -127,8 +127,6 @@ fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, me
     if (!(fo.j.geo0.x > 0.0)) {
         return vec3f(0.0);
     }
-    // the lit pieces of the segment, where the renderer gave some (lit_shadow)
-    lit_prepare(fo.h, fo.x_h, fo.j.geo2.x, fo.j.geo2.y, fo.j.geo2.z);
     // the job's exponent starts at the segment's start: the attenuation
     // from the origin to it, e^{-sigma_t t_min}, is a factor
     var v = airlight_rgb(fo.j, frame_chan(fo, s, t));

@@ -56,29 +56,16 @@ fn airlight(j: Job) -> f32 {
 }
 
 // the three channels of ch, one closed form each (once when the channels
-// agree: grey), over each lit piece of the job (lit_full / lit_shadow: 0,
-// the job's whole range); the job's geometry is shared. A piece [v_a, v_b]
-// starts at the kernel's exponent E_lo - H (v_a - v_lo) (point lights have
-// x_ref = 0: y = v).
+// agree: grey); the job's geometry is shared
 fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
     var out = vec3f(0.0);
     var jc = j;
     let nch = chan_count(ch);
-    let n_lit = max(lit_count(), 1);
     for (var i = 0; i < nch; i++) {
         jc.geo0.z = ch.h[i];
+        jc.geo0.w = ch.e_lo[i];
         jc.geo1.x = ch.ln_pre[i];
-        for (var p = 0; p < n_lit; p++) {
-            jc.geo0.w = ch.e_lo[i];
-            if (lit_count() > 0) {
-                let pc = lit_y(p);
-                jc.geo0.x = pc.x;
-                jc.geo0.y = select(pc.y, -1.0, pc.z < 0.0);
-                jc.geo3.y = pc.z;
-                jc.geo0.w = ch.e_lo[i] - ch.h[i] * (pc.x - j.geo0.x);
-            }
-            out[i] = out[i] + airlight(jc);
-        }
+        out[i] = airlight(jc);
     }
     return select(out, vec3f(out.x), nch == 1);
 }

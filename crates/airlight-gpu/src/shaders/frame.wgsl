@@ -56,8 +56,6 @@ struct FrameRes {
     j: Job,
     h: f32,
     r_lo: f32,
-    // the foot of the perpendicular, t at the light's projection on the ray
-    x_h: f32,
 }
 
 fn frame_job(fi: FrameIn) -> Job {
@@ -86,7 +84,7 @@ fn frame_res(fi: FrameIn) -> FrameRes {
     let h = length(c);
     if (!(h > 0.0)) {
         j.geo0 = vec4f(-1.0, 0.0, 0.0, 0.0);
-        return FrameRes(j, 0.0, 0.0, 0.0);
+        return FrameRes(j, 0.0, 0.0);
     }
     let x_h = dot(q, fi.d.xyz) / dn;
     let sigma_s = fi.medium.x;
@@ -136,5 +134,5 @@ fn frame_res(fi: FrameIn) -> FrameRes {
     j.geo3 = vec4f(k, dv, x_c - x_ref, w);
     j.phase = fi.phase;
     j.prof = fi.prof;
-    return FrameRes(j, h, r_lo, x_h);
+    return FrameRes(j, h, r_lo);
 }

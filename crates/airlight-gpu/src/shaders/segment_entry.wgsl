@@ -52,10 +52,9 @@ fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last
 // unbounded): per window of the occluded union (shadow.wgsl: one, unless
 // more than SHK intervals overflow the list) the occluders once, then its
 // lit pieces (the gaps between its intervals longer than SH_EPS, and the
-// last one up to the window's end), up to LIT_MAX at a time, into this
-// invocation's row of lit_t (lit_shadow.wgsl) and one airlight_segment over
-// them: one frame, kink split and tail for the pieces of a shadowed segment.
-// A light that is not shadowed has the one piece [0, t_max].
+// last one up to the window's end), each through the one call site of
+// airlight_segment. A light that is not shadowed has the one piece
+// [0, t_max].
 fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium) -> vec3f {
     let lw = scene[params.offs2.x + 3u * li].xyz;
     let shadowed = light.axis.w > 0.5;
@@ -77,28 +76,11 @@ fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium
         var a = sp.s;
         var m = 0;
         loop {
-            var cnt = 0;
-            var done = false;
-            loop {
-                if (cnt == LIT_MAX) {
-                    break;
-                }
-                let pc = next_piece(&a, &m, sp.n, e, last, unbounded, scale);
-                if (pc.x == 0.0) {
-                    done = true;
-                    break;
-                }
-                lit_t[sh_id][cnt] = vec4f(pc.y, pc.z, 0.0, 0.0);
-                cnt = cnt + 1;
-            }
-            if (cnt > 0) {
-                lit_cnt = cnt;
-                sum = sum + airlight_segment(d, lit_t[sh_id][0].x, lit_t[sh_id][cnt - 1].y, light, medium);
-                lit_cnt = 0;
-            }
-            if (done) {
+            let pc = next_piece(&a, &m, sp.n, e, last, unbounded, scale);
+            if (pc.x == 0.0) {
                 break;
             }
+            sum = sum + airlight_segment(d, pc.y, pc.z, light, medium);
         }
         if (last) {
             break;

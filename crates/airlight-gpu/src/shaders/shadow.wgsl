@@ -32,12 +32,12 @@ const SH_EPS: f32 = 1e-5;
 const SH_INF: f32 = 3.0e38;
 
 // The list's ends live in workgroup memory, one row per invocation of the
-// 64-wide air-light pass (sh_id: its local index, set by segment_main), not
-// in the invocation's private arrays: a private array indexed at run time
-// and live across the inlined airlight() cost lavapipe more than the
-// air-light itself (the stage at 480x270 without shadowed lights: 1.0 s a
-// frame with the walk's arrays in the pass, 0.42 s without). 2 x 8 x 64 f32
-// = 4 KiB of the 16 KiB WebGPU guarantees.
+// 64-wide air-light pass (sh_id: its local index, set by segment_main), as
+// the pass's list of lit lights does (segment_entry's seg_lit): no private
+// array indexed at run time, which most shader compilers put in scratch
+// memory. (On lavapipe the move from private arrays measured no change.)
+// 2 x 8 x 64 f32 = 4 KiB of the 16 KiB WebGPU guarantees; the pass uses
+// 6 KiB in all.
 const SH_WG: u32 = 64u;
 var<workgroup> sh_lo: array<array<f32, SHK>, SH_WG>;
 var<workgroup> sh_hi: array<array<f32, SHK>, SH_WG>;
