@@ -275,7 +275,11 @@ fn pack_casters(scene: &Scene, buf: &mut Vec<[f32; 4]>, p: &mut Params) {
             None => (
                 p.offs[2] as usize,
                 p.offs[3] as usize,
-                if scene.bvh.triangles.is_empty() { 0 } else { scene.bvh.nodes.len() },
+                if scene.bvh.triangles.is_empty() {
+                    0
+                } else {
+                    scene.bvh.nodes.len()
+                },
             ),
         };
         buf[cs + 2 * k] = [pl as f32, planes.len() as f32, sl as f32, spheres.len() as f32];
@@ -476,7 +480,9 @@ impl Renderer {
         let shadows = scene_shadows(scene);
         let (shade, segment, resolve) = cache.get(device, variant, shadows)?;
         let mut pipelines = Pipelines::new();
-        pipelines.frames.insert((variant, shadows), (shade.clone(), segment.clone()));
+        pipelines
+            .frames
+            .insert((variant, shadows), (shade.clone(), segment.clone()));
         pipelines.resolve = Some(resolve.clone());
         let u = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
         let uni = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
