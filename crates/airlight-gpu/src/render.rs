@@ -157,6 +157,7 @@ struct Params {
     counts2: [u32; 4],
     offs: [u32; 4],
     offs2: [u32; 4],
+    offs3: [u32; 4],
 }
 
 /// Relative size of the shadow rays' offset from the surface (f32: the CPU
@@ -231,7 +232,76 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     }
     p.offs2[3] = buf.len() as u32;
     buf.extend_from_slice(&tables);
+    pack_casters(scene, &mut buf, &mut p);
     (buf, p)
+}
+
+/// Per light, the occluders of its volumetric shadows (shadow.wgsl's
+/// `sh_collect`): the core's selection ([`airlight_core::scene::LightShadow`]:
+/// the planes and spheres that may reach the light's cone, a BVH of the
+/// triangles inside it) where the scene holds one for this light, else all
+/// of the scene's. Records at `offs3.x` (two vec4 a light), then the index
+/// lists and the lights' own BVHs (nodes, triangles) they point at.
+fn pack_casters(scene: &Scene, buf: &mut Vec<[f32; 4]>, p: &mut Params) {
+    let n = scene.lights.len();
+    let cs = buf.len();
+    p.offs3[0] = cs as u32;
+    buf.resize(cs + 2 * n, [0.0; 4]);
+    for (k, (l, _)) in scene.lights.iter().enumerate() {
+        let sel = scene.light_shadows.get(k).filter(|s| s.light == *l);
+        let all_planes: Vec<u32> = (0..scene.planes.len() as u32).collect();
+        let all_spheres: Vec<u32> = (0..scene.spheres.len() as u32).collect();
+        let planes = sel.map_or(&all_planes, |s| &s.planes);
+        let spheres = sel.map_or(&all_spheres, |s| &s.spheres);
+        let pl = buf.len();
+        buf.extend(planes.iter().map(|&i| [i as f32, 0.0, 0.0, 0.0]));
+        let sl = buf.len();
+        buf.extend(spheres.iter().map(|&i| [i as f32, 0.0, 0.0, 0.0]));
+        let (nb, tb, nn) = match sel.and_then(|s| s.mesh.as_ref()) {
+            Some(bvh) => {
+                let nb = buf.len();
+                for nd in &bvh.nodes {
+                    buf.push(v4(nd.bounds.min, nd.left_first as f32));
+                    buf.push(v4(nd.bounds.max, nd.count as f32));
+                }
+                let tb = buf.len();
+                for t in &bvh.triangles {
+                    buf.push(v4(t.v0, t.object as f32));
+                    buf.push(v4(t.e1, 0.0));
+                    buf.push(v4(t.e2, 0.0));
+                }
+                (nb, tb, if bvh.triangles.is_empty() { 0 } else { bvh.nodes.len() })
+            }
+            None => (
+                p.offs[2] as usize,
+                p.offs[3] as usize,
+                if scene.bvh.triangles.is_empty() {
+                    0
+                } else {
+                    scene.bvh.nodes.len()
+                },
+            ),
+        };
+        buf[cs + 2 * k] = [pl as f32, planes.len() as f32, sl as f32, spheres.len() as f32];
+        buf[cs + 2 * k + 1] = [nb as f32, tb as f32, nn as f32, 0.0];
+    }
+}
+
+/// Volumetric shadows of light `k` on the device (shadow.wgsl): on where the
+/// scene and the light switch them on and an occluder may reach its cone.
+fn light_shadowed(scene: &Scene, k: usize) -> bool {
+    let l = &scene.lights[k].0;
+    scene.volumetric_shadows_of(k)
+        && scene.light_shadows.get(k).filter(|s| s.light == *l).map_or(
+            !(scene.planes.is_empty() && scene.spheres.is_empty() && scene.bvh.triangles.is_empty()),
+            |s| !s.is_empty(&scene.bvh),
+        )
+}
+
+/// Whether the scene's air-light pass needs the shadow walk (some light is
+/// shadowed): the frame module's `SHADOWS`.
+fn scene_shadows(scene: &Scene) -> bool {
+    (0..scene.lights.len()).any(|k| light_shadowed(scene, k))
 }
 
 /// The per-light constants of the air-light pass (segment_entry.wgsl):
@@ -253,13 +323,7 @@ fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
             prof[0] = bases[k] as f32;
         }
         let q = [l.position()[0] - o[0], l.position()[1] - o[1], l.position()[2] - o[2]];
-        // volumetric shadows of this light (shadow.wgsl): on where the
-        // scene and the light switch them on and an occluder may reach its cone
-        let shadowed = scene.volumetric_shadows_of(k)
-            && scene.light_shadows.get(k).filter(|s| s.light == *l).map_or(
-                !(scene.planes.is_empty() && scene.spheres.is_empty() && scene.bvh.triangles.is_empty()),
-                |s| !s.is_empty(&scene.bvh),
-            );
+        let shadowed = light_shadowed(scene, k);
         out.push(v4(q, kind as f32));
         out.push(v4(l.axis(), if shadowed { 1.0 } else { 0.0 }));
         out.push(prof);
@@ -273,7 +337,8 @@ fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
 /// and reused across frames and scenes.
 #[derive(Default)]
 pub struct Pipelines {
-    frames: BTreeMap<Variant, (wgpu::ComputePipeline, wgpu::ComputePipeline)>,
+    /// Keyed by the variant and whether the walk of shadowed lights is in.
+    frames: BTreeMap<(Variant, bool), (wgpu::ComputePipeline, wgpu::ComputePipeline)>,
     resolve: Option<wgpu::ComputePipeline>,
 }
 
@@ -283,15 +348,16 @@ impl Pipelines {
         Self::default()
     }
 
-    /// The render and air-light pipelines of `variant` and the resolve
-    /// pipeline, compiled on first use.
+    /// The render and air-light pipelines of `variant` (with the shadow
+    /// walk where `shadows`) and the resolve pipeline, compiled on first use.
     fn get(
         &mut self,
         device: &wgpu::Device,
         variant: Variant,
+        shadows: bool,
     ) -> Result<(wgpu::ComputePipeline, wgpu::ComputePipeline, wgpu::ComputePipeline), GpuError> {
-        if let btree_map::Entry::Vacant(e) = self.frames.entry(variant) {
-            let src = shader::frame_source(variant)?;
+        if let btree_map::Entry::Vacant(e) = self.frames.entry((variant, shadows)) {
+            let src = shader::frame_source(variant, shadows)?;
             let shade = pipeline(device, &src, "render_main", "airlight render")?;
             let seg = pipeline(device, &src, "segment_main", "airlight air-light")?;
             e.insert((shade, seg));
@@ -300,7 +366,7 @@ impl Pipelines {
             let src = shader::resolve_source()?;
             self.resolve = Some(pipeline(device, &src, "resolve_main", "airlight resolve")?);
         }
-        let (a, b) = &self.frames[&variant];
+        let (a, b) = &self.frames[&(variant, shadows)];
         Ok((a.clone(), b.clone(), self.resolve.clone().expect("compiled above")))
     }
 
@@ -357,6 +423,7 @@ pub struct Renderer {
     queue: wgpu::Queue,
     tolerance_opt: Option<f64>,
     variant: Variant,
+    shadows: bool,
     shade: wgpu::ComputePipeline,
     segment: wgpu::ComputePipeline,
     resolve: wgpu::ComputePipeline,
@@ -410,9 +477,12 @@ impl Renderer {
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
         airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
         let variant = scene_variant(scene, tol);
-        let (shade, segment, resolve) = cache.get(device, variant)?;
+        let shadows = scene_shadows(scene);
+        let (shade, segment, resolve) = cache.get(device, variant, shadows)?;
         let mut pipelines = Pipelines::new();
-        pipelines.frames.insert(variant, (shade.clone(), segment.clone()));
+        pipelines
+            .frames
+            .insert((variant, shadows), (shade.clone(), segment.clone()));
         pipelines.resolve = Some(resolve.clone());
         let u = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
         let uni = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
@@ -421,6 +491,7 @@ impl Renderer {
             queue: queue.clone(),
             tolerance_opt: opts.tolerance,
             variant,
+            shadows,
             shade,
             segment,
             resolve,
@@ -458,13 +529,15 @@ impl Renderer {
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
         airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
         let variant = scene_variant(scene, tol);
+        let shadows = scene_shadows(scene);
         let mut rebind = false;
-        if variant != self.variant || self.target.is_none() {
-            let (a, b, c) = cache.get(&self.device, variant)?;
+        if variant != self.variant || shadows != self.shadows || self.target.is_none() {
+            let (a, b, c) = cache.get(&self.device, variant, shadows)?;
             self.shade = a;
             self.segment = b;
             self.resolve = c;
             self.variant = variant;
+            self.shadows = shadows;
             rebind = true;
         }
         let (buf, params) = pack(scene);
@@ -798,6 +871,6 @@ mod tests {
 
     #[test]
     fn params_layout_is_vec4_aligned() {
-        assert_eq!(std::mem::size_of::<Params>(), 10 * 16);
+        assert_eq!(std::mem::size_of::<Params>(), 11 * 16);
     }
 }

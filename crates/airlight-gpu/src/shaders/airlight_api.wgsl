@@ -57,6 +57,12 @@ struct AirlightMedium {
 // times f32's rounding, so the test errs towards "lit" (which costs time, not
 // accuracy: airlight() skips dark pieces exactly).
 fn segment_may_be_lit(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof: vec4f) -> bool {
+    return segment_may_be_lit_m(q, d, t1, axis, kind, prof, 0.0);
+}
+
+// the same, the margin grown by 1e-5 extra (a q formed as a difference of
+// numbers of size extra: airlight_segment's piece [t_min, t_max])
+fn segment_may_be_lit_m(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof: vec4f, extra: f32) -> bool {
     if (kind == 0u) {
         return true;
     }
@@ -90,14 +96,18 @@ fn segment_may_be_lit(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, prof:
     let t = clamp(ts, 0.0, select(t1, 3.0e38, unbounded));
     let dt = t - x_h;
     let f = a0 + t * b - c * sqrt(dt * dt + h * h);
-    return f > -1e-5 * (1.0 + length(q) + abs(t));
+    return f > -1e-5 * (1.0 + length(q) + abs(t) + extra);
 }
 
 fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium: AirlightMedium) -> vec3f {
     let inten = light.intensity.xyz;
     let kind = u32(light.to_light.w);
+    let dn = normalize(dir);
+    // the piece itself [t_min, t_max] against the cone (a lit piece of a
+    // shadowed segment may lie outside it): from p(t_min), q - t_min d
+    let t1 = select(t_max - t_min, -1.0, t_max < 0.0);
     if (all(inten == vec3f(0.0))
-        || !segment_may_be_lit(light.to_light.xyz, normalize(dir), t_max, light.axis.xyz, kind, light.profile)) {
+        || !segment_may_be_lit_m(light.to_light.xyz - dn * t_min, dn, t1, light.axis.xyz, kind, light.profile, t_min)) {
         return vec3f(0.0);
     }
     var fi: FrameIn;
@@ -110,29 +120,19 @@ fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, me
     fi.phase = medium.phase;
     let s = medium.sigma_s.xyz;
     let t = medium.sigma_t.xyz;
-    // a grey medium: one evaluation for the three channels
-    let grey = s.x == s.y && s.x == s.z && t.x == t.y && t.x == t.z;
-    var sum = vec3f(0.0);
-    for (var c = 0u; c < select(3u, 1u, grey); c++) {
-        if (s[c] == 0.0 || (!grey && inten[c] == 0.0)) {
-            continue;
-        }
-        fi.medium = vec4f(s[c], t[c], 0.0, 0.0);
-        let j = frame_job(fi);
-        if (!(j.geo0.x > 0.0)) {
-            continue;
-        }
-        // the job's exponent starts at the segment's start: the attenuation
-        // from the origin to it, e^{-sigma_t t_min}, is a factor
-        var v = airlight(j);
-        if (t_min > 0.0 && t[c] > 0.0) {
-            v = v * exp(-t[c] * t_min);
-        }
-        if (grey) {
-            sum = v * inten;
-        } else {
-            sum[c] = v * inten[c];
-        }
+    // one frame and one evaluation for the three channels (the geometry is
+    // theirs in common; the job's own H is the largest, for the planner)
+    fi.medium = vec4f(max(max(s.x, s.y), s.z), max(max(t.x, t.y), t.z), 0.0, 0.0);
+    let fo = frame_res(fi);
+    if (!(fo.j.geo0.x > 0.0)) {
+        return vec3f(0.0);
     }
+    // the job's exponent starts at the segment's start: the attenuation
+    // from the origin to it, e^{-sigma_t t_min}, is a factor
+    var v = airlight_rgb(fo.j, frame_chan(fo, s, t));
+    if (t_min > 0.0) {
+        v = v * exp(-t * t_min);
+    }
+    let sum = v * inten;
     return sum;
 }

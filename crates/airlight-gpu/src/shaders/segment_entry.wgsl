@@ -17,96 +17,87 @@
 // as the CPU renderer does for a ray through a light.
 @group(0) @binding(3) var<storage, read> seg_lights: array<vec4f>;
 
-// The lit pieces of a light's segment [0, t_max], one per call of
-// walk_next (shadow.wgsl's windows of the occluded union, the gaps between
-// its intervals longer than SH_EPS), so that segment_main evaluates every
-// piece at one call site of airlight() (the shader compiler inlines each
-// call site: four of them took lavapipe over ten minutes to compile).
-// Without shadows the walk gives [0, t_max] once.
-struct Walk {
-    sp: Spans,
-    k: i32,
-    a: f32,
-    t1: f32,
-    // 0: collect the window from sp.s, 1: walking its list, 2: done
-    state: i32,
-    shadowed: bool,
-    unbounded: bool,
-}
-
-fn walk_start(w: ptr<function, Walk>, t_max: f32, shadowed: bool, scale: f32) {
-    (*w).unbounded = t_max < 0.0;
-    (*w).t1 = select(t_max, SH_INF, t_max < 0.0);
-    (*w).shadowed = shadowed;
-    (*w).state = 0;
-    (*w).sp.s = 0.0;
-    (*w).sp.scale = scale;
-}
-
-// the next lit piece (ok, a, b), b < 0: unbounded
-fn walk_next(w: ptr<function, Walk>, l: vec3f, o: vec3f, d: vec3f) -> vec3f {
-    if (!(*w).shadowed) {
-        if ((*w).state == 2) {
-            return vec3f(0.0);
-        }
-        (*w).state = 2;
-        return vec3f(1.0, 0.0, select((*w).t1, -1.0, (*w).unbounded));
-    }
-    let scale = (*w).sp.scale;
+// the next lit piece (ok, a, b; b < 0: unbounded) of the window [a, e] whose
+// occluded intervals are the n entries of this invocation's list (shadow.wgsl),
+// from entry *m on (*m == n: the piece up to the window's end e; last: e is
+// the segment's end t1); gaps and pieces no longer than SH_EPS are skipped
+fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last: bool, unbounded: bool, scale: f32) -> vec3f {
     loop {
-        if ((*w).state == 2) {
-            return vec3f(0.0);
+        let k = *m;
+        if (k > n) {
+            break;
         }
-        if ((*w).state == 0) {
-            var sp = (*w).sp;
-            sp.n = 0;
-            sp.e = (*w).t1;
-            sh_collect(&sp, l, o, d);
-            (*w).sp = sp;
-            (*w).k = 0;
-            (*w).a = sp.s;
-            (*w).state = 1;
-        }
-        loop {
-            let k = (*w).k;
-            if (k >= (*w).sp.n) {
-                break;
-            }
-            let lo = (*w).sp.lo[k];
-            let hi = (*w).sp.hi[k];
-            (*w).k = k + 1;
+        *m = k + 1;
+        let pa = *a;
+        if (k < n) {
+            let lo = sh_lo[sh_id][k];
+            let hi = sh_hi[sh_id][k];
             if (hi - lo <= sh_eps_at(scale, hi)) {
                 continue;
             }
-            let a = (*w).a;
-            (*w).a = max(a, hi);
-            if (lo - a > sh_eps_at(scale, lo)) {
-                return vec3f(1.0, a, lo);
+            *a = max(pa, hi);
+            if (lo - pa > sh_eps_at(scale, lo)) {
+                return vec3f(1.0, pa, lo);
             }
-        }
-        let a = (*w).a;
-        let e = (*w).sp.e;
-        if (e >= (*w).t1) {
-            (*w).state = 2;
-            if ((*w).unbounded) {
-                return vec3f(1.0, a, -1.0);
-            }
-            if ((*w).t1 - a > sh_eps_at(scale, (*w).t1)) {
-                return vec3f(1.0, a, (*w).t1);
-            }
-            return vec3f(0.0);
-        }
-        (*w).sp.s = e;
-        (*w).state = 0;
-        if (e - a > sh_eps_at(scale, e)) {
-            return vec3f(1.0, a, e);
+        } else if (last && unbounded) {
+            return vec3f(1.0, pa, -1.0);
+        } else if (e - pa > sh_eps_at(scale, e)) {
+            return vec3f(1.0, pa, e);
         }
     }
     return vec3f(0.0);
 }
 
+// light li's air-light on the lit pieces of [0, t_max] (t_max < 0:
+// unbounded): per window of the occluded union (shadow.wgsl: one, unless
+// more than SHK intervals overflow the list) the occluders once, then its
+// lit pieces (the gaps between its intervals longer than SH_EPS, and the
+// last one up to the window's end), each through the one call site of
+// airlight_segment. A light that is not shadowed has the one piece
+// [0, t_max].
+fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium) -> vec3f {
+    let lw = scene[params.offs2.x + 3u * li].xyz;
+    let shadowed = light.axis.w > 0.5;
+    let unbounded = t_max < 0.0;
+    let t1 = select(t_max, SH_INF, unbounded);
+    let scale = length(light.to_light.xyz);
+    var sum = vec3f(0.0);
+    var sp: Spans;
+    sp.s = 0.0;
+    sp.scale = scale;
+    loop {
+        sp.n = 0;
+        sp.e = t1;
+        if (shadowed) {
+            sh_collect(&sp, lw, params.cam_pos.xyz, d, li);
+        }
+        let e = sp.e;
+        let last = e >= t1;
+        var a = sp.s;
+        var m = 0;
+        loop {
+            let pc = next_piece(&a, &m, sp.n, e, last, unbounded, scale);
+            if (pc.x == 0.0) {
+                break;
+            }
+            sum = sum + airlight_segment(d, pc.y, pc.z, light, medium);
+        }
+        if (last) {
+            break;
+        }
+        sp.s = e;
+    }
+    return sum;
+}
+
+// the lights a sample's segment may see, per invocation (shadow.wgsl's
+// sh_id); 8 x 4 bytes x 64 = 2 KiB of workgroup memory
+const LIT_CAP: u32 = 8u;
+var<workgroup> seg_lit: array<array<u32, LIT_CAP>, SH_WG>;
+
 @compute @workgroup_size(64)
-fn segment_main(@builtin(global_invocation_id) id: vec3u) {
+fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocation_index) lid: u32) {
+    sh_id = lid;
     let k = id.x + id.y * 65535u * 64u;
     let n = params.counts2.y * params.counts2.z * params.counts2.w;
     if (k >= n) {
@@ -120,27 +111,49 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u) {
     medium.sigma_t = seg_lights[1];
     medium.phase = seg_lights[2];
     var sum = vec3f(0.0);
-    // one walk for every light (declared here: zeroed once, not per light)
-    var walk: Walk;
-    for (var li = 0u; li < params.counts2.x; li++) {
-        let b = 3u + 4u * li;
-        let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
-        if (all(light.intensity.xyz == vec3f(0.0))
-            || !segment_may_be_lit(light.to_light.xyz, d, t_max, light.axis.xyz, u32(light.to_light.w), light.profile)) {
-            continue;
-        }
-        // the lit pieces (shadow.wgsl; [0, t_max] itself without shadows),
-        // each through the one call site of airlight_segment (the shader
-        // compiler inlines each call site of airlight(): four of them took
-        // lavapipe over ten minutes to compile)
-        let lw = scene[params.offs2.x + 3u * li].xyz;
-        walk_start(&walk, t_max, light.axis.w > 0.5, length(light.to_light.xyz));
+    let n_lights = params.counts2.x;
+    var next = 0u;
+    loop {
+        // the lights whose lit cone the segment may meet (segment_may_be_lit),
+        // up to LIT_CAP at a time (this invocation's row of workgroup
+        // memory); the loop below runs over these only. On lavapipe (Mesa
+        // 22.3) a branch is a mask, not a jump: every line of a loop body
+        // runs for the whole SIMD group, so a culled light left in the
+        // loop cost its whole air-light code; a loop runs as often as its
+        // busiest lane needs (at least once)
+        var n_lit = 0u;
         loop {
-            let pc = walk_next(&walk, lw, params.cam_pos.xyz, d);
-            if (pc.x == 0.0) {
+            if (next >= n_lights || n_lit == LIT_CAP) {
                 break;
             }
-            sum = sum + airlight_segment(d, pc.y, pc.z, light, medium);
+            let b = 3u + 4u * next;
+            let q = seg_lights[b];
+            let ax = seg_lights[b + 1u];
+            if (any(seg_lights[b + 3u].xyz != vec3f(0.0))
+                && segment_may_be_lit(q.xyz, d, t_max, ax.xyz, u32(q.w), seg_lights[b + 2u])) {
+                seg_lit[sh_id][n_lit] = next;
+                n_lit = n_lit + 1u;
+            }
+            next = next + 1u;
+        }
+        for (var i = 0u; i < n_lit; i++) {
+            let li = seg_lit[sh_id][i];
+            let b = 3u + 4u * li;
+            let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
+            // the shader compiler inlines each call site of airlight(): one
+            // is live per module (SHADOWS, a generated const, removes the
+            // other; four live sites took lavapipe over ten minutes to compile)
+            if (!SHADOWS) {
+                // no light of the scene is shadowed: the segment in one piece
+                sum = sum + airlight_segment(d, 0.0, t_max, light, medium);
+            } else {
+                // the lit pieces (shadow.wgsl; [0, t_max] itself for a light
+                // that is not shadowed)
+                sum = sum + shadowed_airlight(d, t_max, li, light, medium);
+            }
+        }
+        if (next >= n_lights) {
+            break;
         }
     }
     out[k] = vec4f(prev.xyz + sum, t_max);

@@ -31,10 +31,20 @@ const SHK: i32 = 8;
 const SH_EPS: f32 = 1e-5;
 const SH_INF: f32 = 3.0e38;
 
+// The list's ends live in workgroup memory, one row per invocation of the
+// 64-wide air-light pass (sh_id: its local index, set by segment_main), as
+// the pass's list of lit lights does (segment_entry's seg_lit): no private
+// array indexed at run time, which most shader compilers put in scratch
+// memory. (On lavapipe the move from private arrays measured no change.)
+// 2 x 8 x 64 f32 = 4 KiB of the 16 KiB WebGPU guarantees; the pass uses
+// 6 KiB in all.
+const SH_WG: u32 = 64u;
+var<workgroup> sh_lo: array<array<f32, SHK>, SH_WG>;
+var<workgroup> sh_hi: array<array<f32, SHK>, SH_WG>;
+var<private> sh_id: u32;
+
 struct Spans {
     n: i32,
-    lo: array<f32, SHK>,
-    hi: array<f32, SHK>,
     // the window [s, e] and |o - l|
     s: f32,
     e: f32,
@@ -58,23 +68,23 @@ fn sh_insert(sp: ptr<function, Spans>, lo_in: f32, hi_in: f32) {
     }
     let n = (*sp).n;
     var i0 = 0;
-    while (i0 < n && (*sp).hi[i0] + sh_eps(sp, (*sp).hi[i0]) < lo) {
+    while (i0 < n && sh_hi[sh_id][i0] + sh_eps(sp, sh_hi[sh_id][i0]) < lo) {
         i0 = i0 + 1;
     }
     var i1 = i0;
-    while (i1 < n && (*sp).lo[i1] <= hi + sh_eps(sp, hi)) {
-        lo = min(lo, (*sp).lo[i1]);
-        hi = max(hi, (*sp).hi[i1]);
+    while (i1 < n && sh_lo[sh_id][i1] <= hi + sh_eps(sp, hi)) {
+        lo = min(lo, sh_lo[sh_id][i1]);
+        hi = max(hi, sh_hi[sh_id][i1]);
         i1 = i1 + 1;
     }
     if (i1 > i0) {
         // replace entries i0 .. i1 - 1 by [lo, hi]
-        (*sp).lo[i0] = lo;
-        (*sp).hi[i0] = hi;
+        sh_lo[sh_id][i0] = lo;
+        sh_hi[sh_id][i0] = hi;
         let gone = i1 - i0 - 1;
         for (var k = i0 + 1; k + gone < n; k++) {
-            (*sp).lo[k] = (*sp).lo[k + gone];
-            (*sp).hi[k] = (*sp).hi[k + gone];
+            sh_lo[sh_id][k] = sh_lo[sh_id][k + gone];
+            sh_hi[sh_id][k] = sh_hi[sh_id][k + gone];
         }
         (*sp).n = n - gone;
         return;
@@ -87,15 +97,15 @@ fn sh_insert(sp: ptr<function, Spans>, lo_in: f32, hi_in: f32) {
             return;
         }
         // drop the last entry; the window ends at its start
-        (*sp).e = (*sp).lo[SHK - 1];
+        (*sp).e = sh_lo[sh_id][SHK - 1];
         m = SHK - 1;
     }
     for (var k = m; k > i0; k--) {
-        (*sp).lo[k] = (*sp).lo[k - 1];
-        (*sp).hi[k] = (*sp).hi[k - 1];
+        sh_lo[sh_id][k] = sh_lo[sh_id][k - 1];
+        sh_hi[sh_id][k] = sh_hi[sh_id][k - 1];
     }
-    (*sp).lo[i0] = lo;
-    (*sp).hi[i0] = min(hi, (*sp).e);
+    sh_lo[sh_id][i0] = lo;
+    sh_hi[sh_id][i0] = min(hi, (*sp).e);
     (*sp).n = m + 1;
 }
 
@@ -153,28 +163,19 @@ fn sh_chord(o: vec3f, d: vec3f, c: vec3f, r: f32) -> vec3f {
     return vec3f(1.0, min(t0, t1), max(t0, t1));
 }
 
-// [lo, hi] minus the chord
-fn sh_outside(sp: ptr<function, Spans>, lo: f32, hi: f32, ch: vec3f) {
-    if (ch.x == 0.0) {
-        sh_insert(sp, lo, hi);
-        return;
-    }
-    if (ch.y > lo) {
-        sh_insert(sp, lo, min(ch.y, hi));
-    }
-    if (ch.z < hi) {
-        sh_insert(sp, max(ch.z, lo), hi);
-    }
+// the piece [lo, hi] of the window beyond the plane of tangency
+// (pa + pb t <= 0): (ok, lo, hi)
+fn sh_cone_iv(sp: ptr<function, Spans>, lo: f32, hi: f32, pa: f32, pb: f32) -> vec3f {
+    return sh_clip(max(lo, (*sp).s), min(hi, (*sp).e), pa, pb);
 }
 
-// [lo, hi] within the window and beyond the plane of tangency (pa + pb t <= 0)
-fn sh_cone_piece(sp: ptr<function, Spans>, lo: f32, hi: f32, pa: f32, pb: f32) {
-    let c = sh_clip(max(lo, (*sp).s), min(hi, (*sp).e), pa, pb);
-    if (c.x > 0.0) {
-        sh_insert(sp, c.y, c.z);
-    }
-}
-
+// A ball's occluded set is at most three intervals: (light inside or on it)
+// the window (or its part beyond the light's tangent plane) minus the chord,
+// two pieces; (light outside) the chord and the tangent cone's one or two
+// pieces beyond the plane of tangency. They are formed first and inserted at
+// one call site of sh_insert (a loop of run-time length): on lavapipe, where
+// a branch does not skip its code, each of the former fourteen inlined
+// sh_insert calls ran for every ball.
 fn sh_sphere(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
     let sph = scene[params.offs.y + 2u * k];
     let c = sph.xyz;
@@ -184,69 +185,91 @@ fn sh_sphere(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
     let f = (dist - r) * (dist + r);
     let ch = sh_chord(o, d, c, r);
     let w = o - l;
+    var iv0 = vec3f(0.0);
+    var iv1 = vec3f(0.0);
+    var iv2 = vec3f(0.0);
     if (!(f > 0.0)) {
-        if (f < 0.0) {
-            sh_outside(sp, (*sp).s, (*sp).e, ch);
-        } else {
+        // the light inside (f < 0: the whole window) or on the sphere (the
+        // open half-space beyond the tangent plane), minus the chord
+        var lo0 = (*sp).s;
+        var hi0 = (*sp).e;
+        var ok = true;
+        if (f == 0.0) {
             let cl = sh_clip((*sp).s, (*sp).e, -dot(e, w), -dot(e, d));
-            if (cl.x > 0.0) {
-                sh_outside(sp, cl.y, cl.z, ch);
+            ok = cl.x > 0.0;
+            lo0 = cl.y;
+            hi0 = cl.z;
+        }
+        if (ok) {
+            if (ch.x == 0.0) {
+                iv0 = vec3f(1.0, lo0, hi0);
+            } else {
+                if (ch.y > lo0) {
+                    iv0 = vec3f(1.0, lo0, min(ch.y, hi0));
+                }
+                if (ch.z < hi0) {
+                    iv1 = vec3f(1.0, max(ch.z, lo0), hi0);
+                }
             }
         }
-        return;
-    }
-    if (ch.x > 0.0) {
-        sh_insert(sp, ch.y, ch.z);
-    }
-    let exd = cross(e, d);
-    let exw = cross(e, w);
-    let r2 = r * r;
-    let qa = r2 * dot(d, d) - dot(exd, exd);
-    let qb = r2 * dot(w, d) - dot(exw, exd);
-    let qc = r2 * dot(w, w) - dot(exw, exw);
-    let pa = f - dot(e, w);
-    let pb = -dot(e, d);
-    if (qa == 0.0) {
-        if (qb == 0.0) {
-            if (qc >= 0.0) {
-                sh_cone_piece(sp, -SH_INF, SH_INF, pa, pb);
+    } else {
+        if (ch.x > 0.0) {
+            iv0 = vec3f(1.0, ch.y, ch.z);
+        }
+        let exd = cross(e, d);
+        let exw = cross(e, w);
+        let r2 = r * r;
+        let qa = r2 * dot(d, d) - dot(exd, exd);
+        let qb = r2 * dot(w, d) - dot(exw, exd);
+        let qc = r2 * dot(w, w) - dot(exw, exw);
+        let pa = f - dot(e, w);
+        let pb = -dot(e, d);
+        if (qa == 0.0) {
+            if (qb == 0.0) {
+                if (qc >= 0.0) {
+                    iv1 = sh_cone_iv(sp, -SH_INF, SH_INF, pa, pb);
+                }
+            } else {
+                let t = -qc / (2.0 * qb);
+                iv1 = sh_cone_iv(sp, select(-SH_INF, t, qb > 0.0), select(t, SH_INF, qb > 0.0), pa, pb);
             }
         } else {
-            let t = -qc / (2.0 * qb);
-            if (qb > 0.0) {
-                sh_cone_piece(sp, t, SH_INF, pa, pb);
+            let disc = qb * qb - qa * qc;
+            if (disc < 0.0) {
+                if (qa > 0.0) {
+                    iv1 = sh_cone_iv(sp, -SH_INF, SH_INF, pa, pb);
+                }
             } else {
-                sh_cone_piece(sp, -SH_INF, t, pa, pb);
+                let q = -(qb + select(-sqrt(disc), sqrt(disc), qb >= 0.0));
+                var r1 = 0.0;
+                var r2b = 0.0;
+                if (q != 0.0) {
+                    r1 = q / qa;
+                    r2b = qc / q;
+                }
+                let lo = min(r1, r2b);
+                let hi = max(r1, r2b);
+                if (qa < 0.0) {
+                    iv1 = sh_cone_iv(sp, lo, hi, pa, pb);
+                } else {
+                    iv1 = sh_cone_iv(sp, -SH_INF, lo, pa, pb);
+                    iv2 = sh_cone_iv(sp, hi, SH_INF, pa, pb);
+                }
             }
         }
-        return;
     }
-    let disc = qb * qb - qa * qc;
-    if (disc < 0.0) {
-        if (qa > 0.0) {
-            sh_cone_piece(sp, -SH_INF, SH_INF, pa, pb);
+    let n_iv = select(2, 3, f > 0.0);
+    for (var i = 0; i < n_iv; i++) {
+        let iv = select(select(iv2, iv1, i == 1), iv0, i == 0);
+        if (iv.x > 0.0) {
+            sh_insert(sp, iv.y, iv.z);
         }
-        return;
-    }
-    let q = -(qb + select(-sqrt(disc), sqrt(disc), qb >= 0.0));
-    var r1 = 0.0;
-    var r2b = 0.0;
-    if (q != 0.0) {
-        r1 = q / qa;
-        r2b = qc / q;
-    }
-    let lo = min(r1, r2b);
-    let hi = max(r1, r2b);
-    if (qa < 0.0) {
-        sh_cone_piece(sp, lo, hi, pa, pb);
-    } else {
-        sh_cone_piece(sp, -SH_INF, lo, pa, pb);
-        sh_cone_piece(sp, hi, SH_INF, pa, pb);
     }
 }
 
-fn sh_triangle(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
-    let b = params.offs.w + 3u * k;
+// triangle k of the triangle array at tb
+fn sh_triangle(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, tb: u32, k: u32) {
+    let b = tb + 3u * k;
     let v0 = scene[b].xyz;
     let e1 = scene[b + 1u].xyz;
     let e2 = scene[b + 2u].xyz;
@@ -280,10 +303,11 @@ fn sh_triangle(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
     sh_insert(sp, c.y, c.z);
 }
 
-// does node k's box (grown by mg) meet the sheet: its bounding box [bmin,
-// bmax] and its plane (normal sn, offset so = sn . l)?
-fn sh_node_meets(k: u32, bmin: vec3f, bmax: vec3f, sn: vec3f, so: f32, mg: f32) -> bool {
-    let nb = params.offs.z + 2u * k;
+// does node k (of the node array at nb0) meet the sheet, its box grown by
+// mg: the sheet's bounding box [bmin, bmax] and its plane (normal sn,
+// offset so = sn . l)?
+fn sh_node_meets(nb0: u32, k: u32, bmin: vec3f, bmax: vec3f, sn: vec3f, so: f32, mg: f32) -> bool {
+    let nb = nb0 + 2u * k;
     let lo = scene[nb].xyz - vec3f(mg);
     let hi = scene[nb + 1u].xyz + vec3f(mg);
     if (any(bmin > hi) || any(bmax < lo)) {
@@ -296,8 +320,10 @@ fn sh_node_meets(k: u32, bmin: vec3f, bmax: vec3f, sn: vec3f, so: f32, mg: f32) 
     return abs(x) <= rr + mg * (abs(sn.x) + abs(sn.y) + abs(sn.z));
 }
 
-fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
-    if (params.counts.z == 0u) {
+// the triangles of the BVH whose nodes are at nb0 (nn of them) and
+// triangles at tb0 (the scene's, or a light's own selection)
+fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, nb0: u32, tb0: u32, nn: u32) {
+    if (nn == 0u) {
         return;
     }
     let p0 = o + d * (*sp).s;
@@ -309,7 +335,7 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
         p2 = p1;
     } else {
         // the wedge inside the root box: the quadrilateral l, p0, p0 + T d, l + T d
-        let rb = params.offs.z;
+        let rb = nb0;
         let rmin = scene[rb].xyz;
         let rmax = scene[rb + 1u].xyz;
         var far = 0.0;
@@ -341,7 +367,7 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
     }
     var stack: array<u32, BVH_STACK>;
     var top = 0;
-    if (sh_node_meets(0u, bmin, bmax, snn, son, mg)) {
+    if (sh_node_meets(nb0, 0u, bmin, bmax, snn, son, mg)) {
         stack[0] = 0u;
         top = 1;
     }
@@ -351,17 +377,17 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
         }
         top = top - 1;
         let node = stack[top];
-        let nb = params.offs.z + 2u * node;
+        let nb = nb0 + 2u * node;
         let first = u32(scene[nb].w);
         let count = u32(scene[nb + 1u].w);
         if (count > 0u) {
             for (var k = first; k < first + count; k++) {
-                sh_triangle(sp, l, o, d, k);
+                sh_triangle(sp, l, o, d, tb0, k);
             }
             continue;
         }
         for (var c = 0u; c < 2u; c++) {
-            if (top < BVH_STACK && sh_node_meets(first + c, bmin, bmax, snn, son, mg)) {
+            if (top < BVH_STACK && sh_node_meets(nb0, first + c, bmin, bmax, snn, son, mg)) {
                 stack[top] = first + c;
                 top = top + 1;
             }
@@ -370,12 +396,22 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
 }
 
 // the occluded union on the window [s, e] of sp (e may shrink: see above)
-fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f) {
-    for (var k = 0u; k < params.counts.x; k++) {
-        sh_plane(sp, l, o, d, k);
+// for light li, over its own occluders (airlight-core's LightShadow: the
+// planes and spheres that may reach its cone, and a BVH of the triangles
+// inside it): the record [cs + 2 li] = (plane list, planes, sphere list,
+// spheres), [cs + 2 li + 1] = (nodes, triangles, node count, 0), buffer
+// offsets, the lists one index per vec4 (x)
+fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, li: u32) {
+    let cb = params.offs3.x + 2u * li;
+    let c0 = scene[cb];
+    let c1 = scene[cb + 1u];
+    let pl = u32(c0.x);
+    for (var i = 0u; i < u32(c0.y); i++) {
+        sh_plane(sp, l, o, d, u32(scene[pl + i].x));
     }
-    for (var k = 0u; k < params.counts.y; k++) {
-        sh_sphere(sp, l, o, d, k);
+    let sl = u32(c0.z);
+    for (var i = 0u; i < u32(c0.w); i++) {
+        sh_sphere(sp, l, o, d, u32(scene[sl + i].x));
     }
-    sh_mesh(sp, l, o, d);
+    sh_mesh(sp, l, o, d, u32(c1.x), u32(c1.y), u32(c1.z));
 }
