@@ -672,6 +672,12 @@ impl Light {
         self.profile
     }
 
+    /// The emission profile, borrowed ([`profile`](Self::profile) copies it:
+    /// a tabulated one is about 1.5 kB).
+    pub fn profile_ref(&self) -> &Profile {
+        &self.profile
+    }
+
     /// The profile towards point `p` (1 for a point light).
     pub fn profile_towards(&self, p: Vec3) -> f64 {
         match self.profile {

@@ -64,7 +64,7 @@ pub fn fma(x: f64, y: f64, z: f64) -> f64 {
 }
 
 /// `a - b` as an unevaluated sum `hi + lo` (Knuth's TwoSum): exact.
-#[inline]
+#[inline(always)]
 pub fn two_diff(a: f64, b: f64) -> (f64, f64) {
     let s = a - b;
     let bb = s - a;
@@ -73,7 +73,7 @@ pub fn two_diff(a: f64, b: f64) -> (f64, f64) {
 }
 
 /// `a b - c d` to nearly full relative accuracy (Kahan's algorithm with FMA).
-#[inline]
+#[inline(always)]
 pub fn diff_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
     let w = c * d;
     let e = fma(-c, d, w);
@@ -84,6 +84,7 @@ pub fn diff_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
 /// `(l - o) x d` accurate to a few ulps of its own length, even when `l`
 /// lies within rounding distance of the line `o + t d` (where the plain
 /// formula loses `|l - o| / |(l - o) x d|` in relative accuracy).
+#[inline]
 pub fn accurate_offset_cross(l: Vec3, o: Vec3, d: Vec3) -> Vec3 {
     let (x, ex) = two_diff(l[0], o[0]);
     let (y, ey) = two_diff(l[1], o[1]);
@@ -171,6 +172,40 @@ pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
 /// `|a|`.
 pub fn norm(a: Vec3) -> f64 {
     hypot(hypot(a[0], a[1]), a[2])
+}
+
+/// Below this a sum of squares may have lost digits to underflow (`2^-960`
+/// rounded down: the largest square is then `>= 2^-962`, a normal number, and
+/// a subnormal one is off by at most `2^-1075`, `2^-113` of the sum).
+pub(crate) const PLAIN_MIN: f64 = 1e-289;
+
+/// `sqrt(x^2 + y^2)` by the plain formula where that cannot under- or
+/// overflow (the sum of squares finite and `>= 1e-289`), else [`hypot`]:
+/// relative error at most `2 u` (`u = 2^-53`; the two squares and their sum
+/// `<= 2 u`, halved by the root, and its own rounding), where [`hypot`] is
+/// within `1 u`; a square root (a few ns) where glibc's correctly rounded
+/// `hypot` measured about 15 ns a call (perf, on the closed form's path).
+#[inline]
+pub fn hypot_plain(x: f64, y: f64) -> f64 {
+    let s = x * x + y * y;
+    if s >= PLAIN_MIN && s <= f64::MAX {
+        sqrt(s)
+    } else {
+        hypot(x, y)
+    }
+}
+
+/// `|a|` as [`hypot_plain`]: relative error at most `2.5 u` (three squares
+/// and two sums `<= 3 u`, halved, and the root's rounding), [`norm`]'s two
+/// `hypot` calls `2 u`; falls back to [`norm`] where a square could under- or overflow.
+#[inline]
+pub fn norm_plain(a: Vec3) -> f64 {
+    let s = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    if s >= PLAIN_MIN && s <= f64::MAX {
+        sqrt(s)
+    } else {
+        norm(a)
+    }
 }
 /// Normalised copy, or `None` for a zero or non-finite vector.
 #[inline]

@@ -135,6 +135,9 @@ pub struct Ray {
     origin: Vec3,
     direction: Vec3,
     direction_raw: Vec3,
+    /// `1 / |direction_raw|`, the normalisation's factor (the frame needs it
+    /// per light; two `hypot` calls a frame saved)
+    inv_norm_raw: f64,
     t_min: f64,
     t_max: f64,
 }
@@ -145,8 +148,13 @@ impl Ray {
         check_vec("ray.origin", origin)?;
         check_vec("ray.direction", direction)?;
         let direction_raw = direction;
-        let direction =
-            math::normalize(direction).ok_or(ParamError::new("ray.direction", "must be a non-zero vector"))?;
+        let n = math::norm(direction);
+        if !(n > 0.0 && n.is_finite()) {
+            return Err(ParamError::new("ray.direction", "must be a non-zero vector"));
+        }
+        // as math::normalize
+        let inv_norm_raw = 1.0 / n;
+        let direction = math::scale(direction, inv_norm_raw);
         let t_min = finite("ray.t_min", t_min)?;
         if t_max.is_nan() || t_max == f64::NEG_INFINITY {
             return Err(ParamError::with_value(
@@ -162,6 +170,7 @@ impl Ray {
             origin,
             direction,
             direction_raw,
+            inv_norm_raw,
             t_min,
             t_max,
         })
@@ -179,6 +188,10 @@ impl Ray {
     /// frame uses it where the normalisation's rounding would show).
     pub fn direction_raw(&self) -> Vec3 {
         self.direction_raw
+    }
+    /// `1 / |direction_raw|` as [`Ray::new`] normalised with it.
+    pub(crate) fn inv_norm_raw(&self) -> f64 {
+        self.inv_norm_raw
     }
     /// The start of the segment, in the ray parameter `t` (length units).
     pub fn t_min(&self) -> f64 {

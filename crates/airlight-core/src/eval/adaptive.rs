@@ -500,7 +500,7 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
 /// (nearly) dark: issue 10's `cos^10000` spot grazing the segment, where
 /// auto answered 0 for 3.5e-20. The piece is split instead.
 fn hidden_beam(f: &Frame, p: &Piece) -> bool {
-    let crate::light::Profile::CosPower { exponent } = f.profile else {
+    let crate::light::Profile::CosPower { exponent } = *f.profile else {
         return false;
     };
     if p.regime != Regime::Smooth || exponent < 100.0 {
@@ -537,7 +537,7 @@ fn hidden_beam(f: &Frame, p: &Piece) -> bool {
 /// too) would both miss it, so a piece whose value and estimate are both 0
 /// is split when this says so.
 fn underflows_inside(f: &Frame, p: &Piece) -> bool {
-    let crate::light::Profile::CosPower { exponent } = f.profile else {
+    let crate::light::Profile::CosPower { exponent } = *f.profile else {
         return false;
     };
     if p.regime != Regime::Smooth || exponent < 100.0 {

@@ -37,19 +37,37 @@ use crate::frame::Frame;
 use crate::math;
 
 /// The `auto` method on a frame, at relative `tolerance` in (0, 1) (the
-/// module docs give the choice).
+/// module docs give the choice). The adaptive plan is made only when the
+/// closed form does not answer.
 pub fn evaluate(f: &Frame, tolerance: f64) -> Estimate {
-    evaluate_planned(f, &adaptive::Plan::new(f.phase, tolerance, 0, true), tolerance)
+    if let Some(e) = closed(f, tolerance) {
+        return e;
+    }
+    pieces(f, &adaptive::Plan::new(f.phase, tolerance, 0, true), tolerance)
 }
 
 /// [`evaluate`] with the plan of a [`crate::Prepared`] light.
 pub(crate) fn evaluate_planned(f: &Frame, plan: &adaptive::Plan, tolerance: f64) -> Estimate {
+    if let Some(e) = closed(f, tolerance) {
+        return e;
+    }
+    pieces(f, plan, tolerance)
+}
+
+/// Step 2: the closed form, where it applies and its rounding estimate is
+/// below a tenth of the tolerance.
+fn closed(f: &Frame, tolerance: f64) -> Option<Estimate> {
     if closed_form::applies(f) {
         let (v, err) = closed_form::value(f);
         if err <= 0.1 * tolerance * math::abs(v) {
-            return Estimate::new(v, Method::ClosedForm, Work::ei(2), err);
+            return Some(Estimate::new(v, Method::ClosedForm, Work::ei(2), err));
         }
     }
+    None
+}
+
+/// Step 3: the pieces, and the reference quadrature if they fail.
+fn pieces(f: &Frame, plan: &adaptive::Plan, tolerance: f64) -> Estimate {
     let e = adaptive::evaluate_planned(f, plan);
     if e.value.is_finite() && e.error_estimate.is_finite() && e.error_estimate <= 10.0 * tolerance * math::abs(e.value)
     {

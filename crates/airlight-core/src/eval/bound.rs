@@ -295,8 +295,8 @@ impl ProfileFactor {
                 0.0,
                 FactorKind::Power {
                     scale: 1.0,
-                    power: exponent,
-                    branch: math::floor(exponent) != exponent,
+                    power: *exponent,
+                    branch: math::floor(*exponent) != *exponent,
                 },
             )),
             (Regime::Interval(i), Profile::Tabulated(t)) => {

@@ -28,17 +28,16 @@ use crate::math::{self, FRAC_1_4PI};
 use crate::special::e1_scaled_c;
 use num_complex::Complex64 as C;
 
-/// `(v_a, v_b)`: the first reformulation's variable at `t_min` and `t_max`.
+/// `(v_a, v_b)`: the first reformulation's variable at `t_min` and `t_max`:
+/// `v = x` on the `v` half and `1/x` on the `nu` half, from the halves' ends
+/// (which [`Geometry::new`](crate::frame::Geometry::new) computed as
+/// [`var_at`](crate::frame::var_at) of `t_min` and `t_max`: the same numbers,
+/// without two more `hypot` calls); `v_b = inf` for an unbounded ray, and
+/// for `x = 0` (`t` so far past the foot that `h / (r + dt)` underflows)
+/// `v_a = f64::MAX`, `v_b = inf`.
 pub(crate) fn v_range(f: &Frame) -> (f64, f64) {
-    let v = |t: f64, end: bool| -> f64 {
-        if t.is_infinite() {
-            return f64::INFINITY;
-        }
-        let dt = t - f.x_h;
-        let x = crate::frame::var_at(f.h, dt);
-        if dt <= 0.0 {
-            x
-        } else if x == 0.0 {
+    let inv = |x: f64, end: bool| -> f64 {
+        if x == 0.0 {
             if end {
                 f64::INFINITY
             } else {
@@ -48,7 +47,19 @@ pub(crate) fn v_range(f: &Frame) -> (f64, f64) {
             1.0 / x
         }
     };
-    (v(f.t_min, false), v(f.t_max, true))
+    // t_min < x_h: the v half starts there; else the nu half ends there
+    let va = match (f.v_half, f.nu_half) {
+        (Some(v), _) => v.lo,
+        (None, Some(nu)) => inv(nu.hi, false),
+        (None, None) => f64::NAN, // no frame has neither half (t_min < t_max)
+    };
+    // t_max > x_h: the nu half starts there; else the v half ends there
+    let vb = match (f.nu_half, f.v_half) {
+        (Some(nu), _) => inv(nu.lo, true),
+        (None, Some(v)) => v.hi,
+        (None, None) => f64::NAN,
+    };
+    (va, vb)
 }
 
 /// True when the closed form is exact for this frame.
@@ -73,7 +84,8 @@ pub(crate) fn value(f: &Frame) -> (f64, f64) {
     let m0 = (wb - wa).im;
     let log_front = f.log_shift - h * va; // = -sigma_t r(t_min)
     let v = f.pre * FRAC_1_4PI * math::exp(log_front) * m0;
-    let rel = 4.0 * f64::EPSILON * (wa.norm() + wb.norm()) / math::abs(m0);
+    // (|S| by the plain root: an estimate; within 2 u of hypot)
+    let rel = 4.0 * f64::EPSILON * (math::hypot_plain(wa.re, wa.im) + math::hypot_plain(wb.re, wb.im)) / math::abs(m0);
     (v, math::abs(v) * rel)
 }
 

@@ -367,7 +367,9 @@ impl Estimate {
 /// assert!((auto - exact).abs() <= 1e-9 * exact);
 /// ```
 pub fn airlight(ray: &Ray, medium: &Medium, light: &Light, method: &Method) -> Result<Estimate, EvalError> {
-    Prepared::new(medium, light, method)?.airlight(ray)
+    // = Prepared::new(medium, light, method)?.airlight(ray), without copying the light
+    prepared::check(medium, light, method)?;
+    prepared::evaluate_ray(ray, medium, light, *method, None)
 }
 
 /// Never NaN, infinite or negative: a series method whose truncation gave a
@@ -400,5 +402,20 @@ pub fn airlight_rgb(
     intensity: [f64; 3],
     method: &Method,
 ) -> Result<[f64; 3], EvalError> {
-    PreparedRgb::new(medium, light, intensity, method)?.airlight(ray)
+    // = PreparedRgb::new(..)?.airlight(ray) (its channels differ only in the
+    // coefficients, which the check does not look at), without the copies
+    let c0 = medium.channel(0);
+    prepared::check(&c0, light, method)?;
+    let i = intensity;
+    if medium.is_grey() {
+        let e = prepared::evaluate_ray(ray, &c0, light, *method, None)?;
+        return Ok([e.value * i[0], e.value * i[1], e.value * i[2]]);
+    }
+    let mut out = [0.0; 3];
+    for c in 0..3 {
+        if i[c] != 0.0 {
+            out[c] = prepared::evaluate_ray(ray, &medium.channel(c), light, *method, None)?.value * i[c];
+        }
+    }
+    Ok(out)
 }

@@ -4,7 +4,12 @@
 //! order and the mesh grading of the tolerance, the Gauss-Legendre node
 //! tables) is computed once, in [`Prepared::new`]; [`Prepared::airlight`] then
 //! does only the per-ray work (the frame, the kinks, the pieces).
-//! [`airlight`](super::airlight) is `Prepared::new(..)?.airlight(ray)`.
+//! [`airlight`](super::airlight) gives the same numbers as
+//! `Prepared::new(..)?.airlight(ray)` without building the `Prepared` (which
+//! copies the light, about 1.6 kB with a tabulated profile's table inline):
+//! it checks the method as [`Prepared::new`] does and runs the same per-ray
+//! code on the borrowed medium and light, making `auto`'s plan only when the
+//! closed form does not answer.
 
 use super::adaptive::Plan;
 use super::{adaptive, auto, closed_form, dual, equiangular, first, gauss_legendre, ray_march, reference};
@@ -54,15 +59,7 @@ impl Prepared {
     /// Validates `method` against the medium and the light and precomputes
     /// what does not depend on the ray. Errors as [`airlight`](super::airlight)'s.
     pub fn new(medium: &Medium, light: &Light, method: &Method) -> Result<Prepared, EvalError> {
-        method.validate()?;
-        if *method == Method::ClosedForm
-            && !(matches!(light.profile(), Profile::Uniform) && medium.phase().is_isotropic())
-        {
-            return Err(EvalError::Unsupported {
-                method: "closed_form",
-                reason: "exact only for a point light in an isotropic medium; use auto or adaptive",
-            });
-        }
+        check(medium, light, method)?;
         let plan = match *method {
             Method::Auto { tolerance } => Some(Plan::new(medium.phase(), tolerance, 0, true)),
             Method::Adaptive { tolerance, terms } => Some(Plan::new(medium.phase(), tolerance, terms, false)),
@@ -88,30 +85,60 @@ impl Prepared {
     /// The air-light along `ray` for a light of unit intensity (as
     /// [`airlight`](super::airlight)).
     pub fn airlight(&self, ray: &Ray) -> Result<Estimate, EvalError> {
-        let method = self.method;
-        let frame = match Geometry::new(ray, &self.medium, &self.light)? {
-            Geometry::Zero => return Ok(Estimate::new(0.0, method, Work::NONE, 0.0)),
-            Geometry::OnLine(l) => return Ok(Estimate::new(l.value(), method, Work::NONE, 0.0)),
-            Geometry::Frame(f) => f,
-        };
-        let est = match (method, &self.plan) {
-            (Method::Auto { tolerance }, Some(plan)) => auto::evaluate_planned(&frame, plan, tolerance),
-            (Method::Adaptive { .. }, Some(plan)) => adaptive::evaluate_planned(&frame, plan),
-            (Method::Auto { tolerance }, None) => auto::evaluate(&frame, tolerance),
-            (Method::Adaptive { tolerance, terms }, None) => adaptive::evaluate(&frame, tolerance, terms),
-            (Method::Reference, _) => reference::evaluate(&frame),
-            (Method::ClosedForm, _) => closed_form::evaluate(&frame)?,
-            (Method::First { terms, expansion }, _) => first::evaluate(&frame, terms, expansion)?,
-            (Method::Dual { terms, expansion }, _) => dual::evaluate(&frame, terms, expansion)?,
-            (Method::GaussLegendre { nodes }, _) => gauss_legendre::evaluate(&frame, nodes),
-            (Method::RayMarch { steps }, _) => ray_march::evaluate(&frame, steps),
-            (Method::Equiangular { samples, seed }, _) => equiangular::evaluate(&frame, samples, seed),
-        };
-        Ok(Estimate {
-            value: super::clean(est.value),
-            ..est
-        })
+        evaluate_ray(ray, &self.medium, &self.light, self.method, self.plan.as_ref())
     }
+}
+
+/// What [`Prepared::new`] refuses: a bad method, and `closed_form` where it
+/// is not exact. The one-shot [`airlight`](super::airlight) checks the same.
+pub(crate) fn check(medium: &Medium, light: &Light, method: &Method) -> Result<(), EvalError> {
+    method.validate()?;
+    if *method == Method::ClosedForm
+        && !(matches!(light.profile_ref(), Profile::Uniform) && medium.phase().is_isotropic())
+    {
+        return Err(EvalError::Unsupported {
+            method: "closed_form",
+            reason: "exact only for a point light in an isotropic medium; use auto or adaptive",
+        });
+    }
+    Ok(())
+}
+
+/// The per-ray work of [`Prepared::airlight`] and of the one-shot
+/// [`airlight`](super::airlight), for a `method` that passed [`check`]: the
+/// frame (which borrows the light's profile, no copy), then the method.
+/// `plan`: `auto`'s or `adaptive`'s plan when prepared; without one, the
+/// method makes it when it needs it (`auto` only after the closed form
+/// declined, so that a one-shot isotropic query pays for no plan).
+pub(crate) fn evaluate_ray(
+    ray: &Ray,
+    medium: &Medium,
+    light: &Light,
+    method: Method,
+    plan: Option<&Plan>,
+) -> Result<Estimate, EvalError> {
+    let frame = match Geometry::new(ray, medium, light)? {
+        Geometry::Zero => return Ok(Estimate::new(0.0, method, Work::NONE, 0.0)),
+        Geometry::OnLine(l) => return Ok(Estimate::new(l.value(), method, Work::NONE, 0.0)),
+        Geometry::Frame(f) => f,
+    };
+    let est = match (method, plan) {
+        (Method::Auto { tolerance }, Some(plan)) => auto::evaluate_planned(&frame, plan, tolerance),
+        (Method::Adaptive { .. }, Some(plan)) => adaptive::evaluate_planned(&frame, plan),
+        (Method::Auto { tolerance }, None) => auto::evaluate(&frame, tolerance),
+        (Method::Adaptive { tolerance, terms }, None) => adaptive::evaluate(&frame, tolerance, terms),
+        (Method::Reference, _) => reference::evaluate(&frame),
+        (Method::ClosedForm, _) => closed_form::evaluate(&frame)?,
+        (Method::First { terms, expansion }, _) => first::evaluate(&frame, terms, expansion)?,
+        (Method::Dual { terms, expansion }, _) => dual::evaluate(&frame, terms, expansion)?,
+        (Method::GaussLegendre { nodes }, _) => gauss_legendre::evaluate(&frame, nodes),
+        (Method::RayMarch { steps }, _) => ray_march::evaluate(&frame, steps),
+        (Method::Equiangular { samples, seed }, _) => equiangular::evaluate(&frame, samples, seed),
+    };
+    Ok(Estimate {
+        value: super::clean(est.value),
+        ..est
+    })
 }
 
 /// A light with an RGB intensity in an RGB medium, prepared: one

@@ -9,10 +9,12 @@ use crate::light::{Light, Profile};
 use crate::math;
 use crate::medium::{Medium, Ray};
 
-impl Geometry {
+impl<'a> Geometry<'a> {
     /// The frame of `ray`, `medium` and `light`, or a degenerate case;
     /// `LightOnSegment` where the light lies on the segment.
-    pub fn new(ray: &Ray, medium: &Medium, light: &Light) -> Result<Geometry, EvalError> {
+    // (inline: built in its caller's frame, not copied out of a return slot)
+    #[inline]
+    pub fn new(ray: &Ray, medium: &Medium, light: &'a Light) -> Result<Geometry<'a>, EvalError> {
         if medium.sigma_s() == 0.0 || ray.t_min() == ray.t_max() {
             return Ok(Geometry::Zero);
         }
@@ -24,9 +26,10 @@ impl Geometry {
         let raw = ray.direction_raw();
         let cvec = math::scale(
             math::accurate_offset_cross(light.position(), ray.origin(), raw),
-            1.0 / math::norm(raw),
+            ray.inv_norm_raw(),
         );
-        let h = math::norm(cvec);
+        // (the plain root: 2.5 u, against 2 u for two hypot calls, at a fifth of the cost)
+        let h = math::norm_plain(cvec);
         let (t_min, t_max) = (ray.t_min(), ray.t_max());
         let sigma_t = medium.sigma_t();
         let log_shift = sigma_t * (t_min - x_h);
@@ -47,7 +50,7 @@ impl Geometry {
             } else {
                 math::dot(d, light.axis())
             };
-            let prof = light.profile().eval(cos_l);
+            let prof = light.profile_ref().eval(cos_l);
             // mu = (p - l).(-d)/r = +1 before the light, -1 after
             let ph = if before {
                 medium.phase().eval_split(0.0, 2.0)
@@ -64,7 +67,7 @@ impl Geometry {
                 log_shift,
             }));
         }
-        let (d_el, d_c, d_out) = match light.profile() {
+        let (d_el, d_c, d_out) = match light.profile_ref() {
             Profile::Uniform => (0.0, 0.0, 0.0),
             _ => {
                 // q = l - o - x_h d = d x ((l - o) x d), free of cancellation
@@ -100,7 +103,7 @@ impl Geometry {
             sigma_s: medium.sigma_s(),
             sigma_t,
             phase: medium.phase(),
-            profile: light.profile(),
+            profile: light.profile_ref(),
             t_min,
             t_max,
             x_h,

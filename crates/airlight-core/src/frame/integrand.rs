@@ -2,12 +2,12 @@
 //! and the whole integrand in the half variables, in `t` and in `dt = t - x_h`
 //! (the table of the rational forms is in the module docs of [`super`]).
 
-use super::{var_at, Frame, Side};
+use super::{Frame, Side};
 use crate::light::{Profile, Regime};
 use crate::math;
 use crate::series::Scalar;
 
-impl Frame {
+impl Frame<'_> {
     /// `cos_l` at `x` on a side (f64 or series).
     #[inline]
     pub fn cos_l<S: Scalar>(&self, side: Side, x: S) -> S {
@@ -138,7 +138,8 @@ impl Frame {
         }
         let r = math::hypot(self.h, dt);
         let side = if dt < 0.0 { Side::V } else { Side::Nu };
-        let x = var_at(self.h, dt);
+        // var_at's variable from this r (libm's hypot: the reference's integrand)
+        let x = self.h / (r + math::abs(dt));
         let e = math::exp(-self.sigma_t * ((dt + (self.x_h - self.t_min)) + r));
         if e == 0.0 {
             return 0.0;

@@ -13,7 +13,7 @@ use crate::math;
 /// `2 MAX_KNOTS` too.)
 pub const MAX_KINKS: usize = 2 * MAX_KNOTS;
 
-impl Frame {
+impl Frame<'_> {
     /// The kink positions of the profile inside `(lo, hi)` on a side, sorted.
     /// Returns the count (at most [`MAX_KINKS`]: two roots per kink cosine).
     pub fn kinks(&self, half: Half, out: &mut [f64; MAX_KINKS]) -> usize {

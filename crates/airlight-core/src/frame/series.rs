@@ -6,7 +6,7 @@ use super::{Frame, Side};
 use crate::light::Regime;
 use crate::series::Series;
 
-impl Frame {
+impl Frame<'_> {
     /// Taylor coefficients of `f` about `x0` in the scaled variable
     /// `s = (x - x0)/scale`.
     ///

@@ -26,7 +26,7 @@ use crate::math::{self, Vec3};
 /// False only when the light's profile is zero on the whole segment
 /// `[t0, t1]` (`t1` may be infinite) of the ray `o + t d` (unit `d`).
 pub fn segment_may_be_lit(light: &Light, o: Vec3, d: Vec3, t0: f64, t1: f64) -> bool {
-    let c = match light.profile() {
+    let c = match light.profile_ref() {
         Profile::Uniform => return true,
         Profile::CosPower { .. } => 0.0,
         Profile::Cone(k) => k.cos_outer().max(0.0),

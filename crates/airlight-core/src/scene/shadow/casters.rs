@@ -42,7 +42,7 @@ pub struct LightShadow {
 
 /// Half-angle of the lit cone, `None` for a point light.
 fn cone_angle(light: &Light) -> Option<f64> {
-    match light.profile() {
+    match light.profile_ref() {
         Profile::Uniform => None,
         Profile::CosPower { .. } => Some(0.5 * math::PI),
         Profile::Cone(c) => Some(c.outer_deg() * math::PI / 180.0),

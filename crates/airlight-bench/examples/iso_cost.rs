@@ -1,0 +1,218 @@
+//! Where the isotropic closed form's time goes (issue 10: "within 1.2x of
+//! two complex Ei calls"): on the bench's isotropic categories (the bench's
+//! queries and seed), the median over queries of the time per call of
+//!
+//! - `floor`: two `e1_scaled_c` at the closed form's arguments (the bench's
+//!   floor: for an unbounded ray `v_a` twice, though the closed form makes one call);
+//! - `frame`: `Geometry::new` alone;
+//! - `closed_form`: `closed_form::evaluate` on a ready frame;
+//! - `prepared`: `Prepared::airlight` of a `Prepared` made once (a renderer's path);
+//! - `one-shot`: `airlight()` (the bench's path: checks the method, builds the
+//!   frame, evaluates);
+//!
+//! at `auto` tolerance 1e-6 (the bench's figure), each timed as the bench
+//! times (the fastest of 3 batches of >= 50 us).
+//!
+//! `cargo run --release -p airlight-bench --example iso_cost`
+
+use std::hint::black_box;
+
+use airlight_bench::queries;
+use airlight_bench::sweep::{median, time_ns, Settings};
+use airlight_core::eval::closed_form;
+use airlight_core::frame::Geometry;
+use airlight_core::special::e1_scaled_c;
+use airlight_core::{airlight, Method, Prepared};
+use num_complex::Complex64;
+
+fn main() {
+    let s = Settings {
+        batch_ns: 5e4,
+        batches: 3,
+    };
+    let m = Method::Auto { tolerance: 1e-6 };
+    let cats = queries::categories(100, 20240605);
+    if let Some(mode) = std::env::args().nth(1) {
+        // a loop for `perf record`: `iso_cost cross|frame|one-shot`
+        let c = cats.iter().find(|c| c.name == "thin-isotropic").unwrap();
+        let t = std::time::Instant::now();
+        while t.elapsed().as_secs_f64() < 3.0 {
+            for q in &c.queries {
+                match mode.as_str() {
+                    "cross" => {
+                        black_box(airlight_core::math::accurate_offset_cross(
+                            q.light.position(),
+                            q.ray.origin(),
+                            q.ray.direction_raw(),
+                        ));
+                    }
+                    "frame" => {
+                        let _ = black_box(Geometry::new(&q.ray, &q.medium, &q.light));
+                    }
+                    _ => {
+                        let _ = black_box(airlight(&q.ray, &q.medium, &q.light, &m));
+                    }
+                }
+            }
+        }
+        return;
+    }
+    println!("median ns per call over each category's queries; ratios to the floor");
+    for c in cats.iter().filter(|c| c.isotropic) {
+        let (mut floor, mut frame, mut cf, mut prep, mut one) = (vec![], vec![], vec![], vec![], vec![]);
+        for q in &c.queries {
+            let (va, vb) = q.v_range;
+            let vb = if vb.is_finite() { vb } else { va };
+            let za = Complex64::new(q.big_h * va, q.big_h);
+            let zb = Complex64::new(q.big_h * vb, q.big_h);
+            floor.push(time_ns(&s, || {
+                black_box(e1_scaled_c(black_box(za)));
+                black_box(e1_scaled_c(black_box(zb)));
+            }));
+            frame.push(time_ns(&s, || {
+                let _ = black_box(Geometry::new(
+                    black_box(&q.ray),
+                    black_box(&q.medium),
+                    black_box(&q.light),
+                ));
+            }));
+            if let Ok(Geometry::Frame(f)) = Geometry::new(&q.ray, &q.medium, &q.light) {
+                cf.push(time_ns(&s, || {
+                    let _ = black_box(closed_form::evaluate(black_box(&f)));
+                }));
+            }
+            let p = Prepared::new(&q.medium, &q.light, &m).unwrap();
+            prep.push(time_ns(&s, || {
+                let _ = black_box(black_box(&p).airlight(black_box(&q.ray)));
+            }));
+            one.push(time_ns(&s, || {
+                let _ = black_box(airlight(
+                    black_box(&q.ray),
+                    black_box(&q.medium),
+                    black_box(&q.light),
+                    black_box(&m),
+                ));
+            }));
+        }
+        parts(c, &s);
+        loops(c);
+        let fl = median(&mut floor);
+        println!("{}: {} queries", c.name, c.queries.len());
+        for (name, v) in [
+            ("floor (2 e1_scaled_c)", fl),
+            ("frame (Geometry::new)", median(&mut frame)),
+            ("closed_form on a frame", median(&mut cf)),
+            ("prepared auto 1e-6", median(&mut prep)),
+            ("one-shot auto 1e-6", median(&mut one)),
+        ] {
+            println!("  {name:<24} {v:7.1} ns  {:5.2}x", v / fl);
+        }
+    }
+}
+
+/// Mean ns per query of `f` over all queries, looped (no per-call timer).
+fn looped(qs: &[queries::Query], mut f: impl FnMut(&queries::Query)) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let t = std::time::Instant::now();
+        for _ in 0..200 {
+            for q in qs {
+                f(black_box(q));
+            }
+        }
+        best = best.min(t.elapsed().as_nanos() as f64 / (200 * qs.len()) as f64);
+    }
+    best
+}
+
+fn loops(c: &queries::Category) {
+    let m = Method::Auto { tolerance: 1e-6 };
+    let frames: Vec<_> = c
+        .queries
+        .iter()
+        .map(|q| match Geometry::new(&q.ray, &q.medium, &q.light) {
+            Ok(Geometry::Frame(f)) => Some(f),
+            _ => None,
+        })
+        .collect();
+    let qs = &c.queries;
+    let empty = looped(qs, |q| {
+        black_box(q);
+    });
+    let floor = looped(qs, |q| {
+        let (va, vb) = q.v_range;
+        let vb = if vb.is_finite() { vb } else { va };
+        black_box(e1_scaled_c(Complex64::new(q.big_h * va, q.big_h)));
+        black_box(e1_scaled_c(Complex64::new(q.big_h * vb, q.big_h)));
+    });
+    let frame = looped(qs, |q| {
+        let _ = black_box(Geometry::new(&q.ray, &q.medium, &q.light));
+    });
+    let cross = looped(qs, |q| {
+        black_box(airlight_core::math::accurate_offset_cross(
+            q.light.position(),
+            q.ray.origin(),
+            q.ray.direction_raw(),
+        ));
+    });
+    let plain_cross = looped(qs, |q| {
+        use airlight_core::math;
+        black_box(math::cross(
+            math::sub(q.light.position(), q.ray.origin()),
+            q.ray.direction_raw(),
+        ));
+    });
+    println!("  looped: cross {cross:.1}, plain cross {plain_cross:.1}");
+    let mut k = 0;
+    let cf = looped(qs, |_| {
+        if let Some(f) = &frames[k % frames.len()] {
+            let _ = black_box(closed_form::evaluate(black_box(f)));
+        }
+        k += 1;
+    });
+    let one = looped(qs, |q| {
+        let _ = black_box(airlight(&q.ray, &q.medium, &q.light, &m));
+    });
+    println!(
+        "  looped means: empty {empty:.1}, floor {floor:.1}, frame {frame:.1}, closed_form {cf:.1}, one-shot {one:.1} ns (one-shot / floor {:.2})",
+        one / floor
+    );
+}
+
+#[allow(dead_code)]
+fn parts(c: &queries::Category, s: &Settings) {
+    use airlight_core::math;
+    let (mut cross, mut nrm, mut var) = (vec![], vec![], vec![]);
+    for q in &c.queries {
+        let (l, o, d) = (q.light.position(), q.ray.origin(), q.ray.direction_raw());
+        cross.push(time_ns(s, || {
+            black_box(math::accurate_offset_cross(black_box(l), black_box(o), black_box(d)));
+        }));
+        let cv = math::accurate_offset_cross(l, o, d);
+        nrm.push(time_ns(s, || {
+            black_box(math::norm_plain(black_box(cv)));
+        }));
+        if q.big_h < 0.0011 {
+            println!(
+                "cv {cv:?} plain {} norm {} t {:.1} / {:.1}",
+                math::norm_plain(cv),
+                math::norm(cv),
+                time_ns(s, || {
+                    black_box(math::norm_plain(black_box(cv)));
+                }),
+                time_ns(s, || {
+                    black_box(math::norm(black_box(cv)));
+                })
+            );
+        }
+        var.push(time_ns(s, || {
+            black_box(airlight_core::frame::var_at(black_box(1.3), black_box(-2.0)));
+        }));
+    }
+    println!(
+        "  parts: cross {:.1} ns, norm_plain {:.1} ns, var_at {:.1} ns",
+        median(&mut cross),
+        median(&mut nrm),
+        median(&mut var)
+    );
+}
