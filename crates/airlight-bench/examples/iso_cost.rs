@@ -11,7 +11,9 @@
 //!   frame, evaluates);
 //!
 //! at `auto` tolerance 1e-6 (the bench's figure), each timed as the bench
-//! times (the fastest of 3 batches of >= 50 us).
+//! times (the fastest of 3 batches of >= 50 us); then the same as means of a
+//! loop over the queries (no timer per call). `iso_cost frame` (or `one-shot`)
+//! runs that part alone for 3 s, for `perf record`.
 //!
 //! `cargo run --release -p airlight-bench --example iso_cost`
 
@@ -33,19 +35,12 @@ fn main() {
     let m = Method::Auto { tolerance: 1e-6 };
     let cats = queries::categories(100, 20240605);
     if let Some(mode) = std::env::args().nth(1) {
-        // a loop for `perf record`: `iso_cost cross|frame|one-shot`
+        // a loop for `perf record`: `iso_cost frame|one-shot`
         let c = cats.iter().find(|c| c.name == "thin-isotropic").unwrap();
         let t = std::time::Instant::now();
         while t.elapsed().as_secs_f64() < 3.0 {
             for q in &c.queries {
                 match mode.as_str() {
-                    "cross" => {
-                        black_box(airlight_core::math::accurate_offset_cross(
-                            q.light.position(),
-                            q.ray.origin(),
-                            q.ray.direction_raw(),
-                        ));
-                    }
                     "frame" => {
                         let _ = black_box(Geometry::new(&q.ray, &q.medium, &q.light));
                     }
@@ -94,7 +89,6 @@ fn main() {
                 ));
             }));
         }
-        parts(c, &s);
         loops(c);
         let fl = median(&mut floor);
         println!("{}: {} queries", c.name, c.queries.len());
@@ -148,21 +142,6 @@ fn loops(c: &queries::Category) {
     let frame = looped(qs, |q| {
         let _ = black_box(Geometry::new(&q.ray, &q.medium, &q.light));
     });
-    let cross = looped(qs, |q| {
-        black_box(airlight_core::math::accurate_offset_cross(
-            q.light.position(),
-            q.ray.origin(),
-            q.ray.direction_raw(),
-        ));
-    });
-    let plain_cross = looped(qs, |q| {
-        use airlight_core::math;
-        black_box(math::cross(
-            math::sub(q.light.position(), q.ray.origin()),
-            q.ray.direction_raw(),
-        ));
-    });
-    println!("  looped: cross {cross:.1}, plain cross {plain_cross:.1}");
     let mut k = 0;
     let cf = looped(qs, |_| {
         if let Some(f) = &frames[k % frames.len()] {
@@ -176,43 +155,5 @@ fn loops(c: &queries::Category) {
     println!(
         "  looped means: empty {empty:.1}, floor {floor:.1}, frame {frame:.1}, closed_form {cf:.1}, one-shot {one:.1} ns (one-shot / floor {:.2})",
         one / floor
-    );
-}
-
-#[allow(dead_code)]
-fn parts(c: &queries::Category, s: &Settings) {
-    use airlight_core::math;
-    let (mut cross, mut nrm, mut var) = (vec![], vec![], vec![]);
-    for q in &c.queries {
-        let (l, o, d) = (q.light.position(), q.ray.origin(), q.ray.direction_raw());
-        cross.push(time_ns(s, || {
-            black_box(math::accurate_offset_cross(black_box(l), black_box(o), black_box(d)));
-        }));
-        let cv = math::accurate_offset_cross(l, o, d);
-        nrm.push(time_ns(s, || {
-            black_box(math::norm_plain(black_box(cv)));
-        }));
-        if q.big_h < 0.0011 {
-            println!(
-                "cv {cv:?} plain {} norm {} t {:.1} / {:.1}",
-                math::norm_plain(cv),
-                math::norm(cv),
-                time_ns(s, || {
-                    black_box(math::norm_plain(black_box(cv)));
-                }),
-                time_ns(s, || {
-                    black_box(math::norm(black_box(cv)));
-                })
-            );
-        }
-        var.push(time_ns(s, || {
-            black_box(airlight_core::frame::var_at(black_box(1.3), black_box(-2.0)));
-        }));
-    }
-    println!(
-        "  parts: cross {:.1} ns, norm_plain {:.1} ns, var_at {:.1} ns",
-        median(&mut cross),
-        median(&mut nrm),
-        median(&mut var)
     );
 }
