@@ -23,7 +23,7 @@
 //!   which the tangent split above cannot follow, but `f/(1 + x^2)` is analytic
 //!   there, so it is expanded at 0 and integrated against `e^{-H/x}` exactly:
 //!   `Int_a^b e^{-H/x} (x/b)^n dx = b [E_{n+2}(H/b) - (a/b)^{n+1} E_{n+2}(H/a)]`
-//!   (real `E_n`, [`en_scaled`]; two positive terms, the second at most
+//!   (real `E_n`, [`en_scaled_to`] at 1e-4 of the tolerance; two positive terms, the second at most
 //!   `4^{-n-1}` of the first).
 //!
 //! Error estimate of a piece: the geometric extrapolation of its last series
@@ -40,7 +40,7 @@ use crate::light::Regime;
 use crate::math;
 use crate::moments::{rational_moments_ws, Workspace};
 use crate::series::{Scalar, Series};
-use crate::special::en_scaled;
+use crate::special::en_scaled_to;
 
 /// A `nu` piece `[a, b]` with `a <= NEAR_ZERO b` is expanded at 0 (in
 /// `v = 1/nu` it would converge with ratio `R/x0 >= 0.6`, and reach `v = inf`).
@@ -199,13 +199,10 @@ const WS_LEN: usize = 128;
 
 fn run<const N: usize>(f: &Frame, plan: &Plan) -> Estimate {
     let (tolerance, terms, hybrid) = (plan.tolerance, plan.terms, plan.hybrid);
-    let mut sc = Scratch {
-        eps: (tolerance * 1e-2).clamp(1e-17, 1e-5),
-        ws: Workspace::new(),
-        m: [0.0; 40],
-        en: [0.0; 40],
-        en_a: [0.0; 40],
-    };
+    // made by the first series piece: an evaluation whose pieces are all
+    // plain Gauss rules or Gauss-Kronrod panels does not zero its 4 kB
+    // (measured: 5% of auto's time on point-far at 1e-2)
+    let mut sc: Option<Scratch> = None;
     // Only `pieces[..len]` is ever read, and each is written first: a
     // MaybeUninit array saves zeroing 18 kB per evaluation.
     let mut store = [core::mem::MaybeUninit::<Piece>::uninit(); MAX_PIECES];
@@ -386,7 +383,7 @@ fn v_span(p: &Piece) -> Option<(f64, f64)> {
 }
 
 /// One piece by Gauss-Kronrod (hybrid mode, gentle kernel) or by the series.
-fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, plan: &Plan, sc: &mut Scratch) {
+fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, plan: &Plan, sc: &mut Option<Scratch>) {
     let terms = plan.terms;
     if plan.hybrid && gentle_f(plan, p) {
         // the piece in the variable with the linear kernel e^{-H v}
@@ -400,6 +397,13 @@ fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, plan: &Plan, sc: &mut Scra
             }
         }
     }
+    let sc = sc.get_or_insert_with(|| Scratch {
+        eps: (plan.tolerance * 1e-2).clamp(1e-17, 1e-5),
+        ws: Workspace::new(),
+        m: [0.0; 40],
+        en: [0.0; 40],
+        en_a: [0.0; 40],
+    });
     eval_piece::<N>(f, p, terms, sc);
 }
 
@@ -455,10 +459,14 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
     } else {
         // [a, b] near 0: expansion at 0, moments
         // b [E_{n+2}(H/b) - (a/b)^{n+1} E_{n+2}(H/a)] (scaled by e^{H/b})
-        en_scaled(h / b, &mut en[..terms + 1]);
+        // (E_n to 1e-4 of the tolerance, at most 1e-6: the moments' own
+        // accuracy is a hundredth, but at 1e-9 a hundredth moved adaptive's
+        // median error on the mpmath lines from 8.5e-13 to 1.2e-12)
+        let en_eps = (1e-2 * sc_eps).min(1e-6);
+        en_scaled_to(h / b, &mut en[..terms + 1], en_eps);
         let fold_a = if a > 0.0 { math::exp(h / b - h / a) } else { 0.0 };
         if fold_a > 0.0 {
-            en_scaled(h / a, &mut en_a[..terms + 1]);
+            en_scaled_to(h / a, &mut en_a[..terms + 1], en_eps);
         }
         let ratio = a / b;
         let mut pw = ratio * fold_a;

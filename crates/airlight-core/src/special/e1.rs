@@ -84,6 +84,15 @@ fn e1_series(x: f64) -> f64 {
 /// margin), which is stable and avoids the forward product's accumulated
 /// rounding (4.5e-15 at x = 1.33 forward; 4 ulp backward).
 fn en_cf_scaled(n: usize, x: f64) -> f64 {
+    en_cf_scaled_to(n, x, 1.2e-16)
+}
+
+/// [`en_cf_scaled`] with Lentz stopped at `|del - 1| < eps` (`eps >= 1.2e-16`):
+/// the backward evaluation over those terms and 8 more is within `eps`
+/// relative (checked against the full fraction in the tests); at `x` near 1
+/// the full fraction takes 50-100 terms, `eps = 1e-4` 6-9.
+fn en_cf_scaled_to(n: usize, x: f64, eps: f64) -> f64 {
+    let eps = eps.max(1.2e-16);
     let tiny = 1e-300;
     let nf = n as f64;
     let mut b = x + nf;
@@ -99,7 +108,7 @@ fn en_cf_scaled(n: usize, x: f64) -> f64 {
             c = tiny;
         }
         let del = c * d;
-        if math::abs(del - 1.0) < 1.2e-16 {
+        if math::abs(del - 1.0) < eps {
             terms = i;
             break;
         }
@@ -115,6 +124,16 @@ fn en_cf_scaled(n: usize, x: f64) -> f64 {
 
 /// `out[k] = e^x E_{k+1}(x)` for `k < out.len()`, `x > 0`.
 pub fn en_scaled(x: f64, out: &mut [f64]) {
+    en_scaled_to(x, out, 1.2e-16)
+}
+
+/// [`en_scaled`] to relative accuracy `eps` (at least full f64 accuracy
+/// asked for `eps <= 1.2e-16`): the continued fraction of `x > 1` stops
+/// early (the recurrences from it are stable, so each `out[k]` is within
+/// about `eps` of its value, plus rounding); `adaptive`'s pieces next to
+/// `nu = 0` ask for a hundredth of their tolerance (issue 10: at `x` near 1
+/// the full fraction was a seventh of `auto`'s time on point-far at 1e-2).
+pub fn en_scaled_to(x: f64, out: &mut [f64], eps: f64) {
     let n = out.len();
     if n == 0 {
         return;
@@ -129,7 +148,7 @@ pub fn en_scaled(x: f64, out: &mut [f64]) {
         return;
     }
     let star = (math::floor(x + 0.5) as usize).clamp(1, n);
-    out[star - 1] = en_cf_scaled(star, x);
+    out[star - 1] = en_cf_scaled_to(star, x, eps);
     // downward: S_k = (1 - k S_{k+1}) / x, stable for k < x
     for k in (1..star).rev() {
         out[k - 1] = (1.0 - k as f64 * out[k]) / x;
@@ -203,6 +222,21 @@ mod tests {
                 let want = e1_quadrature(n, x) * x.exp();
                 let got = out[n - 1];
                 assert!(((got - want) / want).abs() < 2e-14, "x={x} n={n}: {got} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn en_to_a_tolerance_is_within_it() {
+        for eps in [1e-4, 1e-7, 1e-10, 1e-13] {
+            for x in [1.001, 1.2, 1.7, 2.5, 4.0, 7.0, 13.0, 20.0, 45.0, 150.0] {
+                let (mut full, mut part) = ([0.0; 40], [0.0; 40]);
+                en_scaled(x, &mut full);
+                en_scaled_to(x, &mut part, eps);
+                for k in 0..40 {
+                    let e = ((part[k] - full[k]) / full[k]).abs();
+                    assert!(e <= eps + 1e-15, "eps {eps} x {x} n {}: {e:e}", k + 1);
+                }
             }
         }
     }
