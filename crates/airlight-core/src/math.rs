@@ -195,18 +195,6 @@ pub fn hypot_plain(x: f64, y: f64) -> f64 {
     }
 }
 
-/// `|a|` as [`hypot_plain`]: relative error at most `2.5 u` (three squares
-/// and two sums `<= 3 u`, halved, and the root's rounding), [`norm`]'s two
-/// `hypot` calls `2 u`; falls back to [`norm`] where a square could under- or overflow.
-#[inline]
-pub fn norm_plain(a: Vec3) -> f64 {
-    let s = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
-    if s >= PLAIN_MIN && s <= f64::MAX {
-        sqrt(s)
-    } else {
-        norm(a)
-    }
-}
 /// Normalised copy, or `None` for a zero or non-finite vector.
 #[inline]
 pub fn normalize(a: Vec3) -> Option<Vec3> {
