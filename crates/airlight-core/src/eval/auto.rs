@@ -56,7 +56,7 @@ pub(crate) fn evaluate_planned(f: &Frame, plan: &adaptive::Plan, tolerance: f64)
 
 /// Step 2: the closed form, where it applies and its rounding estimate is
 /// below a tenth of the tolerance.
-fn closed(f: &Frame, tolerance: f64) -> Option<Estimate> {
+pub(crate) fn closed(f: &Frame, tolerance: f64) -> Option<Estimate> {
     if closed_form::applies(f) {
         let (v, err) = closed_form::value(f);
         if err <= 0.1 * tolerance * math::abs(v) {

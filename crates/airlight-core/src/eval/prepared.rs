@@ -109,7 +109,11 @@ pub(crate) fn check(medium: &Medium, light: &Light, method: &Method) -> Result<(
 /// frame (which borrows the light's profile, no copy), then the method.
 /// `plan`: `auto`'s or `adaptive`'s plan when prepared; without one, the
 /// method makes it when it needs it (`auto` only after the closed form
-/// declined, so that a one-shot isotropic query pays for no plan).
+/// declined, so that a one-shot isotropic query pays for no plan). A point
+/// light in an isotropic medium under `auto` or `closed_form` gets the closed
+/// form on [`Geometry::new_plain_h`]'s frame (`h` by the plain root, 30 ns
+/// less); where `auto`'s closed form declines (its rounding estimate), the
+/// usual frame and `auto` from the start, which tries the closed form again.
 pub(crate) fn evaluate_ray(
     ray: &Ray,
     medium: &Medium,
@@ -117,6 +121,29 @@ pub(crate) fn evaluate_ray(
     method: Method,
     plan: Option<&Plan>,
 ) -> Result<Estimate, EvalError> {
+    // a point light in an isotropic medium: the closed form on a frame with
+    // the plain root for h (Geometry::new_plain_h); auto goes on with the usual
+    // frame only where the closed form's rounding estimate declines
+    if matches!(method, Method::Auto { .. } | Method::ClosedForm)
+        && matches!(light.profile_ref(), Profile::Uniform)
+        && medium.phase().is_isotropic()
+    {
+        let f = match Geometry::new_plain_h(ray, medium, light)? {
+            Geometry::Zero => return Ok(Estimate::new(0.0, method, Work::NONE, 0.0)),
+            Geometry::OnLine(l) => return Ok(Estimate::new(l.value(), method, Work::NONE, 0.0)),
+            Geometry::Frame(f) => f,
+        };
+        let est = match method {
+            Method::Auto { tolerance } => auto::closed(&f, tolerance),
+            _ => Some(closed_form::evaluate(&f)?),
+        };
+        if let Some(e) = est {
+            return Ok(Estimate {
+                value: super::clean(e.value),
+                ..e
+            });
+        }
+    }
     let frame = match Geometry::new(ray, medium, light)? {
         Geometry::Zero => return Ok(Estimate::new(0.0, method, Work::NONE, 0.0)),
         Geometry::OnLine(l) => return Ok(Estimate::new(l.value(), method, Work::NONE, 0.0)),

@@ -15,6 +15,21 @@ impl<'a> Geometry<'a> {
     // (inline: built in its caller's frame, not copied out of a return slot)
     #[inline]
     pub fn new(ray: &Ray, medium: &Medium, light: &'a Light) -> Result<Geometry<'a>, EvalError> {
+        Self::build(ray, medium, light, false)
+    }
+
+    /// [`Geometry::new`] with `h` by the plain root of the sum of squares
+    /// (within 2.5 u, against 2 u for two `hypot` calls, which cost 30 ns):
+    /// the closed form's frame (`auto` and `closed_form` for a point light in
+    /// an isotropic medium), where a few ulps of `h` are rounding like the
+    /// rest; every other method keeps `h` as the reference data saw it.
+    #[inline]
+    pub(crate) fn new_plain_h(ray: &Ray, medium: &Medium, light: &'a Light) -> Result<Geometry<'a>, EvalError> {
+        Self::build(ray, medium, light, true)
+    }
+
+    #[inline(always)]
+    fn build(ray: &Ray, medium: &Medium, light: &'a Light, plain_h: bool) -> Result<Geometry<'a>, EvalError> {
         if medium.sigma_s() == 0.0 || ray.t_min() == ray.t_max() {
             return Ok(Geometry::Zero);
         }
@@ -29,12 +44,22 @@ impl<'a> Geometry<'a> {
             ray.inv_norm_raw(),
         );
         // (two hypot calls, about 15 ns each here, a fifth of the closed form's
-        // time: the plain root of the sum of squares (2.5 u) moved
+        // time: for every method but the closed form h stays as the reference
+        // data saw it, since the plain root of the sum of squares (2.5 u) moved
         // gauss_legendre's median error on the mpmath lines from 2.8e-15 to
         // 3.0e-15, and a double-double root with a Newton step (half an ulp)
         // to 1.2e-14: on the thick lines a one-ulp change of h moves the
-        // value by about H ulps, so h stays as the reference data saw it)
-        let h = math::norm(cvec);
+        // value by about H ulps)
+        let h = if plain_h {
+            let s2 = math::dot(cvec, cvec);
+            if s2 >= 1e-289 && s2 <= f64::MAX {
+                math::sqrt(s2)
+            } else {
+                math::norm(cvec)
+            }
+        } else {
+            math::norm(cvec)
+        };
         let (t_min, t_max) = (ray.t_min(), ray.t_max());
         let sigma_t = medium.sigma_t();
         let log_shift = sigma_t * (t_min - x_h);
