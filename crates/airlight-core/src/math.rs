@@ -188,7 +188,7 @@ pub(crate) const PLAIN_MIN: f64 = 1e-289;
 #[inline]
 pub fn hypot_plain(x: f64, y: f64) -> f64 {
     let s = x * x + y * y;
-    if s >= PLAIN_MIN && s <= f64::MAX {
+    if (PLAIN_MIN..=f64::MAX).contains(&s) {
         sqrt(s)
     } else {
         hypot(x, y)

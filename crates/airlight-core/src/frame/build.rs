@@ -52,7 +52,7 @@ impl<'a> Geometry<'a> {
         // value by about H ulps)
         let h = if plain_h {
             let s2 = math::dot(cvec, cvec);
-            if s2 >= 1e-289 && s2 <= f64::MAX {
+            if (math::PLAIN_MIN..=f64::MAX).contains(&s2) {
                 math::sqrt(s2)
             } else {
                 math::norm(cvec)
