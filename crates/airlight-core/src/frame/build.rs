@@ -9,10 +9,27 @@ use crate::light::{Light, Profile};
 use crate::math;
 use crate::medium::{Medium, Ray};
 
-impl Geometry {
+impl<'a> Geometry<'a> {
     /// The frame of `ray`, `medium` and `light`, or a degenerate case;
     /// `LightOnSegment` where the light lies on the segment.
-    pub fn new(ray: &Ray, medium: &Medium, light: &Light) -> Result<Geometry, EvalError> {
+    // (inline: built in its caller's frame, not copied out of a return slot)
+    #[inline]
+    pub fn new(ray: &Ray, medium: &Medium, light: &'a Light) -> Result<Geometry<'a>, EvalError> {
+        Self::build(ray, medium, light, false)
+    }
+
+    /// [`Geometry::new`] with `h` by the plain root of the sum of squares
+    /// (within 2.5 u, against 2 u for two `hypot` calls, which cost 30 ns):
+    /// the closed form's frame (`auto` and `closed_form` for a point light in
+    /// an isotropic medium), where a few ulps of `h` are rounding like the
+    /// rest; every other method keeps `h` as the reference data saw it.
+    #[inline]
+    pub(crate) fn new_plain_h(ray: &Ray, medium: &Medium, light: &'a Light) -> Result<Geometry<'a>, EvalError> {
+        Self::build(ray, medium, light, true)
+    }
+
+    #[inline(always)]
+    fn build(ray: &Ray, medium: &Medium, light: &'a Light, plain_h: bool) -> Result<Geometry<'a>, EvalError> {
         if medium.sigma_s() == 0.0 || ray.t_min() == ray.t_max() {
             return Ok(Geometry::Zero);
         }
@@ -24,9 +41,25 @@ impl Geometry {
         let raw = ray.direction_raw();
         let cvec = math::scale(
             math::accurate_offset_cross(light.position(), ray.origin(), raw),
-            1.0 / math::norm(raw),
+            ray.inv_norm_raw(),
         );
-        let h = math::norm(cvec);
+        // (two hypot calls, about 15 ns each here, a fifth of the closed form's
+        // time: for every method but the closed form h stays as the reference
+        // data saw it, since the plain root of the sum of squares (2.5 u) moved
+        // gauss_legendre's median error on the mpmath lines from 2.8e-15 to
+        // 3.0e-15, and a double-double root with a Newton step (half an ulp)
+        // to 1.2e-14: on the thick lines a one-ulp change of h moves the
+        // value by about H ulps)
+        let h = if plain_h {
+            let s2 = math::dot(cvec, cvec);
+            if (math::PLAIN_MIN..=f64::MAX).contains(&s2) {
+                math::sqrt(s2)
+            } else {
+                math::norm(cvec)
+            }
+        } else {
+            math::norm(cvec)
+        };
         let (t_min, t_max) = (ray.t_min(), ray.t_max());
         let sigma_t = medium.sigma_t();
         let log_shift = sigma_t * (t_min - x_h);
@@ -47,7 +80,7 @@ impl Geometry {
             } else {
                 math::dot(d, light.axis())
             };
-            let prof = light.profile().eval(cos_l);
+            let prof = light.profile_ref().eval(cos_l);
             // mu = (p - l).(-d)/r = +1 before the light, -1 after
             let ph = if before {
                 medium.phase().eval_split(0.0, 2.0)
@@ -64,7 +97,7 @@ impl Geometry {
                 log_shift,
             }));
         }
-        let (d_el, d_c, d_out) = match light.profile() {
+        let (d_el, d_c, d_out) = match light.profile_ref() {
             Profile::Uniform => (0.0, 0.0, 0.0),
             _ => {
                 // q = l - o - x_h d = d x ((l - o) x d), free of cancellation
@@ -100,7 +133,7 @@ impl Geometry {
             sigma_s: medium.sigma_s(),
             sigma_t,
             phase: medium.phase(),
-            profile: light.profile(),
+            profile: light.profile_ref(),
             t_min,
             t_max,
             x_h,
