@@ -75,7 +75,7 @@ impl Cut {
         if !(h > 1.0) || !h.is_finite() {
             return Cut::NONE;
         }
-        let p_max = profile_max(&f.profile);
+        let p_max = profile_max(f.profile);
         if !p_max.is_finite() {
             return Cut::NONE;
         }
