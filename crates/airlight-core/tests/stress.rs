@@ -994,3 +994,49 @@ fn regression_cos_power_underflow_at_zero() {
     };
     auto_close_to(&q, 1.125573866996848e-236);
 }
+
+/// The closed form on a segment so short and far from the light that its two
+/// `e^w E1(w)` terms are equal in f64 (found by the stress property "every
+/// method finite": value 0 and error estimate NaN, `|v| * rel = 0 * inf`).
+/// The estimate is now the absolute rounding bound, finite, so a value of 0
+/// comes with an error that says it is not to be trusted; auto then goes to
+/// its pieces and is right.
+#[test]
+// fixed (was: closed_form value 0, error estimate NaN)
+fn regression_closed_form_complete_cancellation() {
+    let q = Query {
+        origin: [1000.0, 0.0, 0.0],
+        direction: [-0.9006372490714125, 0.3367809479310999, 0.27464729872275906],
+        t_min: 0.0,
+        t_max: 0.001,
+        sigma_s: 0.0019782371667724573,
+        sigma_t: 0.0041721923168893775,
+        phase: Phase::HenyeyGreenstein { g: 0.0 },
+        position: [909.9353744556497, 33.67843157410833, 27.465004519644094],
+        axis: [0.9006372490710121, -0.336780947931604, -0.2746472987234537],
+        profile: Profile::Uniform,
+    };
+    let c = airlight(&q.ray(), &q.medium(), &q.light(), &Method::ClosedForm).unwrap();
+    assert!(
+        c.error_estimate.is_finite() && c.error_estimate >= 0.0,
+        "closed_form: error estimate {}",
+        c.error_estimate
+    );
+    // the estimate covers what the value misses
+    let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference).unwrap();
+    assert!(r.value > 0.0);
+    assert!(
+        (c.value - r.value).abs() <= c.error_estimate.max(1e-12 * r.value),
+        "closed_form {} (est {}) vs reference {}",
+        c.value,
+        c.error_estimate,
+        r.value
+    );
+    let a = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Auto { tolerance: 1e-6 }).unwrap();
+    assert!(
+        (a.value - r.value).abs() <= AUTO_FACTOR * 1e-6 * r.value,
+        "auto {} vs {}",
+        a.value,
+        r.value
+    );
+}

@@ -71,7 +71,11 @@ pub fn applies(f: &Frame) -> bool {
 /// without checking [`applies`]. The two `e^z E1(z)` values carry a few ulps
 /// of their own size; their difference can be much smaller (a short segment,
 /// or one far from the light), so the estimate is
-/// `4 eps (|S_a| + |S_b|) / |S_b - S_a|` relative.
+/// `4 eps (|S_a| + |S_b|) / |S_b - S_a|` relative, formed as the absolute
+/// `4 eps (|S_a| + |S_b|)` times the prefactor, so that a complete
+/// cancellation (`S_b = S_a` in f64: a segment very short or very far from
+/// the light) reports that error on a value of 0, not `0 * inf = NaN`
+/// (the stress test's "known failure A" on the closed form).
 pub(crate) fn value(f: &Frame) -> (f64, f64) {
     let (va, vb) = v_range(f);
     let h = f.big_h;
@@ -83,10 +87,11 @@ pub(crate) fn value(f: &Frame) -> (f64, f64) {
     };
     let m0 = (wb - wa).im;
     let log_front = f.log_shift - h * va; // = -sigma_t r(t_min)
-    let v = f.pre * FRAC_1_4PI * math::exp(log_front) * m0;
+    let scale = f.pre * FRAC_1_4PI * math::exp(log_front);
+    let v = scale * m0;
     // (|S| by the plain root: an estimate; within 2 u of hypot)
-    let rel = 4.0 * f64::EPSILON * (math::hypot_plain(wa.re, wa.im) + math::hypot_plain(wb.re, wb.im)) / math::abs(m0);
-    (v, math::abs(v) * rel)
+    let err = 4.0 * f64::EPSILON * (math::hypot_plain(wa.re, wa.im) + math::hypot_plain(wb.re, wb.im));
+    (v, math::abs(scale) * err)
 }
 
 /// The `closed_form` method on a frame; `Unsupported` unless [`applies`].
