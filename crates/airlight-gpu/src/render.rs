@@ -247,10 +247,11 @@ fn pack_casters(scene: &Scene, buf: &mut Vec<[f32; 4]>, p: &mut Params) {
     let cs = buf.len();
     p.offs3[0] = cs as u32;
     buf.resize(cs + 2 * n, [0.0; 4]);
+    // the scene's own occluders, for a light without a selection of its own
+    let all_planes: Vec<u32> = (0..scene.planes.len() as u32).collect();
+    let all_spheres: Vec<u32> = (0..scene.spheres.len() as u32).collect();
     for (k, (l, _)) in scene.lights.iter().enumerate() {
         let sel = scene.light_shadows.get(k).filter(|s| s.light == *l);
-        let all_planes: Vec<u32> = (0..scene.planes.len() as u32).collect();
-        let all_spheres: Vec<u32> = (0..scene.spheres.len() as u32).collect();
         let planes = sel.map_or(&all_planes, |s| &s.planes);
         let spheres = sel.map_or(&all_spheres, |s| &s.spheres);
         let pl = buf.len();
@@ -287,23 +288,6 @@ fn pack_casters(scene: &Scene, buf: &mut Vec<[f32; 4]>, p: &mut Params) {
     }
 }
 
-/// Volumetric shadows of light `k` on the device (shadow.wgsl): on where the
-/// scene and the light switch them on and an occluder may reach its cone.
-fn light_shadowed(scene: &Scene, k: usize) -> bool {
-    let l = &scene.lights[k].0;
-    scene.volumetric_shadows_of(k)
-        && scene.light_shadows.get(k).filter(|s| s.light == *l).map_or(
-            !(scene.planes.is_empty() && scene.spheres.is_empty() && scene.bvh.triangles.is_empty()),
-            |s| !s.is_empty(&scene.bvh),
-        )
-}
-
-/// Whether the scene's air-light pass needs the shadow walk (some light is
-/// shadowed): the frame module's `SHADOWS`.
-fn scene_shadows(scene: &Scene) -> bool {
-    (0..scene.lights.len()).any(|k| light_shadowed(scene, k))
-}
-
 /// The per-light constants of the air-light pass (segment_entry.wgsl):
 /// medium (sigma_s with the grey flag, sigma_t, phase parameters), then per
 /// light its position relative to the camera (formed in f64), kind, axis,
@@ -323,7 +307,9 @@ fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
             prof[0] = bases[k] as f32;
         }
         let q = [l.position()[0] - o[0], l.position()[1] - o[1], l.position()[2] - o[2]];
-        let shadowed = light_shadowed(scene, k);
+        // volumetric shadows of this light (shadow.wgsl): on where the scene and
+        // the light switch them on and an occluder may reach its cone
+        let shadowed = scene.light_has_volumetric_shadows(k);
         out.push(v4(q, kind as f32));
         out.push(v4(l.axis(), if shadowed { 1.0 } else { 0.0 }));
         out.push(prof);
@@ -477,7 +463,8 @@ impl Renderer {
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
         airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
         let variant = scene_variant(scene, tol);
-        let shadows = scene_shadows(scene);
+        // the frame module's SHADOWS: the walk of shadowed lights is compiled in
+        let shadows = scene.has_volumetric_shadows();
         let (shade, segment, resolve) = cache.get(device, variant, shadows)?;
         let mut pipelines = Pipelines::new();
         pipelines
@@ -529,7 +516,8 @@ impl Renderer {
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
         airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
         let variant = scene_variant(scene, tol);
-        let shadows = scene_shadows(scene);
+        // the frame module's SHADOWS: the walk of shadowed lights is compiled in
+        let shadows = scene.has_volumetric_shadows();
         let mut rebind = false;
         if variant != self.variant || shadows != self.shadows || self.target.is_none() {
             let (a, b, c) = cache.get(&self.device, variant, shadows)?;

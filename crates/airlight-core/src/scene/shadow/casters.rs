@@ -153,13 +153,19 @@ impl Scene {
     /// light casts volumetric shadows ([`Scene::volumetric_shadows_of`]) and
     /// an occluder may reach its cone. False for a scene without objects.
     pub fn has_volumetric_shadows(&self) -> bool {
-        (0..self.lights.len()).any(|k| {
-            self.volumetric_shadows_of(k)
-                && match self.light_shadows.get(k).filter(|s| s.light == self.lights[k].0) {
-                    Some(s) => !s.is_empty(&self.bvh),
-                    None => !(self.planes.is_empty() && self.spheres.is_empty() && self.bvh.triangles.is_empty()),
-                }
-        })
+        (0..self.lights.len()).any(|k| self.light_has_volumetric_shadows(k))
+    }
+
+    /// Whether light `k`'s air-light is shadowed in this scene's renders: it
+    /// casts volumetric shadows ([`Scene::volumetric_shadows_of`]) and an
+    /// occluder may reach its cone (its cached selection, or the scene's own
+    /// occluders where the selection is for another light).
+    pub fn light_has_volumetric_shadows(&self, k: usize) -> bool {
+        self.volumetric_shadows_of(k)
+            && match self.light_shadows.get(k).filter(|s| s.light == self.lights[k].0) {
+                Some(s) => !s.is_empty(&self.bvh),
+                None => !(self.planes.is_empty() && self.spheres.is_empty() && self.bvh.triangles.is_empty()),
+            }
     }
 
     /// Appends the occluded intervals of `o + t d`, `t in seg = [t0, t1]`,
