@@ -159,25 +159,7 @@ fn tabulated_queries_match_the_reference(ev: &mut airlight_gpu::Evaluator, gpu: 
     let phase = airlight_core::Phase::HenyeyGreenstein { g: 0.7 };
     let mut rq = Vec::new();
     for k in 0..300 {
-        let l = [20.0 * g.next() - 10.0, 20.0 * g.next() - 10.0, 20.0 * g.next() - 10.0];
-        let d = g.unit();
-        let t_max = if g.next() < 0.5 {
-            f64::INFINITY
-        } else {
-            30.0 * g.next() + 0.01
-        };
-        let ray = Ray::new([0.0; 3], d, 0.0, t_max).unwrap();
-        let sigma_t = 10f64.powf(-3.0 + 2.5 * g.next());
-        let sigma_s = sigma_t * (0.1 + 0.9 * g.next());
-        let medium = MediumRgb::new([sigma_s; 3], [sigma_t; 3], phase).unwrap();
-        let axis = if g.next() < 0.5 {
-            g.unit()
-        } else {
-            let t = 10.0 * g.next();
-            let p = [d[0] * t - l[0], d[1] * t - l[1], d[2] * t - l[2]];
-            let n = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
-            [p[0] / n, p[1] / n, p[2] / n]
-        };
+        let (l, axis, ray, medium) = random_geometry(&mut g, phase);
         let light = Light::spot(l, axis, profiles[k % profiles.len()]).unwrap();
         rq.push(EvalQuery {
             ray,
@@ -243,13 +225,12 @@ fn assert_error_bounds(what: &str, head: &str, errs: &[f64], bad: &[String]) {
     );
 }
 
-/// A random ray, light and medium; the phase and light kind of a random line
-/// of the data (so that its variant is one of theirs), fresh geometry and
-/// medium: origin within 10 of the light, optical depths 1e-3 to 3, bounded
-/// and unbounded segments, spots aimed anywhere and at the ray.
-fn random_query(g: &mut Lcg, data: &[EvalQuery]) -> EvalQuery {
-    let base = &data[(g.next() * data.len() as f64) as usize % data.len()];
-    let phase = base.medium.phase();
+/// The random geometry both random query sets share: a light within 10 of
+/// the origin, a ray from the origin (unbounded or up to 30 long), a grey
+/// medium (sigma_t log-uniform in 1e-3 to 0.32, albedo 0.1 to 1) and a
+/// spot axis either random or towards a point of the ray: (light position,
+/// axis, ray, medium).
+fn random_geometry(g: &mut Lcg, phase: airlight_core::Phase) -> ([f64; 3], [f64; 3], Ray, MediumRgb) {
     let l = [20.0 * g.next() - 10.0, 20.0 * g.next() - 10.0, 20.0 * g.next() - 10.0];
     let d = g.unit();
     let t_max = if g.next() < 0.5 {
@@ -270,6 +251,17 @@ fn random_query(g: &mut Lcg, data: &[EvalQuery]) -> EvalQuery {
         let n = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
         [p[0] / n, p[1] / n, p[2] / n]
     };
+    (l, axis, ray, medium)
+}
+
+/// A random ray, light and medium; the phase and light kind of a random line
+/// of the data (so that its variant is one of theirs), fresh geometry and
+/// medium: origin within 10 of the light, optical depths 1e-3 to 3, bounded
+/// and unbounded segments, spots aimed anywhere and at the ray.
+fn random_query(g: &mut Lcg, data: &[EvalQuery]) -> EvalQuery {
+    let base = &data[(g.next() * data.len() as f64) as usize % data.len()];
+    let phase = base.medium.phase();
+    let (l, axis, ray, medium) = random_geometry(g, phase);
     let light = match base.light.profile() {
         Profile::Uniform => Light::point(l).unwrap(),
         Profile::CosPower { .. } => Light::spot(
