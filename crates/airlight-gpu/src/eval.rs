@@ -9,10 +9,31 @@
 //! (airlight.wgsl) or the closed form (closed_form.wgsl). The degenerate
 //! configurations (light on the ray's line outside the segment, nothing to
 //! integrate) are elementary and evaluated on the host.
+//!
+//! **Occluders** (volumetric shadows, conventions.md sections 5 and 6): the
+//! host splits the segment into its lit intervals with the core's own
+//! [`lit_intervals`] (the CPU backend's `airlight_occluded` calls the same
+//! function, so both integrate the same pieces), plans one job per lit piece
+//! and channel in f64 as above (the piece's sub-ray, [`sub_ray`]), and sums
+//! on the host in f64, as the core's `airlight_over_intervals` does:
+//!
+//! ```text
+//! L = sum over lit [a_k, b_k] of e^{-sigma_t (a_k - t_min)} L[a_k, b_k]      (attenuation)
+//! ```
+//!
+//! The error budget is split as on the CPU: every piece is planned for the
+//! query's relative tolerance, so each piece's error is at most `tol` times
+//! its value and, the pieces being non-negative, the sum's relative error is
+//! at most the largest piece's (f32 rounding of each piece included). A
+//! segment that is wholly occluded has no lit piece and answers exactly 0; a
+//! query with no occluder is the single piece `[t_min, t_max]`, the same job
+//! as without the field.
 
 use std::collections::{btree_map, BTreeMap};
 
 use airlight_core::frame::{Frame, Geometry};
+use airlight_core::scene::shadow::eval::{attenuation, sub_ray};
+use airlight_core::scene::shadow::{lit_intervals, Occluder};
 use airlight_core::{EvalError, Light, Medium, MediumRgb, Ray};
 use bytemuck::{Pod, Zeroable};
 
@@ -21,7 +42,7 @@ use crate::error::GpuError;
 use crate::shader::{profile_params, Entry, PhaseKind, SeriesParams, Variant};
 
 /// One eval query (conventions.md section 5), already validated.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct EvalQuery {
     /// The camera segment (origin, unit direction, `[t0, t1]`).
     pub ray: Ray,
@@ -33,6 +54,11 @@ pub struct EvalQuery {
     pub intensity: [f64; 3],
     /// Relative tolerance (f32 bounds what is reachable to about 1e-6).
     pub tolerance: f64,
+    /// The objects that cast volumetric shadows on the segment (the query's
+    /// `occluders`; empty for none, and for a light whose
+    /// `volumetric_shadows` is false). Validated again here (an invalid
+    /// one is the query's error).
+    pub occluders: Vec<Occluder>,
 }
 
 /// The GPU's record of one evaluation (see job.wgsl).
@@ -215,71 +241,72 @@ impl Evaluator {
     }
 
     /// Evaluates a batch: per query the RGB radiance, or the query's error.
+    /// A query with occluders is the attenuated sum of its lit pieces (the
+    /// module's docs), each piece one job per channel in the same batch.
     pub fn eval_batch(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         queries: &[EvalQuery],
     ) -> Result<Vec<QueryResult>, GpuError> {
-        // per query: per channel either a host value or (variant, index in its group)
+        // one lit piece of one channel: a host value or (variant, index in its group)
+        #[derive(Clone, Copy)]
         enum Slot {
             Host(f64),
             Gpu(Variant, usize),
         }
+        // a channel: the sum of weight x piece over its lit pieces
+        type Chan = Vec<(f64, Slot)>;
         let mut groups: BTreeMap<Variant, Vec<Job>> = BTreeMap::new();
         // the batch's distinct tables, each once (table.wgsl's records)
         let mut tables: Vec<[f32; 4]> = Vec::new();
         let mut seen: Vec<(Vec<[f32; 4]>, u32)> = Vec::new();
-        let mut slots: Vec<Result<[Slot; 3], EvalError>> = Vec::with_capacity(queries.len());
+        let mut slots: Vec<Result<[Chan; 3], EvalError>> = Vec::with_capacity(queries.len());
         for q in queries {
-            let grey = q.medium.is_grey();
-            let mut chans: Vec<Slot> = Vec::with_capacity(3);
-            let mut err = None;
-            for c in 0..3 {
-                if grey && c > 0 {
-                    chans.push(match chans[0] {
-                        Slot::Host(v) => Slot::Host(v),
-                        Slot::Gpu(v, i) => Slot::Gpu(v, i),
-                    });
-                    continue;
-                }
-                if q.intensity[c] == 0.0 && !grey {
-                    chans.push(Slot::Host(0.0));
-                    continue;
-                }
-                match plan(&q.ray, &q.medium.channel(c), &q.light, q.tolerance) {
-                    Ok(Planned::Host(v)) => chans.push(Slot::Host(v)),
-                    Ok(Planned::Gpu(var, mut job)) => {
-                        if let airlight_core::Profile::Tabulated(t) = q.light.profile() {
-                            let r = crate::shader::table_records(&t);
-                            let base = match seen.iter().find(|(x, _)| *x == r) {
-                                Some((_, b)) => *b,
-                                None => {
-                                    let b = tables.len() as u32;
-                                    tables.extend_from_slice(&r);
-                                    seen.push((r, b));
-                                    b
+            slots.push(pieces_of(q).and_then(|pieces| {
+                let grey = q.medium.is_grey();
+                let mut chans: Vec<Chan> = Vec::with_capacity(3);
+                for c in 0..3 {
+                    if grey && c > 0 {
+                        chans.push(chans[0].clone());
+                        continue;
+                    }
+                    if q.intensity[c] == 0.0 && !grey {
+                        chans.push(Vec::new());
+                        continue;
+                    }
+                    let m = q.medium.channel(c);
+                    let mut chan: Chan = Vec::with_capacity(pieces.len());
+                    for ray in &pieces {
+                        let w = attenuation(m.sigma_t(), ray.t_min() - q.ray.t_min());
+                        let slot = match plan(ray, &m, &q.light, q.tolerance)? {
+                            Planned::Host(v) => Slot::Host(v),
+                            Planned::Gpu(var, mut job) => {
+                                if let airlight_core::Profile::Tabulated(t) = q.light.profile() {
+                                    let r = crate::shader::table_records(&t);
+                                    let base = match seen.iter().find(|(x, _)| *x == r) {
+                                        Some((_, b)) => *b,
+                                        None => {
+                                            let b = tables.len() as u32;
+                                            tables.extend_from_slice(&r);
+                                            seen.push((r, b));
+                                            b
+                                        }
+                                    };
+                                    job.prof[0] = base as f32;
                                 }
-                            };
-                            job.prof[0] = base as f32;
-                        }
-                        let g = groups.entry(var).or_default();
-                        g.push(job);
-                        chans.push(Slot::Gpu(var, g.len() - 1));
+                                let g = groups.entry(var).or_default();
+                                g.push(job);
+                                Slot::Gpu(var, g.len() - 1)
+                            }
+                        };
+                        chan.push((w, slot));
                     }
-                    Err(e) => {
-                        err = Some(e);
-                        break;
-                    }
+                    chans.push(chan);
                 }
-            }
-            slots.push(match err {
-                Some(e) => Err(e),
-                None => {
-                    let mut it = chans.into_iter();
-                    Ok([it.next().unwrap(), it.next().unwrap(), it.next().unwrap()])
-                }
-            });
+                let mut it = chans.into_iter();
+                Ok([it.next().unwrap(), it.next().unwrap(), it.next().unwrap()])
+            }));
         }
         let mut results: BTreeMap<Variant, Vec<f32>> = BTreeMap::new();
         for (v, jobs) in &groups {
@@ -292,10 +319,15 @@ impl Evaluator {
                 s.map(|chans| {
                     let mut out = [0.0f32; 3];
                     for c in 0..3 {
-                        let unit = match chans[c] {
-                            Slot::Host(v) => v,
-                            Slot::Gpu(v, i) => results[&v][i] as f64,
-                        };
+                        let unit: f64 = chans[c]
+                            .iter()
+                            .map(|&(w, p)| {
+                                w * match p {
+                                    Slot::Host(v) => v,
+                                    Slot::Gpu(v, i) => results[&v][i] as f64,
+                                }
+                            })
+                            .sum();
                         out[c] = (unit * q.intensity[c]) as f32;
                     }
                     out
@@ -303,6 +335,30 @@ impl Evaluator {
             })
             .collect())
     }
+}
+
+/// The sub-rays a query integrates: the segment itself without occluders,
+/// else its lit intervals ([`lit_intervals`], in increasing order; none
+/// when the segment is wholly occluded).
+fn pieces_of(q: &EvalQuery) -> Result<Vec<Ray>, EvalError> {
+    if q.occluders.is_empty() {
+        return Ok(vec![q.ray]);
+    }
+    for o in &q.occluders {
+        o.validate()?;
+    }
+    let r = &q.ray;
+    lit_intervals(
+        q.light.position(),
+        r.origin(),
+        r.direction(),
+        r.t_min(),
+        r.t_max(),
+        &q.occluders,
+    )
+    .into_iter()
+    .map(|(a, b)| sub_ray(r, a, b))
+    .collect()
 }
 
 /// One query's answer: its RGB air-light, or why it could not be evaluated.

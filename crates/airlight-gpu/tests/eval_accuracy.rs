@@ -4,10 +4,14 @@
 //! or infinite; then, with the same pipelines (only the variants the data
 //! already compiled), random queries against airlight-core's
 //! `Method::Reference` (f64) under the same bounds, never 0 where the
-//! reference is not; then tabulated (IES) profiles the same way.
+//! reference is not; then tabulated (IES) profiles the same way; then
+//! queries with occluders (volumetric shadows) against mpmath and against
+//! the CPU backend (`airlight_occluded`, f64), in the same variants.
 
 mod common;
 
+use airlight_core::scene::shadow::{airlight_occluded, Occluder};
+use airlight_core::scene::Transform;
 use airlight_core::{airlight_rgb, Light, MediumRgb, Method, Profile, Ray};
 use airlight_gpu::shader::SeriesParams;
 use airlight_gpu::EvalQuery;
@@ -119,6 +123,7 @@ fn gpu_eval_matches_mpmath() {
     assert_error_bounds("random", &head, &errs, &bad);
 
     tabulated_queries_match_the_reference(&mut ev, &gpu);
+    occluded_queries_match_mpmath_and_the_cpu(&mut ev, &gpu, &queries, &variants);
 }
 
 /// Tabulated (IES) profiles, one more variant (HG, tables) at the default
@@ -167,6 +172,7 @@ fn tabulated_queries_match_the_reference(ev: &mut airlight_gpu::Evaluator, gpu: 
             light,
             intensity: [1.0; 3],
             tolerance: Method::DEFAULT_TOLERANCE,
+            occluders: Vec::new(),
         });
     }
     let t0 = std::time::Instant::now();
@@ -282,6 +288,7 @@ fn random_query(g: &mut Lcg, data: &[EvalQuery]) -> EvalQuery {
         light,
         intensity: [1.0; 3],
         tolerance: base.tolerance,
+        occluders: Vec::new(),
     }
 }
 
@@ -432,4 +439,352 @@ fn user_main(@builtin(global_invocation_id) id: vec3u) {
         }
     }
     eprintln!("user shader: {} rays, worst relative error {worst:.2e}", rays.len());
+}
+
+/// Occluded queries (volumetric shadows), in variants the data compiled:
+///
+/// 1. `tests/data/shadowed_airlight.jsonl` (mpmath; spheres, boxes,
+///    triangle lists, planes and mixes; isotropic and HG point lights):
+///    every line within `tol::EVAL_REL_MOST` of the reference.
+/// 2. Random queries (`random_query`'s rays, media and lights, a third of
+///    them with an RGB medium, half with `t_min > 0`) shadowed by a sphere,
+///    a rotated and scaled box, a triangle, a plane, a closed octahedral
+///    mesh of eight triangles, or a mix, placed across the line from a
+///    point of the segment to the light (so it shadows that point); and
+///    wholly shadowed ones (a sphere or a box around the light, a plane
+///    parallel to the ray between it and the light): every channel against
+///    the CPU backend's `airlight_occluded` with `Method::Reference`, every
+///    channel within `tol::EVAL_REL_MOST` (never 0 where the CPU is not);
+///    the wholly shadowed ones exactly 0 on both; a third of each partial
+///    kind strictly between 0 and the unshadowed value on the CPU (the
+///    shadow matters), and some queries with several lit pieces.
+/// 3. An occluder that hides nothing: the same answer as without it, bit
+///    for bit.
+fn occluded_queries_match_mpmath_and_the_cpu(
+    ev: &mut airlight_gpu::Evaluator,
+    gpu: &airlight_gpu::Gpu,
+    data: &[EvalQuery],
+    variants: &std::collections::BTreeSet<airlight_gpu::shader::Variant>,
+) {
+    let variant = |q: &EvalQuery| {
+        airlight_gpu::eval::eval_variant(&q.medium.phase(), &q.light, SeriesParams::for_tolerance(q.tolerance))
+    };
+    // 1. the mpmath reference
+    let text = std::fs::read_to_string(common::data("shadowed_airlight.jsonl")).unwrap();
+    let lines: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let qs: Vec<EvalQuery> = lines
+        .iter()
+        .map(|l| EvalQuery {
+            occluders: common::occluders(l),
+            ..common::query(l)
+        })
+        .collect();
+    assert!(
+        qs.iter().all(|q| variants.contains(&variant(q))),
+        "a shadowed line needs a new variant"
+    );
+    let out = ev.eval_batch(&gpu.device, &gpu.queue, &qs).unwrap();
+    let mut worst: f64 = 0.0;
+    for (i, (l, o)) in lines.iter().zip(&out).enumerate() {
+        let want: f64 = l["ref"].as_str().unwrap().parse().unwrap();
+        let open: f64 = l["unshadowed"].as_str().unwrap().parse().unwrap();
+        let got = o.as_ref().unwrap()[0] as f64;
+        let e = (got - want).abs() / want;
+        assert!(
+            e <= tol::EVAL_REL_MOST,
+            "shadowed line {} ({}): got {got:.8e} want {want:.8e} rel {e:.2e}",
+            i + 1,
+            l["category"]
+        );
+        // the shadow matters at this accuracy
+        assert!((open - want) / want > 10.0 * tol::EVAL_REL_MOST, "line {}", i + 1);
+        worst = worst.max(e);
+    }
+    println!(
+        "GPU eval, {} shadowed lines against mpmath: max rel err {worst:.2e}",
+        lines.len()
+    );
+
+    // 2. random occluded queries against the CPU backend
+    const KINDS: [&str; 9] = [
+        "sphere",
+        "box",
+        "triangle",
+        "plane",
+        "mesh",
+        "mix",
+        "full_sphere",
+        "full_box",
+        "full_plane",
+    ];
+    const PER_KIND: usize = 30;
+    let mut g = Lcg(0x5_4ad_0e5);
+    let mut rq: Vec<(&str, EvalQuery)> = Vec::new();
+    for kind in KINDS {
+        let mut n = 0;
+        while n < PER_KIND {
+            let base = random_query(&mut g, data);
+            if let Some(q) = occluded_query(&mut g, base, kind) {
+                assert!(variants.contains(&variant(&q)));
+                rq.push((kind, q));
+                n += 1;
+            }
+        }
+    }
+    let batch: Vec<EvalQuery> = rq.iter().map(|(_, q)| q.clone()).collect();
+    let t0 = std::time::Instant::now();
+    let out = ev.eval_batch(&gpu.device, &gpu.queue, &batch).unwrap();
+    let dt = t0.elapsed();
+    let mut errs = Vec::new();
+    let mut bad = Vec::new();
+    let mut partial = std::collections::BTreeMap::<&str, usize>::new();
+    let (mut pieces, mut several) = (0, 0);
+    for (i, ((kind, q), o)) in rq.iter().zip(&out).enumerate() {
+        let got = o.as_ref().unwrap_or_else(|e| panic!("occluded {i} ({kind}): {e}"));
+        let open = airlight_rgb(&q.ray, &q.medium, &q.light, q.intensity, &Method::Reference).unwrap();
+        let r = &q.ray;
+        let n = airlight_core::scene::shadow::lit_intervals(
+            q.light.position(),
+            r.origin(),
+            r.direction(),
+            r.t_min(),
+            r.t_max(),
+            &q.occluders,
+        )
+        .len();
+        pieces += n;
+        several += (n > 1) as usize;
+        for c in 0..3 {
+            let want = airlight_occluded(&q.ray, &q.medium.channel(c), &q.light, &q.occluders, &Method::Reference)
+                .unwrap()
+                .value
+                * q.intensity[c];
+            let got = got[c] as f64;
+            assert!(got.is_finite(), "occluded {i} ({kind}): {got}");
+            if kind.starts_with("full") {
+                assert_eq!(want, 0.0, "occluded {i} ({kind}): the CPU answers {want:e}: {q:?}");
+                assert_eq!(got, 0.0, "occluded {i} ({kind}): the GPU answers {got:e}: {q:?}");
+                continue;
+            }
+            if c == 0 && want > tol::EVAL_FLOOR && want < (1.0 - 1e-3) * open[0] {
+                *partial.entry(kind).or_default() += 1;
+            }
+            let e = common::rel_err_never_zero(got, want);
+            if e > tol::EVAL_REL_MOST {
+                bad.push(format!(
+                    "occluded {i} ({kind}) channel {c}: got {got:.6e} want {want:.6e} rel {e:.2e}: {q:?}"
+                ));
+            }
+            errs.push(e);
+        }
+    }
+    let (med, max, n) = common::quantiles(errs.clone());
+    println!(
+        "GPU eval, {} occluded queries ({pieces} lit pieces, {several} queries of several; partially shadowed per kind {partial:?}) against the CPU's airlight_occluded (Method::Reference): {:.1} ms, {n} channels, median rel err {med:.2e}, max {max:.2e}",
+        rq.len(),
+        dt.as_secs_f64() * 1e3
+    );
+    for b in &bad {
+        println!("  {b}");
+    }
+    assert!(
+        bad.is_empty(),
+        "{} occluded channels beyond {:.0e}",
+        bad.len(),
+        tol::EVAL_REL_MOST
+    );
+    // the draws exercise what they are meant to (a third: margin for the
+    // spots whose cone misses the shadow and the planes that hide it all)
+    for kind in &KINDS[..6] {
+        let p = partial.get(kind).copied().unwrap_or(0);
+        assert!(
+            p >= PER_KIND / 3,
+            "only {p}/{PER_KIND} {kind} queries are partially shadowed"
+        );
+    }
+    assert!(several >= PER_KIND, "only {several} queries have several lit pieces");
+
+    // 3. an occluder that hides nothing (a ball beyond the light, on the
+    // side away from the ray) changes nothing, bit for bit: one piece,
+    // `[t_min, t_max]`, the same job
+    let mut pairs = Vec::new();
+    while pairs.len() < 2 * PER_KIND {
+        let q = random_query(&mut g, data);
+        let (l, o, d) = (q.light.position(), q.ray.origin(), q.ray.direction());
+        let away = sub(l, axpy(dot(sub(l, o), d), d, o));
+        if dot(away, away) < 1e-4 {
+            continue;
+        }
+        let r = 0.5 + g.next();
+        let hidden = EvalQuery {
+            occluders: vec![Occluder::Sphere {
+                center: axpy(1.5 * r, unit(away), l),
+                radius: r,
+            }],
+            ..q.clone()
+        };
+        pairs.push(q);
+        pairs.push(hidden);
+    }
+    let out = ev.eval_batch(&gpu.device, &gpu.queue, &pairs).unwrap();
+    for (k, pair) in out.chunks(2).enumerate() {
+        assert_eq!(
+            pair[0].as_ref().unwrap(),
+            pair[1].as_ref().unwrap(),
+            "pair {k}: {:?}",
+            pairs[2 * k + 1]
+        );
+    }
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn axpy(s: f64, x: [f64; 3], y: [f64; 3]) -> [f64; 3] {
+    [y[0] + s * x[0], y[1] + s * x[1], y[2] + s * x[2]]
+}
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn unit(a: [f64; 3]) -> [f64; 3] {
+    let n = dot(a, a).sqrt();
+    [a[0] / n, a[1] / n, a[2] / n]
+}
+
+/// `base` (a ray from `random_query`) shadowed as `kind` says (see
+/// `occluded_queries_match_mpmath_and_the_cpu`); `None` where the draw does
+/// not fit the kind (the light within 1e-2 of the ray's line).
+fn occluded_query(g: &mut Lcg, base: EvalQuery, kind: &str) -> Option<EvalQuery> {
+    let r = base.ray;
+    let d = r.direction();
+    // half with t_min > 0
+    let t_min = if g.next() < 0.5 { 0.0 } else { 5.0 * g.next() };
+    let t_max = if r.t_max().is_finite() {
+        t_min + r.t_max()
+    } else {
+        f64::INFINITY
+    };
+    let ray = Ray::new(r.origin(), d, t_min, t_max).unwrap();
+    // a third with an RGB medium (the same albedo, other extinctions)
+    let medium = if g.next() < 1.0 / 3.0 {
+        let (s, t) = (base.medium.sigma_s()[0], base.medium.sigma_t()[0]);
+        let k = [1.0, 0.4 + 1.2 * g.next(), 0.4 + 1.2 * g.next()];
+        MediumRgb::new(
+            [s * k[0], s * k[1], s * k[2]],
+            [t * k[0], t * k[1], t * k[2]],
+            base.medium.phase(),
+        )
+        .unwrap()
+    } else {
+        base.medium
+    };
+    let l = base.light.position();
+    let o = ray.origin();
+    let foot = axpy(dot(sub(l, o), d), d, o);
+    let h = dot(sub(foot, l), sub(foot, l)).sqrt();
+    if h < 1e-2 {
+        return None;
+    }
+    // a point of the segment, a point of the line from it to the light, and
+    // the size of an occluder there (a fraction of its distance to the light)
+    let across = |g: &mut Lcg| {
+        let t = t_min + (t_max.min(t_min + 15.0) - t_min) * g.next();
+        let p = ray.at(t);
+        let s = 0.3 + 0.5 * g.next();
+        let c = axpy(s, sub(p, l), l);
+        let size = s * dot(sub(p, l), sub(p, l)).sqrt() * (0.02 + 0.2 * g.next());
+        (c, size)
+    };
+    let ball = |c, size| Occluder::Sphere {
+        center: c,
+        radius: size,
+    };
+    let cube = |g: &mut Lcg, c: [f64; 3], size: f64| Occluder::Box {
+        min: [-size, -0.5 * size, -0.8 * size],
+        max: [size, 0.5 * size, 0.8 * size],
+        transform: Transform::new(c, 360.0 * g.next(), [1.0, 0.5 + g.next(), 1.0]).unwrap(),
+    };
+    // an equilateral triangle about c in a random plane (c inside it)
+    let triangle = |g: &mut Lcg, c: [f64; 3], size: f64| {
+        let a = unit(cross(g.unit(), g.unit()));
+        let b = cross(unit(sub(c, l)), a);
+        let b = if dot(b, b) > 1e-6 {
+            unit(b)
+        } else {
+            unit(cross(a, g.unit()))
+        };
+        let k = 3f64.sqrt() / 2.0;
+        Occluder::Triangle([
+            axpy(2.0 * size, a, c),
+            axpy(-size, a, axpy(2.0 * k * size, b, c)),
+            axpy(-size, a, axpy(-2.0 * k * size, b, c)),
+        ])
+    };
+    let occluders = match kind {
+        "sphere" => {
+            let (c, size) = across(g);
+            vec![ball(c, size)]
+        }
+        "box" => {
+            let (c, size) = across(g);
+            vec![cube(g, c, size)]
+        }
+        "triangle" => {
+            let (c, size) = across(g);
+            vec![triangle(g, c, size)]
+        }
+        "plane" => {
+            let (c, _) = across(g);
+            vec![Occluder::Plane {
+                point: c,
+                normal: g.unit(),
+            }]
+        }
+        "mesh" => {
+            // a closed octahedron: eight triangles over its six vertices
+            let (c, size) = across(g);
+            let v = |i: usize, sgn: f64| {
+                let mut e = [0.0; 3];
+                e[i] = sgn * 1.5 * size;
+                axpy(1.0, e, c)
+            };
+            let mut tris = Vec::new();
+            for sx in [-1.0, 1.0] {
+                for sy in [-1.0, 1.0] {
+                    for sz in [-1.0, 1.0] {
+                        tris.push(Occluder::Triangle([v(0, sx), v(1, sy), v(2, sz)]));
+                    }
+                }
+            }
+            tris
+        }
+        "mix" => {
+            let (c1, s1) = across(g);
+            let (c2, s2) = across(g);
+            let (c3, s3) = across(g);
+            vec![ball(c1, s1), cube(g, c2, s2), triangle(g, c3, s3)]
+        }
+        // the segment is at least h from the light
+        "full_sphere" => vec![ball(l, 0.5 * h)],
+        "full_box" => vec![cube(g, l, 0.3 * h)],
+        // parallel to the ray, halfway between it and the light
+        "full_plane" => vec![Occluder::Plane {
+            point: axpy(0.5, sub(foot, l), l),
+            normal: sub(foot, l),
+        }],
+        k => panic!("no kind {k}"),
+    };
+    Some(EvalQuery {
+        ray,
+        medium,
+        occluders,
+        ..base
+    })
 }

@@ -18,6 +18,7 @@ fn query(ray: Ray, phase: Phase, sigma_s: f64, sigma_t: f64, light: Light) -> Ev
         light,
         intensity: [1.0; 3],
         tolerance: 1e-6,
+        occluders: Vec::new(),
     }
 }
 
@@ -75,7 +76,7 @@ fn gpu_hard_cases_match_the_core() {
         return;
     };
     let cases = cases();
-    let queries: Vec<EvalQuery> = cases.iter().map(|c| c.1).collect();
+    let queries: Vec<EvalQuery> = cases.iter().map(|c| c.1.clone()).collect();
     let out = airlight_gpu::Evaluator::new()
         .eval_batch(&gpu.device, &gpu.queue, &queries)
         .unwrap();

@@ -2,13 +2,15 @@
 //! [`query`](super::query) exactly as for the CPU, evaluated in one batch by
 //! airlight-gpu (f32 WGSL through wgpu; lavapipe where there is no GPU).
 //! Lines that failed to parse keep their error; a missing adapter is an
-//! error for the whole batch (exit status 2).
+//! error for the whole batch (exit status 2). Occluders are answered as on
+//! the CPU: the segment split into its lit intervals by airlight-core, one
+//! GPU job per lit piece, summed on the host (airlight-gpu's `eval`).
 
 use airlight_core::Method;
 use airlight_gpu::EvalQuery;
 use serde_json::json;
 
-use super::query::{self, Overrides, Parsed};
+use super::query::Parsed;
 use super::write::Answer;
 
 /// The tolerance the GPU plans its pieces for: the method's own, else the
@@ -17,13 +19,17 @@ fn tolerance_of(m: &Method) -> f64 {
     m.tolerance().unwrap_or(Method::DEFAULT_TOLERANCE)
 }
 
-/// A line parsed as for the CPU, refusing occluders: the GPU backend has no
-/// volumetric shadows yet.
-pub fn parse(text: &Result<String, String>, ov: &Overrides) -> Result<Parsed, String> {
-    query::parse_text(text, ov).and_then(|p| match p.occluders.is_empty() {
-        true => Ok(p),
-        false => Err("occluders: the GPU backend has no volumetric shadows yet; use --backend cpu".to_string()),
-    })
+/// The GPU's query for a parsed line: the same ray, medium, light,
+/// tolerance and occluders the CPU evaluates.
+fn query_of(p: &Parsed) -> EvalQuery {
+    EvalQuery {
+        ray: p.ray,
+        medium: p.medium.medium,
+        light: p.light.light,
+        intensity: p.light.intensity,
+        tolerance: tolerance_of(&p.method),
+        occluders: p.occluders.clone(),
+    }
 }
 
 /// The answers to every line, in order; `Err` when the GPU cannot run.
@@ -31,13 +37,7 @@ pub fn answer_all(lines: &[(usize, Result<Parsed, String>)]) -> Result<Vec<Answe
     let queries: Vec<EvalQuery> = lines
         .iter()
         .filter_map(|(_, p)| p.as_ref().ok())
-        .map(|p| EvalQuery {
-            ray: p.ray,
-            medium: p.medium.medium,
-            light: p.light.light,
-            intensity: p.light.intensity,
-            tolerance: tolerance_of(&p.method),
-        })
+        .map(query_of)
         .collect();
     let (results, adapter) = airlight_gpu::eval_batch(&queries).map_err(|e| format!("--backend gpu: {e}"))?;
     eprintln!("airlight eval: {} queries on {adapter}", queries.len());
@@ -64,27 +64,28 @@ pub fn answer_all(lines: &[(usize, Result<Parsed, String>)]) -> Result<Vec<Answe
 
 #[cfg(test)]
 mod tests {
+    use super::super::query::{parse_line, Overrides};
     use super::*;
 
     #[test]
-    fn occluders_are_refused_by_name() {
-        let ov = Overrides::parse(None, None).unwrap();
+    fn occluders_reach_the_gpu_query_unless_the_light_ignores_them() {
+        let ov = Overrides::parse(None, Some(1e-5)).unwrap();
         let q = r#"{"ray": {"origin": [-10,-2,0], "direction": [1,0,0], "t_max": 20}, "medium": {"sigma_s": 0.1, "sigma_t": 0.2}, "light": {"type": "point", "position": [0,3,0], "intensity": 10}}"#;
-        assert!(parse(&Ok(q.to_string()), &ov).is_ok());
+        let open = query_of(&parse_line(q, &ov).unwrap());
+        assert!(open.occluders.is_empty());
+        assert_eq!(open.tolerance, 1e-5);
         let shadowed = q.replace(
             r#""intensity": 10}"#,
-            r#""intensity": 10}, "occluders": [{"type": "sphere", "center": [0,1,0], "radius": 0.5}]"#,
+            r#""intensity": 10}, "occluders": [{"type": "sphere", "center": [0,1,0], "radius": 0.5}, {"type": "triangles", "vertices": [[[0,1,0], [1,1,0], [0,1,1]], [[0,1,0], [-1,1,0], [0,1,-1]]]}]"#,
         );
-        let e = parse(&Ok(shadowed.clone()), &ov).err().unwrap();
-        assert!(
-            e.starts_with("occluders: the GPU backend has no volumetric shadows"),
-            "{e}"
-        );
-        // With the light's shadows off there is nothing to refuse.
+        let p = parse_line(&shadowed, &ov).unwrap();
+        assert_eq!(query_of(&p).occluders, p.occluders);
+        assert_eq!(p.occluders.len(), 3);
+        // with the light's shadows off there is nothing to integrate around
         let off = shadowed.replace(
             r#""intensity": 10}"#,
             r#""intensity": 10, "volumetric_shadows": false}"#,
         );
-        assert!(parse(&Ok(off), &ov).is_ok());
+        assert!(query_of(&parse_line(&off, &ov).unwrap()).occluders.is_empty());
     }
 }

@@ -85,7 +85,7 @@ pub fn run(a: EvalArgs) -> ExitCode {
                 true
             })
             .and_then(|()| {
-                let parsed: Vec<_> = lines.iter().map(|(n, t)| (*n, gpu::parse(t, &ov))).collect();
+                let parsed: Vec<_> = lines.iter().map(|(n, t)| (*n, query::parse_text(t, &ov))).collect();
                 let evaluated = gpu::answer_all(&parsed)?;
                 answers.put_all(parsed.iter().map(|p| p.0).zip(evaluated));
                 Ok(())

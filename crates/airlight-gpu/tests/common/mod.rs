@@ -49,6 +49,8 @@ pub fn quantiles(mut v: Vec<f64>) -> (f64, f64, usize) {
     (v[v.len() / 2], v[v.len() - 1], v.len())
 }
 
+use airlight_core::scene::shadow::Occluder;
+use airlight_core::scene::Transform;
 use airlight_core::{Method, Ray};
 use airlight_gpu::EvalQuery;
 use airlight_scene::spec::{LightField, MediumField};
@@ -100,7 +102,49 @@ pub fn query(v: &Value) -> EvalQuery {
         light: light.light,
         intensity: light.intensity,
         tolerance,
+        occluders: Vec::new(),
     }
+}
+
+/// The `occluders` of a query line (conventions.md section 5), as the CLI
+/// reads them: planes, spheres, boxes (optional `translate`, `rotate_y`,
+/// `scale`) and triangle lists (one occluder per triangle).
+pub fn occluders(v: &Value) -> Vec<Occluder> {
+    let mut out = Vec::new();
+    for o in v.get("occluders").and_then(|x| x.as_array()).into_iter().flatten() {
+        match o["type"].as_str().unwrap() {
+            "plane" => out.push(Occluder::Plane {
+                point: v3(&o["point"]),
+                normal: v3(&o["normal"]),
+            }),
+            "sphere" => out.push(Occluder::Sphere {
+                center: v3(&o["center"]),
+                radius: o["radius"].as_f64().unwrap(),
+            }),
+            "box" => {
+                let scale = match o.get("scale") {
+                    None => [1.0; 3],
+                    Some(Value::Number(n)) => [n.as_f64().unwrap(); 3],
+                    Some(x) => v3(x),
+                };
+                let translate = o.get("translate").map(v3).unwrap_or([0.0; 3]);
+                let rotate_y = o.get("rotate_y").and_then(|x| x.as_f64()).unwrap_or(0.0);
+                out.push(Occluder::Box {
+                    min: v3(&o["min"]),
+                    max: v3(&o["max"]),
+                    transform: Transform::new(translate, rotate_y, scale).unwrap(),
+                });
+            }
+            "triangles" => {
+                for t in o["vertices"].as_array().unwrap() {
+                    let t = t.as_array().unwrap();
+                    out.push(Occluder::Triangle([v3(&t[0]), v3(&t[1]), v3(&t[2])]));
+                }
+            }
+            k => panic!("no occluder type {k}"),
+        }
+    }
+    out
 }
 
 /// A 64-bit linear congruential generator (Knuth's MMIX constants): the

@@ -26,9 +26,11 @@ use crate::light::Light;
 use crate::math;
 use crate::medium::{Medium, Ray};
 
-/// `e^{-sigma_t x}`, exactly 1 in vacuum or at `x == 0`.
+/// `e^{-sigma_t x}`, exactly 1 in vacuum or at `x == 0`: the weight of a
+/// lit piece that starts `x` past the segment's `t_min` (airlight-gpu's
+/// eval sums its pieces with it too).
 #[inline]
-pub(crate) fn attenuation(sigma_t: f64, x: f64) -> f64 {
+pub fn attenuation(sigma_t: f64, x: f64) -> f64 {
     if sigma_t == 0.0 || x == 0.0 {
         1.0
     } else {
@@ -38,7 +40,7 @@ pub(crate) fn attenuation(sigma_t: f64, x: f64) -> f64 {
 
 /// The sub-ray `[a, b]` of `ray` (the same line: built from the direction as
 /// given, so that its unit direction is the same bits).
-pub(crate) fn sub_ray(ray: &Ray, a: f64, b: f64) -> Result<Ray, EvalError> {
+pub fn sub_ray(ray: &Ray, a: f64, b: f64) -> Result<Ray, EvalError> {
     Ok(Ray::new(ray.origin(), ray.direction_raw(), a, b)?)
 }
 
