@@ -21,6 +21,17 @@
 //! 3. **Resolve pass** (`resolve_main`, `resolve_entry.wgsl`): per pixel the
 //!    mean of its samples into the rgba32float texture.
 //!
+//! **Bands.** The per-sample buffer holds `(w spp)` samples a row, 16 bytes
+//! each; where the frame's samples exceed one storage binding (the device's
+//! `max_storage_buffer_binding_size` or `max_buffer_size`: 1920x1080 at more
+//! than 4 spp under WebGPU's default 128 MiB) the three passes run per band
+//! of rows, in the same compute pass and submission, over one sample buffer
+//! sized to a band: each band's dispatches read their first row and row count
+//! from their own copy of the uniforms (bound at an aligned offset of one
+//! buffer), and every sample is computed from its frame index exactly as
+//! untiled, so a tiled image equals the untiled one bit for bit.
+//! [`RenderOptions::band_rows`] caps a band's rows (tests, small devices).
+//!
 //! The host packs the scene once (O(objects + lights)) and per frame writes
 //! the camera and the lights' positions relative to it (f64 then f32).
 //! The f64 planning of eval queries stays in
@@ -54,6 +65,11 @@ pub struct RenderOptions {
     /// Relative tolerance of the air-light (default: the scene method's
     /// tolerance, 1e-4 for a method without one). f32 bounds it to about 1e-6.
     pub tolerance: Option<f64>,
+    /// The most rows of the image one band of dispatches covers (default:
+    /// as many as fit the device's storage-binding and buffer limits, all
+    /// of them for most frames); `Some(0)` is an error. The image does not
+    /// depend on it.
+    pub band_rows: Option<u32>,
 }
 
 /// What a render did, besides the image.
@@ -75,6 +91,8 @@ pub struct RenderStats {
     pub build_s: f64,
     /// Seconds: 0 (kept for the eval-based layout of the statistics).
     pub eval_s: f64,
+    /// Bands of rows the frame was dispatched in (1: untiled).
+    pub bands: u32,
 }
 
 /// A render's image and statistics.
@@ -390,9 +408,20 @@ struct Target {
     height: u32,
     spp: u32,
     texture: wgpu::Texture,
-    /// The per-sample buffer the passes share (held with the bind groups).
+    /// The per-sample buffer the passes share, one band's worth (held with
+    /// the bind groups).
     _samples: wgpu::Buffer,
-    binds: [wgpu::BindGroup; 3],
+    /// Per band: its first row and its rows.
+    bands: Vec<(u32, u32)>,
+    /// The uniforms of every band (render and air-light passes: `Params`;
+    /// resolve: `ResolveParams`), band `b` at `b` times the stride.
+    params_buf: wgpu::Buffer,
+    resolve_buf: wgpu::Buffer,
+    /// `Params` and `ResolveParams` rounded up to the device's
+    /// `min_uniform_buffer_offset_alignment`.
+    strides: (u64, u64),
+    /// Per band: the bind groups of the render, air-light and resolve passes.
+    binds: Vec<[wgpu::BindGroup; 3]>,
 }
 
 /// A frame renderer on an application's own wgpu device: persistent
@@ -408,6 +437,7 @@ pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     tolerance_opt: Option<f64>,
+    band_rows: Option<u32>,
     variant: Variant,
     shadows: bool,
     shade: wgpu::ComputePipeline,
@@ -421,9 +451,7 @@ pub struct Renderer {
     light_pos: Vec<[f64; 3]>,
     air: bool,
     scene_buf: wgpu::Buffer,
-    params_buf: wgpu::Buffer,
     seg_buf: wgpu::Buffer,
-    resolve_buf: wgpu::Buffer,
     target: Option<Target>,
     /// Statistics of the last frame (build_s: the host's per-frame upload).
     pub stats: RenderStats,
@@ -462,6 +490,9 @@ impl Renderer {
             .tolerance
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
         airlight_core::check_tolerance("tolerance", tol).map_err(|e| GpuError::Input(e.to_string()))?;
+        if opts.band_rows == Some(0) {
+            return Err(GpuError::Input("band_rows: must be at least 1".into()));
+        }
         let variant = scene_variant(scene, tol);
         // the frame module's SHADOWS: the walk of shadowed lights is compiled in
         let shadows = scene.has_volumetric_shadows();
@@ -472,11 +503,11 @@ impl Renderer {
             .insert((variant, shadows), (shade.clone(), segment.clone()));
         pipelines.resolve = Some(resolve.clone());
         let u = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
-        let uni = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
         let mut r = Renderer {
             device: device.clone(),
             queue: queue.clone(),
             tolerance_opt: opts.tolerance,
+            band_rows: opts.band_rows,
             variant,
             shadows,
             shade,
@@ -489,9 +520,7 @@ impl Renderer {
             light_pos: Vec::new(),
             air: false,
             scene_buf: storage_buffer(device, "scene", 16, u),
-            params_buf: storage_buffer(device, "params", std::mem::size_of::<Params>() as u64, uni),
             seg_buf: storage_buffer(device, "segment lights", 16, u),
-            resolve_buf: storage_buffer(device, "resolve", 16, uni),
             target: None,
             stats: RenderStats::default(),
         };
@@ -564,18 +593,32 @@ impl Renderer {
         self.target.as_ref().map(|t| &t.texture)
     }
 
-    /// Builds the size-dependent resources for `w x h` with `spp` samples,
-    /// checking the device's limits (naming the limit that is exceeded).
-    fn build_target(&mut self, w: u32, h: u32, spp: u32) -> Result<(), GpuError> {
+    /// The rows of one band for `w x h` with `spp` samples: all of them
+    /// where the frame's samples fit one storage binding and one buffer,
+    /// else as many as do (and at most [`RenderOptions::band_rows`]); an
+    /// error naming the limit where not even one row fits.
+    fn band_rows_for(&self, w: u32, h: u32, spp: u32) -> Result<u32, GpuError> {
         let lim = self.device.limits();
-        let bytes = w as u64 * h as u64 * spp as u64 * 16;
-        if bytes > lim.max_storage_buffer_binding_size || bytes > lim.max_buffer_size {
+        let row = w as u64 * spp as u64 * 16;
+        let cap = lim.max_storage_buffer_binding_size.min(lim.max_buffer_size);
+        if row > cap {
             return Err(GpuError::Input(format!(
-                "camera: {w}x{h} with {spp} samples per pixel needs a {bytes}-byte sample buffer; the device's \
-                 max_storage_buffer_binding_size is {} and max_buffer_size {}",
+                "camera: one row of {w} pixels with {spp} samples per pixel needs a {row}-byte sample buffer; the \
+                 device's max_storage_buffer_binding_size is {} and max_buffer_size {}",
                 lim.max_storage_buffer_binding_size, lim.max_buffer_size
             )));
         }
+        let fit = (cap / row).min(h as u64) as u32;
+        Ok(self.band_rows.map_or(fit, |b| b.min(fit)).max(1))
+    }
+
+    /// Builds the size-dependent resources for `w x h` with `spp` samples,
+    /// in bands of rows that each fit one storage binding, checking the
+    /// device's limits (naming the limit that is exceeded).
+    fn build_target(&mut self, w: u32, h: u32, spp: u32) -> Result<(), GpuError> {
+        let lim = self.device.limits();
+        let rows = self.band_rows_for(w, h, spp)?;
+        let bytes = w as u64 * rows as u64 * spp as u64 * 16;
         if w > lim.max_texture_dimension_2d || h > lim.max_texture_dimension_2d {
             return Err(GpuError::Input(format!(
                 "camera: {w}x{h} exceeds the device's max_texture_dimension_2d {}",
@@ -585,10 +628,23 @@ impl Renderer {
         let g = groups_for(bytes as usize / 16);
         if g.1 > lim.max_compute_workgroups_per_dimension {
             return Err(GpuError::Input(format!(
-                "camera: {w}x{h}x{spp} samples need {} workgroup rows, over max_compute_workgroups_per_dimension {}",
+                "camera: {w}x{rows}x{spp} samples a band need {} workgroup rows, over \
+                 max_compute_workgroups_per_dimension {}",
                 g.1, lim.max_compute_workgroups_per_dimension
             )));
         }
+        let bands: Vec<(u32, u32)> = (0..h.div_ceil(rows))
+            .map(|b| (b * rows, rows.min(h - b * rows)))
+            .collect();
+        let align = lim.min_uniform_buffer_offset_alignment.max(16) as u64;
+        let strides = (
+            (std::mem::size_of::<Params>() as u64).next_multiple_of(align),
+            (std::mem::size_of::<ResolveParams>() as u64).next_multiple_of(align),
+        );
+        let uni = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
+        let n = bands.len() as u64;
+        let params_buf = storage_buffer(&self.device, "params", n * strides.0, uni);
+        let resolve_buf = storage_buffer(&self.device, "resolve", n * strides.1, uni);
         let samples = storage_buffer(&self.device, "samples", bytes, wgpu::BufferUsages::STORAGE);
         let texture = self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("airlight frame"),
@@ -613,45 +669,66 @@ impl Renderer {
                 resource: b.as_entire_binding(),
             }
         }
+        // band b's copy of a uniform
+        fn slice(binding: u32, b: &wgpu::Buffer, offset: u64, size: usize) -> wgpu::BindGroupEntry<'_> {
+            wgpu::BindGroupEntry {
+                binding,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: b,
+                    offset,
+                    size: wgpu::BufferSize::new(size as u64),
+                }),
+            }
+        }
         let d = &self.device;
-        let b_shade = d.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("render pass"),
-            layout: &self.shade.get_bind_group_layout(0),
-            entries: &[
-                entry(0, &self.scene_buf),
-                entry(1, &samples),
-                entry(2, &self.params_buf),
-            ],
-        });
-        let b_seg = d.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("air-light pass"),
-            layout: &self.segment.get_bind_group_layout(0),
-            entries: &[
-                entry(0, &self.scene_buf),
-                entry(1, &samples),
-                entry(2, &self.params_buf),
-                entry(3, &self.seg_buf),
-            ],
-        });
-        let b_res = d.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("resolve pass"),
-            layout: &self.resolve.get_bind_group_layout(0),
-            entries: &[
-                entry(0, &samples),
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(&view),
-                },
-                entry(2, &self.resolve_buf),
-            ],
-        });
+        let (ps, rs) = (std::mem::size_of::<Params>(), std::mem::size_of::<ResolveParams>());
+        let binds = (0..n)
+            .map(|b| {
+                let b_shade = d.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("render pass"),
+                    layout: &self.shade.get_bind_group_layout(0),
+                    entries: &[
+                        entry(0, &self.scene_buf),
+                        entry(1, &samples),
+                        slice(2, &params_buf, b * strides.0, ps),
+                    ],
+                });
+                let b_seg = d.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("air-light pass"),
+                    layout: &self.segment.get_bind_group_layout(0),
+                    entries: &[
+                        entry(0, &self.scene_buf),
+                        entry(1, &samples),
+                        slice(2, &params_buf, b * strides.0, ps),
+                        entry(3, &self.seg_buf),
+                    ],
+                });
+                let b_res = d.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("resolve pass"),
+                    layout: &self.resolve.get_bind_group_layout(0),
+                    entries: &[
+                        entry(0, &samples),
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::TextureView(&view),
+                        },
+                        slice(2, &resolve_buf, b * strides.1, rs),
+                    ],
+                });
+                [b_shade, b_seg, b_res]
+            })
+            .collect();
         self.target = Some(Target {
             width: w,
             height: h,
             spp,
             texture,
             _samples: samples,
-            binds: [b_shade, b_seg, b_res],
+            bands,
+            params_buf,
+            resolve_buf,
+            strides,
+            binds,
         });
         Ok(())
     }
@@ -692,15 +769,28 @@ impl Renderer {
             let slot = &mut self.lights_rel[3 + 4 * k];
             *slot = v4(q, slot[3]);
         }
-        self.queue
-            .write_buffer(&self.params_buf, 0, bytemuck::bytes_of(&self.params));
+        let t = self.target.as_ref().expect("built above");
+        // per band its uniforms: the frame's, with the band's first row and rows
+        let nb = t.bands.len();
+        let mut pb = vec![0u8; nb * t.strides.0 as usize];
+        let mut rb = vec![0u8; nb * t.strides.1 as usize];
+        for (b, &(j0, rows)) in t.bands.iter().enumerate() {
+            let mut p = self.params;
+            p.offs3[1] = j0;
+            p.offs3[2] = rows;
+            let at = b * t.strides.0 as usize;
+            pb[at..at + std::mem::size_of::<Params>()].copy_from_slice(bytemuck::bytes_of(&p));
+            let rp = ResolveParams {
+                dims: [w, rows, spp, j0],
+            };
+            let at = b * t.strides.1 as usize;
+            rb[at..at + std::mem::size_of::<ResolveParams>()].copy_from_slice(bytemuck::bytes_of(&rp));
+        }
+        self.queue.write_buffer(&t.params_buf, 0, &pb);
+        self.queue.write_buffer(&t.resolve_buf, 0, &rb);
         self.queue
             .write_buffer(&self.seg_buf, 0, bytemuck::cast_slice(&self.lights_rel));
-        let rp = ResolveParams { dims: [w, h, spp, 0] };
-        self.queue.write_buffer(&self.resolve_buf, 0, bytemuck::bytes_of(&rp));
         let n = (w * h * spp) as usize;
-        let groups = groups_for(n);
-        let t = self.target.as_ref().expect("built above");
         let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("airlight frame"),
         });
@@ -713,20 +803,28 @@ impl Renderer {
                     end_of_pass_write_index: Some(1),
                 }),
             });
-            pass.set_pipeline(&self.shade);
-            pass.set_bind_group(0, &t.binds[0], &[]);
-            pass.dispatch_workgroups(groups.0, groups.1, 1);
-            if self.air {
-                pass.set_pipeline(&self.segment);
-                pass.set_bind_group(0, &t.binds[1], &[]);
+            // the bands one after another over the one sample buffer (each
+            // dispatch sees the previous one's writes)
+            for (&(_, rows), binds) in t.bands.iter().zip(&t.binds) {
+                let groups = groups_for((w * rows * spp) as usize);
+                pass.set_pipeline(&self.shade);
+                pass.set_bind_group(0, &binds[0], &[]);
                 pass.dispatch_workgroups(groups.0, groups.1, 1);
+                if self.air {
+                    pass.set_pipeline(&self.segment);
+                    pass.set_bind_group(0, &binds[1], &[]);
+                    pass.dispatch_workgroups(groups.0, groups.1, 1);
+                }
+                pass.set_pipeline(&self.resolve);
+                pass.set_bind_group(0, &binds[2], &[]);
+                pass.dispatch_workgroups(w.div_ceil(8), rows.div_ceil(8), 1);
             }
-            pass.set_pipeline(&self.resolve);
-            pass.set_bind_group(0, &t.binds[2], &[]);
-            pass.dispatch_workgroups(w.div_ceil(8), h.div_ceil(8), 1);
         }
         let cmd = enc.finish();
-        self.stats = RenderStats::default();
+        self.stats = RenderStats {
+            bands: nb as u32,
+            ..RenderStats::default()
+        };
         self.stats.build_s = tb.elapsed().as_secs_f64();
         if self.air {
             let nch = if self.lights_rel[0][3] > 0.5 { 1 } else { 3 };

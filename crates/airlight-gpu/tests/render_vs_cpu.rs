@@ -114,6 +114,7 @@ fn example_scenes_match_the_cpu_renderer() {
     assert!(failed.is_empty(), "below {SHARE} of pixels: {failed:?}");
     many_occluded_intervals_per_segment(&mut r, &gpu);
     frame_renderer_reuses_its_resources(&mut r, &gpu);
+    tiled_frames_equal_the_untiled(&mut r, &gpu);
 }
 
 /// A row of 24 balls and 12 thin slabs (boxes) under two spots, seen along
@@ -245,4 +246,123 @@ fn frame_renderer_reuses_its_resources(cache: &mut Pipelines, gpu: &airlight_gpu
     fr.render_frame(&scene.camera).unwrap();
     assert_eq!(fr.read_back().unwrap(), first, "back at the first view");
     assert!(first.pixels.iter().any(|p| p[0] > 0.0), "a black stage");
+}
+
+/// Tiling (render.rs, "Bands"): a frame dispatched in bands of rows equals
+/// the untiled frame bit for bit. First the stage at 64x36 with 3 samples per
+/// pixel (its pipelines, compiled above) under `RenderOptions::band_rows` of
+/// 5 (8 bands, the last of 1 row), 1, 36 and 100 rows; then a scene of the
+/// closed-form variant (isotropic, point lights: cheap to compile) on a
+/// second device whose `max_storage_buffer_binding_size` holds 7 rows of
+/// its samples, so that the device's limit alone makes the bands.
+fn tiled_frames_equal_the_untiled(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) {
+    let mut scene = common::scene("stage.toml", 64, 36, Method::Auto { tolerance: 1e-4 });
+    scene.settings.samples_per_pixel = 3;
+    let frame = |cache: &mut Pipelines, rows: Option<u32>| {
+        let opts = RenderOptions {
+            band_rows: rows,
+            ..RenderOptions::default()
+        };
+        let mut fr = Renderer::with_pipelines(&gpu.device, &gpu.queue, &scene, &opts, cache).unwrap();
+        fr.render_frame(&scene.camera).unwrap();
+        (fr.read_back().unwrap(), fr.stats.bands)
+    };
+    let (whole, bands) = frame(cache, None);
+    assert_eq!(bands, 1);
+    assert!(whole.pixels.iter().any(|p| p[0] > 0.0), "a black stage");
+    for (rows, want_bands) in [(5, 8), (1, 36), (36, 1), (100, 1)] {
+        let (img, bands) = frame(cache, Some(rows));
+        assert_eq!(bands, want_bands, "band_rows {rows}");
+        assert!(
+            img == whole,
+            "band_rows {rows}: the tiled stage differs from the untiled one"
+        );
+    }
+    let opts = RenderOptions {
+        band_rows: Some(0),
+        ..RenderOptions::default()
+    };
+    let e = Renderer::with_pipelines(&gpu.device, &gpu.queue, &scene, &opts, cache)
+        .err()
+        .expect("band_rows 0 is refused");
+    assert!(e.to_string().contains("band_rows"), "{e}");
+
+    // the device's limit: 40x23 pixels, 2 samples each, 16 bytes a sample
+    let cheap = airlight_scene::from_str(
+        r#"[camera]
+position = [0.0, 1.0, -5.0]
+look_at  = [0.0, 1.0, 0.0]
+fov_y    = 50.0
+width    = 40
+height   = 23
+[medium]
+sigma_s = [0.05, 0.04, 0.03]
+sigma_t = [0.08, 0.07, 0.06]
+[[lights]]
+type = "point"
+position = [1.0, 3.0, 0.0]
+intensity = 30.0
+[[lights]]
+type = "point"
+position = [-2.0, 1.0, 2.0]
+intensity = [5.0, 10.0, 20.0]
+[[objects]]
+type = "sphere"
+center = [0.0, 1.0, 0.0]
+radius = 0.7
+albedo = 0.6
+[[objects]]
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+albedo = 0.4
+[render]
+samples_per_pixel = 2
+volumetric_shadows = false
+"#,
+        airlight_scene::Format::Toml,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let row = 40 * 2 * 16u64;
+    let whole = cache
+        .render(&gpu.device, &gpu.queue, &cheap, &RenderOptions::default())
+        .unwrap();
+    assert_eq!(whole.stats.bands, 1);
+    let (device, queue) = pollster::block_on(async {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                ..Default::default()
+            })
+            .await
+            .unwrap();
+        let limits = wgpu::Limits {
+            max_storage_buffer_binding_size: 7 * row,
+            ..airlight_gpu::device::required_limits(&adapter)
+        };
+        adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("small storage bindings"),
+                required_limits: limits,
+                ..Default::default()
+            })
+            .await
+            .unwrap()
+    });
+    assert_eq!(device.limits().max_storage_buffer_binding_size, 7 * row);
+    let mut small = Pipelines::new();
+    let tiled = small
+        .render(&device, &queue, &cheap, &RenderOptions::default())
+        .unwrap();
+    assert_eq!(tiled.stats.bands, 4, "23 rows in bands of 7");
+    assert!(whole.image.pixels.iter().any(|p| p[2] > 0.0), "a black scene");
+    assert!(
+        tiled.image == whole.image,
+        "the frame tiled by the device's limit differs from the untiled one"
+    );
+    eprintln!(
+        "tiling: the stage in bands of 5 and 1 rows and a scene tiled by a {}-byte binding limit (4 bands) equal their untiled frames bit for bit",
+        7 * row
+    );
 }

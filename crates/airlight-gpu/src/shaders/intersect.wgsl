@@ -30,7 +30,7 @@ struct Params {
     counts2: vec4u,    // lights, samples per pixel, width, height
     offs: vec4u,       // offsets of planes, spheres, nodes, triangles
     offs2: vec4u,      // offsets of lights, albedos, sample offsets, tables
-    offs3: vec4u,      // offset of the lights' occluder records (shadow.wgsl), 0, 0, 0
+    offs3: vec4u,      // offset of the lights' occluder records (shadow.wgsl), band's first row, band's rows, 0
 }
 
 @group(0) @binding(0) var<storage, read> scene: array<vec4f>;

@@ -75,22 +75,32 @@ fn camera_dir(k: u32) -> vec3f {
     return normalize(params.cam_fwd.xyz + x * params.cam_right.xyz + y * params.cam_up.xyz);
 }
 
+// the image in bands of rows (params.offs3.y: the band's first row, .z: its
+// rows): invocation kl of the band is the frame's sample k = kl + first row
+// x w x spp, written to out[kl] (the band's sample buffer); one band of all
+// rows when the frame's samples fit one storage binding
+fn band_sample(kl: u32) -> u32 {
+    return kl + params.offs3.y * params.counts2.z * params.counts2.y;
+}
+
+fn band_samples() -> u32 {
+    return params.counts2.z * params.offs3.z * params.counts2.y;
+}
+
 @compute @workgroup_size(64)
 fn render_main(@builtin(global_invocation_id) id: vec3u) {
-    let k = id.x + id.y * 65535u * 64u;
-    let spp = params.counts2.y;
-    let w = params.counts2.z;
-    let hgt = params.counts2.w;
-    if (k >= w * hgt * spp) {
+    let kl = id.x + id.y * 65535u * 64u;
+    if (kl >= band_samples()) {
         return;
     }
+    let k = band_sample(kl);
     let d = camera_dir(k);
     let o = params.cam_pos.xyz;
     let hit = scene_hit(o, d, 0.0, T_INF);
     if (hit.t < 0.0) {
         let bg = params.background.xyz;
         let tr = select(vec3f(0.0), vec3f(1.0), params.sigma_t.xyz == vec3f(0.0));
-        out[k] = vec4f(select(bg * tr, vec3f(0.0), bg == vec3f(0.0)), NO_HIT);
+        out[kl] = vec4f(select(bg * tr, vec3f(0.0), bg == vec3f(0.0)), NO_HIT);
         return;
     }
     let p = o + d * hit.t;
@@ -127,5 +137,5 @@ fn render_main(@builtin(global_invocation_id) id: vec3u) {
         l = l + albedo * inten * g * transmittance(r);
     }
     let tr = transmittance(hit.t);
-    out[k] = vec4f(select(tr * l, vec3f(0.0), l == vec3f(0.0)), hit.t);
+    out[kl] = vec4f(select(tr * l, vec3f(0.0), l == vec3f(0.0)), hit.t);
 }

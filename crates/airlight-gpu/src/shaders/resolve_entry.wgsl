@@ -1,11 +1,12 @@
-// resolve_entry: the frame's last pass. Pixel (i, j) of the storage texture
-// is the mean of its camera samples (pixel-major, the spp samples of a pixel
-// adjacent, as render_entry writes them):
-//   image(i, j) = (1 / spp) sum_{s < spp} samples[(j w + i) spp + s].rgb,  alpha 1.
+// resolve_entry: the frame's last pass, per band of rows (render_entry.wgsl).
+// Pixel (i, j0 + j) of the storage texture, j0 the band's first row, is the
+// mean of its camera samples (pixel-major within the band, the spp samples of
+// a pixel adjacent, as render_entry writes them):
+//   image(i, j0 + j) = (1 / spp) sum_{s < spp} samples[(j w + i) spp + s].rgb,  alpha 1.
 // f32 sum of at most spp terms of one sign: relative error <= spp u (u = 2^-24),
 // below 1e-6 for spp <= 16.
 struct Resolve {
-    dims: vec4u, // width, height, samples per pixel, 0
+    dims: vec4u, // width, the band's rows, samples per pixel, the band's first row
 }
 
 @group(0) @binding(0) var<storage, read> samples: array<vec4f>;
@@ -25,5 +26,5 @@ fn resolve_main(@builtin(global_invocation_id) id: vec3u) {
     for (var s = 0u; s < spp; s++) {
         a = a + samples[base + s].xyz;
     }
-    textureStore(image, vec2i(id.xy), vec4f(a / f32(spp), 1.0));
+    textureStore(image, vec2i(i32(id.x), i32(id.y + resolve.dims.w)), vec4f(a / f32(spp), 1.0));
 }

@@ -1,5 +1,6 @@
 // segment_entry: the air-light pass of a frame, on the device, after
-// render_main in the same submission: per camera sample k, the segment
+// render_main in the same submission (per band of rows, as render_main):
+// per camera sample k, the segment
 // [0, t_hit] of its ray (camera_dir, the same f32 ray as render_main; t_hit
 // from out[k].w, -1: unbounded), per light and medium channel the f32 frame
 // (frame.wgsl: relative to the light, q = l - camera from the host in f64)
@@ -98,13 +99,13 @@ var<workgroup> seg_lit: array<array<u32, LIT_CAP>, SH_WG>;
 @compute @workgroup_size(64)
 fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocation_index) lid: u32) {
     sh_id = lid;
-    let k = id.x + id.y * 65535u * 64u;
-    let n = params.counts2.y * params.counts2.z * params.counts2.w;
-    if (k >= n) {
+    // the band's sample kl is the frame's sample k (render_entry.wgsl's band_sample)
+    let kl = id.x + id.y * 65535u * 64u;
+    if (kl >= band_samples()) {
         return;
     }
-    let d = camera_dir(k);
-    let prev = out[k];
+    let d = camera_dir(band_sample(kl));
+    let prev = out[kl];
     let t_max = prev.w;
     var medium: AirlightMedium;
     medium.sigma_s = seg_lights[0];
@@ -156,5 +157,5 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
             break;
         }
     }
-    out[k] = vec4f(prev.xyz + sum, t_max);
+    out[kl] = vec4f(prev.xyz + sum, t_max);
 }
