@@ -25,6 +25,11 @@
 //!   `Int_a^b e^{-H/x} (x/b)^n dx = b [E_{n+2}(H/b) - (a/b)^{n+1} E_{n+2}(H/a)]`
 //!   (real `E_n`, [`en_scaled_to`] at 1e-4 of the tolerance; two positive terms, the second at most
 //!   `4^{-n-1}` of the first).
+//! - `nu` side from 0 where that expansion's disc would hold a `cos^e` zero
+//!   (the spot's axis perpendicular to the ray puts `cos_l = 0` at `nu = 0`;
+//!   [`zero_reach`]): a *tail piece* `[0, b]`, value 0 and a rigorous bound as
+//!   its error ([`tail_bound`]), halved by the loop where it matters, and `v`
+//!   pieces above it.
 //!
 //! Error estimate of a piece: the geometric extrapolation of its last series
 //! terms (`tail_estimate`; the Taylor coefficients of an analytic function
@@ -49,6 +54,17 @@ const NEAR_ZERO: f64 = 0.25;
 
 /// The most pieces one evaluation may use.
 pub const MAX_PIECES: usize = 384;
+
+/// A `cos^e` zero (`cos_l = 0`, the branch point of a `powf` exponent) closer
+/// to `nu = 0` than this fraction of the first `nu` interval's end (or at 0
+/// itself) is treated like a kink at 0: no expansion at 0, whose disc would
+/// contain it, but a [tail piece](tail_bound) next to 0 and `v` pieces above.
+const ZERO_TAIL: f64 = 1e-6;
+
+/// `ln(1e-300)`: the absolute floor below which a piece's whole contribution
+/// (prefactor included) is not worth a split (the reference's own floor,
+/// docs/numerics.md section 12).
+const LN_FLOOR: f64 = -690.7755278982137;
 
 #[derive(Clone, Copy, Debug)]
 struct Piece {
@@ -255,7 +271,7 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
         for &end in kinks[..k].iter().chain(core::iter::once(&half.hi)) {
             let next = if end > lo {
                 let regime = f.regime(half.side, 0.5 * (lo + end));
-                let zero_ok = half.side == Side::Nu && lo == half.lo && kinks_below == 0;
+                let mut zero_ok = half.side == Side::Nu && lo == half.lo && kinks_below == 0;
                 // the part [lo, x] of the kink-free interval that the kernel's
                 // cut keeps (all of it without a cut)
                 let Some((lo_kept, x)) = cut.clip(half.side, lo, end) else {
@@ -263,6 +279,11 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
                     continue;
                 };
                 let lo = lo_kept;
+                if zero_ok && lo == 0.0 && zero_reach(f) < ZERO_TAIL * x {
+                    // cos^e's zero at (or next to) nu = 0: the profile's branch
+                    // is not analytic on any disc about 0 that reaches the piece
+                    zero_ok = false;
+                }
                 // auto's cost model: a plain Gauss rule on the whole
                 // kink-free interval when its a-priori bound says that at most
                 // MAX_GAUSS nodes meet the tolerance ([`super::bound`])
@@ -290,15 +311,34 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
                     let mut a = lo;
                     let mut edge = plan.peak[super::bound::side_index(half.side)];
                     let mut ratio = grade;
-                    if half.side == Side::Nu && !zero_ok && a > 0.0 && a < NEAR_ZERO * x {
+                    if half.side == Side::Nu && !zero_ok && a < NEAR_ZERO * x {
                         // a nu piece from a kink close to 0 (possibly a rounding
-                        // artefact: cos_l = 0 at nu ~ 1e-17): as one v piece it
+                        // artefact: cos_l = 0 at nu ~ 1e-17), or from nu = 0 with
+                        // cos^e's zero there ([`zero_reach`]): as one v piece it
                         // would reach v = 1/a. Below x_u = H / (745 + log_shift)
                         // the kernel underflows (contributes < 1e-323): clipped;
                         // the rest in pieces of ratio 4 (each a v piece with R/x0 = 0.6).
                         let x_u = f.big_h / (745.0 + f.log_shift);
                         if x_u > a {
                             a = x_u.min(x);
+                        }
+                        if a == 0.0 && x_u < NEAR_ZERO * x && len < MAX_PIECES {
+                            // from nu = 0 itself, with the kernel alive down to
+                            // ~0: [0, x/4] as a tail piece (a rigorous bound,
+                            // refined towards 0 by the error-driven loop)
+                            let mut p = Piece {
+                                side: half.side,
+                                a: 0.0,
+                                b: NEAR_ZERO * x,
+                                regime,
+                                zero_ok: false,
+                                value: 0.0,
+                                err: 0.0,
+                            };
+                            eval_any::<N>(f, &mut p, plan, &mut sc);
+                            store[len].write(p);
+                            len += 1;
+                            a = NEAR_ZERO * x;
                         }
                         edge = 4.0 * a;
                         ratio = 4.0;
@@ -415,6 +455,11 @@ fn v_span(p: &Piece) -> Option<(f64, f64)> {
 /// One piece by Gauss-Kronrod (hybrid mode, gentle kernel) or by the series.
 fn eval_any<const N: usize>(f: &Frame, p: &mut Piece, plan: &Plan, sc: &mut Option<Scratch>) {
     let terms = plan.terms;
+    if p.side == Side::Nu && !p.zero_ok && p.a == 0.0 {
+        p.value = 0.0;
+        p.err = tail_bound(f, p);
+        return;
+    }
     if plan.hybrid && gentle_f(plan, p) {
         // the piece in the variable with the linear kernel e^{-H v}
         if let Some((va, vb)) = v_span(p) {
@@ -525,9 +570,119 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
     let end_err = math::abs(poly(sa) - fa).max(math::abs(poly(sb) - fb)) * math::abs(m[0]);
     p.value = front * sum;
     p.err = front * tail_estimate(&coef.c[..terms], &m[..terms]).max(end_err);
+    if p.value.is_nan() || p.err.is_nan() {
+        // a series or moment that is not a number (no case known since the
+        // tail pieces; kept so that no NaN leaves a piece): the trapezoid in
+        // the piece's variable, and split (at the resolution of f64 the
+        // loop keeps the trapezoid)
+        let g = |x: f64| {
+            let k = f.log_kernel(p.side, x);
+            if k == f64::NEG_INFINITY {
+                0.0
+            } else {
+                math::exp(k) * f.f(p.side, x, p.regime) / (1.0 + x * x)
+            }
+        };
+        let v = 0.5 * (b - a) * (g(a) + g(b));
+        p.value = if v.is_finite() { v } else { 0.0 };
+        p.err = f64::INFINITY;
+        return;
+    }
     if (p.value == 0.0 && p.err == 0.0 && underflows_inside(f, p)) || hidden_beam(f, p) {
         p.err = f64::INFINITY;
     }
+}
+
+/// The distance from `nu = 0` to the nearest zero of `cos_l` on the `nu`
+/// side, for a `cos^e` profile whose power is taken by `powf` (non-integer or
+/// above 64; there `c^e` has a branch point at `c = 0` and the Taylor
+/// recurrence divides by `c_0`); `inf` for other profiles. The zeros are the
+/// roots of `d_el x^2 - 2 d_c x - d_el` (real, product -1): the one nearer 0 is
+/// `|x_s| = |d_el| / (|d_c| + sqrt(d_c^2 + d_el^2))`, 0 when the axis is
+/// perpendicular to the ray (`d_el = 0`: the profile vanishes at nu = 0, like `x^e`).
+fn zero_reach(f: &Frame) -> f64 {
+    match *f.profile {
+        crate::light::Profile::CosPower { exponent } if exponent > 64.0 || math::floor(exponent) != exponent => {
+            let (e, c) = (math::abs(f.d_el), math::abs(f.d_c));
+            if e == 0.0 {
+                0.0
+            } else {
+                e / (c + math::sqrt(c * c + e * e))
+            }
+        }
+        _ => f64::INFINITY,
+    }
+}
+
+/// The largest `cos_l` on `[a, b]` of a side: at the ends or at an interior
+/// critical point (a root of `-d_c x^2 +- 2 d_el x + d_c`, the numerator of
+/// the derivative of the rational `cos_l`), and where on `[a, b]` it is.
+fn cos_l_max(f: &Frame, side: Side, a: f64, b: f64) -> (f64, f64) {
+    let b_lin = match side {
+        Side::V => 2.0 * f.d_el,
+        Side::Nu => -2.0 * f.d_el,
+    };
+    let (roots, n) = crate::frame::quadratic_roots(-f.d_c, b_lin, f.d_c);
+    let mut best = (f.cos_l(side, a), a);
+    let cb = f.cos_l(side, b);
+    if cb > best.0 {
+        best = (cb, b);
+    }
+    for &x in &roots[..n] {
+        if x > a && x < b {
+            let c = f.cos_l(side, x);
+            if c > best.0 {
+                best = (c, x);
+            }
+        }
+    }
+    best
+}
+
+/// The error bound of a tail piece `[0, b]` on the `nu` side (value 0):
+/// `Int_0^b e^{log_shift - H/x} f / (1 + x^2) dx <= b e^{log_shift - H/b} max P max Phi`
+/// (the kernel increases with `x`, `1/(1 + x^2) <= 1`), with `max P` the profile at
+/// the largest `cos_l` on the piece ([`cos_l_max`]; `cos^e` increases with `cos_l`)
+/// and `max Phi` the phase function's maximum over all angles, `max(Phi(1), Phi(-1))`:
+/// every phase function here is log-convex in `mu` (powers `-3/2` and `-2` of
+/// affine functions, `1 + mu^2`, their products and positive sums), so its
+/// maximum on `[-1, 1]` lies at an end. Rigorous but for the roundings of
+/// `cos_l` (a few ulps, times `e`); for a profile vanishing like `x^e` at 0 it
+/// falls like `b^{e + 1}` as the loop halves the piece.
+fn tail_bound(f: &Frame, p: &Piece) -> f64 {
+    let b = p.b;
+    let prof = match *f.profile {
+        crate::light::Profile::CosPower { exponent } => {
+            let (c, _) = cos_l_max(f, p.side, 0.0, b);
+            if c > 0.0 {
+                math::powf(c.min(1.0), exponent)
+            } else {
+                0.0
+            }
+        }
+        // (tail pieces are made for cos^e only; any other profile is at most 1 but tabulated)
+        crate::light::Profile::Tabulated(ref t) => t.values().iter().fold(0.0f64, |m, v| m.max(*v)),
+        _ => 1.0,
+    };
+    let phase = f.phase.eval(1.0).max(f.phase.eval(-1.0));
+    let k = f.log_kernel(p.side, b);
+    if k == f64::NEG_INFINITY || prof == 0.0 {
+        return 0.0;
+    }
+    b * math::exp(k) * prof * phase
+}
+
+/// The logarithm of the integrand at `x` of a steep `cos^e` piece, prefactor
+/// included, `cos^e` in logarithms (it underflows long before the product
+/// does): `ln(pre) + kernel + e ln cos_l + ln Phi - ln(1 + x^2)`.
+fn log_integrand(f: &Frame, side: Side, x: f64, exponent: f64) -> f64 {
+    let c = f.cos_l(side, x);
+    let k = f.log_kernel(side, x);
+    if !(c > 0.0) || k == f64::NEG_INFINITY {
+        return f64::NEG_INFINITY;
+    }
+    let phase = f.f(side, x, Regime::Full);
+    math::ln(f.pre) + k + exponent * math::ln(c) + math::ln(phase) - math::ln(1.0 + x * x)
 }
 
 /// A steep `cos^e` (`e >= 100`) whose beam passes between the three points
@@ -544,11 +699,6 @@ fn hidden_beam(f: &Frame, p: &Piece) -> bool {
     if p.regime != Regime::Smooth || exponent < 100.0 {
         return false;
     }
-    let b_lin = match p.side {
-        Side::V => 2.0 * f.d_el,
-        Side::Nu => -2.0 * f.d_el,
-    };
-    let (roots, n) = crate::frame::quadratic_roots(-f.d_c, b_lin, f.d_c);
     let le = |x: f64| {
         let c = f.cos_l(p.side, x);
         if c > 0.0 {
@@ -557,23 +707,28 @@ fn hidden_beam(f: &Frame, p: &Piece) -> bool {
             f64::NEG_INFINITY
         }
     };
-    let mut peak = f64::NEG_INFINITY;
-    for &x in &roots[..n] {
-        if x > p.a && x < p.b {
-            peak = peak.max(le(x));
-        }
+    let (c, x) = cos_l_max(f, p.side, p.a, p.b);
+    if !(x > p.a && x < p.b && c > 0.0) {
+        return false;
     }
-    if !(peak > -745.0) {
+    let peak = exponent * math::ln(c);
+    // nothing to find where the beam's peak, kernel and prefactor included,
+    // over the whole piece stays below the absolute floor
+    if !(peak > -745.0) || !(log_integrand(f, p.side, x, exponent) + math::ln(p.b - p.a) > LN_FLOOR) {
         return false;
     }
     let seen = le(p.a).max(le(0.5 * (p.a + p.b))).max(le(p.b));
     peak > seen + 3.0
 }
 
-/// A steep `cos^e` whose value at the midpoint underflows while elsewhere on
-/// the piece it does not: the series (all zero) and the ends check (zero
-/// too) would both miss it, so a piece whose value and estimate are both 0
-/// is split when this says so.
+/// A steep `cos^e` piece whose value and estimate came out 0 (the series'
+/// coefficients underflow where `cos^e` does, e.g. at the expansion point,
+/// and the ends check with them) although the integrand at its ends or
+/// midpoint, times the piece's width (the kernel and the prefactor
+/// included: [`log_integrand`]), is above the absolute floor `1e-300`: the
+/// piece is split when this says so. (Against `cos^e` alone, as it was, a
+/// piece whose kernel underflows, in a thick medium, was split down to the
+/// ulp, where the moments give NaN.)
 fn underflows_inside(f: &Frame, p: &Piece) -> bool {
     let crate::light::Profile::CosPower { exponent } = *f.profile else {
         return false;
@@ -581,16 +736,7 @@ fn underflows_inside(f: &Frame, p: &Piece) -> bool {
     if p.regime != Regime::Smooth || exponent < 100.0 {
         return false;
     }
-    let le = |x: f64| {
-        let c = f.cos_l(p.side, x);
-        if c > 0.0 {
-            exponent * math::ln(c)
-        } else {
-            f64::NEG_INFINITY
-        }
-    };
-    let (la, lm, lb) = (le(p.a), le(0.5 * (p.a + p.b)), le(p.b));
-    let hi = la.max(lm).max(lb);
-    let lo = la.min(lm).min(lb);
-    hi > -700.0 && lo < -700.0
+    let li = |x: f64| log_integrand(f, p.side, x, exponent);
+    let hi = li(p.a).max(li(0.5 * (p.a + p.b))).max(li(p.b));
+    hi + math::ln(p.b - p.a) > LN_FLOOR
 }
