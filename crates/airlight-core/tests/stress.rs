@@ -124,12 +124,12 @@ fn run<S: Strategy>(
 /// The reported failures that the properties step around until they are
 /// fixed, recognised by their signature in the answer; each has a regression
 /// test at the end of this file. `None` for an answer without a known defect.
-fn known_failure(_q: &Query, e: &Estimate) -> Option<&'static str> {
-    // A (NaN estimate), C (closed form cancelling) and E (cos^e underflow)
-    // are fixed; their regression tests below now run by default.
-    if e.error_estimate.is_nan() {
-        return Some("A (NaN error estimate) [regressed]");
-    }
+///
+/// None is stepped around now: A (NaN estimate; last seen as issue 10's
+/// `cos^e` zero at `nu = 0` and the thick-medium split to the ulp), C (closed
+/// form cancelling) and E (`cos^e` underflow) are fixed, and a NaN estimate
+/// fails `every_method_finite` like any other non-finite one.
+fn known_failure(_q: &Query, _e: &Estimate) -> Option<&'static str> {
     None
 }
 
@@ -313,6 +313,13 @@ fn auto_matches_reference(n: u32, tol: f64) {
             return Ok(());
         }
         tally.add(format!("compared ({})", a.method.name()));
+        // auto's last resort (eval/auto.rs `pieces`): the adaptive pieces ran out
+        // or met a non-finite number; none is known on this space (issue 10's
+        // NaN pieces made 36 of the large run's 40 000 comparisons come from it)
+        prop_assert!(
+            !matches!(a.method, Method::Reference),
+            "auto fell back to the reference quadrature: {a:?}"
+        );
         let ok = if r.value < TINY {
             (a.value - r.value).abs() <= TINY
         } else {
@@ -713,6 +720,124 @@ fn regression_nan_near_zero_nu_piece() {
             a.value,
             r.value
         );
+    }
+}
+
+/// Known failure A again (issue 10; adaptive.rs `run`, `eval_piece`, the
+/// near-zero `Side::Nu` branch): a `cos^e` spot whose axis is perpendicular to
+/// the ray (`d_el = 0` exactly, as an axis-aligned scene gives it; the stress
+/// run drew it as direction `[0, 0, -1]`, axis `[1, 0, 0]` and the like). Then
+/// `cos_l = 0` at `nu = 0` itself (`t -> inf`): the profile's zero, a branch
+/// point of `powf`, sits at the half's end, where no kink is reported, so the
+/// piece `[0, b]` was expanded at 0, where `c_0 = 0` and the `powf`
+/// recurrence's `0 * (1/0)` made every coefficient NaN. Adaptive answered 0
+/// with a NaN estimate (9 of the large run's 20 000 `every_method_finite`
+/// cases), auto fell back to the reference quadrature (36 of its 40 000
+/// comparisons; 1000-1700 integrand evaluations instead of ~20 pieces). Now
+/// such a piece next to 0 is a tail piece with a rigorous bound (value 0,
+/// halved by the error-driven loop) and `v` pieces above it. Light 1 below the
+/// line at its foot, axis towards it, so `cos_l = 1/r`; the values are
+/// mpmath's (tests/data/generators/stress_regressions.py, 40 digits, two
+/// subdivisions agree to 1e-35).
+#[test]
+#[allow(clippy::excessive_precision)] // reference values as printed (20 digits)
+                                      // fixed (was: adaptive value 0, estimate NaN, 1 piece; auto the reference's answer)
+fn regression_cos_power_zero_at_nu_0() {
+    let cases: [(f64, f64, f64); 6] = [
+        (0.5, 0.3, 0.014204638104461045484),
+        (0.5, 1e-6, 9.5344603157694002036e-8),
+        (216.1, 0.3, 0.0014808453608534901592),
+        (216.1, 1e-6, 6.7767241979867627685e-9),
+        (10000.0, 0.3, 0.00022111935642468929198),
+        (10000.0, 1e-6, 9.9732976208489353609e-10),
+    ];
+    for (e, sigma, want) in cases {
+        let q = Query {
+            origin: [0.0, 0.0, 0.0],
+            direction: [1.0, 0.0, 0.0],
+            t_min: 0.0,
+            t_max: f64::INFINITY,
+            sigma_s: sigma,
+            sigma_t: sigma,
+            phase: Phase::Isotropic,
+            position: [0.0, -1.0, 0.0],
+            axis: [0.0, 1.0, 0.0],
+            profile: Profile::CosPower { exponent: e },
+        };
+        let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference).unwrap();
+        assert!(
+            (r.value - want).abs() < 1e-12 * want,
+            "cos^{e}, sigma {sigma}: reference {r:?} vs mpmath {want:e}"
+        );
+        for tol in [1e-3, 1e-6, TIGHT] {
+            for m in [
+                Method::Auto { tolerance: tol },
+                Method::Adaptive {
+                    tolerance: tol,
+                    terms: 0,
+                },
+            ] {
+                let a = airlight(&q.ray(), &q.medium(), &q.light(), &m).unwrap();
+                assert!(
+                    a.error_estimate.is_finite() && a.error_estimate >= 0.0,
+                    "cos^{e}, sigma {sigma}, {m:?}: {a:?}"
+                );
+                assert!(
+                    !matches!(a.method, Method::Reference),
+                    "cos^{e}, sigma {sigma}, {m:?}: fell back to reference"
+                );
+                let rel = (a.value - want).abs() / want;
+                assert!(
+                    rel <= AUTO_FACTOR * tol,
+                    "cos^{e}, sigma {sigma}, {m:?}: {a:?} vs {want:e}, rel {rel:.2e}"
+                );
+            }
+        }
+    }
+}
+
+/// Known failure A, the other way it came back (the stress property's shrunk
+/// case; adaptive.rs `underflows_inside`): a `cos^10000` spot in a thick
+/// medium, the light 590 optical depths from the segment. The check that splits
+/// a piece whose series underflowed (value and estimate 0) looked at `cos^e`
+/// alone: where `cos^e` crossed `e^{-700}` the piece was split again and
+/// again, though the kernel (`e^{-600}` and below) made the whole piece
+/// worthless, down to a piece one ulp wide, whose moments are NaN: adaptive
+/// answered 0 with a NaN estimate after 110 pieces, auto fell back to the
+/// reference. The check now weighs the integrand itself (kernel, phase and
+/// prefactor included) times the piece's width against the absolute floor
+/// `1e-300`. mpmath: `L = 2.2492504117311688e-920` (below the f64 range, so
+/// any answer in `[0, 1e-290]` is right).
+#[test]
+// fixed (was: adaptive 0 with estimate NaN after splitting to the ulp, 110 pieces)
+fn regression_thick_cos_power_no_ulp_split() {
+    let q = Query {
+        origin: [0.0, 0.0, 0.0],
+        direction: [1.0, 0.0, 0.0],
+        t_min: 0.0,
+        t_max: 1000.0,
+        sigma_s: 1.0,
+        sigma_t: 1.0,
+        phase: Phase::Isotropic,
+        position: [13.163045378509096, 313.9739900400002, -495.78013764953073],
+        axis: [0.9261610982945433, -0.20177396825934216, 0.31861086883332024],
+        profile: Profile::CosPower { exponent: 10000.0 },
+    };
+    for m in [
+        Method::Adaptive {
+            tolerance: 1e-12,
+            terms: 0,
+        },
+        Method::Auto { tolerance: 1e-3 },
+        Method::Auto { tolerance: 1e-6 },
+        Method::Auto { tolerance: 1e-12 },
+    ] {
+        let a = airlight(&q.ray(), &q.medium(), &q.light(), &m).unwrap();
+        assert!(a.error_estimate.is_finite() && a.error_estimate >= 0.0, "{m:?}: {a:?}");
+        assert!(a.value <= TINY, "{m:?}: {a:?}");
+        assert!(!matches!(a.method, Method::Reference), "{m:?}: fell back to reference");
+        // (4 pieces now)
+        assert!(a.work.pieces <= 16, "{m:?}: {:?}", a.work);
     }
 }
 
