@@ -362,6 +362,115 @@ fn auto_1e_6_matches_reference_large() {
     auto_matches_reference(cases(CASES_LARGE), 1e-6);
 }
 
+// ---------------------------------------------------------------- cos^e zero at nu = 0
+
+/// The space of [`query`] with a `cos^e` spot (the exponents of
+/// [`strategies::profile`]) whose axis is perpendicular to the ray, pointing
+/// at its line: `cos_l -> 0` as `t -> inf`, the profile's zero at `nu = 0`
+/// (`d_el = 0` up to rounding; issue 10's NaN pieces). Before the fix, a scan
+/// of 20 000 draws of [`query`] with every axis drawn this way found, among
+/// the 11 416 `cos^e` answers at 1e-3 and 1e-6, 813 `adaptive` answers with a
+/// non-finite estimate and 643 `auto` answers from its reference fallback
+/// (after: none; its 17 104 cone answers had 2 fallbacks and 1 answer off by
+/// 1.3e-5 at 1e-6, older failures of the 90 degree cone, docs/numerics.md 10).
+fn perpendicular_cos_power_query() -> impl Strategy<Value = Query> {
+    (
+        query(),
+        prop_oneof![
+            1 => Just(1000.0),
+            1 => Just(EXP_MAX),
+            4 => log_uniform(0.1, EXP_MAX),
+        ],
+    )
+        .prop_map(|(q, e)| {
+            let d = norm(q.direction);
+            let to_line = sub(q.origin, q.position);
+            let p = sub(to_line, scale(d, dot(to_line, d)));
+            let axis = if dot(p, p) > 0.0 { norm(p) } else { q.axis };
+            Query {
+                axis,
+                profile: Profile::CosPower { exponent: e },
+                ..q
+            }
+        })
+}
+
+fn perpendicular_cos_power(n: u32) {
+    let tally = Tally::default();
+    run(
+        "cos^e, axis perpendicular to the ray",
+        n,
+        perpendicular_cos_power_query(),
+        &tally,
+        |q| {
+            let r = match airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference) {
+                Err(EvalError::LightOnSegment) => {
+                    tally.add("light on segment");
+                    return Ok(());
+                }
+                r => r.map_err(|e| TestCaseError::fail(format!("reference: {e:?}")))?,
+            };
+            for tol in [1e-3, 1e-6] {
+                let ad = airlight(
+                    &q.ray(),
+                    &q.medium(),
+                    &q.light(),
+                    &Method::Adaptive {
+                        tolerance: tol,
+                        terms: 0,
+                    },
+                )
+                .map_err(|e| TestCaseError::fail(format!("adaptive: {e:?}")))?;
+                prop_assert!(
+                    ad.error_estimate.is_finite() && ad.error_estimate >= 0.0,
+                    "adaptive({tol:e}): {ad:?}"
+                );
+                let a = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Auto { tolerance: tol })
+                    .map_err(|e| TestCaseError::fail(format!("auto: {e:?}")))?;
+                prop_assert!(
+                    a.error_estimate.is_finite() && a.error_estimate >= 0.0,
+                    "auto({tol:e}): {a:?}"
+                );
+                prop_assert!(
+                    !matches!(a.method, Method::Reference),
+                    "auto({tol:e}) fell back to the reference quadrature: {a:?}"
+                );
+                if r.value >= TINY && r.error_estimate > REF_TRUST * tol * r.value {
+                    tally.add("reference unconverged");
+                    continue;
+                }
+                let ok = if r.value < TINY {
+                    (a.value - r.value).abs() <= TINY
+                } else {
+                    (a.value - r.value).abs() <= AUTO_FACTOR * tol * r.value
+                };
+                prop_assert!(
+                    ok,
+                    "auto({tol:e}) {} ({} pieces, est {:e}) vs reference {}: rel {:.3e}",
+                    a.value,
+                    a.work.total(),
+                    a.error_estimate,
+                    r.value,
+                    ((a.value - r.value) / r.value).abs()
+                );
+                tally.add(format!("compared at {tol:e}"));
+            }
+            Ok(())
+        },
+    );
+}
+
+#[test]
+fn cos_power_axis_perpendicular() {
+    perpendicular_cos_power(cases(CASES));
+}
+
+#[test]
+#[ignore = "large: run with --ignored"]
+fn cos_power_axis_perpendicular_large() {
+    perpendicular_cos_power(cases(CASES_LARGE));
+}
+
 // ---------------------------------------------------------------- invariants
 
 /// The two evaluators the invariants are checked on, with their tolerances.
