@@ -25,9 +25,14 @@
 //!    integrand in exact arithmetic). Not rigorous, so checked a posteriori:
 //!    the relative tolerance is measured against the rule's own value (a first
 //!    size guess picks the nodes; if the value says more are needed, one
-//!    retry, else the piece goes on below). The remaining pieces (tabulated
-//!    profiles; pieces reaching `nu = 0`; bounds asking for more than 64
-//!    nodes, e.g. a steep `cos^e`) keep the a-posteriori machinery:
+//!    retry, else the piece goes on below). A `nu` piece reaching `nu = 0`
+//!    (an unbounded ray's far end) gets instead, where its bound allows at
+//!    most degree 12, the product rule of `eval/product.rs`: `f / (1 + nu^2)`
+//!    interpolated at Chebyshev points, the kernel `e^{-H/nu}` integrated
+//!    exactly against it (real `E_n`), bounded by the same ellipse bound of
+//!    `f / (1 + nu^2)` alone. The remaining pieces (tabulated
+//!    profiles; bounds asking for more than 64 nodes or degree 12, e.g. a
+//!    steep `cos^e` or a backward peak at `nu = 0`) keep the a-posteriori machinery:
 //!    the adaptive method's pieces (graded
 //!    mesh, error-driven bisection), each integrated by the analytic series
 //!    where the kernel is steep over it (`H R > 2`) and by one Gauss-Kronrod

@@ -79,7 +79,9 @@
 //!
 //! Not covered (the caller keeps the a-posteriori series pieces there):
 //! tabulated pieces (bounded here but not used by auto yet: [`gauss_piece`]),
-//! pieces touching `nu = 0`, pieces whose nearest singularity is too close
+//! pieces touching `nu = 0` (no ellipse about them avoids the kernel's
+//! essential singularity: [`gauss_piece`] hands them to `eval/product.rs`,
+//! which uses this module's bound of the integrand without the kernel), pieces whose nearest singularity is too close
 //! (a non-integer `cos^e` next to its `cos_l = 0` kink, a steep `cos^e` whose
 //! `T^e` outgrows the menu), and pieces needing more than [`MAX_GAUSS`] nodes.
 
@@ -386,13 +388,17 @@ impl ProfileFactor {
 }
 
 /// The bound's pieces on one interval in one form.
-struct Model {
+pub(super) struct Model {
     c: f64,
     r: f64,
     h: f64,
     log_shift: f64,
     /// the `nu` form (kernel `e^{-H/x}`) rather than the `v` form (`e^{-H x}`)
     nu: bool,
+    /// [`super::product`]'s form: the bound of `g = phase F / (1 + x^2)`
+    /// alone, without the kernel, for Chebyshev interpolation
+    /// (`lb = ln(4 M / (rho - 1))`)
+    interp: bool,
     terms: [Term; 2],
     n_terms: usize,
     prof: ProfileFactor,
@@ -410,6 +416,16 @@ struct Model {
 
 impl Model {
     fn new(f: &Frame, pb: &PhaseBound, prof: ProfileFactor, c: f64, r: f64, nu: bool) -> Model {
+        Self::with_form(f, pb, prof, c, r, nu, false)
+    }
+
+    /// The interpolation form of [`super::product`] on `[c - r, c + r]` of the
+    /// `nu` side: the ellipse need not exclude `nu = 0` (the kernel is integrated exactly).
+    pub(super) fn interp(f: &Frame, pb: &PhaseBound, prof: ProfileFactor, c: f64, r: f64) -> Model {
+        Self::with_form(f, pb, prof, c, r, false, true)
+    }
+
+    fn with_form(f: &Frame, pb: &PhaseBound, prof: ProfileFactor, c: f64, r: f64, nu: bool, interp: bool) -> Model {
         let (terms, n_terms) = (pb.terms, pb.n);
         let s_one = semi_major(c, r, 1.0);
         let mut s_y = [0.0; 2];
@@ -432,6 +448,7 @@ impl Model {
             h: f.big_h,
             log_shift: f.log_shift,
             nu,
+            interp,
             terms,
             n_terms,
             prof,
@@ -496,6 +513,10 @@ impl Model {
             }
             p += num / den;
         }
+        if self.interp {
+            // ATAP Thm 8.2: ||g - p_d|| <= 4 M rho^{-d} / (rho - 1)
+            return fast_ln(4.0 * p / (rho - 1.0)) + LN_MARGIN + self.prof.log_bound(c, ra, lo_one);
+        }
         let kernel = self.log_shift
             + if self.nu {
                 -self.h * (c - ra) / ((c + ra) * (c + ra))
@@ -517,6 +538,27 @@ impl Model {
             }
         }
         NODES.iter().copied().find(|&n| n as f64 >= best && n <= MAX_GAUSS)
+    }
+
+    /// The interpolation form: the lowest degree `d <= max` whose bound
+    /// `e^{lb - d ln rho}` is below `e^{log_target}`, or `None`.
+    pub(super) fn degree(&self, log_target: f64, max: usize) -> Option<usize> {
+        let mut best = f64::INFINITY;
+        for k in 0..self.n_rho {
+            let d = (self.lb[k] - log_target) / self.lr[k];
+            if !d.is_nan() {
+                best = best.min(d);
+            }
+        }
+        let d = math::ceil(best.max(1.0));
+        (d <= max as f64).then_some(d as usize)
+    }
+
+    /// The interpolation form's bound `ln ||g - p_d||` for degree `d`.
+    pub(super) fn log_interp_error(&self, d: usize) -> f64 {
+        (0..self.n_rho)
+            .map(|k| self.lb[k] - d as f64 * self.lr[k])
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Whether the bound for `n` nodes is below `e^{log_target}`.
@@ -542,7 +584,7 @@ fn ipow(x: f64, n: u32) -> f64 {
 /// `m` in [1, 2) (truncation `<= 2 s^9 / (9 (1 - s^2)) <= 1.3e-5`, `|s| <= 1/3`).
 /// The callers add [`LN_MARGIN`] where a bound must stay an upper bound.
 #[inline]
-fn fast_ln(x: f64) -> f64 {
+pub(super) fn fast_ln(x: f64) -> f64 {
     // (one range test: NaN, zero, negative, subnormal and infinite all fail it)
     if !(f64::MIN_POSITIVE..=f64::MAX).contains(&x) {
         return math::ln(x);
@@ -557,7 +599,7 @@ fn fast_ln(x: f64) -> f64 {
 }
 
 /// What each [`fast_ln`] may be off by, with room.
-const LN_MARGIN: f64 = 1e-4;
+pub(super) const LN_MARGIN: f64 = 1e-4;
 
 /// `n`-node Gauss-Legendre of the piece's integrand without `pre`: in `v`
 /// form `e^{log_shift - H x} f(V, x) / (1 + x^2)` on `[c - r, c + r]`, in `nu`
@@ -602,7 +644,7 @@ pub(crate) fn gauss_piece(
     }
     // candidate forms: (side of f, c, r, nu form)
     let mut cands = [(Side::V, 0.0, 0.0, false); 2];
-    let mut n_c = 0;
+    let n_c;
     match side {
         Side::V => {
             cands[0] = (Side::V, 0.5 * (a + b), 0.5 * (b - a), false);
@@ -620,11 +662,12 @@ pub(crate) fn gauss_piece(
                     [nu_form, v_form]
                 };
                 n_c = 2;
+            } else {
+                // [0, b]: no Gauss rule's ellipse can avoid nu = 0; the
+                // product rule integrates the kernel exactly instead
+                return super::product::zero_piece(f, &bounds[1], regime, b, tolerance);
             }
         }
-    }
-    if n_c == 0 {
-        return None;
     }
     // a first guess of the piece's value: f at the middle times the kernel's integral
     let log_tol = fast_ln(tolerance) - LN_MARGIN;

@@ -25,6 +25,7 @@ pub mod equiangular;
 pub mod first;
 pub mod gauss_legendre;
 mod prepared;
+pub(crate) mod product;
 pub mod ray_march;
 pub mod reference;
 pub(crate) mod taylor;
