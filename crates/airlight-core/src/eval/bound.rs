@@ -91,8 +91,9 @@ use crate::math;
 use crate::phase::Phase;
 
 /// Node counts a piece's plain Gauss rule may use (the cost model's menu;
-/// steps of at most 25%, each rule's table computed once with `std`).
-const NODES: [usize; 18] = [3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24, 28, 32, 40, 48, 56, 64];
+/// steps of at most 25% from 4 on, each rule's table computed once with `std`;
+/// 1 and 2 nodes for the small pieces of a thin medium at loose tolerances).
+const NODES: [usize; 20] = [1, 2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24, 28, 32, 40, 48, 56, 64];
 
 /// The most nodes a plain Gauss rule on one piece may take before the
 /// series pieces are cheaper (docs/bench: at rendering tolerances in thick
@@ -104,11 +105,20 @@ pub const MAX_GAUSS: usize = 64;
 /// the difference to the menu's smallest rule, and costs about 8-10 nodes.
 const SECOND_FORM_ABOVE: usize = 16;
 
+/// The same where the kernel is gentle (`H <= 1`): there both forms' bounds
+/// are of similar size, and a second bound (about 8-10 evaluations) pays only
+/// when the first asks for many nodes.
+const SECOND_FORM_ABOVE_THIN: usize = 10;
+
 /// The `rho` grid as powers `rho_max^tau` of the nearest singularity's
 /// `rho_max` (equal steps in `ln rho` towards it, then halving the rest:
 /// the kernel-dominated optimum lies low, the pole-dominated one close to
-/// `rho_max`); square roots and products make all five with one logarithm.
-const RHO_T: [f64; 5] = [0.25, 0.5, 0.75, 0.875, 0.9375];
+/// `rho_max`); square roots and products make all three with one logarithm.
+/// (Five points, adding 1/2 and 7/8, cost a fifth of auto's time on
+/// thin-hg0.99 at 1e-2 in `Model::with_form`; three moved the looseness
+/// median from 10^5.7 to 10^5.9 and made auto faster on every thin and point
+/// category of the bench.)
+const RHO_T: [f64; 3] = [0.25, 0.75, 0.9375];
 
 /// One factor of the bound of `|P|`: `coef |z^2 + y^2|^{-p2/2} |1 + z^2|^{q2/2} (1 + |z|^4)^{z4}`.
 #[derive(Clone, Copy)]
@@ -460,9 +470,9 @@ impl Model {
             n_rho: 0,
         };
         if rho_max > 1.0 && rho_max.is_finite() {
-            // rho_max^tau for tau = 1/4, 1/2, 3/4, 7/8, 15/16 (RHO_T) by square
+            // rho_max^tau for tau = 1/4, 3/4, 15/16 (RHO_T) by square
             // roots and products, and ln rho = tau ln rho_max: one logarithm
-            // for the five (rounded down: fast_ln's relative error, the
+            // for the three (rounded down: fast_ln's relative error, the
             // roundings of the roots and products, a few eps absolute)
             let l = fast_ln(rho_max) * (1.0 - LN_MARGIN);
             let r2 = math::sqrt(rho_max);
@@ -471,7 +481,7 @@ impl Model {
             let r16 = math::sqrt(r8);
             let r34 = r2 * r4;
             let r78 = r34 * r8;
-            let rhos = [r4, r2, r34, r78, r78 * r16];
+            let rhos = [r4, r34, r78 * r16];
             for (k, &rho) in rhos.iter().enumerate() {
                 let lr = RHO_T[k] * l - 8.0 * f64::EPSILON;
                 if rho > 1.0 && lr > 0.0 {
@@ -690,9 +700,16 @@ pub(crate) fn gauss_piece(
         }
         // a second form's bound costs about as much as 8 to 10 evaluations
         // of the integrand (measured, thick-rayleigh): where the kernel is
-        // steep (H > 1) not tried unless it could save more than that (in
-        // thin media both forms are bounded, as measured cheaper there)
-        if f.big_h > 1.0 && best.as_ref().is_some_and(|b| b.0 <= SECOND_FORM_ABOVE) {
+        // steep (H > 1) not tried unless it could save more than that; in
+        // thin media unless the first asks for more than 10 (both forms were
+        // bounded there before; with the product rule at nu = 0 and three
+        // rho points the second bound no longer paid at few nodes)
+        let above = if f.big_h > 1.0 {
+            SECOND_FORM_ABOVE
+        } else {
+            SECOND_FORM_ABOVE_THIN
+        };
+        if best.as_ref().is_some_and(|b| b.0 <= above) {
             break;
         }
     }
