@@ -12,7 +12,7 @@
 //!
 //! at `auto` tolerance 1e-6 (the bench's figure), each timed as the bench
 //! times (the fastest of 3 batches of >= 50 us); then the same as means of a
-//! loop over the queries (no timer per call). `iso_cost frame` (or `one-shot`)
+//! loop over the queries (no timer per call). `iso_cost frame` (or `closed_form`: the one-shot call with that method; anything else: the one-shot auto)
 //! runs that part alone for 3 s, for `perf record`.
 //!
 //! `cargo run --release -p airlight-bench --example iso_cost`
@@ -28,10 +28,12 @@ use airlight_core::{airlight, Method, Prepared};
 use num_complex::Complex64;
 
 fn main() {
-    let s = Settings {
-        batch_ns: 5e4,
-        batches: 3,
-    };
+    // ISO_BATCHES=N: the fastest of N batches (the bench's 3 by default; more on a loaded machine)
+    let batches = std::env::var("ISO_BATCHES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(3);
+    let s = Settings { batch_ns: 5e4, batches };
     let m = Method::Auto { tolerance: 1e-6 };
     let cats = queries::categories(100, 20240605);
     if let Some(mode) = std::env::args().nth(1) {
@@ -44,6 +46,9 @@ fn main() {
                     "frame" => {
                         let _ = black_box(Geometry::new(&q.ray, &q.medium, &q.light));
                     }
+                    "closed_form" => {
+                        let _ = black_box(airlight(&q.ray, &q.medium, &q.light, &Method::ClosedForm));
+                    }
                     _ => {
                         let _ = black_box(airlight(&q.ray, &q.medium, &q.light, &m));
                     }
@@ -55,6 +60,7 @@ fn main() {
     println!("median ns per call over each category's queries; ratios to the floor");
     for c in cats.iter().filter(|c| c.isotropic) {
         let (mut floor, mut frame, mut cf, mut prep, mut one) = (vec![], vec![], vec![], vec![], vec![]);
+        let mut one_cf = vec![];
         for q in &c.queries {
             let (va, vb) = q.v_range;
             let vb = if vb.is_finite() { vb } else { va };
@@ -88,6 +94,14 @@ fn main() {
                     black_box(&m),
                 ));
             }));
+            one_cf.push(time_ns(&s, || {
+                let _ = black_box(airlight(
+                    black_box(&q.ray),
+                    black_box(&q.medium),
+                    black_box(&q.light),
+                    black_box(&Method::ClosedForm),
+                ));
+            }));
         }
         loops(c);
         let fl = median(&mut floor);
@@ -98,6 +112,7 @@ fn main() {
             ("closed_form on a frame", median(&mut cf)),
             ("prepared auto 1e-6", median(&mut prep)),
             ("one-shot auto 1e-6", median(&mut one)),
+            ("one-shot closed_form", median(&mut one_cf)),
         ] {
             println!("  {name:<24} {v:7.1} ns  {:5.2}x", v / fl);
         }

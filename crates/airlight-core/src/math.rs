@@ -84,6 +84,18 @@ pub fn diff_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
 /// `(l - o) x d` accurate to a few ulps of its own length, even when `l`
 /// lies within rounding distance of the line `o + t d` (where the plain
 /// formula loses `|l - o| / |(l - o) x d|` in relative accuracy).
+///
+/// Error, per component (to first order in `u = 2^-53`): `l - o` is exact as
+/// `x + ex` (TwoDiff, `|ex| <= u |x|`); Kahan's `diff_of_products` is within
+/// `2 u` of `y d_z - z d_y` (Jeannerod, Louvet and Muller 2013); the
+/// correction `ey d_z - ez d_y` is within `2 u^2 (|y d_z| + |z d_y|)` of its
+/// exact value; the last sum rounds once more: within
+/// `3 u |c_k| + 4 u^2 (|y d_z| + |z d_y|)` of the exact component `c_k` of
+/// `(l - o) x d`, whatever the cancellation.
+///
+/// (`fma` is the runtime's call without `target-cpu`; a copy of this body
+/// compiled for the FMA instruction behind a run-time check, the same
+/// numbers, measured no faster on the closed form's path: `iso_cost`, 2026-12-16.)
 #[inline]
 pub fn accurate_offset_cross(l: Vec3, o: Vec3, d: Vec3) -> Vec3 {
     let (x, ex) = two_diff(l[0], o[0]);

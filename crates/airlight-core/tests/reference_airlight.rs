@@ -101,10 +101,13 @@ fn auto_meets_its_tolerance() {
 #[test]
 fn closed_form_is_exact_where_it_applies() {
     let mut n = 0;
+    let mut worst = 0.0f64;
     for c in load_airlight() {
         let m = c.medium.channel(0);
         if let Ok(e) = airlight(&c.ray, &m, &c.light, &Method::ClosedForm) {
             let v = e.value * c.intensity[0];
+            worst = worst.max(rel_err(v, c.reference));
+            println!("  closed_form line {}: rel {:.3e}", c.line, rel_err(v, c.reference));
             assert!(
                 rel_err(v, c.reference) < 1e-12,
                 "line {}: {v} vs {}",
@@ -114,6 +117,7 @@ fn closed_form_is_exact_where_it_applies() {
             n += 1;
         }
     }
+    println!("closed_form: max {worst:.2e} over {n} lines");
     assert!(n >= 5, "only {n} isotropic lines");
 }
 

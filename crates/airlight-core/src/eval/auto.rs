@@ -65,11 +65,18 @@ pub(crate) fn evaluate_planned(f: &Frame, plan: &adaptive::Plan, tolerance: f64)
 pub(crate) fn closed(f: &Frame, tolerance: f64) -> Option<Estimate> {
     if closed_form::applies(f) {
         let (v, err) = closed_form::value(f);
-        if err <= 0.1 * tolerance * math::abs(v) {
+        if closed_accepts(v, err, tolerance) {
             return Some(Estimate::new(v, Method::ClosedForm, Work::ei(2), err));
         }
     }
     None
+}
+
+/// Step 2's test: the closed form's value `v` with rounding estimate `err`
+/// is taken where `err <= tolerance |v| / 10`.
+#[inline]
+pub(crate) fn closed_accepts(v: f64, err: f64, tolerance: f64) -> bool {
+    err <= 0.1 * tolerance * math::abs(v)
 }
 
 /// Step 3: the pieces, and the reference quadrature if they fail.

@@ -22,9 +22,10 @@
 
 use crate::error::EvalError;
 use crate::eval::{Estimate, Method, Work};
-use crate::frame::Frame;
-use crate::light::Profile;
+use crate::frame::{line_offset, on_line, var_at, Frame};
+use crate::light::{Light, Profile};
 use crate::math::{self, FRAC_1_4PI};
+use crate::medium::{Medium, Ray};
 use crate::special::e1_scaled_c;
 use num_complex::Complex64 as C;
 
@@ -67,6 +68,79 @@ pub fn applies(f: &Frame) -> bool {
     matches!(f.profile, Profile::Uniform) && f.phase.is_isotropic()
 }
 
+/// What the closed form needs of a frame: `H`, the ends `v_a`, `v_b`
+/// ([`v_range`]), `log_shift = sigma_t (t_min - x_h)` and `pre = 2 sigma_s / h`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Ends {
+    big_h: f64,
+    va: f64,
+    vb: f64,
+    log_shift: f64,
+    pre: f64,
+}
+
+impl Ends {
+    /// From a frame.
+    #[inline]
+    pub(crate) fn of(f: &Frame) -> Ends {
+        let (va, vb) = v_range(f);
+        Ends {
+            big_h: f.big_h,
+            va,
+            vb,
+            log_shift: f.log_shift,
+            pre: f.pre,
+        }
+    }
+
+    /// Straight from the ray, the medium and the light, with no [`Frame`]
+    /// (`auto`'s and `closed_form`'s path for a point light in an isotropic
+    /// medium): the same numbers as `Ends::of` on
+    /// the frame of `Geometry::new` with `h` by the plain root (`new_plain_h`),
+    /// bit for bit (the same `x_h`, `h`, and `v_a`, `v_b` by the same
+    /// [`var_at`] calls as the halves' ends), but two `var_at` calls where the
+    /// frame makes up to four, and no frame to fill and copy. `None` where
+    /// that frame would not be a [`Geometry::Frame`](crate::frame::Geometry::Frame)
+    /// (`sigma_s = 0`, an empty segment, a light on the ray's line): the caller
+    /// builds the [`Geometry`](crate::frame::Geometry) for those.
+    #[inline]
+    pub(crate) fn new(ray: &Ray, medium: &Medium, light: &Light) -> Option<Ends> {
+        let (t_min, t_max) = (ray.t_min(), ray.t_max());
+        if medium.sigma_s() == 0.0 || t_min == t_max {
+            return None;
+        }
+        let (x_h, _, h) = line_offset(ray, light, true);
+        if on_line(x_h, h) {
+            return None;
+        }
+        let inv = |x: f64, end: bool| -> f64 {
+            if x == 0.0 {
+                if end {
+                    f64::INFINITY
+                } else {
+                    f64::MAX
+                }
+            } else {
+                1.0 / x
+            }
+        };
+        // as v_range: t_min before the foot starts the v half (v = x), else
+        // ends the nu half (v = 1/x); t_max after the foot starts the nu half
+        let xa = var_at(h, t_min - x_h);
+        let va = if t_min < x_h { xa } else { inv(xa, false) };
+        let xb = var_at(h, t_max - x_h);
+        let vb = if t_max > x_h { inv(xb, true) } else { xb };
+        let sigma_t = medium.sigma_t();
+        Some(Ends {
+            big_h: sigma_t * h,
+            va,
+            vb,
+            log_shift: sigma_t * (t_min - x_h),
+            pre: 2.0 * medium.sigma_s() / h,
+        })
+    }
+}
+
 /// The closed-form value and an estimate of its rounding error (absolute),
 /// without checking [`applies`]. The two `e^z E1(z)` values carry a few ulps
 /// of their own size; their difference can be much smaller (a short segment,
@@ -77,17 +151,29 @@ pub fn applies(f: &Frame) -> bool {
 /// the light) reports that error on a value of 0, not `0 * inf = NaN`
 /// (the stress test's "known failure A" on the closed form).
 pub(crate) fn value(f: &Frame) -> (f64, f64) {
-    let (va, vb) = v_range(f);
-    let h = f.big_h;
+    value_of(&Ends::of(f))
+}
+
+/// [`value`] on the closed form's numbers. Where `e^{-H (v_b - v_a)}`
+/// underflows to 0, `S_b` is not computed (it is finite, `|S| <= 1/Re u` on
+/// `Re u > 0`, so the product was 0 anyway: the same numbers).
+#[inline]
+pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
+    let (va, vb, h) = (k.va, k.vb, k.big_h);
     let wa = e1_scaled_c(C::new(h * va, h));
     let wb = if vb.is_finite() {
-        e1_scaled_c(C::new(h * vb, h)) * math::exp(-h * (vb - va))
+        let damp = math::exp(-h * (vb - va));
+        if damp == 0.0 {
+            C::new(0.0, 0.0)
+        } else {
+            e1_scaled_c(C::new(h * vb, h)) * damp
+        }
     } else {
         C::new(0.0, 0.0)
     };
     let m0 = (wb - wa).im;
-    let log_front = f.log_shift - h * va; // = -sigma_t r(t_min)
-    let scale = f.pre * FRAC_1_4PI * math::exp(log_front);
+    let log_front = k.log_shift - h * va; // = -sigma_t r(t_min)
+    let scale = k.pre * FRAC_1_4PI * math::exp(log_front);
     let v = scale * m0;
     // (|S| by the plain root: an estimate; within 2 u of hypot)
     let err = 4.0 * f64::EPSILON * (math::hypot_plain(wa.re, wa.im) + math::hypot_plain(wb.re, wb.im));
@@ -104,4 +190,75 @@ pub fn evaluate(f: &Frame) -> Result<Estimate, EvalError> {
     }
     let (v, err) = value(f);
     Ok(Estimate::new(v, Method::ClosedForm, Work::ei(2), err))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frame::Geometry;
+    use crate::phase::Phase;
+
+    /// SplitMix64, for reproducible draws.
+    fn next(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// `Ends::new` (no frame) gives the numbers of `Ends::of` on the frame
+    /// with the plain root for `h`, bit for bit, and `None` exactly where that
+    /// frame is degenerate: lights on both sides of the foot, behind the
+    /// origin, near the line (down to 1e-12 of the distance), unbounded and
+    /// finite segments, thin and thick media.
+    #[test]
+    fn direct_ends_equal_the_frames() {
+        let mut s = 17u64;
+        let mut frames = 0;
+        for k in 0..4000 {
+            let mut r = || next(&mut s);
+            let o = [r() * 10.0 - 5.0, r() * 10.0 - 5.0, r() * 10.0 - 5.0];
+            let d = [r() - 0.5, r() - 0.5, r() - 0.5];
+            let t_min = if k % 4 == 0 { 0.0 } else { r() * 3.0 };
+            let t_max = match k % 3 {
+                0 => f64::INFINITY,
+                1 => t_min,
+                _ => t_min + r() * 20.0,
+            };
+            let Ok(ray) = Ray::new(o, d, t_min, t_max) else {
+                continue;
+            };
+            let along = r() * 30.0 - 10.0;
+            let off = 10f64.powf(-12.0 * r()) * if k % 7 == 0 { 0.0 } else { 1.0 };
+            let p = ray.at(along);
+            let l = [p[0] + off * d[1], p[1] - off * d[0], p[2] + off * 0.3];
+            let light = Light::point(l).unwrap();
+            let sigma_t = 10f64.powf(4.0 * r() - 3.0);
+            let sigma_s = if k % 11 == 0 { 0.0 } else { sigma_t * r() };
+            let medium = Medium::new(sigma_s, sigma_t, Phase::Isotropic).unwrap();
+            let direct = Ends::new(&ray, &medium, &light);
+            match Geometry::new_plain_h(&ray, &medium, &light) {
+                Ok(Geometry::Frame(f)) => {
+                    let want = Ends::of(&f);
+                    let got = direct.expect("a frame, so Ends::new must answer");
+                    for (a, b) in [
+                        (got.big_h, want.big_h),
+                        (got.va, want.va),
+                        (got.vb, want.vb),
+                        (got.log_shift, want.log_shift),
+                        (got.pre, want.pre),
+                    ] {
+                        assert_eq!(a.to_bits(), b.to_bits(), "case {k}: {got:?} vs {want:?}");
+                    }
+                    let (v, e) = value_of(&got);
+                    let (vf, ef) = value(&f);
+                    assert_eq!((v.to_bits(), e.to_bits()), (vf.to_bits(), ef.to_bits()), "case {k}");
+                    frames += 1;
+                }
+                _ => assert!(direct.is_none(), "case {k}: degenerate, yet {direct:?}"),
+            }
+        }
+        assert!(frames > 1500, "only {frames} frames");
+    }
 }

@@ -111,9 +111,11 @@ pub(crate) fn check(medium: &Medium, light: &Light, method: &Method) -> Result<(
 /// method makes it when it needs it (`auto` only after the closed form
 /// declined, so that a one-shot isotropic query pays for no plan). A point
 /// light in an isotropic medium under `auto` or `closed_form` gets the closed
-/// form on [`Geometry::new_plain_h`]'s frame (`h` by the plain root, 30 ns
-/// less); where `auto`'s closed form declines (its rounding estimate), the
-/// usual frame and `auto` from the start, which tries the closed form again.
+/// form on the numbers of [`Geometry::new_plain_h`]'s frame (`h` by the plain
+/// root, 30 ns less), computed without the frame
+/// ([`closed_form::Ends::new`]); where `auto`'s closed form declines (its
+/// rounding estimate), the usual frame and `auto` from the start, which tries
+/// the closed form again.
 pub(crate) fn evaluate_ray(
     ray: &Ray,
     medium: &Medium,
@@ -121,27 +123,24 @@ pub(crate) fn evaluate_ray(
     method: Method,
     plan: Option<&Plan>,
 ) -> Result<Estimate, EvalError> {
-    // a point light in an isotropic medium: the closed form on a frame with
-    // the plain root for h (Geometry::new_plain_h); auto goes on with the usual
-    // frame only where the closed form's rounding estimate declines
+    // a point light in an isotropic medium: the closed form straight from the
+    // ray (closed_form::Ends::new: the numbers of Geometry::new_plain_h's
+    // frame without building it); auto goes on with the usual frame only where
+    // the closed form's rounding estimate declines, and the degenerate cases
+    // (Ends::new gives None) take the usual path, which sorts them out
     if matches!(method, Method::Auto { .. } | Method::ClosedForm)
         && matches!(light.profile_ref(), Profile::Uniform)
         && medium.phase().is_isotropic()
     {
-        let f = match Geometry::new_plain_h(ray, medium, light)? {
-            Geometry::Zero => return Ok(Estimate::new(0.0, method, Work::NONE, 0.0)),
-            Geometry::OnLine(l) => return Ok(Estimate::new(l.value(), method, Work::NONE, 0.0)),
-            Geometry::Frame(f) => f,
-        };
-        let est = match method {
-            Method::Auto { tolerance } => auto::closed(&f, tolerance),
-            _ => Some(closed_form::evaluate(&f)?),
-        };
-        if let Some(e) = est {
-            return Ok(Estimate {
-                value: super::clean(e.value),
-                ..e
-            });
+        if let Some(k) = closed_form::Ends::new(ray, medium, light) {
+            let (v, err) = closed_form::value_of(&k);
+            let take = match method {
+                Method::Auto { tolerance } => auto::closed_accepts(v, err, tolerance),
+                _ => true,
+            };
+            if take {
+                return Ok(Estimate::new(super::clean(v), Method::ClosedForm, Work::ei(2), err));
+            }
         }
     }
     let frame = match Geometry::new(ray, medium, light)? {

@@ -23,7 +23,10 @@ impl<'a> Geometry<'a> {
     /// the closed form's frame (`auto` and `closed_form` for a point light in
     /// an isotropic medium), where a few ulps of `h` are rounding like the
     /// rest; every other method keeps `h` as the reference data saw it.
-    #[inline]
+    /// (Only the tests build it now: the closed form's direct path,
+    /// `closed_form::Ends::new`, computes this frame's numbers without the
+    /// frame, and its test holds the two equal bit for bit.)
+    #[cfg(test)]
     pub(crate) fn new_plain_h(ray: &Ray, medium: &Medium, light: &'a Light) -> Result<Geometry<'a>, EvalError> {
         Self::build(ray, medium, light, true)
     }
@@ -34,36 +37,11 @@ impl<'a> Geometry<'a> {
             return Ok(Geometry::Zero);
         }
         let d = ray.direction();
-        let lo = math::sub(light.position(), ray.origin());
-        let x_h = math::dot(lo, d);
-        // (l - o) x d / |d_raw|: the vector from the line to the light, turned
-        // by 90 degrees; its length is h, computed without cancellation.
-        let raw = ray.direction_raw();
-        let cvec = math::scale(
-            math::accurate_offset_cross(light.position(), ray.origin(), raw),
-            ray.inv_norm_raw(),
-        );
-        // (two hypot calls, about 15 ns each here, a fifth of the closed form's
-        // time: for every method but the closed form h stays as the reference
-        // data saw it, since the plain root of the sum of squares (2.5 u) moved
-        // gauss_legendre's median error on the mpmath lines from 2.8e-15 to
-        // 3.0e-15, and a double-double root with a Newton step (half an ulp)
-        // to 1.2e-14: on the thick lines a one-ulp change of h moves the
-        // value by about H ulps)
-        let h = if plain_h {
-            let s2 = math::dot(cvec, cvec);
-            if (math::PLAIN_MIN..=f64::MAX).contains(&s2) {
-                math::sqrt(s2)
-            } else {
-                math::norm(cvec)
-            }
-        } else {
-            math::norm(cvec)
-        };
+        let (x_h, cvec, h) = line_offset(ray, light, plain_h);
         let (t_min, t_max) = (ray.t_min(), ray.t_max());
         let sigma_t = medium.sigma_t();
         let log_shift = sigma_t * (t_min - x_h);
-        if !(h > 0.0) || h < 1e-300 * math::abs(x_h).max(1.0) {
+        if on_line(x_h, h) {
             // light on the ray's line
             if x_h >= t_min && x_h <= t_max {
                 return Err(EvalError::LightOnSegment);
@@ -148,4 +126,51 @@ impl<'a> Geometry<'a> {
             nu_half,
         }))
     }
+}
+
+/// True where the light counts as on the ray's line (`h` zero, NaN, or below
+/// `1e-300 max(|x_h|, 1)`): [`Geometry::OnLine`] or `LightOnSegment`.
+#[inline(always)]
+pub(crate) fn on_line(x_h: f64, h: f64) -> bool {
+    !(h > 0.0) || h < 1e-300 * math::abs(x_h).max(1.0)
+}
+
+/// `(x_h, c, h)`: the foot of the perpendicular `x_h = (l - o) . d`, the vector
+/// `c = (l - o) x d / |d_raw|` from the line to the light turned by 90 degrees
+/// (from [`math::accurate_offset_cross`] on the direction as given: a few ulps
+/// of its own length, however close the light is to the line) and its length
+/// `h`: by two `hypot` calls (within 2 u of `|c|`), or with `plain_h` by the
+/// plain root of the sum of squares where that can neither under- nor overflow
+/// (within 2.5 u). [`Geometry::new`] and the closed form's direct path
+/// ([`crate::eval::closed_form::Ends::new`]) share it.
+#[inline(always)]
+pub(crate) fn line_offset(ray: &Ray, light: &Light, plain_h: bool) -> (f64, math::Vec3, f64) {
+    let d = ray.direction();
+    let lo = math::sub(light.position(), ray.origin());
+    let x_h = math::dot(lo, d);
+    // (l - o) x d / |d_raw|: the vector from the line to the light, turned
+    // by 90 degrees; its length is h, computed without cancellation.
+    let raw = ray.direction_raw();
+    let cvec = math::scale(
+        math::accurate_offset_cross(light.position(), ray.origin(), raw),
+        ray.inv_norm_raw(),
+    );
+    // (two hypot calls, about 15 ns each here, a fifth of the closed form's
+    // time: for every method but the closed form h stays as the reference
+    // data saw it, since the plain root of the sum of squares (2.5 u) moved
+    // gauss_legendre's median error on the mpmath lines from 2.8e-15 to
+    // 3.0e-15, and a double-double root with a Newton step (half an ulp)
+    // to 1.2e-14: on the thick lines a one-ulp change of h moves the
+    // value by about H ulps)
+    let h = if plain_h {
+        let s2 = math::dot(cvec, cvec);
+        if (math::PLAIN_MIN..=f64::MAX).contains(&s2) {
+            math::sqrt(s2)
+        } else {
+            math::norm(cvec)
+        }
+    } else {
+        math::norm(cvec)
+    };
+    (x_h, cvec, h)
 }

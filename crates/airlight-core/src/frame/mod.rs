@@ -46,6 +46,7 @@ mod kinks;
 mod online;
 mod series;
 
+pub(crate) use build::{line_offset, on_line};
 pub use kinks::{quadratic_roots, MAX_KINKS};
 pub use online::OnLine;
 
