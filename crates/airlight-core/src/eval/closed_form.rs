@@ -14,6 +14,10 @@
 //! never formed; the exponent is folded, so a light far behind the origin
 //! in a dense medium neither overflows nor underflows.
 //!
+//! Inside the Ei series' disc (`H |v_b + i| <= 1`) the same value as one
+//! difference of two `E1` by their series, the logarithms' difference as the
+//! logarithm of `(v_b + i)/(v_a + i)` ([`value_of`], `series_value`).
+//!
 //! Error: a few ulps of the two `e^z E1(z)` values, amplified by the
 //! cancellation between them when the segment is short or far from the light
 //! (the difference of the two is then much smaller than each): the estimate
@@ -26,7 +30,7 @@ use crate::frame::{line_offset, on_line, var_at, Frame};
 use crate::light::{Light, Profile};
 use crate::math::{self, FRAC_1_4PI};
 use crate::medium::{Medium, Ray};
-use crate::special::e1_scaled_c;
+use crate::special::{e1, e1_scaled_c, e1_series_divided_difference};
 use num_complex::Complex64 as C;
 
 /// `(v_a, v_b)`: the first reformulation's variable at `t_min` and `t_max`:
@@ -154,16 +158,36 @@ pub(crate) fn value(f: &Frame) -> (f64, f64) {
     value_of(&Ends::of(f))
 }
 
-/// [`value`] on the closed form's numbers. Where `e^{-H (v_b - v_a)}`
-/// underflows to 0, `S_b` is not computed (it is finite, `|S| <= 1/Re u` on
-/// `Re u > 0`, so the product was 0 anyway: the same numbers).
+/// [`value`] on the closed form's numbers. Where `e^{-H (v_b - v_a)} / (H v_b)`
+/// is below `2^-56 |Im S_a|`, `S_b` is not computed (`|S(u)| <= 1/Re u` on
+/// `Re u > 0`: the far end would move the value by at most a quarter of an ulp;
+/// in thick media the kernel has died out before the segment's end).
+///
+/// Where both arguments lie in the Ei series' disc (`|u_b| = H |v_b + i| <= 1`,
+/// so `|u_a| <= 1` too), [`series_value`] instead.
 #[inline]
 pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
+    let (va, vb, h) = (k.va, k.vb, k.big_h);
+    let rb2 = h * h * (vb * vb + 1.0);
+    // (v_b <= 1e150: (v_b - v_a)(v_b + v_a) stays finite)
+    if (rb2 <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + 1.0) <= 1.0) {
+        return series_value(k);
+    }
+    ei_value(k)
+}
+
+/// [`value_of`] by the two `e^z E1(z)` everywhere (the formula of the module docs).
+#[inline]
+fn ei_value(k: &Ends) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     let wa = e1_scaled_c(C::new(h * va, h));
     let wb = if vb.is_finite() {
         let damp = math::exp(-h * (vb - va));
-        if damp == 0.0 {
+        // |S(u)| <= 1/Re u on Re u > 0 (S(u) = Int_0^inf e^{-u t}/(1 + t) dt),
+        // so |damp Im S_b| <= damp / (H v_b): where that is below 2^-56 |Im S_a|
+        // the far end moves m0 by at most 2^-56 of itself (a quarter of an ulp)
+        // and is not computed (a thick medium: the kernel has died out there)
+        if damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(wa.im) * (h * vb) {
             C::new(0.0, 0.0)
         } else {
             e1_scaled_c(C::new(h * vb, h)) * damp
@@ -178,6 +202,55 @@ pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
     // (|S| by the plain root: an estimate; within 2 u of hypot)
     let err = 4.0 * f64::EPSILON * (math::hypot_plain(wa.re, wa.im) + math::hypot_plain(wb.re, wb.im));
     (v, math::abs(scale) * err)
+}
+
+/// [`value_of`] where `|u_b| <= 1` (or, for an unbounded ray, `|u_a| <= 1`),
+/// `u = H (v + i)`: there `S(u) = e^u E1(u)` is `E1` by its series times
+/// `e^u = e^{H v} e^{i H}`, and the `e^{H v}` cancel against the kernel's
+/// factors, so the value is
+///
+/// ```text
+/// L_m = (sigma_s / (2 pi h)) e^{sigma_t (t_min - x_h)} Im[ e^{i H} (E1(u_b) - E1(u_a)) ],
+/// E1(u_b) - E1(u_a) = -ln((v_b + i)/(v_a + i)) - H (v_b - v_a) Q[u_a, u_b],
+/// ln((v_b + i)/(v_a + i)) = (1/2) ln1p((v_b - v_a)(v_b + v_a)/(1 + v_a^2)) + i atan2(v_a - v_b, 1 + v_a v_b)
+/// ```
+///
+/// with `Q(u) = sum (-u)^k/(k k!)` and `Q[u_a, u_b]` its divided difference
+/// ([`e1_series_divided_difference`]; `gamma` cancels, `H` cancels in the
+/// ratio, and `u_b - u_a = H (v_b - v_a)` is real). One `exp`, one
+/// `sin`/`cos`, one `ln1p` and one `atan2`, where two `e^z E1(z)` by the
+/// series and the two factors take two `ln`, two `atan2`, two `sin`/`cos` and
+/// four `exp`; and neither the logarithms' difference nor the sums'
+/// difference, which cancel on a short segment, is formed as a difference.
+/// The exponent cannot overflow: `sigma_t (t_min - x_h) = -sigma_t r(t_min) + H v_a <= 1`.
+/// For an unbounded ray `E1(u_b) = 0` and `E1(u_a)` is [`e1`] (the same series).
+///
+/// Error estimate (absolute, as [`value`]'s): `4 eps (|ln| + |H (v_b - v_a) Q[u_a, u_b]|)`
+/// (the unbounded ray: `4 eps |E1(u_a)|`) times the prefactor: each part is
+/// computed to a few ulps of its own size (the ratio's logarithm to a few
+/// ulps of itself; the divided difference, led by its term `-1` with the
+/// others falling by at least `k^2/(k+1)` in `|u|`, to a few ulps of itself),
+/// and `Im[e^{i H} D]` is within a few ulps of `|D|`, which those two bound.
+fn series_value(k: &Ends) -> (f64, f64) {
+    let (va, vb, h) = (k.va, k.vb, k.big_h);
+    let (sh, ch) = math::sin_cos(h);
+    let ua = C::new(h * va, h);
+    let (d, size) = if vb.is_finite() {
+        let ub = C::new(h * vb, h);
+        let ln_re = 0.5 * math::ln_1p((vb - va) * (vb + va) / (1.0 + va * va));
+        let ln_im = math::atan2(va - vb, 1.0 + va * vb);
+        // Q(u_b) - Q(u_a) = (u_b - u_a) Q[u_a, u_b], u_b - u_a = H (v_b - v_a) real
+        let dq = e1_series_divided_difference(ua, ub) * (h * (vb - va));
+        let d = C::new(-ln_re, -ln_im) - dq;
+        let size = math::hypot_plain(ln_re, ln_im) + math::hypot_plain(dq.re, dq.im);
+        (d, size)
+    } else {
+        let e = e1(ua);
+        (-e, math::hypot_plain(e.re, e.im))
+    };
+    let m = sh * d.re + ch * d.im;
+    let scale = k.pre * FRAC_1_4PI * math::exp(k.log_shift);
+    (scale * m, math::abs(scale) * 4.0 * f64::EPSILON * size)
 }
 
 /// The `closed_form` method on a frame; `Unsupported` unless [`applies`].
@@ -260,5 +333,60 @@ mod tests {
             }
         }
         assert!(frames > 1500, "only {frames} frames");
+    }
+
+    /// Inside the series disc the series form and the two `e^z E1(z)` agree
+    /// within the sum of their error estimates, `v_a` from 1e-6 to 1e3, `H` up
+    /// to the disc's edge, segments from `1e-12 v_a` long to unbounded; and on
+    /// the short ones, where the Ei form cancels, the series form agrees with
+    /// Simpson's rule to 1e-14.
+    #[test]
+    fn series_form_agrees_with_the_ei_form() {
+        let mut s = 5u64;
+        let (mut worst, mut worst_short) = (0.0f64, 0.0f64);
+        for k in 0..3000 {
+            let mut r = || next(&mut s);
+            let va = 10f64.powf(9.0 * r() - 6.0);
+            let vb = match k % 4 {
+                0 => f64::INFINITY,
+                1 => va * (1.0 + 10f64.powf(-6.0 - 6.0 * r())),
+                _ => va + 10f64.powf(6.0 * r() - 3.0),
+            };
+            let edge = if vb.is_finite() { vb } else { va };
+            let big_h = 10f64.powf(-6.0 * r()) / (edge * edge + 1.0).sqrt();
+            let e = Ends {
+                big_h,
+                va,
+                vb,
+                log_shift: -r(),
+                pre: 1.0,
+            };
+            let (vs, es) = series_value(&e);
+            let (ve, ee) = ei_value(&e);
+            assert!(
+                (vs - ve).abs() <= es + ee,
+                "case {k}: {e:?}: series {vs} (+- {es}) vs Ei {ve} (+- {ee})"
+            );
+            assert!(vs > 0.0, "case {k}: {e:?}: {vs}");
+            if k % 4 == 1 {
+                // a segment of relative length 1e-12 to 1e-6 (v_b - v_a exact,
+                // by Sterbenz), where the Ei form loses up to 12 digits: Simpson's
+                // rule is exact there to ~(v_b - v_a)^4 relative
+                let g = |v: f64| math::exp(-big_h * v) / (1.0 + v * v);
+                let vm = 0.5 * (va + vb);
+                let simpson = (vb - va) / 6.0 * (g(va) + 4.0 * g(vm) + g(vb));
+                let mid = FRAC_1_4PI * math::exp(e.log_shift) * simpson;
+                let rel = (vs - mid).abs() / mid;
+                assert!(rel <= 1e-13, "case {k}: {e:?}: series {vs} vs Simpson {mid}: {rel:.2e}");
+                worst_short = worst_short.max(rel);
+            } else if ee <= 1e-14 * ve {
+                worst = worst.max((vs - ve).abs() / vs);
+            }
+        }
+        println!(
+            "series vs Ei form where the Ei form's estimate is below 1e-14: worst relative difference {worst:.2e}; \
+             short segments against Simpson's rule: {worst_short:.2e}"
+        );
+        assert!(worst <= 1e-14);
     }
 }

@@ -246,6 +246,43 @@ fn power_sum(z: C) -> C {
     sum
 }
 
+/// The divided difference `(Q(b) - Q(a)) / (b - a)` of the E1 series' sum
+/// `Q(u) = sum_{k>=1} (-u)^k / (k k!)` (`E1(u) = -gamma - ln u - Q(u)`), for
+/// `|a| <= |b| <= 1`: Horner's scheme for `Q(b)` with the synthetic division
+/// by `x - a` alongside, `n` terms a priori from `|b|` (truncation below
+/// `4e-19`, as [`power_sum`]). Its terms are `(-1)^k (b^k - a^k)/((b - a) k k!)`,
+/// led by `-1`, so it is accurate to a few ulps of itself however close `a`
+/// and `b` are, where `Q(b) - Q(a)` would cancel; for the closed form's
+/// difference of two `E1` (`eval/closed_form.rs`).
+#[inline]
+pub(crate) fn e1_series_divided_difference(a: C, b: C) -> C {
+    let r2 = b.re * b.re + b.im * b.im;
+    let mut n = SERIES_TERMS[SERIES_TERMS.len() - 1].1;
+    for &(r, k) in SERIES_TERMS.iter() {
+        if r2 <= r * r {
+            n = k;
+            break;
+        }
+    }
+    // P(x) = sum_{k=1}^n p_k x^k with p_k = (-1)^k SERIES_COEF[k - 1]
+    let coef = |k: usize| -> f64 {
+        let c = SERIES_COEF[k - 1];
+        if k % 2 == 1 {
+            -c
+        } else {
+            c
+        }
+    };
+    let mut pb = C::new(coef(n), 0.0);
+    let mut dd = C::new(0.0, 0.0);
+    for k in (1..n).rev() {
+        dd = dd * a + pb;
+        pb = pb * b + coef(k);
+    }
+    // the last step, p_0 = 0: only the divided difference is needed
+    dd * a + pb
+}
+
 /// `ln z` with `Im ln z = arg z` (the side of the cut from the sign of a zero).
 #[inline]
 fn ln_c(z: C) -> C {

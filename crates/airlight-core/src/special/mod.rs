@@ -14,6 +14,7 @@ mod ei;
 mod ei_table;
 
 pub use e1::{e1_as, e1_as_5_1_53, e1_as_5_1_56, e1_real, e1_real_scaled, en_scaled, en_scaled_to};
+pub(crate) use ei::e1_series_divided_difference;
 pub use ei::{e1, e1_scaled as e1_scaled_c, ei, ei_scaled, region, Region};
 
 /// `e^x E1(x)` for real `x >= 0` (`+inf` at 0).
