@@ -38,7 +38,9 @@ fn main() {
     let cats = queries::categories(100, 20240605);
     if let Some(mode) = std::env::args().nth(1) {
         // a loop for `perf record`: `iso_cost frame|one-shot`
-        let c = cats.iter().find(|c| c.name == "thin-isotropic").unwrap();
+        // ISO_CAT=thick-isotropic for the other category
+        let name = std::env::var("ISO_CAT").unwrap_or_else(|_| "thin-isotropic".into());
+        let c = cats.iter().find(|c| c.name == name).unwrap();
         let t = std::time::Instant::now();
         while t.elapsed().as_secs_f64() < 3.0 {
             for q in &c.queries {

@@ -1000,7 +1000,10 @@ fn regression_cos_power_underflow_at_zero() {
 /// method finite": value 0 and error estimate NaN, `|v| * rel = 0 * inf`).
 /// The estimate is now the absolute rounding bound, finite, so a value of 0
 /// comes with an error that says it is not to be trusted; auto then goes to
-/// its pieces and is right.
+/// its pieces and is right. (Inside the Ei series' disc, as here, the closed
+/// form is now one `E1` difference without cancellation: 1.0372091230915e-11,
+/// 5.5e-12 off the reference, the ends' own rounding, which its estimate
+/// covers.)
 #[test]
 // fixed (was: closed_form value 0, error estimate NaN)
 fn regression_closed_form_complete_cancellation() {

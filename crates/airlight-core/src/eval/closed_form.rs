@@ -153,7 +153,9 @@ impl Ends {
 /// `4 eps (|S_a| + |S_b|)` times the prefactor, so that a complete
 /// cancellation (`S_b = S_a` in f64: a segment very short or very far from
 /// the light) reports that error on a value of 0, not `0 * inf = NaN`
-/// (the stress test's "known failure A" on the closed form).
+/// (the stress test's "known failure A" on the closed form). Each `|S|` (and
+/// each size in [`value_of`]'s series form) is taken as `|Re S| + |Im S|`,
+/// between `|S|` and `sqrt(2) |S|`, which saves a square root on the way out.
 pub(crate) fn value(f: &Frame) -> (f64, f64) {
     value_of(&Ends::of(f))
 }
@@ -199,8 +201,9 @@ fn ei_value(k: &Ends) -> (f64, f64) {
     let log_front = k.log_shift - h * va; // = -sigma_t r(t_min)
     let scale = k.pre * FRAC_1_4PI * math::exp(log_front);
     let v = scale * m0;
-    // (|S| by the plain root: an estimate; within 2 u of hypot)
-    let err = 4.0 * f64::EPSILON * (math::hypot_plain(wa.re, wa.im) + math::hypot_plain(wb.re, wb.im));
+    // (|S| by |Re S| + |Im S|, between |S| and sqrt(2) |S|: a square root on
+    // the way out costs more than the value's own last steps)
+    let err = 4.0 * f64::EPSILON * (l1(wa) + l1(wb));
     (v, math::abs(scale) * err)
 }
 
@@ -225,12 +228,18 @@ fn ei_value(k: &Ends) -> (f64, f64) {
 /// The exponent cannot overflow: `sigma_t (t_min - x_h) = -sigma_t r(t_min) + H v_a <= 1`.
 /// For an unbounded ray `E1(u_b) = 0` and `E1(u_a)` is [`e1`] (the same series).
 ///
-/// Error estimate (absolute, as [`value`]'s): `4 eps (|ln| + |H (v_b - v_a) Q[u_a, u_b]|)`
-/// (the unbounded ray: `4 eps |E1(u_a)|`) times the prefactor: each part is
-/// computed to a few ulps of its own size (the ratio's logarithm to a few
-/// ulps of itself; the divided difference, led by its term `-1` with the
+/// Error estimate (absolute, as [`value`]'s): `4 eps` times the prefactor
+/// times `|ln| + |H (v_b - v_a) Q[u_a, u_b]| + v_a/(1 + v_a^2) + v_b/(1 + v_b^2)`
+/// (the unbounded ray: `|E1(u_a)| + v_a/(1 + v_a^2)`). The first two parts
+/// are computed to a few ulps of their own size (the ratio's logarithm to a
+/// few ulps of itself; the divided difference, led by its term `-1` with the
 /// others falling by at least `k^2/(k+1)` in `|u|`, to a few ulps of itself),
-/// and `Im[e^{i H} D]` is within a few ulps of `|D|`, which those two bound.
+/// and `Im[e^{i H} D]` is within a few ulps of `|D|`, which they bound. The
+/// last two are the ends' own rounding (`v_a`, `v_b` within `4.5 u` each, from
+/// [`var_at`]), which moves the integral by at most `4.5 u v e^{-H v}/(1 + v^2)`
+/// at each end: on a short segment far from the light that, not the formula,
+/// limits the accuracy (`v_b - v_a` is known only to `4.5 u (v_a + v_b)`;
+/// the Ei form's cancellation estimate, much larger, covered it).
 fn series_value(k: &Ends) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     let (sh, ch) = math::sin_cos(h);
@@ -242,15 +251,21 @@ fn series_value(k: &Ends) -> (f64, f64) {
         // Q(u_b) - Q(u_a) = (u_b - u_a) Q[u_a, u_b], u_b - u_a = H (v_b - v_a) real
         let dq = e1_series_divided_difference(ua, ub) * (h * (vb - va));
         let d = C::new(-ln_re, -ln_im) - dq;
-        let size = math::hypot_plain(ln_re, ln_im) + math::hypot_plain(dq.re, dq.im);
+        let size = math::abs(ln_re) + math::abs(ln_im) + l1(dq) + va / (1.0 + va * va) + vb / (1.0 + vb * vb);
         (d, size)
     } else {
         let e = e1(ua);
-        (-e, math::hypot_plain(e.re, e.im))
+        (-e, l1(e) + va / (1.0 + va * va))
     };
     let m = sh * d.re + ch * d.im;
     let scale = k.pre * FRAC_1_4PI * math::exp(k.log_shift);
     (scale * m, math::abs(scale) * 4.0 * f64::EPSILON * size)
+}
+
+/// `|Re z| + |Im z|`, within `[|z|, sqrt(2) |z|]`: the error estimates' size of a complex number.
+#[inline(always)]
+fn l1(z: C) -> f64 {
+    math::abs(z.re) + math::abs(z.im)
 }
 
 /// The `closed_form` method on a frame; `Unsupported` unless [`applies`].
