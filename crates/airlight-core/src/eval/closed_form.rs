@@ -16,7 +16,7 @@
 //!
 //! Inside the Ei series' disc (`H |v_b + i| <= 1`) the same value as one
 //! difference of two `E1` by their series, the logarithms' difference as the
-//! logarithm of `(v_b + i)/(v_a + i)` ([`value_of`], `series_value`).
+//! logarithm of `(v_b + i)/(v_a + i)` (`value_of`, `series_value`).
 //!
 //! Error: a few ulps of the two `e^z E1(z)` values, amplified by the
 //! cancellation between them when the segment is short or far from the light
