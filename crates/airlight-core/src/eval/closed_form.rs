@@ -26,7 +26,7 @@
 
 use crate::error::EvalError;
 use crate::eval::{Estimate, Method, Work};
-use crate::frame::{line_offset, on_line, var_at, Frame};
+use crate::frame::{line_offset, on_line, Frame};
 use crate::light::{Light, Profile};
 use crate::math::{self, FRAC_1_4PI};
 use crate::medium::{Medium, Ray};
@@ -99,11 +99,12 @@ impl Ends {
 
     /// Straight from the ray, the medium and the light, with no [`Frame`]
     /// (`auto`'s and `closed_form`'s path for a point light in an isotropic
-    /// medium): the same numbers as `Ends::of` on
-    /// the frame of `Geometry::new` with `h` by the plain root (`new_plain_h`),
-    /// bit for bit (the same `x_h`, `h`, and `v_a`, `v_b` by the same
-    /// [`var_at`] calls as the halves' ends), but two `var_at` calls where the
-    /// frame makes up to four, and no frame to fill and copy. `None` where
+    /// medium): the numbers of `Ends::of` on the frame of `Geometry::new` with
+    /// `h` by the plain root (`new_plain_h`), the same `x_h`, `h`, `H`,
+    /// `log_shift` and `pre` bit for bit, `v_a`, `v_b` within a few ulps (each
+    /// end in one root and one division from `|c|^2`, where the frame's
+    /// [`var_at`](crate::frame::var_at) takes the root of `h` first), two ends where the frame makes
+    /// up to four, and no frame to fill and copy. `None` where
     /// that frame would not be a [`Geometry::Frame`](crate::frame::Geometry::Frame)
     /// (`sigma_s = 0`, an empty segment, a light on the ray's line): the caller
     /// builds the [`Geometry`](crate::frame::Geometry) for those.
@@ -113,27 +114,37 @@ impl Ends {
         if medium.sigma_s() == 0.0 || t_min == t_max {
             return None;
         }
-        let (x_h, _, h) = line_offset(ray, light, true);
+        let (x_h, c, h) = line_offset(ray, light, true);
         if on_line(x_h, h) {
             return None;
         }
-        let inv = |x: f64, end: bool| -> f64 {
-            if x == 0.0 {
-                if end {
-                    f64::INFINITY
-                } else {
-                    f64::MAX
-                }
+        // v at dt = t - x_h: h / (r - dt) before the foot, (r + dt) / h after
+        // it, r = sqrt(|c|^2 + dt^2) from the sum of squares h is the root of,
+        // so that the roots of h and r run side by side, not one after the
+        // other (var_at: h first, then hypot(h, dt), then the half's variable
+        // and, after the foot, its reciprocal: two divisions). Within 4.5 u
+        // like var_at's; dt = 0 gives r = h and v = 1 exactly.
+        let s2 = math::dot(c, c);
+        let v_at = |dt: f64| -> f64 {
+            if dt == f64::INFINITY {
+                return f64::INFINITY;
+            }
+            let q = s2 + dt * dt;
+            let r = if (math::PLAIN_MIN..=f64::MAX).contains(&q) && (math::PLAIN_MIN..=f64::MAX).contains(&s2) {
+                math::sqrt(q)
             } else {
-                1.0 / x
+                math::hypot(h, dt)
+            };
+            if dt < 0.0 {
+                h / (r - dt)
+            } else {
+                (r + dt) / h
             }
         };
-        // as v_range: t_min before the foot starts the v half (v = x), else
-        // ends the nu half (v = 1/x); t_max after the foot starts the nu half
-        let xa = var_at(h, t_min - x_h);
-        let va = if t_min < x_h { xa } else { inv(xa, false) };
-        let xb = var_at(h, t_max - x_h);
-        let vb = if t_max > x_h { inv(xb, true) } else { xb };
+        // (v_a = inf only where (r + dt)/h overflows: f64::MAX, as v_range's
+        // x = 0 case)
+        let va = v_at(t_min - x_h).min(f64::MAX);
+        let vb = v_at(t_max - x_h);
         let sigma_t = medium.sigma_t();
         Some(Ends {
             big_h: sigma_t * h,
@@ -236,7 +247,7 @@ fn ei_value(k: &Ends) -> (f64, f64) {
 /// others falling by at least `k^2/(k+1)` in `|u|`, to a few ulps of itself),
 /// and `Im[e^{i H} D]` is within a few ulps of `|D|`, which they bound. The
 /// last two are the ends' own rounding (`v_a`, `v_b` within `4.5 u` each, from
-/// [`var_at`]), which moves the integral by at most `4.5 u v e^{-H v}/(1 + v^2)`
+/// [`var_at`](crate::frame::var_at)), which moves the integral by at most `4.5 u v e^{-H v}/(1 + v^2)`
 /// at each end: on a short segment far from the light that, not the formula,
 /// limits the accuracy (`v_b - v_a` is known only to `4.5 u (v_a + v_b)`;
 /// the Ei form's cancellation estimate, much larger, covered it).
@@ -296,14 +307,16 @@ mod tests {
     }
 
     /// `Ends::new` (no frame) gives the numbers of `Ends::of` on the frame
-    /// with the plain root for `h`, bit for bit, and `None` exactly where that
-    /// frame is degenerate: lights on both sides of the foot, behind the
+    /// with the plain root for `h` (`H`, `log_shift`, `pre` bit for bit, the
+    /// ends within 8 u, the values within their estimates), and `None`
+    /// exactly where that frame is degenerate: lights on both sides of the foot, behind the
     /// origin, near the line (down to 1e-12 of the distance), unbounded and
     /// finite segments, thin and thick media.
     #[test]
     fn direct_ends_equal_the_frames() {
         let mut s = 17u64;
         let mut frames = 0;
+        let mut worst_end = 0.0f64;
         for k in 0..4000 {
             let mut r = || next(&mut s);
             let o = [r() * 10.0 - 5.0, r() * 10.0 - 5.0, r() * 10.0 - 5.0];
@@ -332,22 +345,36 @@ mod tests {
                     let got = direct.expect("a frame, so Ends::new must answer");
                     for (a, b) in [
                         (got.big_h, want.big_h),
-                        (got.va, want.va),
-                        (got.vb, want.vb),
                         (got.log_shift, want.log_shift),
                         (got.pre, want.pre),
                     ] {
                         assert_eq!(a.to_bits(), b.to_bits(), "case {k}: {got:?} vs {want:?}");
                     }
+                    // the ends within 8 u of the frame's (each within 4.5 u of the truth)
+                    for (a, b) in [(got.va, want.va), (got.vb, want.vb)] {
+                        assert!(
+                            a == b || (a - b).abs() <= 8.0 * 1.12e-16 * b.abs(),
+                            "case {k}: {got:?} vs {want:?}"
+                        );
+                        worst_end = worst_end.max(if a == b { 0.0 } else { (a - b).abs() / b.abs() });
+                    }
+                    // and the values within the two estimates (which cover the
+                    // ends' rounding) and the kernel's amplification of it
                     let (v, e) = value_of(&got);
                     let (vf, ef) = value(&f);
-                    assert_eq!((v.to_bits(), e.to_bits()), (vf.to_bits(), ef.to_bits()), "case {k}");
+                    let far = if got.vb.is_finite() { got.vb } else { got.va };
+                    let amp = 1.0 + got.big_h * (got.va + far);
+                    assert!(
+                        (v - vf).abs() <= 2.0 * (e + ef) + 2e-15 * amp * vf.abs(),
+                        "case {k}: {v} (+- {e}) vs {vf} (+- {ef})"
+                    );
                     frames += 1;
                 }
                 _ => assert!(direct.is_none(), "case {k}: degenerate, yet {direct:?}"),
             }
         }
         assert!(frames > 1500, "only {frames} frames");
+        println!("ends against the frame's: worst relative difference {worst_end:.2e}");
     }
 
     /// Inside the series disc the series form and the two `e^z E1(z)` agree
