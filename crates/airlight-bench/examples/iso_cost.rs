@@ -4,16 +4,21 @@
 //!
 //! - `floor`: two `e1_scaled_c` at the closed form's arguments (the bench's
 //!   floor: for an unbounded ray `v_a` twice, though the closed form makes one call);
-//! - `frame`: `Geometry::new` alone;
+//! - `frame`: `Geometry::new` alone (the general frame; the closed form's own
+//!   path, `closed_form::Ends::new`, builds none);
 //! - `closed_form`: `closed_form::evaluate` on a ready frame;
 //! - `prepared`: `Prepared::airlight` of a `Prepared` made once (a renderer's path);
-//! - `one-shot`: `airlight()` (the bench's path: checks the method, builds the
-//!   frame, evaluates);
+//! - `one-shot`: `airlight()` (the bench's path: checks the method, computes
+//!   the closed form's numbers from the ray, evaluates), with `auto` and with
+//!   `closed_form`;
 //!
 //! at `auto` tolerance 1e-6 (the bench's figure), each timed as the bench
-//! times (the fastest of 3 batches of >= 50 us); then the same as means of a
-//! loop over the queries (no timer per call). `iso_cost frame` (or `closed_form`: the one-shot call with that method; anything else: the one-shot auto)
-//! runs that part alone for 3 s, for `perf record`.
+//! times (the fastest of 3 batches of >= 50 us; `ISO_BATCHES=N` for N, more
+//! robust on a loaded machine); then the same as means of a loop over the
+//! queries (no timer per call). `iso_cost frame` (or `closed_form`: the
+//! one-shot call with that method; anything else: the one-shot auto) runs that
+//! part alone for 3 s on thin-isotropic (`ISO_CAT=thick-isotropic` for the
+//! other), for `perf record`.
 //!
 //! `cargo run --release -p airlight-bench --example iso_cost`
 
