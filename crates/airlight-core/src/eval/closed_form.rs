@@ -14,6 +14,10 @@
 //! never formed; the exponent is folded, so a light far behind the origin
 //! in a dense medium neither overflows nor underflows.
 //!
+//! Inside the Ei series' disc (`H |v_b + i| <= 1`) the same value as one
+//! difference of two `E1` by their series, the logarithms' difference as the
+//! logarithm of `(v_b + i)/(v_a + i)` (`value_of`, `series_value`).
+//!
 //! Error: a few ulps of the two `e^z E1(z)` values, amplified by the
 //! cancellation between them when the segment is short or far from the light
 //! (the difference of the two is then much smaller than each): the estimate
@@ -22,10 +26,11 @@
 
 use crate::error::EvalError;
 use crate::eval::{Estimate, Method, Work};
-use crate::frame::Frame;
-use crate::light::Profile;
+use crate::frame::{line_offset, on_line, Frame};
+use crate::light::{Light, Profile};
 use crate::math::{self, FRAC_1_4PI};
-use crate::special::e1_scaled_c;
+use crate::medium::{Medium, Ray};
+use crate::special::{e1, e1_scaled_c, e1_series_divided_difference};
 use num_complex::Complex64 as C;
 
 /// `(v_a, v_b)`: the first reformulation's variable at `t_min` and `t_max`:
@@ -67,6 +72,90 @@ pub fn applies(f: &Frame) -> bool {
     matches!(f.profile, Profile::Uniform) && f.phase.is_isotropic()
 }
 
+/// What the closed form needs of a frame: `H`, the ends `v_a`, `v_b`
+/// ([`v_range`]), `log_shift = sigma_t (t_min - x_h)` and `pre = 2 sigma_s / h`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Ends {
+    big_h: f64,
+    va: f64,
+    vb: f64,
+    log_shift: f64,
+    pre: f64,
+}
+
+impl Ends {
+    /// From a frame.
+    #[inline]
+    pub(crate) fn of(f: &Frame) -> Ends {
+        let (va, vb) = v_range(f);
+        Ends {
+            big_h: f.big_h,
+            va,
+            vb,
+            log_shift: f.log_shift,
+            pre: f.pre,
+        }
+    }
+
+    /// Straight from the ray, the medium and the light, with no [`Frame`]
+    /// (`auto`'s and `closed_form`'s path for a point light in an isotropic
+    /// medium): the numbers of `Ends::of` on the frame of `Geometry::new` with
+    /// `h` by the plain root (`new_plain_h`), the same `x_h`, `h`, `H`,
+    /// `log_shift` and `pre` bit for bit, `v_a`, `v_b` within a few ulps (each
+    /// end in one root and one division from `|c|^2`, where the frame's
+    /// [`var_at`](crate::frame::var_at) takes the root of `h` first), two ends where the frame makes
+    /// up to four, and no frame to fill and copy. `None` where
+    /// that frame would not be a [`Geometry::Frame`](crate::frame::Geometry::Frame)
+    /// (`sigma_s = 0`, an empty segment, a light on the ray's line): the caller
+    /// builds the [`Geometry`](crate::frame::Geometry) for those.
+    #[inline]
+    pub(crate) fn new(ray: &Ray, medium: &Medium, light: &Light) -> Option<Ends> {
+        let (t_min, t_max) = (ray.t_min(), ray.t_max());
+        if medium.sigma_s() == 0.0 || t_min == t_max {
+            return None;
+        }
+        let (x_h, c, h) = line_offset(ray, light, true);
+        if on_line(x_h, h) {
+            return None;
+        }
+        // v at dt = t - x_h: h / (r - dt) before the foot, (r + dt) / h after
+        // it, r = sqrt(|c|^2 + dt^2) from the sum of squares h is the root of,
+        // so that the roots of h and r run side by side, not one after the
+        // other (var_at: h first, then hypot(h, dt), then the half's variable
+        // and, after the foot, its reciprocal: two divisions). Within 4.5 u
+        // like var_at's; dt = 0 gives r = h and v = 1 exactly.
+        let s2 = math::dot(c, c);
+        let v_at = |dt: f64| -> f64 {
+            if dt == f64::INFINITY {
+                return f64::INFINITY;
+            }
+            let q = s2 + dt * dt;
+            let r = if (math::PLAIN_MIN..=f64::MAX).contains(&q) && (math::PLAIN_MIN..=f64::MAX).contains(&s2) {
+                math::sqrt(q)
+            } else {
+                math::hypot(h, dt)
+            };
+            if dt < 0.0 {
+                h / (r - dt)
+            } else {
+                (r + dt) / h
+            }
+        };
+        // (v_a = inf only where (r + dt)/h overflows: f64::MAX, as v_range's
+        // x = 0 case)
+        let va = v_at(t_min - x_h).min(f64::MAX);
+        let vb = v_at(t_max - x_h);
+        let sigma_t = medium.sigma_t();
+        Some(Ends {
+            big_h: sigma_t * h,
+            va,
+            vb,
+            log_shift: sigma_t * (t_min - x_h),
+            pre: 2.0 * medium.sigma_s() / h,
+        })
+    }
+}
+
 /// The closed-form value and an estimate of its rounding error (absolute),
 /// without checking [`applies`]. The two `e^z E1(z)` values carry a few ulps
 /// of their own size; their difference can be much smaller (a short segment,
@@ -75,23 +164,119 @@ pub fn applies(f: &Frame) -> bool {
 /// `4 eps (|S_a| + |S_b|)` times the prefactor, so that a complete
 /// cancellation (`S_b = S_a` in f64: a segment very short or very far from
 /// the light) reports that error on a value of 0, not `0 * inf = NaN`
-/// (the stress test's "known failure A" on the closed form).
+/// (the stress test's "known failure A" on the closed form). Each `|S|` (and
+/// each size in [`value_of`]'s series form) is taken as `|Re S| + |Im S|`,
+/// between `|S|` and `sqrt(2) |S|`, which saves a square root on the way out.
 pub(crate) fn value(f: &Frame) -> (f64, f64) {
-    let (va, vb) = v_range(f);
-    let h = f.big_h;
+    value_of(&Ends::of(f))
+}
+
+/// [`value`] on the closed form's numbers. Where `e^{-H (v_b - v_a)} / (H v_b)`
+/// is below `2^-56 |Im S_a|`, `S_b` is not computed (`|S(u)| <= 1/Re u` on
+/// `Re u > 0`: the far end would move the value by at most a quarter of an ulp;
+/// in thick media the kernel has died out before the segment's end).
+///
+/// Where both arguments lie in the Ei series' disc (`|u_b| = H |v_b + i| <= 1`,
+/// so `|u_a| <= 1` too), [`series_value`] instead.
+#[inline]
+pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
+    let (va, vb, h) = (k.va, k.vb, k.big_h);
+    let rb2 = h * h * (vb * vb + 1.0);
+    // (v_b <= 1e150: (v_b - v_a)(v_b + v_a) stays finite)
+    if (rb2 <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + 1.0) <= 1.0) {
+        return series_value(k);
+    }
+    ei_value(k)
+}
+
+/// [`value_of`] by the two `e^z E1(z)` everywhere (the formula of the module docs).
+#[inline]
+fn ei_value(k: &Ends) -> (f64, f64) {
+    let (va, vb, h) = (k.va, k.vb, k.big_h);
     let wa = e1_scaled_c(C::new(h * va, h));
     let wb = if vb.is_finite() {
-        e1_scaled_c(C::new(h * vb, h)) * math::exp(-h * (vb - va))
+        let damp = math::exp(-h * (vb - va));
+        // |S(u)| <= 1/Re u on Re u > 0 (S(u) = Int_0^inf e^{-u t}/(1 + t) dt),
+        // so |damp Im S_b| <= damp / (H v_b): where that is below 2^-56 |Im S_a|
+        // the far end moves m0 by at most 2^-56 of itself (a quarter of an ulp)
+        // and is not computed (a thick medium: the kernel has died out there)
+        if damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(wa.im) * (h * vb) {
+            C::new(0.0, 0.0)
+        } else {
+            e1_scaled_c(C::new(h * vb, h)) * damp
+        }
     } else {
         C::new(0.0, 0.0)
     };
     let m0 = (wb - wa).im;
-    let log_front = f.log_shift - h * va; // = -sigma_t r(t_min)
-    let scale = f.pre * FRAC_1_4PI * math::exp(log_front);
+    let log_front = k.log_shift - h * va; // = -sigma_t r(t_min)
+    let scale = k.pre * FRAC_1_4PI * math::exp(log_front);
     let v = scale * m0;
-    // (|S| by the plain root: an estimate; within 2 u of hypot)
-    let err = 4.0 * f64::EPSILON * (math::hypot_plain(wa.re, wa.im) + math::hypot_plain(wb.re, wb.im));
+    // (|S| by |Re S| + |Im S|, between |S| and sqrt(2) |S|: a square root on
+    // the way out costs more than the value's own last steps)
+    let err = 4.0 * f64::EPSILON * (l1(wa) + l1(wb));
     (v, math::abs(scale) * err)
+}
+
+/// [`value_of`] where `|u_b| <= 1` (or, for an unbounded ray, `|u_a| <= 1`),
+/// `u = H (v + i)`: there `S(u) = e^u E1(u)` is `E1` by its series times
+/// `e^u = e^{H v} e^{i H}`, and the `e^{H v}` cancel against the kernel's
+/// factors, so the value is
+///
+/// ```text
+/// L_m = (sigma_s / (2 pi h)) e^{sigma_t (t_min - x_h)} Im[ e^{i H} (E1(u_b) - E1(u_a)) ],
+/// E1(u_b) - E1(u_a) = -ln((v_b + i)/(v_a + i)) - H (v_b - v_a) Q[u_a, u_b],
+/// ln((v_b + i)/(v_a + i)) = (1/2) ln1p((v_b - v_a)(v_b + v_a)/(1 + v_a^2)) + i atan2(v_a - v_b, 1 + v_a v_b)
+/// ```
+///
+/// with `Q(u) = sum (-u)^k/(k k!)` and `Q[u_a, u_b]` its divided difference
+/// ([`e1_series_divided_difference`]; `gamma` cancels, `H` cancels in the
+/// ratio, and `u_b - u_a = H (v_b - v_a)` is real). One `exp`, one
+/// `sin`/`cos`, one `ln1p` and one `atan2`, where two `e^z E1(z)` by the
+/// series and the two factors take two `ln`, two `atan2`, two `sin`/`cos` and
+/// four `exp`; and neither the logarithms' difference nor the sums'
+/// difference, which cancel on a short segment, is formed as a difference.
+/// The exponent cannot overflow: `sigma_t (t_min - x_h) = -sigma_t r(t_min) + H v_a <= 1`.
+/// For an unbounded ray `E1(u_b) = 0` and `E1(u_a)` is [`e1`] (the same series).
+///
+/// Error estimate (absolute, as [`value`]'s): `4 eps` times the prefactor
+/// times `|ln| + |H (v_b - v_a) Q[u_a, u_b]| + v_a/(1 + v_a^2) + v_b/(1 + v_b^2)`
+/// (the unbounded ray: `|E1(u_a)| + v_a/(1 + v_a^2)`). The first two parts
+/// are computed to a few ulps of their own size (the ratio's logarithm to a
+/// few ulps of itself; the divided difference, led by its term `-1` with the
+/// others falling by at least `k^2/(k+1)` in `|u|`, to a few ulps of itself),
+/// and `Im[e^{i H} D]` is within a few ulps of `|D|`, which they bound. The
+/// last two are the ends' own rounding (`v_a`, `v_b` within `4.5 u` each, from
+/// [`var_at`](crate::frame::var_at)), which moves the integral by at most `4.5 u v e^{-H v}/(1 + v^2)`
+/// at each end: on a short segment far from the light that, not the formula,
+/// limits the accuracy (`v_b - v_a` is known only to `4.5 u (v_a + v_b)`;
+/// the Ei form's cancellation estimate, much larger, covered it).
+fn series_value(k: &Ends) -> (f64, f64) {
+    let (va, vb, h) = (k.va, k.vb, k.big_h);
+    let (sh, ch) = math::sin_cos(h);
+    let ua = C::new(h * va, h);
+    let (d, size) = if vb.is_finite() {
+        let ub = C::new(h * vb, h);
+        let ln_re = 0.5 * math::ln_1p((vb - va) * (vb + va) / (1.0 + va * va));
+        let ln_im = math::atan2(va - vb, 1.0 + va * vb);
+        // Q(u_b) - Q(u_a) = (u_b - u_a) Q[u_a, u_b], u_b - u_a = H (v_b - v_a) real
+        let dq = e1_series_divided_difference(ua, ub) * (h * (vb - va));
+        let d = C::new(-ln_re, -ln_im) - dq;
+        let size = math::abs(ln_re) + math::abs(ln_im) + l1(dq) + va / (1.0 + va * va) + vb / (1.0 + vb * vb);
+        (d, size)
+    } else {
+        let e = e1(ua);
+        (-e, l1(e) + va / (1.0 + va * va))
+    };
+    let m = sh * d.re + ch * d.im;
+    let scale = k.pre * FRAC_1_4PI * math::exp(k.log_shift);
+    (scale * m, math::abs(scale) * 4.0 * f64::EPSILON * size)
+}
+
+/// `|Re z| + |Im z|`, within `[|z|, sqrt(2) |z|]`: the error estimates' size of a complex number.
+#[inline(always)]
+fn l1(z: C) -> f64 {
+    math::abs(z.re) + math::abs(z.im)
 }
 
 /// The `closed_form` method on a frame; `Unsupported` unless [`applies`].
@@ -104,4 +289,146 @@ pub fn evaluate(f: &Frame) -> Result<Estimate, EvalError> {
     }
     let (v, err) = value(f);
     Ok(Estimate::new(v, Method::ClosedForm, Work::ei(2), err))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frame::Geometry;
+    use crate::phase::Phase;
+
+    /// SplitMix64, for reproducible draws.
+    fn next(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// `Ends::new` (no frame) gives the numbers of `Ends::of` on the frame
+    /// with the plain root for `h` (`H`, `log_shift`, `pre` bit for bit, the
+    /// ends within 8 u, the values within their estimates), and `None`
+    /// exactly where that frame is degenerate: lights on both sides of the foot, behind the
+    /// origin, near the line (down to 1e-12 of the distance), unbounded and
+    /// finite segments, thin and thick media.
+    #[test]
+    fn direct_ends_equal_the_frames() {
+        let mut s = 17u64;
+        let mut frames = 0;
+        let mut worst_end = 0.0f64;
+        for k in 0..4000 {
+            let mut r = || next(&mut s);
+            let o = [r() * 10.0 - 5.0, r() * 10.0 - 5.0, r() * 10.0 - 5.0];
+            let d = [r() - 0.5, r() - 0.5, r() - 0.5];
+            let t_min = if k % 4 == 0 { 0.0 } else { r() * 3.0 };
+            let t_max = match k % 3 {
+                0 => f64::INFINITY,
+                1 => t_min,
+                _ => t_min + r() * 20.0,
+            };
+            let Ok(ray) = Ray::new(o, d, t_min, t_max) else {
+                continue;
+            };
+            let along = r() * 30.0 - 10.0;
+            let off = 10f64.powf(-12.0 * r()) * if k % 7 == 0 { 0.0 } else { 1.0 };
+            let p = ray.at(along);
+            let l = [p[0] + off * d[1], p[1] - off * d[0], p[2] + off * 0.3];
+            let light = Light::point(l).unwrap();
+            let sigma_t = 10f64.powf(4.0 * r() - 3.0);
+            let sigma_s = if k % 11 == 0 { 0.0 } else { sigma_t * r() };
+            let medium = Medium::new(sigma_s, sigma_t, Phase::Isotropic).unwrap();
+            let direct = Ends::new(&ray, &medium, &light);
+            match Geometry::new_plain_h(&ray, &medium, &light) {
+                Ok(Geometry::Frame(f)) => {
+                    let want = Ends::of(&f);
+                    let got = direct.expect("a frame, so Ends::new must answer");
+                    for (a, b) in [
+                        (got.big_h, want.big_h),
+                        (got.log_shift, want.log_shift),
+                        (got.pre, want.pre),
+                    ] {
+                        assert_eq!(a.to_bits(), b.to_bits(), "case {k}: {got:?} vs {want:?}");
+                    }
+                    // the ends within 8 u of the frame's (each within 4.5 u of the truth)
+                    for (a, b) in [(got.va, want.va), (got.vb, want.vb)] {
+                        assert!(
+                            a == b || (a - b).abs() <= 8.0 * 1.12e-16 * b.abs(),
+                            "case {k}: {got:?} vs {want:?}"
+                        );
+                        worst_end = worst_end.max(if a == b { 0.0 } else { (a - b).abs() / b.abs() });
+                    }
+                    // and the values within the two estimates (which cover the
+                    // ends' rounding) and the kernel's amplification of it
+                    let (v, e) = value_of(&got);
+                    let (vf, ef) = value(&f);
+                    let far = if got.vb.is_finite() { got.vb } else { got.va };
+                    let amp = 1.0 + got.big_h * (got.va + far);
+                    assert!(
+                        (v - vf).abs() <= 2.0 * (e + ef) + 2e-15 * amp * vf.abs(),
+                        "case {k}: {v} (+- {e}) vs {vf} (+- {ef})"
+                    );
+                    frames += 1;
+                }
+                _ => assert!(direct.is_none(), "case {k}: degenerate, yet {direct:?}"),
+            }
+        }
+        assert!(frames > 1500, "only {frames} frames");
+        println!("ends against the frame's: worst relative difference {worst_end:.2e}");
+    }
+
+    /// Inside the series disc the series form and the two `e^z E1(z)` agree
+    /// within the sum of their error estimates, `v_a` from 1e-6 to 1e3, `H` up
+    /// to the disc's edge, segments from `1e-12 v_a` long to unbounded; and on
+    /// the short ones, where the Ei form cancels, the series form agrees with
+    /// Simpson's rule to 1e-14.
+    #[test]
+    fn series_form_agrees_with_the_ei_form() {
+        let mut s = 5u64;
+        let (mut worst, mut worst_short) = (0.0f64, 0.0f64);
+        for k in 0..3000 {
+            let mut r = || next(&mut s);
+            let va = 10f64.powf(9.0 * r() - 6.0);
+            let vb = match k % 4 {
+                0 => f64::INFINITY,
+                1 => va * (1.0 + 10f64.powf(-6.0 - 6.0 * r())),
+                _ => va + 10f64.powf(6.0 * r() - 3.0),
+            };
+            let edge = if vb.is_finite() { vb } else { va };
+            let big_h = 10f64.powf(-6.0 * r()) / (edge * edge + 1.0).sqrt();
+            let e = Ends {
+                big_h,
+                va,
+                vb,
+                log_shift: -r(),
+                pre: 1.0,
+            };
+            let (vs, es) = series_value(&e);
+            let (ve, ee) = ei_value(&e);
+            assert!(
+                (vs - ve).abs() <= es + ee,
+                "case {k}: {e:?}: series {vs} (+- {es}) vs Ei {ve} (+- {ee})"
+            );
+            assert!(vs > 0.0, "case {k}: {e:?}: {vs}");
+            if k % 4 == 1 {
+                // a segment of relative length 1e-12 to 1e-6 (v_b - v_a exact,
+                // by Sterbenz), where the Ei form loses up to 12 digits: Simpson's
+                // rule is exact there to ~(v_b - v_a)^4 relative
+                let g = |v: f64| math::exp(-big_h * v) / (1.0 + v * v);
+                let vm = 0.5 * (va + vb);
+                let simpson = (vb - va) / 6.0 * (g(va) + 4.0 * g(vm) + g(vb));
+                let mid = FRAC_1_4PI * math::exp(e.log_shift) * simpson;
+                let rel = (vs - mid).abs() / mid;
+                assert!(rel <= 1e-13, "case {k}: {e:?}: series {vs} vs Simpson {mid}: {rel:.2e}");
+                worst_short = worst_short.max(rel);
+            } else if ee <= 1e-14 * ve {
+                worst = worst.max((vs - ve).abs() / vs);
+            }
+        }
+        println!(
+            "series vs Ei form where the Ei form's estimate is below 1e-14: worst relative difference {worst:.2e}; \
+             short segments against Simpson's rule: {worst_short:.2e}"
+        );
+        assert!(worst <= 1e-14);
+    }
 }
