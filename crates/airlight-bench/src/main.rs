@@ -140,7 +140,7 @@ fn main() -> ExitCode {
             }
             stats.push(s);
         }
-        let ei_floor_ns = c.isotropic.then(|| sweep::ei_floor_ns(c, &settings));
+        let floor = c.isotropic.then(|| sweep::ei_floor_ns(c, &settings));
         let (hlo, hhi) = c
             .queries
             .iter()
@@ -160,7 +160,8 @@ fn main() -> ExitCode {
             queries: c.queries.len(),
             h_range: (hlo, hhi),
             stats,
-            ei_floor_ns,
+            ei_floor_ns: floor.map(|f| f.0),
+            ei_floor_auto_ns: floor.map(|f| f.1),
         });
     }
 

@@ -74,6 +74,8 @@ pub struct CategoryResult {
     pub stats: Vec<Stats>,
     /// Two complex `e^z E1(z)` evaluations, median ns (isotropic categories).
     pub ei_floor_ns: Option<f64>,
+    /// `auto` at 1e-6 timed beside the floor, query by query, median ns.
+    pub ei_floor_auto_ns: Option<f64>,
 }
 
 #[derive(Clone, Debug)]
@@ -289,28 +291,28 @@ pub fn at_1e6(run: &Run) -> Vec<Outcome> {
 }
 
 /// Target 3: isotropic light and phase, auto (at tolerance 1e-6) within 2x
-/// of two complex Ei evaluations.
+/// of two complex Ei evaluations (issue 5), and within 1.2x (issue 10); auto
+/// is timed beside the floor, query by query ([`crate::sweep::ei_floor_ns`]).
 pub fn ei_floor(run: &Run) -> Vec<Outcome> {
     let mut out = Vec::new();
     for c in run.categories.iter().filter(|c| c.isotropic) {
-        let (Some(floor), Some(a)) = (
-            c.ei_floor_ns,
-            c.stats.iter().find(|s| s.family == "auto" && s.param.1 == 1e-6),
-        ) else {
+        let (Some(floor), Some(a)) = (c.ei_floor_ns, c.ei_floor_auto_ns) else {
             continue;
         };
-        let r = a.time_ns / floor;
-        out.push(Outcome {
-            target: "auto / (2 complex Ei) <= 2".into(),
-            category: c.name.clone(),
-            measured: format!(
-                "auto tol 1e-6 {} vs two e1_scaled_c {}",
-                fmt_ns(a.time_ns),
-                fmt_ns(floor)
-            ),
-            ratio: r,
-            pass: r <= 2.0,
-        });
+        let r = a / floor;
+        for (level, issue) in [(2.0, 5), (1.2, 10)] {
+            out.push(Outcome {
+                target: format!("auto / (2 complex Ei) <= {level} (issue {issue})"),
+                category: c.name.clone(),
+                measured: format!(
+                    "issue {issue}, <= {level}: auto tol 1e-6 {} vs two e1_scaled_c {}, timed in turn on each query",
+                    fmt_ns(a),
+                    fmt_ns(floor)
+                ),
+                ratio: r,
+                pass: r <= level,
+            });
+        }
     }
     out
 }
@@ -442,8 +444,9 @@ pub fn results_md(run: &Run) -> String {
         if let Some(f) = c.ei_floor_ns {
             let _ = writeln!(
                 s,
-                "Floor: two complex `e1_scaled_c` evaluations, median {}.\n",
-                fmt_ns(f)
+                "Floor: two complex `e1_scaled_c` evaluations, median {} (auto at 1e-6 timed beside it, query by query: {}).\n",
+                fmt_ns(f),
+                c.ei_floor_auto_ns.map_or("-".into(), fmt_ns)
             );
         }
         s += "| method | parameter | time / eval | work (median) | err median | err p99 | err max | verified |\n|---|---|---|---|---|---|---|---|\n";
@@ -516,7 +519,7 @@ pub fn targets_md(run: &Run) -> String {
     outcome_table(&mut s, &pareto(run), "worst t_auto / t_baseline");
     s += "## 2. At p99 error 1e-6: `auto` >= 3x faster than gauss_legendre and >= 30x faster than ray_march in thick categories (H >= 10), >= 1x gauss_legendre elsewhere\n\n";
     outcome_table(&mut s, &at_1e6(run), "t_baseline / t_auto");
-    s += "## 3. Isotropic light and phase: `auto` within 2x of two complex Ei evaluations\n\nThe floor: `airlight_core::special::e1_scaled_c` at the closed form's two arguments `H (v_a + i)`, `H (v_b + i)` of each query (unbounded rays: `v_a` twice).\n\n";
+    s += "## 3. Isotropic light and phase: `auto` within 2x (issue 5) and 1.2x (issue 10) of two complex Ei evaluations\n\nThe floor: `airlight_core::special::e1_scaled_c` at the closed form's two arguments `H (v_a + i)`, `H (v_b + i)` of each query (unbounded rays: `v_a` twice). `auto` at tolerance 1e-6 is timed beside it, in turn on each query (three alternations, the fastest of each), so that the machine's load cannot change between the two; the medians over the category are compared.\n\n";
     outcome_table(&mut s, &ei_floor(run), "t_auto / t_floor");
     let other = pareto_all(run);
     s += "## For the record: other evaluators faster than `auto` at auto's own error levels\n\nNot a target (they are not baselines), but where `auto`'s choice leaves speed on the table.\n\n";
@@ -560,7 +563,7 @@ pub fn results_json(run: &Run) -> Value {
         "categories": run.categories.iter().map(|c| json!({
             "name": c.name, "group": c.group, "description": c.description, "thick": c.thick, "isotropic": c.isotropic,
             "queries": c.queries, "h_min": c.h_range.0, "h_max": c.h_range.1,
-            "ei_floor_ns": c.ei_floor_ns,
+            "ei_floor_ns": c.ei_floor_ns, "ei_floor_auto_ns": c.ei_floor_auto_ns,
             "points": c.stats.iter().map(stats_json).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
         "images": run.images.as_ref().map(|v| v.iter().map(|i| json!({"method": i.family, "param": i.param, "seconds": i.seconds, "rel_rmse": i.rel_rmse, "max_rel": i.max_rel})).collect::<Vec<_>>()),

@@ -255,9 +255,14 @@ pub fn measure(p: &Point, cat: &Category, s: &Settings) -> Stats {
 
 /// The floor of the isotropic targets: two complex `e^z E1(z)` evaluations
 /// at the closed form's arguments `H (v_a + i)` and `H (v_b + i)` (for an
-/// unbounded ray, `v_a` twice). Median over the category's queries, ns.
-pub fn ei_floor_ns(cat: &Category, s: &Settings) -> f64 {
-    let mut times: Vec<f64> = cat
+/// unbounded ray, `v_a` twice), and `auto` at tolerance 1e-6 on the same
+/// query, timed right after it: the pair is measured query by query, so that a
+/// change of the machine's load between the sweep and the floor (seen: the
+/// floor alone moved 72-139 ns between runs) cannot move the ratio. Medians
+/// over the category's queries, ns: `(floor, auto)`.
+pub fn ei_floor_ns(cat: &Category, s: &Settings) -> (f64, f64) {
+    let auto = Method::Auto { tolerance: 1e-6 };
+    let (mut floor, mut beside): (Vec<f64>, Vec<f64>) = cat
         .queries
         .iter()
         .map(|q| {
@@ -265,11 +270,24 @@ pub fn ei_floor_ns(cat: &Category, s: &Settings) -> f64 {
             let vb = if vb.is_finite() { vb } else { va };
             let za = Complex64::new(q.big_h * va, q.big_h);
             let zb = Complex64::new(q.big_h * vb, q.big_h);
-            time_ns(s, || {
-                black_box(e1_scaled_c(black_box(za)));
-                black_box(e1_scaled_c(black_box(zb)));
-            })
+            let (mut f, mut a) = (f64::INFINITY, f64::INFINITY);
+            // alternate three times, keeping each one's fastest
+            for _ in 0..3 {
+                f = f.min(time_ns(s, || {
+                    black_box(e1_scaled_c(black_box(za)));
+                    black_box(e1_scaled_c(black_box(zb)));
+                }));
+                a = a.min(time_ns(s, || {
+                    let _ = black_box(airlight(
+                        black_box(&q.ray),
+                        black_box(&q.medium),
+                        black_box(&q.light),
+                        black_box(&auto),
+                    ));
+                }));
+            }
+            (f, a)
         })
-        .collect();
-    median(&mut times)
+        .unzip();
+    (median(&mut floor), median(&mut beside))
 }
