@@ -349,13 +349,27 @@ impl Cone {
     pub fn cos_outer(&self) -> f64 {
         self.cos_outer
     }
-    /// `1 - cos(inner angle)`, computed as `2 sin^2(inner/2)`.
+    /// `1 - cos(inner angle)`: `2 sin^2(inner/2)` below 60 degrees, `1 - cos` above.
     pub fn omc_inner(&self) -> f64 {
         self.omc_inner
     }
-    /// `1 - cos(outer angle)`, computed as `2 sin^2(outer/2)`.
+    /// `1 - cos(outer angle)`: `2 sin^2(outer/2)` below 60 degrees, `1 - cos` above.
     pub fn omc_outer(&self) -> f64 {
         self.omc_outer
+    }
+    /// Whether the falloff `s` is best formed from `cos_l` (a wide cone)
+    /// rather than from `1 - cos_l` (docs/numerics.md section 7). Near the
+    /// outer edge, `s = (omc_o - omc)/(omc_o - omc_i)` carries the relative
+    /// error `eps omc_o / (omc_o - omc)` (the rounding of `omc` near `omc_o`),
+    /// `s = (cos_l - cos_o)/(cos_i - cos_o)` the error
+    /// `eps (|cos_l| + |cos_o|) / (cos_l - cos_o)`: the cosine form is the
+    /// better one where `2 cos_o < omc_o`, i.e. `cos_o < 1/3` (outer angle
+    /// above 70.5 degrees). At 90 degrees (`cos_o = 0`) `s = cos_l / cos_i`
+    /// keeps the relative accuracy of `cos_l`, where the `1 - cos_l` form lost
+    /// `eps / cos_l` (1e-7 at `cos_l = 1e-9`: a light grazing the plane of a
+    /// hemispherical spot).
+    pub fn by_cos(&self) -> bool {
+        2.0 * self.cos_outer < self.omc_outer
     }
 }
 
@@ -417,15 +431,35 @@ impl Profile {
             ));
         }
         let rad = math::PI / 180.0;
+        // cos(deg) = sin(90 - deg) from 45 degrees up: the complement is exact in degrees, so a
+        // 90 degree edge is cos_l = 0 exactly (cos(pi/2 rounded) = 6.1e-17 put
+        // the edge of a cone whose axis is perpendicular to the ray at
+        // nu ~ 3e-17, a kink 1e-17 from nu = 0; docs/numerics.md section 6), and
+        // near 90 the cosine keeps its relative accuracy.
+        // (below 45 degrees the cosine of the angle itself, as before)
+        let cos = |deg: f64| {
+            if deg < 45.0 {
+                math::cos(deg * rad)
+            } else {
+                math::sin((90.0 - deg) * rad)
+            }
+        };
+        // 1 - cos = 2 sin^2(deg/2) (no cancellation) below 60 degrees; above,
+        // cos <= 1/2 and 1 - cos is exact to half an ulp (and 1 at 90, in step
+        // with cos = 0, where 2 sin^2(45) rounds to 1 - 2^-52)
         let omc = |deg: f64| {
-            let s = math::sin(0.5 * deg * rad);
-            2.0 * s * s
+            if deg >= 60.0 {
+                1.0 - cos(deg)
+            } else {
+                let s = math::sin(0.5 * deg * rad);
+                2.0 * s * s
+            }
         };
         Ok(Profile::Cone(Cone {
             inner_deg: i,
             outer_deg: o,
-            cos_inner: math::cos(i * rad),
-            cos_outer: math::cos(o * rad),
+            cos_inner: cos(i),
+            cos_outer: cos(o),
             omc_inner: omc(i),
             omc_outer: omc(o),
         }))
@@ -733,6 +767,27 @@ mod tests {
         assert_eq!(p.eval(math::cos(31f64.to_radians())), 0.0);
         let c = 0.5 * (math::cos(20f64.to_radians()) + math::cos(30f64.to_radians()));
         assert!((p.eval(c) - 0.25).abs() < 1e-15);
+    }
+
+    #[test]
+    fn hemisphere_edge_is_exactly_zero() {
+        // a 90 degree cone's edge is cos_l = 0 exactly (not cos(pi/2 rounded) = 6.1e-17)
+        let Profile::Cone(k) = Profile::cone(0.0, 90.0).unwrap() else {
+            unreachable!()
+        };
+        assert_eq!((k.cos_outer(), k.omc_outer()), (0.0, 1.0));
+        assert!(k.by_cos());
+        // near 90 degrees the cosine keeps its relative accuracy (cos(o rad) is off by 6e-17 absolute)
+        let Profile::Cone(k) = Profile::cone(10.0, 89.999999).unwrap() else {
+            unreachable!()
+        };
+        let want = 1.7453292475877967e-8; // mpmath: cos(89.999999 as f64, degrees)
+        assert!((k.cos_outer() - want).abs() < 4.0 * f64::EPSILON * want);
+        // narrow cones keep the 1 - cos form
+        let Profile::Cone(k) = Profile::cone(0.0, 60.0).unwrap() else {
+            unreachable!()
+        };
+        assert!(!k.by_cos());
     }
 
     #[test]

@@ -25,6 +25,7 @@ impl Frame<'_> {
     pub fn regime(&self, side: Side, x_mid: f64) -> Regime {
         match self.profile {
             Profile::Uniform => Regime::Full,
+            Profile::Cone(k) if k.by_cos() => self.profile.regime(self.cos_l(side, x_mid)),
             p @ Profile::Cone { .. } => p.regime_omc(self.omc_l_at(side, x_mid)),
             p => p.regime(self.cos_l(side, x_mid)),
         }
@@ -95,11 +96,12 @@ impl Frame<'_> {
     }
 
     /// The smooth branch of the profile from `A = u/sqrt(1+u^2)`, `B = 1/sqrt(1+u^2)`:
-    /// `cos_l = d_el A + d_c B`; the cone through `1 - cos_l` ([`Self::omc_from`]).
+    /// `cos_l = d_el A + d_c B`; a narrow cone through `1 - cos_l`
+    /// ([`Self::omc_from`]), a wide one through `cos_l` ([`crate::light::Cone::by_cos`]).
     #[inline]
     fn profile_smooth<S: Scalar>(&self, a: S, b: S) -> S {
         match self.profile {
-            Profile::Cone(_) => self.profile.eval_cone_omc(self.omc_from(a, b)),
+            Profile::Cone(k) if !k.by_cos() => self.profile.eval_cone_omc(self.omc_from(a, b)),
             p => p.eval_smooth(a * self.d_el + b * self.d_c),
         }
     }
