@@ -279,9 +279,11 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
                     continue;
                 };
                 let lo = lo_kept;
-                if zero_ok && lo == 0.0 && zero_reach(f) < ZERO_TAIL * x {
+                if zero_ok && lo < NEAR_ZERO * x && zero_reach(f) < ZERO_TAIL * x {
                     // cos^e's zero at (or next to) nu = 0: the profile's branch
                     // is not analytic on any disc about 0 that reaches the piece
+                    // (also for a bounded ray, lo > 0: the expansion at 0 of
+                    // [5e-10, 1] with the zero at 1e-17 overflowed to inf)
                     zero_ok = false;
                 }
                 // auto's cost model: a plain Gauss rule on the whole
@@ -570,9 +572,10 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
     let end_err = math::abs(poly(sa) - fa).max(math::abs(poly(sb) - fb)) * math::abs(m[0]);
     p.value = front * sum;
     p.err = front * tail_estimate(&coef.c[..terms], &m[..terms]).max(end_err);
-    if p.value.is_nan() || p.err.is_nan() {
-        // a series or moment that is not a number (no case known since the
-        // tail pieces; kept so that no NaN leaves a piece): the trapezoid in
+    if !p.value.is_finite() || !p.err.is_finite() {
+        // a series or moment that is not a finite number (no case known since
+        // the tail pieces and the zero check of bounded rays; kept so that no
+        // NaN or inf leaves a piece): the trapezoid in
         // the piece's variable, and split (at the resolution of f64 the
         // loop keeps the trapezoid)
         let g = |x: f64| {
