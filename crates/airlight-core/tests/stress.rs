@@ -1274,3 +1274,114 @@ fn regression_closed_form_complete_cancellation() {
         r.value
     );
 }
+
+/// Issue 10, the strategy's axis perpendicular to the ray drawn for every
+/// profile: a 90 degree cone ("hemisphere") whose axis is perpendicular to
+/// the ray, the light grazing the ray's line (`h` = 1e-12 and 3e-17), so
+/// that `cos_l` ~ 1e-9 and 5e-14 near the cone's edge. Two defects of the
+/// cone's numbers (light.rs): its edge was `cos(pi/2 rounded)` = 6.1e-17,
+/// a kink at `nu ~ 3e-17`, 1e-17 from `nu = 0` (adaptive spent all 767
+/// pieces, auto fell back to the reference quadrature), and the falloff was
+/// formed from `1 - cos_l`, whose rounding (`eps` absolute) is `eps / cos_l`
+/// relative to `s ~ cos_l`: 1.6e-8 off at 1e-9 by a Gauss rule (additivity at
+/// [`TIGHT`] failed by 3.6e-8), and the reference took 61 380 evaluations
+/// (30 now). Now the edge is exactly `cos_l = 0` and a wide cone's
+/// falloff is formed from `cos_l` (`Cone::by_cos`). mpmath values
+/// (tests/data/generators/stress_regressions.py, 40 digits, two subdivisions
+/// agree to 1e-24; the thick one by Gauss-Legendre on 137 and 160 panels, to 3e-16).
+#[test]
+#[allow(clippy::excessive_precision)] // reference values as printed (20 digits)
+                                      // fixed (was: auto 1.6e-8 off at 1e-9; auto's reference fallback)
+fn regression_hemisphere_edge_grazing() {
+    let hemi = Profile::cone(0.0, 90.0).unwrap();
+    let thin = Query {
+        origin: [0.0, 0.0, 0.0],
+        direction: [1.0, 0.0, 0.0],
+        t_min: 0.0,
+        t_max: 0.001,
+        sigma_s: 0.00024134248362688232,
+        sigma_t: 0.00024134248362688232,
+        phase: Phase::Isotropic,
+        position: [-0.001, 1.0000000000000002e-12, 0.0],
+        axis: [0.0, -1.0, 0.0],
+        profile: hemi,
+    };
+    let b = 0.0002962148300768212;
+    let thick = Query {
+        t_max: f64::INFINITY,
+        sigma_s: 1e6,
+        sigma_t: 1e6,
+        position: [-0.0005999999999999699, 3.000012015587496e-17, 0.0],
+        ..thin.clone()
+    };
+    let cases = [
+        (thin.clone(), 5.6015800574834581312e-21),
+        (thin.with_segment(0.0, b), 3.4623191024443045362e-21),
+        (thin.with_segment(b, 0.001), 2.1392611079732620563e-21),
+        (thick, 7.2990769242650083e-283),
+    ];
+    for (q, want) in cases {
+        let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference).unwrap();
+        assert!(
+            (r.value - want).abs() < 1e-12 * want,
+            "reference {r:?} vs mpmath {want:e}"
+        );
+        for tol in [1e-3, 1e-6, TIGHT] {
+            for m in [
+                Method::Auto { tolerance: tol },
+                Method::Adaptive {
+                    tolerance: tol,
+                    terms: 0,
+                },
+            ] {
+                let a = airlight(&q.ray(), &q.medium(), &q.light(), &m).unwrap();
+                assert!(a.error_estimate.is_finite(), "{m:?}: {a:?}");
+                assert!(!matches!(a.method, Method::Reference), "{m:?}: fell back to reference");
+                let rel = (a.value - want).abs() / want;
+                assert!(rel <= AUTO_FACTOR * tol, "{m:?}: {a:?} vs {want:e}, rel {rel:.2e}");
+                assert!(a.work.total() < 100, "{m:?}: {:?}", a.work);
+            }
+        }
+    }
+}
+
+/// Issue 10 (the all-profile perpendicular axis, seed 1): a `cos^0.1` spot
+/// whose axis is perpendicular to a bounded ray up to rounding (`cos_l`'s
+/// zero at `|nu| ~ 1e-17`), `nu` from 5e-10. The zero check of
+/// `eval/adaptive.rs` (`zero_reach`) looked only at intervals from `nu = 0`
+/// (unbounded rays), so `[5e-10, 1]` was expanded at 0, inside `powf`'s
+/// branch point's disc: the series overflowed, adaptive at 1e-12 answered
+/// `inf` (auto fell back to the reference). mpmath: 2.6220928879339446843e-5.
+#[test]
+#[allow(clippy::excessive_precision)]
+// fixed (was: adaptive value inf, estimate inf, 1 piece)
+fn regression_cos_power_zero_near_nu_0_bounded() {
+    let q = Query {
+        origin: [0.0, 0.0, 0.0],
+        direction: [0.0, 0.7713119235556877, -0.6364573171712499],
+        t_min: 0.0,
+        t_max: 66.82084273792425,
+        sigma_s: 1.4965390423495047e-11,
+        sigma_t: 1.4965390423495047e-11,
+        phase: Phase::Isotropic,
+        position: [-6.562388300946197e-8, -8.013576504612778e-9, -9.711518654235925e-9],
+        axis: [0.9820870303423612, 0.11992630108007693, 0.1453366682656958],
+        profile: Profile::CosPower { exponent: 0.1 },
+    };
+    let want = 2.6220928879339446843e-5;
+    for tol in [1e-3, 1e-6, TIGHT, 1e-12] {
+        for m in [
+            Method::Auto { tolerance: tol },
+            Method::Adaptive {
+                tolerance: tol,
+                terms: 0,
+            },
+        ] {
+            let a = airlight(&q.ray(), &q.medium(), &q.light(), &m).unwrap();
+            assert!(a.error_estimate.is_finite(), "{m:?}: {a:?}");
+            assert!(!matches!(a.method, Method::Reference), "{m:?}: fell back to reference");
+            let rel = (a.value - want).abs() / want;
+            assert!(rel <= AUTO_FACTOR * tol, "{m:?}: {a:?} vs {want:e}, rel {rel:.2e}");
+        }
+    }
+}

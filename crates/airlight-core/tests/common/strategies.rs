@@ -18,7 +18,7 @@
 //! | `|g|`, `|k|` | < [`G_MAX`] = 0.9999 | 0, +-0.9999 |
 //! | cos_power exponent | 0.1 .. [`EXP_MAX`] = 10000 | 1, 2, 1000, 10000 |
 //! | cone outer angle | 0.01 .. 90 degrees | 0.01, 90; inner 0 and inner close to outer |
-//! | light axis | at the segment (within a few cone widths), random, straight away | |
+//! | light axis | at the segment (within a few cone widths), random, straight away, perpendicular to the ray at its line | |
 #![allow(dead_code)]
 
 use airlight_core::{Light, Medium, Phase, Profile, Ray};
@@ -191,8 +191,10 @@ pub fn query() -> BoxedStrategy<Query> {
         prop_oneof![1 => Just(1.0), 3 => 0.01f64..=1.0],
         phase(),
         profile(),
-        // axis: 0 at the segment, 1 random, 2 away from it
-        prop_oneof![5 => Just(0u8), 2 => Just(1u8), 1 => Just(2u8)],
+        // axis: 0 at the segment, 1 random, 2 away from it, 3 perpendicular to
+        // the ray, at its line (the profile's value at t = inf is its value
+        // at cos_l = 0: a cos^e zero, the 90 degree cone's edge, at nu = 0)
+        prop_oneof![5 => Just(0u8), 2 => Just(1u8), 1 => Just(2u8), 1 => Just(3u8)],
         -0.5f64..1.5,
         unit_vector(),
         0.0f64..3.0,
@@ -253,6 +255,15 @@ pub fn query() -> BoxedStrategy<Query> {
                         }
                     }
                     2 if dot(towards, towards) > 0.0 => scale(norm(towards), -1.0),
+                    3 => {
+                        let to_line = sub(origin, position);
+                        let p = sub(to_line, scale(d, dot(to_line, d)));
+                        if dot(p, p) > 0.0 {
+                            norm(p)
+                        } else {
+                            arand
+                        }
+                    }
                     _ => arand,
                 };
                 Query {
