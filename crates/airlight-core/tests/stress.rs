@@ -372,7 +372,10 @@ fn auto_1e_6_matches_reference_large() {
 /// the 11 416 `cos^e` answers at 1e-3 and 1e-6, 813 `adaptive` answers with a
 /// non-finite estimate and 643 `auto` answers from its reference fallback
 /// (after: none; its 17 104 cone answers had 2 fallbacks and 1 answer off by
-/// 1.3e-5 at 1e-6, older failures of the 90 degree cone, docs/numerics.md 10).
+/// 1.3e-5 at 1e-6, failures of the 90 degree cone's numbers, fixed since:
+/// [`regression_hemisphere_edge_grazing`]; [`query`] itself now draws such an
+/// axis for every profile, one in nine, and a scan with every axis drawn so,
+/// seeds 0-3, passes all eight large properties).
 fn perpendicular_cos_power_query() -> impl Strategy<Value = Query> {
     (
         query(),
