@@ -19,7 +19,9 @@
 // f64 on the host (per frame, relative to the camera) or as the difference
 // of two f32 positions: the frame is then exact for the f32 inputs and its
 // error is bounded as in frame.wgsl, relative error of order
-// eps |l - o| / h (h: the distance from the light to the ray's line).
+// eps |l - o| / h (h: the distance from the light to the ray's line). A
+// caller that can form q x dir without that cancellation (the renderer's
+// camera rays, from pixel offsets) passes it to airlight_segment_cx.
 // A ray whose line passes through the light (h rounds to 0) gets 0 from that
 // light (the integral diverges there), as the renderer does. The light's cone
 // is culled first (segment_may_be_lit): a light whose cone the segment misses
@@ -100,6 +102,13 @@ fn segment_may_be_lit_m(q: vec3f, d: vec3f, t1: f32, axis: vec3f, kind: u32, pro
 }
 
 fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium: AirlightMedium) -> vec3f {
+    return airlight_segment_cx(dir, t_min, t_max, light, medium, frame_cx(light.to_light.xyz, dir));
+}
+
+// airlight_segment with the ray-light cross product and foot given, cx =
+// (q x dir / |dir|, q . dir / |dir|) (frame.wgsl's frame_cx; the renderer's
+// camera rays form it from pixel offsets, docs/gpu.md)
+fn airlight_segment_cx(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium: AirlightMedium, cx: vec4f) -> vec3f {
     let inten = light.intensity.xyz;
     let kind = u32(light.to_light.w);
     let dn = normalize(dir);
@@ -123,7 +132,7 @@ fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, me
     // one frame and one evaluation for the three channels (the geometry is
     // theirs in common; the job's own H is the largest, for the planner)
     fi.medium = vec4f(max(max(s.x, s.y), s.z), max(max(t.x, t.y), t.z), 0.0, 0.0);
-    let fo = frame_res(fi);
+    let fo = frame_res_cx(fi, cx);
     if (!(fo.j.geo0.x > 0.0)) {
         return vec3f(0.0);
     }

@@ -25,9 +25,10 @@
 // give here is h for a ray aimed at the light: the rounding of q itself is
 // an eps |q| move of the light. The fallback: where c rounds to 0 exactly
 // there is no frame; frame_job marks the job (v_lo = -1) and the caller takes
-// the on-line limit (airlight-core's Geometry::OnLine); camera rays can do
-// better by forming the cross product from pixel offsets to the light's
-// projected position (docs/gpu.md).
+// the on-line limit (airlight-core's Geometry::OnLine). Camera rays do
+// better: the renderer forms c and x_h from the sample's offset to the
+// light's projected position (segment_entry.wgsl's camera_cx, relative error
+// O(eps) for every h > 0) and passes them to frame_res_cx (docs/gpu.md).
 
 struct FrameIn {
     // xyz: l - o, w: t_min
@@ -71,22 +72,34 @@ fn frame_chan(fo: FrameRes, s: vec3f, t: vec3f) -> Chan {
     return Chan(t * fo.h, -t * fo.r_lo, select(lp, vec3f(-1e4), s <= vec3f(0.0)));
 }
 
+// the cross product c = q x d / |d| (xyz) and the foot x_h = q . d / |d| (w)
+// of the ray's direction as given
+fn frame_cx(q: vec3f, d: vec3f) -> vec4f {
+    let dn = length(d);
+    return vec4f(cross(q, d) / dn, dot(q, d) / dn);
+}
+
 fn frame_res(fi: FrameIn) -> FrameRes {
+    return frame_res_cx(fi, frame_cx(fi.q.xyz, fi.d.xyz));
+}
+
+// the frame from a cross product and foot cx (frame_cx's layout) formed by
+// the caller: a renderer's camera rays form them from the sample's offset to
+// the light's image (segment_entry.wgsl's camera_cx), exact where q x d
+// cancels; everything else as frame_res
+fn frame_res_cx(fi: FrameIn, cx: vec4f) -> FrameRes {
     var j: Job;
-    // the cross product and the foot from the direction as given
-    let dn = length(fi.d.xyz);
-    let d = fi.d.xyz / dn;
-    let q = fi.q.xyz;
+    let d = fi.d.xyz / length(fi.d.xyz);
     let t_min = fi.q.w;
     let t_max = fi.d.w;
     let unbounded = t_max < 0.0;
-    let c = cross(q, fi.d.xyz) / dn;
+    let c = cx.xyz;
     let h = length(c);
     if (!(h > 0.0)) {
         j.geo0 = vec4f(-1.0, 0.0, 0.0, 0.0);
         return FrameRes(j, 0.0, 0.0);
     }
-    let x_h = dot(q, fi.d.xyz) / dn;
+    let x_h = cx.w;
     let sigma_s = fi.medium.x;
     let sigma_t = fi.medium.y;
     let dt_lo = t_min - x_h;
