@@ -70,6 +70,11 @@ pub struct RenderOptions {
     /// of them for most frames); `Some(0)` is an error. The image does not
     /// depend on it.
     pub band_rows: Option<u32>,
+    /// Form every camera ray's ray-light frame from the plain cross product
+    /// `q x d` of the f32 ray, not from the sample's offset to the light's
+    /// image (docs/gpu.md): the device frame before that remedy, for tests
+    /// that measure what the offsets buy. Off by default.
+    pub plain_frame: bool,
 }
 
 /// What a render did, besides the image.
@@ -246,7 +251,11 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     p.offs2[2] = buf.len() as u32;
     for s in 0..spp {
         let (sx, sy) = sample_offset(s, spp);
-        buf.push([sx as f32, sy as f32, 0.0, 0.0]);
+        // the offset, and in .zw the same as integers of the sample grid
+        // (offset_grid: the odd multiple of 1/G the f64 offset rounds), for
+        // the offsets to a light's image
+        let g = offset_grid(spp) as f64;
+        buf.push([sx as f32, sy as f32, (sx * g).round() as f32, (sy * g).round() as f32]);
     }
     p.offs2[3] = buf.len() as u32;
     buf.extend_from_slice(&tables);
@@ -309,8 +318,9 @@ fn pack_casters(scene: &Scene, buf: &mut Vec<[f32; 4]>, p: &mut Params) {
 /// The per-light constants of the air-light pass (segment_entry.wgsl):
 /// medium (sigma_s with the grey flag, sigma_t, phase parameters), then per
 /// light its position relative to the camera (formed in f64), kind, axis,
-/// profile parameters (the cone in `1 - cos` form) and intensity.
-fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
+/// profile parameters (the cone in `1 - cos` form) and intensity, and the
+/// two records of its image on the camera ([`light_image`]).
+fn pack_segment(scene: &Scene, plain: bool) -> Vec<[f32; 4]> {
     let m = &scene.medium;
     let mut out = vec![
         v4(m.sigma_s(), if m.is_grey() { 1.0 } else { 0.0 }),
@@ -332,8 +342,63 @@ fn pack_segment(scene: &Scene) -> Vec<[f32; 4]> {
         out.push(v4(l.axis(), if shadowed { 1.0 } else { 0.0 }));
         out.push(prof);
         out.push(v4(*i, 0.0));
+        let im = if plain {
+            [[0.0; 4]; 2]
+        } else {
+            light_image(&scene.camera, scene.settings.samples_per_pixel.max(1), q)
+        };
+        out.extend_from_slice(&im);
     }
     out
+}
+
+/// vec4s per light in the air-light pass's buffer (segment_entry.wgsl's SEG_STRIDE).
+const SEG_STRIDE: usize = 6;
+
+/// The sample grid of `spp` samples a pixel: [`sample_offset`] is an odd
+/// multiple of `1 / G` in both coordinates (to its f64 rounding), `G = 2 m` for `spp = m^2` (the
+/// lattice `(a + 1/2) / m`), else `G = 2 spp` (`(s + 1/2) / spp`); `G <= 8190`.
+fn offset_grid(spp: u32) -> u32 {
+    let m = (spp as f64).sqrt().round() as u32;
+    if m * m == spp {
+        2 * m
+    } else {
+        2 * spp
+    }
+}
+
+/// The light at `q = l - o` (f64, relative to the camera) as the camera
+/// images it, for segment_entry.wgsl's `camera_cx`: with `q_f = q . f`,
+/// `x_L = q . r / q_f`, `y_L = q . up / q_f` on the image plane, the light's
+/// projected position in pixels (the inverse of `Camera::direction`'s map),
+/// `X_L = (x_L h / tan_half + w) / 2`, `Y_L = (h - y_L h / tan_half) / 2`,
+/// on the sample grid of `spp` ([`offset_grid`], `G` points a pixel):
+/// `X_L = i_L + (n_X + phi_X) / G` with integers `i_L = floor(X_L)` and
+/// `n_X` (the nearest grid point) and `|phi_X| <= 1/2`, the same for `Y`; as
+/// `[i_L, n_X, j_L, n_Y]`, `[phi_X, phi_Y, G, q_f]`. All zero (`q_f = 0`:
+/// the plain cross product) for a light not in front of the camera or
+/// whose image lies more than an image's size outside the image: its rays
+/// are no nearer to it than that, where `q x d` is as good.
+fn light_image(camera: &Camera, spp: u32, q: [f64; 3]) -> [[f32; 4]; 2] {
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let qf = dot(q, camera.forward());
+    let (w, h) = (camera.width() as f64, camera.height() as f64);
+    let (xl, yl) = (dot(q, camera.right()) / qf, dot(q, camera.up()) / qf);
+    let px = 0.5 * (xl * h / camera.tan_half() + w);
+    let py = 0.5 * (h - yl * h / camera.tan_half());
+    if !(qf > 0.0 && (-w..=2.0 * w).contains(&px) && (-h..=2.0 * h).contains(&py)) {
+        return [[0.0; 4]; 2];
+    }
+    let g = offset_grid(spp) as f64;
+    let split = |x: f64| {
+        let i = x.floor();
+        let f = (x - i) * g;
+        let n = f.round();
+        (i as f32, n as f32, (f - n) as f32)
+    };
+    let (ix, nx, fx) = split(px);
+    let (iy, ny, fy) = split(py);
+    [[ix, nx, iy, ny], [fx, fy, g as f32, qf as f32]]
 }
 
 /// Compiled pipelines (the render pass and the air-light pass of each scene
@@ -438,6 +503,7 @@ pub struct Renderer {
     queue: wgpu::Queue,
     tolerance_opt: Option<f64>,
     band_rows: Option<u32>,
+    plain_frame: bool,
     variant: Variant,
     shadows: bool,
     shade: wgpu::ComputePipeline,
@@ -508,6 +574,7 @@ impl Renderer {
             queue: queue.clone(),
             tolerance_opt: opts.tolerance,
             band_rows: opts.band_rows,
+            plain_frame: opts.plain_frame,
             variant,
             shadows,
             shade,
@@ -558,7 +625,7 @@ impl Renderer {
             rebind = true;
         }
         let (buf, params) = pack(scene);
-        let lights = pack_segment(scene);
+        let lights = pack_segment(scene, self.plain_frame);
         let u = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
         let scene_bytes = (buf.len() * 16).max(16) as u64;
         if self.scene_buf.size() != scene_bytes {
@@ -766,8 +833,13 @@ impl Renderer {
         let o = camera.position();
         for (k, lp) in self.light_pos.iter().enumerate() {
             let q = [lp[0] - o[0], lp[1] - o[1], lp[2] - o[2]];
-            let slot = &mut self.lights_rel[3 + 4 * k];
+            let b = 3 + SEG_STRIDE * k;
+            let slot = &mut self.lights_rel[b];
             *slot = v4(q, slot[3]);
+            if !self.plain_frame {
+                let im = light_image(camera, self.params.counts2[1], q);
+                self.lights_rel[b + 4..b + 6].copy_from_slice(&im);
+            }
         }
         let t = self.target.as_ref().expect("built above");
         // per band its uniforms: the frame's, with the band's first row and rows
@@ -947,6 +1019,60 @@ pub struct CliRender {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every sample offset is an odd integer on its grid (so the device's
+    /// offsets to a light's image are integer differences), up to the
+    /// largest sample count.
+    #[test]
+    fn sample_offsets_lie_on_the_grid() {
+        let counts = (1..=300).chain([1023, 1024, 2025, 4093, 4095, 4096]);
+        for spp in counts {
+            let g = offset_grid(spp) as f64;
+            assert!(g <= 8190.0);
+            for s in 0..spp {
+                let (sx, sy) = sample_offset(s, spp);
+                for v in [sx * g, sy * g] {
+                    let n = v.round();
+                    assert!((v - n).abs() < 1e-9 && n as u64 % 2 == 1, "spp {spp}, sample {s}: {v}");
+                }
+            }
+        }
+    }
+
+    /// light_image is the inverse of Camera::direction: a light on the ray of
+    /// (i, j, sx, sy) comes back as that position in pixels, and lights
+    /// behind the camera or far outside the image get the plain form.
+    #[test]
+    fn light_image_inverts_the_camera() {
+        let cam = Camera::new([0.3, 1.0, -4.0], [0.0, 1.4, 3.0], [0.0, 1.0, 0.0], 47.0, 96, 54).unwrap();
+        for spp in [1, 3, 4, 7] {
+            let g = offset_grid(spp) as f64;
+            for (i, j, sx, sy) in [(0, 0, 0.1, 0.9), (40, 30, 0.5 + 1e-9, 0.25), (95, 53, 0.999, 0.001)] {
+                let d = cam.direction(i, j, sx, sy);
+                let q = [7.0 * d[0], 7.0 * d[1], 7.0 * d[2]];
+                let [a, b] = light_image(&cam, spp, q);
+                let x = a[0] as f64 + (a[1] as f64 + b[0] as f64) / g;
+                let y = a[2] as f64 + (a[3] as f64 + b[1] as f64) / g;
+                // phi's f32 rounding: eps |phi| / G <= 2^-25 / G pixel
+                let tol = 2f64.powi(-25) / g + 1e-12;
+                assert!(
+                    (x - (i as f64 + sx)).abs() < tol && (y - (j as f64 + sy)).abs() < tol,
+                    "{x} {y}"
+                );
+                assert!(b[0].abs() <= 0.5 && b[1].abs() <= 0.5 && b[2] as f64 == g);
+                assert!((b[3] as f64 - 7.0 * dot3(d, cam.forward())).abs() < 1e-5);
+            }
+        }
+        let f = cam.forward();
+        assert_eq!(light_image(&cam, 1, [-f[0], -f[1], -f[2]]), [[0.0; 4]; 2]);
+        let r = cam.right();
+        let far = [f[0] + 5.0 * r[0], f[1] + 5.0 * r[1], f[2] + 5.0 * r[2]];
+        assert_eq!(light_image(&cam, 1, far), [[0.0; 4]; 2]);
+    }
+
+    fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    }
 
     #[test]
     fn render_pass_validates() {

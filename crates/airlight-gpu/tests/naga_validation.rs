@@ -229,7 +229,9 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
     let lib = airlight_gpu::api::library(&m, &[point], 1e-4).unwrap();
     let clash = format!("{lib}\n{USER}\nfn airlight_segment(x: f32) -> f32 {{ return x; }}");
     assert!(shader::validate(&clash).is_err());
-    // the renderer's own air-light pass goes through the same entry
+    // the renderer's own air-light pass goes through the same entry's body,
+    // airlight_segment_cx, with the cross product and foot of its camera rays
+    // formed from pixel offsets (segment_entry.wgsl's camera_cx)
     let v = Variant {
         entry: shader::Entry::Eval,
         phase: shader::PhaseKind::Hg,
@@ -244,7 +246,10 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
         .functions
         .iter()
         .any(|(_, f)| f.name.as_deref() == Some("airlight_segment")));
-    assert!(frame.contains("airlight_segment(d, pc.y, pc.z, light, medium)"));
+    assert!(frame.contains("airlight_segment_cx(d, pc.y, pc.z, light, medium, cx)"));
+    assert!(frame.contains("let cx = camera_cx(cs, d, b);"));
+    assert!(lib
+        .contains("return airlight_segment_cx(dir, t_min, t_max, light, medium, frame_cx(light.to_light.xyz, dir));"));
     // and a tabulated profile is refused with the light named
     let table = Profile::tabulated(&[0.0, 30.0, 60.0, 90.0], &[1.0, 0.8, 0.2, 0.0], 1.0).unwrap();
     let ies = Light::spot([0.0, 3.0, 0.0], [0.0, -1.0, 0.0], table).unwrap();

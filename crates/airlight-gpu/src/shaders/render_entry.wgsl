@@ -56,9 +56,20 @@ fn transmittance(r: f32) -> vec3f {
     return select(exp(-s * r), vec3f(1.0), s == vec3f(0.0));
 }
 
-// the camera ray of sample k (pixel-major, samples of a pixel adjacent),
-// conventions.md section 6
-fn camera_dir(k: u32) -> vec3f {
+// camera sample k (pixel-major, samples of a pixel adjacent): its pixel
+// (i, j), its offset in the pixel (so.xy; so.zw: the same times the sample
+// grid's G, integers, render.rs's offset_grid) and its
+// coordinates (x, y) on the image plane at distance 1, conventions.md section 6:
+//   x = (2 (i + sx) / w - 1) tan_half w / h,   y = (1 - 2 (j + sy) / h) tan_half
+struct CamSample {
+    i: u32,
+    j: u32,
+    so: vec4f,
+    x: f32,
+    y: f32,
+}
+
+fn camera_sample(k: u32) -> CamSample {
     let spp = params.counts2.y;
     let w = params.counts2.z;
     let hgt = params.counts2.w;
@@ -66,13 +77,23 @@ fn camera_dir(k: u32) -> vec3f {
     let s = k - px * spp;
     let i = px % w;
     let j = px / w;
-    let so = scene[params.offs2.z + s].xy;
+    let so = scene[params.offs2.z + s];
     let wf = f32(w);
     let hf = f32(hgt);
     let tan_half = params.cam_pos.w;
     let x = (2.0 * (f32(i) + so.x) / wf - 1.0) * tan_half * wf / hf;
     let y = (1.0 - 2.0 * (f32(j) + so.y) / hf) * tan_half;
-    return normalize(params.cam_fwd.xyz + x * params.cam_right.xyz + y * params.cam_up.xyz);
+    return CamSample(i, j, so, x, y);
+}
+
+// the unit direction of a camera sample, f + x r + y up normalised
+fn camera_dir_of(cs: CamSample) -> vec3f {
+    return normalize(params.cam_fwd.xyz + cs.x * params.cam_right.xyz + cs.y * params.cam_up.xyz);
+}
+
+// the camera ray of sample k
+fn camera_dir(k: u32) -> vec3f {
+    return camera_dir_of(camera_sample(k));
 }
 
 // the image in bands of rows (params.offs3.y: the band's first row, .z: its

@@ -3,20 +3,66 @@
 // per camera sample k, the segment
 // [0, t_hit] of its ray (camera_dir, the same f32 ray as render_main; t_hit
 // from out[k].w, -1: unbounded), per light and medium channel the f32 frame
-// (frame.wgsl: relative to the light, q = l - camera from the host in f64)
-// and the air-light, through the library's public entry airlight_segment
-// (airlight_api.wgsl: the cone cull, the frame, the variant's airlight()) on
+// (frame.wgsl: relative to the light, q = l - camera from the host in f64;
+// its cross product and foot from pixel offsets, camera_cx below) and the
+// air-light, through the body of the library's public entry,
+// airlight_segment_cx (airlight_api.wgsl: the cone cull, the frame, the
+// variant's airlight()) on
 // each lit piece of the segment (shadow.wgsl), added to out[k].xyz; a light
 // whose lit cone the segment misses costs only segment_may_be_lit.
 // seg_lights: an AirlightMedium ([0] sigma_s (w: 1 grey), [1] sigma_t, [2]
-// phase params), then per light an AirlightLight of 4 vec4: (q, kind), (axis,
-// shadows: 1 when the light's air-light is shadowed, shadow.wgsl), profile
-// params, (intensity, 0); a table's records (table.wgsl) are in the scene
-// buffer (intersect.wgsl's table_data).
-// A ray whose cross product with q rounds to 0 (aimed at the light) gets no
-// frame (frame.wgsl) and that light's air-light is left out of the sample,
-// as the CPU renderer does for a ray through a light.
+// phase params), then per light (SEG_STRIDE = 6 vec4) an AirlightLight of 4
+// vec4: (q, kind), (axis, shadows: 1 when the light's air-light is shadowed,
+// shadow.wgsl), profile params, (intensity, 0); a table's records
+// (table.wgsl) are in the scene buffer (intersect.wgsl's table_data);
+// and two vec4 of the light's image (render.rs's light_image, per frame):
+// (i_L, n_X, j_L, n_Y), (phi_X, phi_Y, G, q . f): the light's projected
+// position in pixels X_L = i_L + (n_X + phi_X) / G on the grid of G points a
+// pixel that the sample offsets lie on (render.rs's offset_grid), the same
+// for Y; all 0 (q . f = 0) for the plain cross product.
+// A ray whose cross product with q is 0 (aimed at the light) gets no frame
+// (frame.wgsl) and that light's air-light is left out of the sample, as the
+// CPU renderer does for a ray through a light.
 @group(0) @binding(3) var<storage, read> seg_lights: array<vec4f>;
+
+// per light, vec4s in seg_lights
+const SEG_STRIDE: u32 = 6u;
+
+// The ray-light cross product and foot (frame.wgsl's frame_cx layout) of
+// camera sample cs (unit direction d) and the light at seg_lights[b]: for a
+// light whose image the host sent (in front of the camera, near the image),
+// from the sample's offset to the image, with the ray f + x r + y up,
+// q = q_f (f + x_L r + y_L up), du = x - x_L, dv = y - y_L:
+//   q x (f + x r + y up) = q_f [dv r - du up - (x_L dv - y_L du) f]   (r = f x up, up = r x f)
+//   q . (f + x r + y up) = q_f (1 + x_L x + y_L y)
+// both over |f + x r + y up| = sqrt(1 + x^2 + y^2). The offsets in grid
+// units: the sample is at the grid point G i + G sx (so.z, an integer), so
+//   G (X - X_L) = k - phi_X,   k = (i - i_L) G + (G sx - n_X)   (integers, exact)
+// and du = (k - phi_X) 2 tan_half / (h G) (dv: -, the rows): k = 0 where the
+// offset is below half a grid step, then -phi_X carries only its own f32
+// rounding, else |k - phi_X| >= 1/2 and one rounding: du has relative error
+// <= 4 eps, with no hi + lo pair that the compiler could reassociate away.
+// |c| is then within O(eps) relative (docs/gpu.md). Elsewhere (a light
+// behind the camera or far outside the image) frame_cx's q x d.
+fn camera_cx(cs: CamSample, d: vec3f, b: u32) -> vec4f {
+    let q = seg_lights[b].xyz;
+    let pl = seg_lights[b + 4u];
+    let pr = seg_lights[b + 5u];
+    if (!(pr.w > 0.0)) {
+        return frame_cx(q, d);
+    }
+    let g = i32(pr.z);
+    let kx = (i32(cs.i) - i32(pl.x)) * g + (i32(cs.so.z) - i32(pl.y));
+    let ky = (i32(cs.j) - i32(pl.z)) * g + (i32(cs.so.w) - i32(pl.w));
+    let sc = 2.0 * params.cam_pos.w / (f32(params.counts2.w) * pr.z);
+    let du = (f32(kx) - pr.x) * sc;
+    let dv = -(f32(ky) - pr.y) * sc;
+    let x_l = cs.x - du;
+    let y_l = cs.y - dv;
+    let qf = pr.w / sqrt(1.0 + cs.x * cs.x + cs.y * cs.y);
+    let c = dv * params.cam_right.xyz - du * params.cam_up.xyz - (x_l * dv - y_l * du) * params.cam_fwd.xyz;
+    return vec4f(qf * c, qf * (1.0 + x_l * cs.x + y_l * cs.y));
+}
 
 // the next lit piece (ok, a, b; b < 0: unbounded) of the window [a, e] whose
 // occluded intervals are the n entries of this invocation's list (shadow.wgsl),
@@ -56,7 +102,7 @@ fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last
 // last one up to the window's end), each through the one call site of
 // airlight_segment. A light that is not shadowed has the one piece
 // [0, t_max].
-fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium) -> vec3f {
+fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium, cx: vec4f) -> vec3f {
     let lw = scene[params.offs2.x + 3u * li].xyz;
     let shadowed = light.axis.w > 0.5;
     let unbounded = t_max < 0.0;
@@ -81,7 +127,7 @@ fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium
             if (pc.x == 0.0) {
                 break;
             }
-            sum = sum + airlight_segment(d, pc.y, pc.z, light, medium);
+            sum = sum + airlight_segment_cx(d, pc.y, pc.z, light, medium, cx);
         }
         if (last) {
             break;
@@ -104,7 +150,8 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
     if (kl >= band_samples()) {
         return;
     }
-    let d = camera_dir(band_sample(kl));
+    let cs = camera_sample(band_sample(kl));
+    let d = camera_dir_of(cs);
     let prev = out[kl];
     let t_max = prev.w;
     var medium: AirlightMedium;
@@ -127,7 +174,7 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
             if (next >= n_lights || n_lit == LIT_CAP) {
                 break;
             }
-            let b = 3u + 4u * next;
+            let b = 3u + SEG_STRIDE * next;
             let q = seg_lights[b];
             let ax = seg_lights[b + 1u];
             if (any(seg_lights[b + 3u].xyz != vec3f(0.0))
@@ -139,18 +186,20 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
         }
         for (var i = 0u; i < n_lit; i++) {
             let li = seg_lit[sh_id][i];
-            let b = 3u + 4u * li;
+            let b = 3u + SEG_STRIDE * li;
             let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
+            // the frame's cross product and foot, from pixel offsets where the host sent the light's image
+            let cx = camera_cx(cs, d, b);
             // the shader compiler inlines each call site of airlight(): one
             // is live per module (SHADOWS, a generated const, removes the
             // other; four live sites took lavapipe over ten minutes to compile)
             if (!SHADOWS) {
                 // no light of the scene is shadowed: the segment in one piece
-                sum = sum + airlight_segment(d, 0.0, t_max, light, medium);
+                sum = sum + airlight_segment_cx(d, 0.0, t_max, light, medium, cx);
             } else {
                 // the lit pieces (shadow.wgsl; [0, t_max] itself for a light
                 // that is not shadowed)
-                sum = sum + shadowed_airlight(d, t_max, li, light, medium);
+                sum = sum + shadowed_airlight(d, t_max, li, light, medium, cx);
             }
         }
         if (next >= n_lights) {
