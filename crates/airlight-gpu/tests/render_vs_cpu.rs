@@ -115,6 +115,8 @@ fn example_scenes_match_the_cpu_renderer() {
     many_occluded_intervals_per_segment(&mut r, &gpu);
     frame_renderer_reuses_its_resources(&mut r, &gpu);
     tiled_frames_equal_the_untiled(&mut r, &gpu);
+    rays_aimed_at_lights(&mut r, &gpu, false);
+    rays_aimed_at_lights(&mut r, &gpu, true);
 }
 
 /// A row of 24 balls and 12 thin slabs (boxes) under two spots, seen along
@@ -364,5 +366,148 @@ volumetric_shadows = false
     eprintln!(
         "tiling: the stage in bands of 5 and 1 rows and a scene tiled by a {}-byte binding limit (4 bands) equal their untiled frames bit for bit",
         7 * row
+    );
+}
+
+/// The camera looks almost straight at lights (docs/gpu.md, "The ray-light
+/// frame on the device"): five lights placed in f64 so that the first sample
+/// (offset (1/6, 1/6), not an f32 number) of five pixels passes at
+/// `h / |l - o|` from about 1e-7 to 1e-3 of each; the sample's `1/h`
+/// air-light dominates its pixel. Against the CPU renderer at tolerance 1e-6,
+/// every pixel is within 1e-3 where the frame is formed from pixel offsets
+/// (the default), and the plain f32 cross product (`RenderOptions::plain_frame`,
+/// the same pipeline) is not, at the smallest `h`. `stage_variant` false: the
+/// tiling test's closed-form variant (isotropic, point lights, no volumetric
+/// shadows); true: the stage's (HG, cos^e spots aimed back at the camera and
+/// a cone over a ball that shadows the fog), so no new pipeline.
+fn rays_aimed_at_lights(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu, stage_variant: bool) {
+    let (w, h, spp) = (32u32, 18u32, 3u32);
+    let (pos, look) = ([0.2, 1.0, -10.0], [0.0, 1.3, 0.0]);
+    let camera = Camera::new(pos, look, [0.0, 1.0, 0.0], 40.0, w, h).unwrap();
+    let (sx, sy) = airlight_core::scene::sample_offset(0, spp);
+    // (pixel, offset of the light's image from the sample in pixels, distance)
+    let aims = [
+        ((5u32, 4u32), 2.5e-6, 7.0),
+        ((12, 9), 2.5e-5, 9.0),
+        ((20, 5), 2.5e-4, 11.0),
+        ((26, 12), 2.5e-3, 8.0),
+        ((8, 14), 2.0e-2, 10.0),
+    ];
+    let mut text = format!(
+        "[camera]\nposition = {pos:?}\nlook_at = {look:?}\nfov_y = 40.0\nwidth = {w}\nheight = {h}\n[medium]\n"
+    );
+    if stage_variant {
+        text.push_str(
+            "sigma_s = [0.05, 0.052, 0.056]\nsigma_t = [0.06, 0.062, 0.066]\nphase = { type = \"hg\", g = 0.55 }\n",
+        );
+    } else {
+        text.push_str("sigma_s = [0.05, 0.04, 0.03]\nsigma_t = [0.08, 0.07, 0.06]\n");
+    }
+    let mut lights = Vec::new();
+    for &((i, j), off, dist) in &aims {
+        let d = camera.direction(i, j, sx + off, sy - 0.6 * off);
+        let l = [pos[0] + dist * d[0], pos[1] + dist * d[1], pos[2] + dist * d[2]];
+        lights.push(l);
+        if stage_variant {
+            let back = [-d[0], -d[1], -d[2]];
+            text.push_str(&format!(
+                "[[lights]]\ntype = \"spot\"\nposition = {l:?}\ndirection = {back:?}\nintensity = [30.0, 20.0, 10.0]\n\
+                 profile = {{ type = \"cos_power\", exponent = 8.0 }}\n"
+            ));
+        } else {
+            text.push_str(&format!(
+                "[[lights]]\ntype = \"point\"\nposition = {l:?}\nintensity = [30.0, 20.0, 10.0]\n"
+            ));
+        }
+    }
+    if stage_variant {
+        text.push_str(
+            "[[lights]]\ntype = \"spot\"\nposition = [3.0, 6.0, 2.0]\ndirection = [0.0, -1.0, 0.0]\nintensity = 200.0\n\
+             profile = { type = \"cone\", inner_angle = 10.0, outer_angle = 20.0 }\n\
+             [[objects]]\ntype = \"sphere\"\ncenter = [3.0, 1.0, 2.0]\nradius = 0.8\nalbedo = 0.5\n",
+        );
+    }
+    text.push_str("[[objects]]\ntype = \"plane\"\npoint = [0.0, -2.0, 0.0]\nnormal = [0.0, 1.0, 0.0]\nalbedo = 0.4\n");
+    text.push_str(&format!("[render]\nsamples_per_pixel = {spp}\n"));
+    if stage_variant {
+        text.push_str("method = \"auto\"\ntolerance = 1e-4\n");
+    } else {
+        text.push_str("volumetric_shadows = false\n");
+    }
+    let scene = airlight_scene::from_str(&text, airlight_scene::Format::Toml).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.has_volumetric_shadows(), stage_variant);
+    let name = if stage_variant {
+        "aimed (stage variant)"
+    } else {
+        "aimed (closed form)"
+    };
+    // h / |l - o| of each aimed sample, in f64
+    let o = camera.position();
+    let mut ratios = Vec::new();
+    for (k, &((i, j), _, _)) in aims.iter().enumerate() {
+        let d = camera.direction(i, j, sx, sy);
+        let q = [lights[k][0] - o[0], lights[k][1] - o[1], lights[k][2] - o[2]];
+        let c = [
+            q[1] * d[2] - q[2] * d[1],
+            q[2] * d[0] - q[0] * d[2],
+            q[0] * d[1] - q[1] * d[0],
+        ];
+        let n = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        ratios.push(n(c) / n(q));
+    }
+    assert!(
+        ratios[0] >= 1e-7 && ratios[0] < 3e-7 && ratios[4] > 3e-4 && ratios[4] <= 1e-3,
+        "{name}: h / |l - o| {ratios:?}"
+    );
+    let mut reference = scene.clone();
+    reference.settings.method = Method::Auto { tolerance: 1e-6 };
+    let render = |cache: &mut Pipelines, plain: bool| {
+        let opts = RenderOptions {
+            plain_frame: plain,
+            ..RenderOptions::default()
+        };
+        cache.render(&gpu.device, &gpu.queue, &scene, &opts).unwrap().image
+    };
+    let offsets = render(cache, false);
+    let plain = render(cache, true);
+    let err = |img: &airlight_gpu::Image, i: u32, j: u32| {
+        let want = reference.pixel(i, j).unwrap().radiance();
+        let g = img.pixels[(j * w + i) as usize];
+        (0..3)
+            .map(|c| (g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR))
+            .fold(0.0f64, f64::max)
+    };
+    let mut worst = (0.0f64, 0u32, 0u32);
+    for j in 0..h {
+        for i in 0..w {
+            let e = err(&offsets, i, j);
+            if e > worst.0 {
+                worst = (e, i, j);
+            }
+        }
+    }
+    let mut plain_errs = Vec::new();
+    for (k, &((i, j), _, _)) in aims.iter().enumerate() {
+        let (e_new, e_old) = (err(&offsets, i, j), err(&plain, i, j));
+        eprintln!(
+            "  {name}: pixel ({i}, {j}), h / |l - o| = {:.2e}: offsets {e_new:.2e}, plain q x d {e_old:.2e}",
+            ratios[k]
+        );
+        plain_errs.push(e_old);
+    }
+    eprintln!(
+        "{name}: worst pixel ({}, {}) error {:.2e} with the offset frame",
+        worst.1, worst.2, worst.0
+    );
+    assert!(
+        worst.0 <= REL,
+        "{name}: pixel ({}, {}) error {:.2e}",
+        worst.1,
+        worst.2,
+        worst.0
+    );
+    assert!(
+        plain_errs[0] > REL && plain_errs[1] > REL,
+        "{name}: the plain cross product is within {REL:e} at h / |l - o| ~ 1e-7, 1e-6: {plain_errs:?}"
     );
 }
