@@ -247,7 +247,7 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
         .iter()
         .any(|(_, f)| f.name.as_deref() == Some("airlight_segment")));
     assert!(frame.contains("airlight_segment_cx(d, pc.y, pc.z, light, medium, cx)"));
-    assert!(frame.contains("let cx = camera_cx(cs, d, b);"));
+    assert!(frame.contains("let cx = camera_cx(k, d, b);"));
     assert!(lib
         .contains("return airlight_segment_cx(dir, t_min, t_max, light, medium, frame_cx(light.to_light.xyz, dir));"));
     // and a tabulated profile is refused with the light named

@@ -29,7 +29,7 @@
 const SEG_STRIDE: u32 = 6u;
 
 // The ray-light cross product and foot (frame.wgsl's frame_cx layout) of
-// camera sample cs (unit direction d) and the light at seg_lights[b]: for a
+// camera sample k (unit direction d) and the light at seg_lights[b]: for a
 // light whose image the host sent (in front of the camera, near the image),
 // from the sample's offset to the image, with the ray f + x r + y up,
 // q = q_f (f + x_L r + y_L up), du = x - x_L, dv = y - y_L:
@@ -44,13 +44,18 @@ const SEG_STRIDE: u32 = 6u;
 // <= 4 eps, with no hi + lo pair that the compiler could reassociate away.
 // |c| is then within O(eps) relative (docs/gpu.md). Elsewhere (a light
 // behind the camera or far outside the image) frame_cx's q x d.
-fn camera_cx(cs: CamSample, d: vec3f, b: u32) -> vec4f {
+fn camera_cx(k: u32, d: vec3f, b: u32) -> vec4f {
     let q = seg_lights[b].xyz;
     let pl = seg_lights[b + 4u];
     let pr = seg_lights[b + 5u];
     if (!(pr.w > 0.0)) {
         return frame_cx(q, d);
     }
+    // the sample's pixel and offsets, derived again here (a few integer
+    // operations) rather than kept live through the light loop and the
+    // occluder walk (kept live, stage_timing measured cpu/gpu 1.37 against
+    // 1.40-1.63 for the plain form; derived here, 1.50 against 1.47)
+    let cs = camera_sample(k);
     let g = i32(pr.z);
     let kx = (i32(cs.i) - i32(pl.x)) * g + (i32(cs.so.z) - i32(pl.y));
     let ky = (i32(cs.j) - i32(pl.z)) * g + (i32(cs.so.w) - i32(pl.w));
@@ -102,7 +107,7 @@ fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last
 // last one up to the window's end), each through the one call site of
 // airlight_segment. A light that is not shadowed has the one piece
 // [0, t_max].
-fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium, cx: vec4f) -> vec3f {
+fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium, k: u32) -> vec3f {
     let lw = scene[params.offs2.x + 3u * li].xyz;
     let shadowed = light.axis.w > 0.5;
     let unbounded = t_max < 0.0;
@@ -127,6 +132,8 @@ fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium
             if (pc.x == 0.0) {
                 break;
             }
+            // formed here, per piece, not kept live through the occluder walk
+            let cx = camera_cx(k, d, 3u + SEG_STRIDE * li);
             sum = sum + airlight_segment_cx(d, pc.y, pc.z, light, medium, cx);
         }
         if (last) {
@@ -150,8 +157,8 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
     if (kl >= band_samples()) {
         return;
     }
-    let cs = camera_sample(band_sample(kl));
-    let d = camera_dir_of(cs);
+    let k = band_sample(kl);
+    let d = camera_dir(k);
     let prev = out[kl];
     let t_max = prev.w;
     var medium: AirlightMedium;
@@ -188,18 +195,19 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
             let li = seg_lit[sh_id][i];
             let b = 3u + SEG_STRIDE * li;
             let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
-            // the frame's cross product and foot, from pixel offsets where the host sent the light's image
-            let cx = camera_cx(cs, d, b);
             // the shader compiler inlines each call site of airlight(): one
             // is live per module (SHADOWS, a generated const, removes the
             // other; four live sites took lavapipe over ten minutes to compile)
             if (!SHADOWS) {
-                // no light of the scene is shadowed: the segment in one piece
+                // no light of the scene is shadowed: the segment in one piece;
+                // the frame's cross product and foot from pixel offsets where
+                // the host sent the light's image (camera_cx)
+                let cx = camera_cx(k, d, b);
                 sum = sum + airlight_segment_cx(d, 0.0, t_max, light, medium, cx);
             } else {
                 // the lit pieces (shadow.wgsl; [0, t_max] itself for a light
                 // that is not shadowed)
-                sum = sum + shadowed_airlight(d, t_max, li, light, medium, cx);
+                sum = sum + shadowed_airlight(d, t_max, li, light, medium, k);
             }
         }
         if (next >= n_lights) {
