@@ -54,7 +54,7 @@ fn camera_cx(k: u32, d: vec3f, b: u32) -> vec4f {
     // the sample's pixel and offsets, derived again here (a few integer
     // operations) rather than kept live through the light loop and the
     // occluder walk (kept live, stage_timing measured cpu/gpu 1.37 against
-    // 1.40-1.63 for the plain form; derived here, 1.50 against 1.47)
+    // 1.40-1.63 for main in 3 runs; derived here, 1.475 against 1.49 in 14)
     let cs = camera_sample(k);
     let g = i32(pr.z);
     let kx = (i32(cs.i) - i32(pl.x)) * g + (i32(cs.so.z) - i32(pl.y));
