@@ -213,6 +213,30 @@ pub(crate) fn evaluate_planned(f: &Frame, plan: &Plan) -> Estimate {
     e
 }
 
+/// [`evaluate_planned`] of `auto`'s hybrid plan for the channels of an RGB
+/// medium at once ([`run_rgb`]: `fs[c]` the channels' frames of one ray,
+/// [`Frame::with_channel`]; `active[c]` which to evaluate), or `None` where
+/// the kernel's tail would be cut in some channel (thick media: the cut and
+/// its a-posteriori check are per channel; the caller evaluates the channels
+/// one by one). Each channel's estimate is [`evaluate_planned`]'s, bit for bit.
+pub(crate) fn evaluate_planned_rgb(fs: &[Frame; 3], active: [bool; 3], plan: &Plan) -> Option<[Estimate; 3]> {
+    if !plan.hybrid {
+        return None;
+    }
+    for c in 0..3 {
+        if active[c] && Cut::new(&fs[c], plan.tolerance).v_cut != f64::INFINITY {
+            return None;
+        }
+    }
+    let mut e = with_order!(plan.terms, N => run_rgb::<N>(fs, active, plan));
+    for e in e.iter_mut() {
+        e.method = Method::Auto {
+            tolerance: plan.tolerance,
+        };
+    }
+    Some(e)
+}
+
 /// The share of the relative tolerance given to each plain Gauss piece (the
 /// loop stops at half the tolerance in all, the series pieces keep the rest).
 const GAUSS_SHARE: f64 = 0.25;
@@ -234,7 +258,7 @@ struct Scratch {
 const WS_LEN: usize = 128;
 
 fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
-    let (tolerance, terms, hybrid) = (plan.tolerance, plan.terms, plan.hybrid);
+    let (tolerance, hybrid) = (plan.tolerance, plan.hybrid);
     // made by the first series piece: an evaluation whose pieces are all
     // plain Gauss rules or Gauss-Kronrod panels does not zero its 4 kB
     // (measured: 5% of auto's time on point-far at 1e-2)
@@ -243,15 +267,117 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
     // MaybeUninit array saves zeroing 18 kB per evaluation.
     let mut store = [core::mem::MaybeUninit::<Piece>::uninit(); MAX_PIECES];
     let mut len = 0;
-    macro_rules! piece {
-        ($i:expr) => {
-            // SAFETY: indices below `len` have been written.
-            unsafe { store[$i].assume_init_mut() }
-        };
-    }
-    let grade = plan.grade;
-    let mut kinks = [0.0; MAX_KINKS];
     let (mut gauss_evals, mut gauss_pieces) = (0u32, 0u32);
+    intervals(f, cut, |side, lo, x, regime, zero_ok| {
+        // auto's cost model: a plain Gauss rule on the whole
+        // kink-free interval when its a-priori bound says that at most
+        // MAX_GAUSS nodes meet the tolerance ([`super::bound`])
+        let gauss = if hybrid && regime != Regime::Dark && len < MAX_PIECES {
+            super::bound::gauss_piece(f, &plan.bounds, side, regime, lo, x, GAUSS_SHARE * tolerance)
+        } else {
+            None
+        };
+        if let Some((value, err, nodes)) = gauss {
+            store[len].write(Piece {
+                side,
+                a: lo,
+                b: x,
+                regime,
+                zero_ok,
+                value,
+                err,
+            });
+            len += 1;
+            gauss_evals += nodes as u32;
+            gauss_pieces += 1;
+        } else if regime != Regime::Dark {
+            series_interval::<N>(f, plan, side, lo, x, regime, zero_ok, &mut store, &mut len, &mut sc);
+        }
+    });
+    refine::<N>(f, plan, &mut store, len, gauss_pieces, gauss_evals, &mut sc)
+}
+
+/// [`run`] for the channels of an RGB medium at once (`auto`'s hybrid plan,
+/// no kernel cut in any channel): `fs[c]` are one ray's frames for the
+/// channels ([`Frame::with_channel`]), `active[c]` which to evaluate. The
+/// kink split is made once (it is geometry); each kink-free interval goes to
+/// [`super::bound::gauss_piece_rgb`] for all channels together, and where a
+/// channel's bound declines, to that channel's own series pieces; the
+/// error-driven refinement is per channel. Each channel's estimate is the
+/// one [`run`] gives it alone, bit for bit (`gauss_piece_rgb`'s contract;
+/// the rest is the same code on the same frame).
+pub(crate) fn run_rgb<const N: usize>(fs: &[Frame; 3], active: [bool; 3], plan: &Plan) -> [Estimate; 3] {
+    let tolerance = plan.tolerance;
+    let first = active.iter().position(|&a| a).unwrap_or(0);
+    let mut sc: [Option<Scratch>; 3] = [None, None, None];
+    let mut store = [[core::mem::MaybeUninit::<Piece>::uninit(); MAX_PIECES]; 3];
+    let mut len = [0usize; 3];
+    let (mut gauss_evals, mut gauss_pieces) = ([0u32; 3], [0u32; 3]);
+    intervals(&fs[first], &Cut::NONE, |side, lo, x, regime, zero_ok| {
+        if regime == Regime::Dark {
+            return;
+        }
+        let mut room = [false; 3];
+        for c in 0..3 {
+            room[c] = active[c] && len[c] < MAX_PIECES;
+        }
+        let gauss = super::bound::gauss_piece_rgb(fs, room, &plan.bounds, side, regime, lo, x, GAUSS_SHARE * tolerance);
+        for c in 0..3 {
+            if !active[c] {
+                continue;
+            }
+            if let Some((value, err, nodes)) = gauss[c] {
+                store[c][len[c]].write(Piece {
+                    side,
+                    a: lo,
+                    b: x,
+                    regime,
+                    zero_ok,
+                    value,
+                    err,
+                });
+                len[c] += 1;
+                gauss_evals[c] += nodes as u32;
+                gauss_pieces[c] += 1;
+            } else {
+                series_interval::<N>(
+                    &fs[c],
+                    plan,
+                    side,
+                    lo,
+                    x,
+                    regime,
+                    zero_ok,
+                    &mut store[c],
+                    &mut len[c],
+                    &mut sc[c],
+                );
+            }
+        }
+    });
+    let mut out = [Estimate::new(0.0, Method::Auto { tolerance }, Work::NONE, 0.0); 3];
+    for c in 0..3 {
+        if active[c] {
+            out[c] = refine::<N>(
+                &fs[c],
+                plan,
+                &mut store[c],
+                len[c],
+                gauss_pieces[c],
+                gauss_evals[c],
+                &mut sc[c],
+            );
+        }
+    }
+    out
+}
+
+/// The kink split of `f`'s halves, each kink-free interval clipped by `cut`:
+/// `each(side, lo, x, regime, zero_ok)` for each kept part `[lo, x]` (dark ones
+/// included), in order. Geometry only: the same intervals in every channel.
+#[inline(always)]
+fn intervals(f: &Frame, cut: &Cut, mut each: impl FnMut(Side, f64, f64, Regime, bool)) {
+    let mut kinks = [0.0; MAX_KINKS];
     for half in f.halves() {
         let k = f.kinks(half, &mut kinks);
         let kinks_below = if half.side == Side::Nu && half.lo > 0.0 {
@@ -284,95 +410,111 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
                     // is not analytic on any disc about 0 that reaches the piece
                     zero_ok = false;
                 }
-                // auto's cost model: a plain Gauss rule on the whole
-                // kink-free interval when its a-priori bound says that at most
-                // MAX_GAUSS nodes meet the tolerance ([`super::bound`])
-                let gauss = if hybrid && regime != Regime::Dark && len < MAX_PIECES {
-                    super::bound::gauss_piece(f, &plan.bounds, half.side, regime, lo, x, GAUSS_SHARE * tolerance)
-                } else {
-                    None
-                };
-                if let Some((value, err, nodes)) = gauss {
-                    store[len].write(Piece {
-                        side: half.side,
-                        a: lo,
-                        b: x,
-                        regime,
-                        zero_ok,
-                        value,
-                        err,
-                    });
-                    len += 1;
-                    gauss_evals += nodes as u32;
-                    gauss_pieces += 1;
-                } else if regime != Regime::Dark {
-                    // graded towards a forward (or backward) peak at x = 0,
-                    // by the ratio `grade` that the tolerance allows
-                    let mut a = lo;
-                    let mut edge = plan.peak[super::bound::side_index(half.side)];
-                    let mut ratio = grade;
-                    if half.side == Side::Nu && !zero_ok && a < NEAR_ZERO * x {
-                        // a nu piece from a kink close to 0 (possibly a rounding
-                        // artefact: cos_l = 0 at nu ~ 1e-17), or from nu = 0 with
-                        // cos^e's zero there ([`zero_reach`]): as one v piece it
-                        // would reach v = 1/a. Below x_u = H / (745 + log_shift)
-                        // the kernel underflows (contributes < 1e-323): clipped;
-                        // the rest in pieces of ratio 4 (each a v piece with R/x0 = 0.6).
-                        let x_u = f.big_h / (745.0 + f.log_shift);
-                        if x_u > a {
-                            a = x_u.min(x);
-                        }
-                        if a == 0.0 && x_u < NEAR_ZERO * x && len < MAX_PIECES {
-                            // from nu = 0 itself, with the kernel alive down to
-                            // ~0: [0, x/4] as a tail piece (a rigorous bound,
-                            // refined towards 0 by the error-driven loop)
-                            let mut p = Piece {
-                                side: half.side,
-                                a: 0.0,
-                                b: NEAR_ZERO * x,
-                                regime,
-                                zero_ok: false,
-                                value: 0.0,
-                                err: 0.0,
-                            };
-                            eval_any::<N>(f, &mut p, plan, &mut sc);
-                            store[len].write(p);
-                            len += 1;
-                            a = NEAR_ZERO * x;
-                        }
-                        edge = 4.0 * a;
-                        ratio = 4.0;
-                    }
-                    while len < MAX_PIECES {
-                        // the last free slot takes the rest of the interval
-                        let b = if len + 1 == MAX_PIECES { x } else { edge.min(x) };
-                        if b > a {
-                            let mut p = Piece {
-                                side: half.side,
-                                a,
-                                b,
-                                regime,
-                                zero_ok,
-                                value: 0.0,
-                                err: 0.0,
-                            };
-                            eval_any::<N>(f, &mut p, plan, &mut sc);
-                            store[len].write(p);
-                            len += 1;
-                            a = b;
-                        }
-                        if b >= x {
-                            break;
-                        }
-                        edge *= ratio;
-                    }
-                }
+                each(half.side, lo, x, regime, zero_ok);
                 end
             } else {
                 lo
             };
             lo = next;
         }
+    }
+}
+
+/// The series (and Gauss-Kronrod) pieces of a kink-free interval `[lo, x]`
+/// that no plain Gauss rule took, appended to `store[..len]`.
+#[allow(clippy::too_many_arguments)]
+fn series_interval<const N: usize>(
+    f: &Frame,
+    plan: &Plan,
+    side: Side,
+    lo: f64,
+    x: f64,
+    regime: Regime,
+    zero_ok: bool,
+    store: &mut [core::mem::MaybeUninit<Piece>; MAX_PIECES],
+    len: &mut usize,
+    sc: &mut Option<Scratch>,
+) {
+    // graded towards a forward (or backward) peak at x = 0,
+    // by the ratio `grade` that the tolerance allows
+    let mut a = lo;
+    let mut edge = plan.peak[super::bound::side_index(side)];
+    let mut ratio = plan.grade;
+    if side == Side::Nu && !zero_ok && a < NEAR_ZERO * x {
+        // a nu piece from a kink close to 0 (possibly a rounding
+        // artefact: cos_l = 0 at nu ~ 1e-17), or from nu = 0 with
+        // cos^e's zero there ([`zero_reach`]): as one v piece it
+        // would reach v = 1/a. Below x_u = H / (745 + log_shift)
+        // the kernel underflows (contributes < 1e-323): clipped;
+        // the rest in pieces of ratio 4 (each a v piece with R/x0 = 0.6).
+        let x_u = f.big_h / (745.0 + f.log_shift);
+        if x_u > a {
+            a = x_u.min(x);
+        }
+        if a == 0.0 && x_u < NEAR_ZERO * x && *len < MAX_PIECES {
+            // from nu = 0 itself, with the kernel alive down to
+            // ~0: [0, x/4] as a tail piece (a rigorous bound,
+            // refined towards 0 by the error-driven loop)
+            let mut p = Piece {
+                side,
+                a: 0.0,
+                b: NEAR_ZERO * x,
+                regime,
+                zero_ok: false,
+                value: 0.0,
+                err: 0.0,
+            };
+            eval_any::<N>(f, &mut p, plan, sc);
+            store[*len].write(p);
+            *len += 1;
+            a = NEAR_ZERO * x;
+        }
+        edge = 4.0 * a;
+        ratio = 4.0;
+    }
+    while *len < MAX_PIECES {
+        // the last free slot takes the rest of the interval
+        let b = if *len + 1 == MAX_PIECES { x } else { edge.min(x) };
+        if b > a {
+            let mut p = Piece {
+                side,
+                a,
+                b,
+                regime,
+                zero_ok,
+                value: 0.0,
+                err: 0.0,
+            };
+            eval_any::<N>(f, &mut p, plan, sc);
+            store[*len].write(p);
+            *len += 1;
+            a = b;
+        }
+        if b >= x {
+            break;
+        }
+        edge *= ratio;
+    }
+}
+
+/// The error-driven loop over `store[..len]`: bisects the piece of largest
+/// error until the total error is below half the tolerance (or the pieces
+/// run out).
+fn refine<const N: usize>(
+    f: &Frame,
+    plan: &Plan,
+    store: &mut [core::mem::MaybeUninit<Piece>; MAX_PIECES],
+    mut len: usize,
+    gauss_pieces: u32,
+    gauss_evals: u32,
+    sc: &mut Option<Scratch>,
+) -> Estimate {
+    let (tolerance, terms) = (plan.tolerance, plan.terms);
+    macro_rules! piece {
+        ($i:expr) => {
+            // SAFETY: indices below `len` have been written.
+            unsafe { store[$i].assume_init_mut() }
+        };
     }
     let target = 0.5 * tolerance;
     let mut evaluations = len as u32 - gauss_pieces;
@@ -404,8 +546,8 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
         }
         let mut left = Piece { b: mid, ..p };
         let mut right = Piece { a: mid, ..p };
-        eval_any::<N>(f, &mut left, plan, &mut sc);
-        eval_any::<N>(f, &mut right, plan, &mut sc);
+        eval_any::<N>(f, &mut left, plan, sc);
+        eval_any::<N>(f, &mut right, plan, sc);
         *piece!(worst) = left;
         store[len].write(right);
         len += 1;

@@ -65,6 +65,34 @@ pub(crate) fn evaluate_planned(f: &Frame, plan: &adaptive::Plan, tolerance: f64)
     pieces(f, plan, tolerance)
 }
 
+/// [`evaluate_planned`] for the channels of an RGB medium at once: `fs[c]`
+/// one ray's frames for the channels ([`Frame::with_channel`]), `active[c]`
+/// which to evaluate (the others answer 0). What does not depend on the
+/// channel is done once (the kink split; in each kink-free piece the plain
+/// Gauss rule's form, bound parts and profile x phase values:
+/// [`adaptive::run_rgb`]); the series pieces, the refinement and the
+/// reference fallback are per channel. `None` where the closed form applies
+/// or a channel's kernel would be cut (the caller then evaluates the channels
+/// one by one). Each channel's estimate is the one [`evaluate_planned`] gives
+/// on its frame, bit for bit, so its error claim is that channel's own.
+pub(crate) fn evaluate_planned_rgb(
+    fs: &[Frame; 3],
+    active: [bool; 3],
+    plan: &adaptive::Plan,
+    tolerance: f64,
+) -> Option<[Estimate; 3]> {
+    if closed_form::applies(&fs[0]) {
+        return None;
+    }
+    let mut out = adaptive::evaluate_planned_rgb(fs, active, plan)?;
+    for c in 0..3 {
+        if active[c] {
+            out[c] = checked(&fs[c], out[c], tolerance);
+        }
+    }
+    Some(out)
+}
+
 /// Step 2: the closed form, where it applies and its rounding estimate is
 /// below a tenth of the tolerance.
 pub(crate) fn closed(f: &Frame, tolerance: f64) -> Option<Estimate> {
@@ -79,7 +107,11 @@ pub(crate) fn closed(f: &Frame, tolerance: f64) -> Option<Estimate> {
 
 /// Step 3: the pieces, and the reference quadrature if they fail.
 fn pieces(f: &Frame, plan: &adaptive::Plan, tolerance: f64) -> Estimate {
-    let e = adaptive::evaluate_planned(f, plan);
+    checked(f, adaptive::evaluate_planned(f, plan), tolerance)
+}
+
+/// The pieces' estimate `e`, or the reference quadrature where it failed.
+fn checked(f: &Frame, e: Estimate, tolerance: f64) -> Estimate {
     if e.value.is_finite() && e.error_estimate.is_finite() && e.error_estimate <= 10.0 * tolerance * math::abs(e.value)
     {
         return e;

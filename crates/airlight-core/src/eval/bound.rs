@@ -398,6 +398,7 @@ impl ProfileFactor {
 }
 
 /// The bound's pieces on one interval in one form.
+#[derive(Clone, Copy)]
 pub(super) struct Model {
     c: f64,
     r: f64,
@@ -422,6 +423,12 @@ pub(super) struct Model {
     lb: [f64; RHO_T.len()],
     lr: [f64; RHO_T.len()],
     n_rho: usize,
+    /// the channel-independent parts of `lb` on the `rho` grid (not the
+    /// interpolation form): `r a`, the `ln` of `r 64 P / (15 (rho^2 - 1))`
+    /// and the profile's `ln` bound, and `ln rho`; [`Model::fill`] adds a
+    /// channel's kernel ([`Model::for_channel`])
+    parts: [(f64, f64, f64, f64); RHO_T.len()],
+    n_parts: usize,
 }
 
 impl Model {
@@ -468,6 +475,8 @@ impl Model {
             lb: [0.0; RHO_T.len()],
             lr: [0.0; RHO_T.len()],
             n_rho: 0,
+            parts: [(0.0, 0.0, 0.0, 0.0); RHO_T.len()],
+            n_parts: 0,
         };
         if rho_max > 1.0 && rho_max.is_finite() {
             // rho_max^tau for tau = 1/4, 3/4, 15/16 (RHO_T) by square
@@ -485,24 +494,85 @@ impl Model {
             for (k, &rho) in rhos.iter().enumerate() {
                 let lr = RHO_T[k] * l - 8.0 * f64::EPSILON;
                 if rho > 1.0 && lr > 0.0 {
-                    let lb = m.log_b0(rho);
-                    if lb.is_finite() {
-                        m.lb[m.n_rho] = lb;
-                        m.lr[m.n_rho] = lr;
-                        m.n_rho += 1;
+                    if interp {
+                        let lb = m.log_b0(rho);
+                        if lb.is_finite() {
+                            m.lb[m.n_rho] = lb;
+                            m.lr[m.n_rho] = lr;
+                            m.n_rho += 1;
+                        }
+                    } else {
+                        let (ra, la, lp) = m.log_b0_parts(rho);
+                        m.parts[m.n_parts] = (ra, la, lp, lr);
+                        m.n_parts += 1;
                     }
                 }
             }
+            m.fill();
         }
         m
     }
 
-    /// `ln` of `r 64 M / (15 (rho^2 - 1))`.
-    fn log_b0(&self, rho: f64) -> f64 {
+    /// The same model for another channel of an RGB medium: `f` differs from
+    /// the frame the model was made on only in `sigma_s` and `sigma_t` (so in
+    /// `H` and `log_shift`, the only channel-dependent inputs of the bound:
+    /// the ellipses, the phase's and the profile's factors are geometry).
+    /// Bit for bit the model [`Model::new`] makes on `f` (the same
+    /// operations on the same channel-independent parts).
+    pub(super) fn for_channel(&self, f: &Frame) -> Model {
+        let mut m = *self;
+        m.h = f.big_h;
+        m.log_shift = f.log_shift;
+        m.fill();
+        m
+    }
+
+    /// `lb` on the `rho` grid from the channel-independent parts and the
+    /// kernel of this model's `H` and `log_shift` (the interpolation form has
+    /// no kernel and keeps the `lb` it was made with).
+    fn fill(&mut self) {
+        if self.interp {
+            return;
+        }
+        self.n_rho = 0;
+        for k in 0..self.n_parts {
+            let (ra, la, lp, lr) = self.parts[k];
+            let c = self.c;
+            let kernel = self.log_shift
+                + if self.nu {
+                    -self.h * (c - ra) / ((c + ra) * (c + ra))
+                } else {
+                    -self.h * (c - ra)
+                };
+            let lb = kernel + la + LN_MARGIN + lp;
+            if lb.is_finite() {
+                self.lb[self.n_rho] = lb;
+                self.lr[self.n_rho] = lr;
+                self.n_rho += 1;
+            }
+        }
+    }
+
+    /// The parts of [`Model::log_b0`] (not the interpolation form) that do not
+    /// depend on the channel: `(r a, ln(r 64 P / (15 (rho^2 - 1))), the
+    /// profile's ln bound)`; `log_b0 = kernel(r a) + la + LN_MARGIN + lp`.
+    fn log_b0_parts(&self, rho: f64) -> (f64, f64, f64) {
         let (c, r) = (self.c, self.r);
         let a = 0.5 * (rho + 1.0 / rho);
         let ra = r * a;
         let lo_one = self.s_one - ra;
+        let p = self.phase_sum(ra, lo_one);
+        (
+            ra,
+            fast_ln(r * 64.0 * p / (15.0 * (rho * rho - 1.0))),
+            self.prof.log_bound(c, ra, lo_one),
+        )
+    }
+
+    /// The phase factors' bound `P` on the ellipse of semi-major axis `r a`.
+    #[inline]
+    fn phase_sum(&self, ra: f64, lo_one: f64) -> f64 {
+        let c = self.c;
         let hi_one = self.c_one + ra;
         let zmax = math::abs(c) + ra;
         let mut p = 0.0;
@@ -523,17 +593,19 @@ impl Model {
             }
             p += num / den;
         }
-        if self.interp {
-            // ATAP Thm 8.2: ||g - p_d|| <= 4 M rho^{-d} / (rho - 1)
-            return fast_ln(4.0 * p / (rho - 1.0)) + LN_MARGIN + self.prof.log_bound(c, ra, lo_one);
-        }
-        let kernel = self.log_shift
-            + if self.nu {
-                -self.h * (c - ra) / ((c + ra) * (c + ra))
-            } else {
-                -self.h * (c - ra)
-            };
-        kernel + fast_ln(r * 64.0 * p / (15.0 * (rho * rho - 1.0))) + LN_MARGIN + self.prof.log_bound(c, ra, lo_one)
+        p
+    }
+
+    /// The interpolation form's `ln(4 M / (rho - 1))` (ATAP Thm 8.2:
+    /// `||g - p_d|| <= 4 M rho^{-d} / (rho - 1)`); the Gauss forms'
+    /// `ln(r 64 M / (15 (rho^2 - 1)))` is [`Model::log_b0_parts`] and [`Model::fill`].
+    fn log_b0(&self, rho: f64) -> f64 {
+        let (c, r) = (self.c, self.r);
+        let a = 0.5 * (rho + 1.0 / rho);
+        let ra = r * a;
+        let lo_one = self.s_one - ra;
+        let p = self.phase_sum(ra, lo_one);
+        fast_ln(4.0 * p / (rho - 1.0)) + LN_MARGIN + self.prof.log_bound(c, ra, lo_one)
     }
 
     /// The fewest nodes on the menu whose bound is below `e^{log_target}`,
@@ -713,11 +785,30 @@ pub(crate) fn gauss_piece(
             break;
         }
     }
-    let (mut n, i, m, _) = best?;
+    let (n, i, m, _) = best?;
     let (s, c, r, nu) = cands[i];
-    let mut q = rule(f, s, regime, c, r, nu, n);
+    let q = rule(f, s, regime, c, r, nu, n);
+    checked(f, &m, regime, cands[i], n, q, log_tol, tolerance)
+}
+
+/// The a-posteriori part of [`gauss_piece`]: the `n`-node value `q` of form
+/// `cand` checked against the bound `m` at the relative tolerance measured
+/// against `q` itself (the first guess of the size may be off); one retry
+/// with the nodes that `q` says are needed, else `None`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn checked(
+    f: &Frame,
+    m: &Model,
+    regime: Regime,
+    cand: (Side, f64, f64, bool),
+    mut n: usize,
+    mut q: f64,
+    log_tol: f64,
+    tolerance: f64,
+) -> Option<(f64, f64, usize)> {
+    let (s, c, r, nu) = cand;
     let mut evals = n;
-    // the check against the computed value (the first guess of the size may be off)
     let log_q = fast_ln(q) - LN_MARGIN;
     if !(q > 0.0) || !q.is_finite() {
         return None;
@@ -731,6 +822,174 @@ pub(crate) fn gauss_piece(
         }
     }
     Some((q, tolerance * q, evals))
+}
+
+/// [`gauss_piece`] for the channels of an RGB medium at once: `fs[c]` are
+/// one ray's frames for the channels, equal but for `sigma_s` and `sigma_t`
+/// (`Frame::with_channel`); `active[c]` says which to evaluate (the others
+/// answer `None`). Each channel gets exactly what [`gauss_piece`] gives it
+/// on its own, bit for bit (a test holds it to that): the same forms in the
+/// same order, the same node counts, the same checks; what is shared is what
+/// does not depend on the channel: the candidate forms, the profile factor,
+/// the bound's channel-independent parts ([`Model::for_channel`]: the phase's
+/// and the profile's factors on the ellipses; per channel only the kernel's
+/// term of each `rho` point is added), the first guess's `f` at the middle,
+/// and, where channels choose the same form and node count, `f / (1 + x^2)` at
+/// the nodes (one profile x phase evaluation a node, one exponential a node
+/// and channel). Pieces at `nu = 0` (the product rule) stay per channel.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn gauss_piece_rgb(
+    fs: &[Frame; 3],
+    active: [bool; 3],
+    bounds: &[PhaseBound; 2],
+    side: Side,
+    regime: Regime,
+    a: f64,
+    b: f64,
+    tolerance: f64,
+) -> [Option<(f64, f64, usize)>; 3] {
+    let mut out = [None; 3];
+    if !(b > a) || matches!(regime, Regime::Dark | Regime::Interval(_)) {
+        return out;
+    }
+    // the candidate forms in a fixed order; each channel tries them in
+    // gauss_piece's order for its own H
+    let mut cands = [(Side::V, 0.0, 0.0, false); 2];
+    let n_c;
+    match side {
+        Side::V => {
+            cands[0] = (Side::V, 0.5 * (a + b), 0.5 * (b - a), false);
+            n_c = 1;
+        }
+        Side::Nu => {
+            if a > 0.0 {
+                cands[0] = (Side::V, 0.5 * (1.0 / a + 1.0 / b), 0.5 * (1.0 / a - 1.0 / b), false);
+                cands[1] = (Side::Nu, 0.5 * (a + b), 0.5 * (b - a), true);
+                n_c = 2;
+            } else {
+                for c in 0..3 {
+                    if active[c] {
+                        out[c] = super::product::zero_piece(&fs[c], &bounds[1], regime, b, tolerance);
+                    }
+                }
+                return out;
+            }
+        }
+    }
+    let log_tol = fast_ln(tolerance) - LN_MARGIN;
+    // per form, made by the first channel that tries it: the model (or None
+    // where the profile has no factor) and the middle's f / (1 + c^2)
+    let mut shared: [Option<Option<(Model, f64)>>; 2] = [None, None];
+    let mut choice: [Option<(usize, usize, Model)>; 3] = [None, None, None];
+    for ch in 0..3 {
+        if !active[ch] {
+            continue;
+        }
+        let f = &fs[ch];
+        let order = if n_c == 1 || f.big_h > 1.0 { [0, 1] } else { [1, 0] };
+        let mut best: Option<(usize, usize, Model)> = None;
+        let mut declined = false;
+        for &j in &order[..n_c] {
+            let (s, c, r, nu) = cands[j];
+            let entry = shared[j].get_or_insert_with(|| {
+                ProfileFactor::new(f, s, regime).map(|prof| {
+                    (
+                        Model::new(f, &bounds[side_index(s)], prof, c, r, nu),
+                        f.f(s, c, regime) / (1.0 + c * c),
+                    )
+                })
+            });
+            let Some((base, p_mid)) = entry else {
+                // as gauss_piece's `?`
+                declined = true;
+                break;
+            };
+            let m = base.for_channel(f);
+            let log_k = if nu {
+                f.log_shift - f.big_h / c + fast_ln(2.0 * r)
+            } else {
+                f.log_shift - f.big_h * (c - r) + fast_ln((2.0 * r).min(1.0 / f.big_h))
+            };
+            let log_est = log_k + fast_ln(*p_mid);
+            if let Some(n) = m.nodes(log_tol + log_est) {
+                if best.as_ref().is_none_or(|b| n < b.0) {
+                    best = Some((n, j, m));
+                }
+            }
+            let above = if f.big_h > 1.0 {
+                SECOND_FORM_ABOVE
+            } else {
+                SECOND_FORM_ABOVE_THIN
+            };
+            if best.as_ref().is_some_and(|b| b.0 <= above) {
+                break;
+            }
+        }
+        if !declined {
+            choice[ch] = best;
+        }
+    }
+    // the rules: channels with the same form and node count share the nodes' f
+    let mut done = [false; 3];
+    for ch in 0..3 {
+        let Some((n, j, _)) = choice[ch] else {
+            continue;
+        };
+        if done[ch] {
+            continue;
+        }
+        let mut group = [false; 3];
+        for d in ch..3 {
+            if choice[d].as_ref().is_some_and(|x| x.0 == n && x.1 == j) {
+                group[d] = true;
+                done[d] = true;
+            }
+        }
+        let (s, c, r, nu) = cands[j];
+        let q = rule_rgb(fs, group, s, regime, c, r, nu, n);
+        for d in 0..3 {
+            if group[d] {
+                let m = &choice[d].as_ref().unwrap().2;
+                out[d] = checked(&fs[d], m, regime, cands[j], n, q[d], log_tol, tolerance);
+            }
+        }
+    }
+    out
+}
+
+/// [`rule`] for the channels in `group` at once: `f / (1 + x^2)` at each node
+/// once, the kernel per channel; each channel's sum bit for bit [`rule`]'s
+/// (the same products in the same order).
+#[allow(clippy::too_many_arguments)]
+fn rule_rgb(
+    fs: &[Frame; 3],
+    group: [bool; 3],
+    side: Side,
+    regime: Regime,
+    c: f64,
+    r: f64,
+    nu: bool,
+    n: usize,
+) -> [f64; 3] {
+    let first = group.iter().position(|&g| g).unwrap_or(0);
+    let f0 = &fs[first];
+    let h = [fs[0].big_h, fs[1].big_h, fs[2].big_h];
+    let l = [fs[0].log_shift, fs[1].log_shift, fs[2].log_shift];
+    super::gauss_legendre::with_rule(n, |x, w| {
+        let mut s = [0.0; 3];
+        for i in 0..x.len() {
+            let z = c + r * x[i];
+            let fz = f0.f(side, z, regime);
+            let dz = 1.0 + z * z;
+            for ch in 0..3 {
+                if group[ch] {
+                    let k = if nu { l[ch] - h[ch] / z } else { l[ch] - h[ch] * z };
+                    s[ch] += w[i] * math::exp(k) * fz / dz;
+                }
+            }
+        }
+        [s[0] * r, s[1] * r, s[2] * r]
+    })
 }
 
 #[cfg(test)]

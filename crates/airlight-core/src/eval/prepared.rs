@@ -168,8 +168,99 @@ pub(crate) fn evaluate_ray(
     })
 }
 
+/// The RGB air-light of `light` with RGB `intensity` along `ray`, for a
+/// `method` that passed [`check`] (on channel 0; the channels differ only in
+/// the coefficients, which the check does not look at): a grey medium is
+/// integrated once; `auto` on a coloured medium evaluates the channels
+/// together ([`auto::evaluate_planned_rgb`]: one frame's geometry, one kink
+/// split, the plain Gauss pieces' bounds and profile x phase values shared),
+/// each channel's value bit for bit what it gets alone; where that does not
+/// apply (the closed form's point light in an isotropic medium, a channel
+/// without scattering, a light on the ray's line, a cut kernel in a thick
+/// channel) and for every other method, the channels one by one. `plan`:
+/// `auto`'s plan when prepared (the plan depends on the phase and the
+/// tolerance only: one for all channels).
+pub(crate) fn evaluate_ray_rgb(
+    ray: &Ray,
+    medium: &MediumRgb,
+    light: &Light,
+    intensity: [f64; 3],
+    method: Method,
+    plan: Option<&Plan>,
+) -> Result<[f64; 3], EvalError> {
+    let i = intensity;
+    if medium.is_grey() {
+        let e = evaluate_ray(ray, &medium.channel(0), light, method, plan)?;
+        return Ok([e.value * i[0], e.value * i[1], e.value * i[2]]);
+    }
+    if let Method::Auto { tolerance } = method {
+        if let Some(out) = auto_rgb(ray, medium, light, intensity, tolerance, plan)? {
+            return Ok(out);
+        }
+    }
+    let mut out = [0.0; 3];
+    for c in 0..3 {
+        if i[c] != 0.0 {
+            out[c] = evaluate_ray(ray, &medium.channel(c), light, method, plan)?.value * i[c];
+        }
+    }
+    Ok(out)
+}
+
+/// `auto`'s channels together ([`evaluate_ray_rgb`]), or `None` where the
+/// channels are to be evaluated one by one.
+fn auto_rgb(
+    ray: &Ray,
+    medium: &MediumRgb,
+    light: &Light,
+    i: [f64; 3],
+    tolerance: f64,
+    plan: Option<&Plan>,
+) -> Result<Option<[f64; 3]>, EvalError> {
+    let active = [i[0] != 0.0, i[1] != 0.0, i[2] != 0.0];
+    let Some(first) = active.iter().position(|&a| a) else {
+        return Ok(None);
+    };
+    if matches!(light.profile_ref(), Profile::Uniform) && medium.phase().is_isotropic() {
+        return Ok(None);
+    }
+    let (sigma_s, sigma_t) = (medium.sigma_s(), medium.sigma_t());
+    if (0..3).any(|c| active[c] && sigma_s[c] == 0.0) {
+        return Ok(None);
+    }
+    let mc = medium.channel(first);
+    let f = match Geometry::new(ray, &mc, light)? {
+        Geometry::Frame(f) => f,
+        _ => return Ok(None),
+    };
+    let fs = [
+        f.with_channel(sigma_s[0], sigma_t[0]),
+        f.with_channel(sigma_s[1], sigma_t[1]),
+        f.with_channel(sigma_s[2], sigma_t[2]),
+    ];
+    let owned;
+    let plan = match plan {
+        Some(p) => p,
+        None => {
+            owned = Plan::new(mc.phase(), tolerance, 0, true);
+            &owned
+        }
+    };
+    let Some(est) = auto::evaluate_planned_rgb(&fs, active, plan, tolerance) else {
+        return Ok(None);
+    };
+    let mut out = [0.0; 3];
+    for c in 0..3 {
+        if active[c] {
+            out[c] = super::clean(est[c].value) * i[c];
+        }
+    }
+    Ok(Some(out))
+}
+
 /// A light with an RGB intensity in an RGB medium, prepared: one
-/// [`Prepared`] for a grey medium, one a channel otherwise.
+/// [`Prepared`] for a grey medium, one a channel otherwise (`auto` evaluates
+/// a coloured medium's channels together, [`evaluate_ray_rgb`]).
 ///
 /// ```
 /// use airlight_core::{airlight_rgb, Light, MediumRgb, Method, Phase, PreparedRgb, Ray};
@@ -182,6 +273,7 @@ pub(crate) fn evaluate_ray(
 /// ```
 #[derive(Clone, Copy, Debug)]
 pub struct PreparedRgb {
+    medium: MediumRgb,
     channels: [Prepared; 3],
     grey: bool,
     intensity: [f64; 3],
@@ -207,6 +299,7 @@ impl PreparedRgb {
             ]
         };
         Ok(PreparedRgb {
+            medium: *medium,
             channels,
             grey,
             intensity,
@@ -220,12 +313,7 @@ impl PreparedRgb {
             let e = self.channels[0].airlight(ray)?;
             return Ok([e.value * i[0], e.value * i[1], e.value * i[2]]);
         }
-        let mut out = [0.0; 3];
-        for c in 0..3 {
-            if i[c] != 0.0 {
-                out[c] = self.channels[c].airlight(ray)?.value * i[c];
-            }
-        }
-        Ok(out)
+        let p = &self.channels[0];
+        evaluate_ray_rgb(ray, &self.medium, &p.light, i, p.method, p.plan.as_ref())
     }
 }

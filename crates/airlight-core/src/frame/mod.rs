@@ -147,6 +147,24 @@ pub fn var_at(h: f64, dt: f64) -> f64 {
 }
 
 impl Frame<'_> {
+    /// The frame of the same ray and light in another channel of an RGB
+    /// medium (the same phase), with scattering `sigma_s > 0` and extinction
+    /// `sigma_t`: only the coefficients and what is made of them (`big_h`,
+    /// `pre`, `log_shift`) change, each by the same operation as in
+    /// [`Geometry::new`], so the result is bit for bit the frame that
+    /// [`Geometry::new`] builds for that channel (the geometry does not
+    /// depend on the coefficients).
+    pub(crate) fn with_channel(&self, sigma_s: f64, sigma_t: f64) -> Self {
+        Frame {
+            sigma_s,
+            sigma_t,
+            big_h: sigma_t * self.h,
+            pre: 2.0 * sigma_s / self.h,
+            log_shift: sigma_t * (self.t_min - self.x_h),
+            ..*self
+        }
+    }
+
     /// The halves present, in order of `t`.
     pub fn halves(&self) -> impl Iterator<Item = Half> {
         self.v_half.into_iter().chain(self.nu_half)
