@@ -6,6 +6,8 @@
 //! one-shot `airlight_rgb` and through `PreparedRgb`; and every channel is
 //! within the tolerance of `reference` on that channel.
 
+#![allow(clippy::needless_range_loop)]
+
 use airlight_core::{airlight, airlight_rgb, Light, MediumRgb, Method, Phase, PreparedRgb, Profile, Ray};
 
 /// A small deterministic generator (SplitMix64), uniform in [0, 1).
@@ -132,7 +134,7 @@ fn channels_together_are_the_channels_alone_bit_for_bit() {
 
 #[test]
 fn every_channel_within_tolerance_of_reference() {
-    let mut rng = Rng(0xC0_10_5EED);
+    let mut rng = Rng(0xC010_5EED);
     let mut checked = 0;
     for _ in 0..400 {
         let q = query(&mut rng);

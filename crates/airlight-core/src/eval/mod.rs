@@ -385,7 +385,11 @@ pub(crate) fn clean(v: f64) -> f64 {
 }
 
 /// The RGB air-light of a light with an RGB intensity. A grey medium is
-/// integrated once for all three channels.
+/// integrated once for all three channels; `auto` on a coloured medium
+/// evaluates the channels together, sharing what does not depend on the
+/// coefficients (the frame's geometry, the kink split, the plain Gauss
+/// pieces' bound parts and node values), each channel's value bit for bit
+/// the one [`airlight`] gives on [`MediumRgb::channel`].
 ///
 /// ```
 /// use airlight_core::{airlight, airlight_rgb, Light, Medium, MediumRgb, Method, Phase, Ray};

@@ -260,7 +260,7 @@ fn auto_rgb(
 
 /// A light with an RGB intensity in an RGB medium, prepared: one
 /// [`Prepared`] for a grey medium, one a channel otherwise (`auto` evaluates
-/// a coloured medium's channels together, [`evaluate_ray_rgb`]).
+/// a coloured medium's channels together, sharing what does not depend on the channel).
 ///
 /// ```
 /// use airlight_core::{airlight_rgb, Light, MediumRgb, Method, Phase, PreparedRgb, Ray};
