@@ -410,6 +410,21 @@ pub fn airlight_rgb(
 ) -> Result<[f64; 3], EvalError> {
     // = PreparedRgb::new(..)?.airlight(ray) (its channels differ only in the
     // coefficients, which the check does not look at), without the copies
-    prepared::check(&medium.channel(0), light, method)?;
-    prepared::evaluate_ray_rgb(ray, medium, light, intensity, *method, None)
+    let c0 = medium.channel(0);
+    prepared::check(&c0, light, method)?;
+    if matches!(method, Method::Auto { .. }) {
+        return prepared::evaluate_ray_rgb(ray, medium, light, intensity, *method, None);
+    }
+    let i = intensity;
+    if medium.is_grey() {
+        let e = prepared::evaluate_ray(ray, &c0, light, *method, None)?;
+        return Ok([e.value * i[0], e.value * i[1], e.value * i[2]]);
+    }
+    let mut out = [0.0; 3];
+    for c in 0..3 {
+        if i[c] != 0.0 {
+            out[c] = prepared::evaluate_ray(ray, &medium.channel(c), light, *method, None)?.value * i[c];
+        }
+    }
+    Ok(out)
 }

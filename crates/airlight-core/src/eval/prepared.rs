@@ -314,6 +314,16 @@ impl PreparedRgb {
             return Ok([e.value * i[0], e.value * i[1], e.value * i[2]]);
         }
         let p = &self.channels[0];
-        evaluate_ray_rgb(ray, &self.medium, &p.light, i, p.method, p.plan.as_ref())
+        if matches!(p.method, Method::Auto { .. }) {
+            return evaluate_ray_rgb(ray, &self.medium, &p.light, i, p.method, p.plan.as_ref());
+        }
+        // every other method: the channels' own Prepared, one by one
+        let mut out = [0.0; 3];
+        for c in 0..3 {
+            if i[c] != 0.0 {
+                out[c] = self.channels[c].airlight(ray)?.value * i[c];
+            }
+        }
+        Ok(out)
     }
 }
