@@ -41,6 +41,14 @@
 //!    tolerances a baseline rule beat the series pieces in thin media); if that ends with an
 //!    error estimate above 10x the tolerance (out of pieces) or a non-finite
 //!    number, the `reference` quadrature.
+//!
+//! On a coloured RGB medium ([`evaluate_planned_rgb`]) the channels are
+//! evaluated together: what does not depend on `sigma_s`, `sigma_t` (the
+//! frame's geometry, the kink split, step 3's forms, the bound's phase and
+//! profile terms, `f / (1 + x^2)` at the nodes of a rule the channels share)
+//! is computed once; each channel's choices, checks, series pieces and
+//! fallback stay its own, so each channel's value is bit for bit what it gets
+//! alone and its error claim is its own.
 
 use crate::eval::closed_form;
 use crate::eval::{adaptive, Estimate, Method, Work};
