@@ -41,6 +41,14 @@
 //!    tolerances a baseline rule beat the series pieces in thin media); if that ends with an
 //!    error estimate above 10x the tolerance (out of pieces) or a non-finite
 //!    number, the `reference` quadrature.
+//!
+//! On a coloured RGB medium ([`evaluate_planned_rgb`]) the channels are
+//! evaluated together: what does not depend on `sigma_s`, `sigma_t` (the
+//! frame's geometry, the kink split, step 3's forms, the bound's phase and
+//! profile terms, `f / (1 + x^2)` at the nodes of a rule the channels share)
+//! is computed once; each channel's choices, checks, series pieces and
+//! fallback stay its own, so each channel's value is bit for bit what it gets
+//! alone and its error claim is its own.
 
 use crate::eval::closed_form;
 use crate::eval::{adaptive, Estimate, Method, Work};
@@ -65,6 +73,34 @@ pub(crate) fn evaluate_planned(f: &Frame, plan: &adaptive::Plan, tolerance: f64)
     pieces(f, plan, tolerance)
 }
 
+/// [`evaluate_planned`] for the channels of an RGB medium at once: `fs[c]`
+/// one ray's frames for the channels ([`Frame::with_channel`]), `active[c]`
+/// which to evaluate (the others answer 0). What does not depend on the
+/// channel is done once (the kink split; in each kink-free piece the plain
+/// Gauss rule's form, bound parts and profile x phase values:
+/// [`adaptive::run_rgb`]); the series pieces, the refinement and the
+/// reference fallback are per channel. `None` where the closed form applies
+/// or a channel's kernel would be cut (the caller then evaluates the channels
+/// one by one). Each channel's estimate is the one [`evaluate_planned`] gives
+/// on its frame, bit for bit, so its error claim is that channel's own.
+pub(crate) fn evaluate_planned_rgb(
+    fs: &[Frame; 3],
+    active: [bool; 3],
+    plan: &adaptive::Plan,
+    tolerance: f64,
+) -> Option<[Estimate; 3]> {
+    if closed_form::applies(&fs[0]) {
+        return None;
+    }
+    let mut out = adaptive::evaluate_planned_rgb(fs, active, plan)?;
+    for c in 0..3 {
+        if active[c] {
+            out[c] = checked(&fs[c], out[c], tolerance);
+        }
+    }
+    Some(out)
+}
+
 /// Step 2: the closed form, where it applies and its rounding estimate is
 /// below a tenth of the tolerance.
 pub(crate) fn closed(f: &Frame, tolerance: f64) -> Option<Estimate> {
@@ -86,7 +122,11 @@ pub(crate) fn closed_accepts(v: f64, err: f64, tolerance: f64) -> bool {
 
 /// Step 3: the pieces, and the reference quadrature if they fail.
 fn pieces(f: &Frame, plan: &adaptive::Plan, tolerance: f64) -> Estimate {
-    let e = adaptive::evaluate_planned(f, plan);
+    checked(f, adaptive::evaluate_planned(f, plan), tolerance)
+}
+
+/// The pieces' estimate `e`, or the reference quadrature where it failed.
+fn checked(f: &Frame, e: Estimate, tolerance: f64) -> Estimate {
     if e.value.is_finite() && e.error_estimate.is_finite() && e.error_estimate <= 10.0 * tolerance * math::abs(e.value)
     {
         return e;

@@ -385,7 +385,11 @@ pub(crate) fn clean(v: f64) -> f64 {
 }
 
 /// The RGB air-light of a light with an RGB intensity. A grey medium is
-/// integrated once for all three channels.
+/// integrated once for all three channels; `auto` on a coloured medium
+/// evaluates the channels together, sharing what does not depend on the
+/// coefficients (the frame's geometry, the kink split, the plain Gauss
+/// pieces' bound parts and node values), each channel's value bit for bit
+/// the one [`airlight`] gives on [`MediumRgb::channel`].
 ///
 /// ```
 /// use airlight_core::{airlight, airlight_rgb, Light, Medium, MediumRgb, Method, Phase, Ray};
@@ -408,6 +412,9 @@ pub fn airlight_rgb(
     // coefficients, which the check does not look at), without the copies
     let c0 = medium.channel(0);
     prepared::check(&c0, light, method)?;
+    if matches!(method, Method::Auto { .. }) {
+        return prepared::evaluate_ray_rgb(ray, medium, light, intensity, *method, None);
+    }
     let i = intensity;
     if medium.is_grey() {
         let e = prepared::evaluate_ray(ray, &c0, light, *method, None)?;
