@@ -27,8 +27,8 @@
 //!   `4^{-n-1}` of the first).
 //! - `nu` side from 0 where that expansion's disc would hold a `cos^e` zero
 //!   (the spot's axis perpendicular to the ray puts `cos_l = 0` at `nu = 0`;
-//!   [`zero_reach`]): a *tail piece* `[0, b]`, value 0 and a rigorous bound as
-//!   its error ([`tail_bound`]), halved by the loop where it matters, and `v`
+//!   `zero_reach`): a *tail piece* `[0, b]`, value 0 and a rigorous bound as
+//!   its error (`tail_bound`), halved by the loop where it matters, and `v`
 //!   pieces above it.
 //!
 //! Error estimate of a piece: the geometric extrapolation of its last series

@@ -42,7 +42,7 @@
 //!    error estimate above 10x the tolerance (out of pieces) or a non-finite
 //!    number, the `reference` quadrature.
 //!
-//! On a coloured RGB medium ([`evaluate_planned_rgb`]) the channels are
+//! On a coloured RGB medium (`evaluate_planned_rgb`) the channels are
 //! evaluated together: what does not depend on `sigma_s`, `sigma_t` (the
 //! frame's geometry, the kink split, step 3's forms, the bound's phase and
 //! profile terms, `f / (1 + x^2)` at the nodes of a rule the channels share)
