@@ -168,7 +168,10 @@ fn paper_methods_error_table() {
         ),
         ("dual mid 8", dual(8), 8.4e-3, 1.0),
         ("dual mid 16", dual(16), 2.3e-4, 2.0),
-        ("dual mid 24", dual(24), 1.4e-5, 2.3),
+        // 1.4e-5 before the table-driven complex Ei (a6a4474): the dual's
+        // upward moment recurrence amplifies the Ei's last-bit rounding by
+        // 1e6-1e10 on the thick lines 10 and 24 and the grazing line 54 (README)
+        ("dual mid 24", dual(24), 3.9e-5, 2.3),
         ("gauss_legendre 16", Method::GaussLegendre { nodes: 16 }, 2.3e-8, 6.0e-2),
         (
             "gauss_legendre 64",
