@@ -699,6 +699,65 @@ fn rule(f: &Frame, side: Side, regime: Regime, c: f64, r: f64, nu: bool, n: usiz
     })
 }
 
+/// A Gauss rule's form of a kink-free piece: `(side of f, c, r, nu form)`,
+/// the rule on `[c - r, c + r]` in that side's variable.
+type Form = (Side, f64, f64, bool);
+
+/// The candidate forms of the piece `[a, b]` of `side`, in a fixed order
+/// (`v` first), and how many there are: a `v` piece in `v`; a `nu` piece as
+/// `[1/b, 1/a]` in `v` or in `nu`. `None` for a `nu` piece reaching
+/// `nu = 0`, which no Gauss rule's ellipse can keep away from (the product
+/// rule's, `eval/product.rs`).
+fn forms(side: Side, a: f64, b: f64) -> Option<([Form; 2], usize)> {
+    let v_of = |a: f64, b: f64| (Side::V, 0.5 * (a + b), 0.5 * (b - a), false);
+    match side {
+        Side::V => Some(([v_of(a, b), v_of(a, b)], 1)),
+        Side::Nu if a > 0.0 => Some((
+            [v_of(1.0 / b, 1.0 / a), (Side::Nu, 0.5 * (a + b), 0.5 * (b - a), true)],
+            2,
+        )),
+        Side::Nu => None,
+    }
+}
+
+/// The order in which a channel tries [`forms`]: the form likelier to win
+/// first, `v` where the kernel is steep (`H > 1`; in `nu` its bound is
+/// loose), else `nu`.
+fn form_order(f: &Frame, n_c: usize) -> [usize; 2] {
+    if n_c == 1 || f.big_h > 1.0 {
+        [0, 1]
+    } else {
+        [1, 0]
+    }
+}
+
+/// The logarithm of a first guess of a form's value (without `f.pre`):
+/// `p_mid = f / (1 + c^2)` at the middle times the kernel's integral over
+/// the piece, within a factor 2 (`v`: `e^{-H (c - r)} (1 - e^{-2 H r}) / H`).
+fn log_first_guess(f: &Frame, c: f64, r: f64, nu: bool, p_mid: f64) -> f64 {
+    let log_k = if nu {
+        f.log_shift - f.big_h / c + fast_ln(2.0 * r)
+    } else {
+        f.log_shift - f.big_h * (c - r) + fast_ln((2.0 * r).min(1.0 / f.big_h))
+    };
+    log_k + fast_ln(p_mid)
+}
+
+/// The node count up to which the first form's rule is kept without
+/// bounding the second. A second form's bound costs about as much as 8 to 10
+/// evaluations of the integrand (measured, thick-rayleigh): where the kernel
+/// is steep (H > 1) it is not tried unless it could save more than that; in
+/// thin media unless the first asks for more than 10 (both forms were
+/// bounded there before; with the product rule at nu = 0 and three rho
+/// points the second bound no longer paid at few nodes).
+fn second_form_above(f: &Frame) -> usize {
+    if f.big_h > 1.0 {
+        SECOND_FORM_ABOVE
+    } else {
+        SECOND_FORM_ABOVE_THIN
+    }
+}
+
 /// A plain Gauss rule on the kink-free piece `[a, b]` of `side` in `regime`
 /// (any but `Dark`), when the bound says that at most [`MAX_GAUSS`] nodes give relative
 /// error `tolerance`: `(value, error bound, nodes)` without the factor `f.pre`.
@@ -724,68 +783,28 @@ pub(crate) fn gauss_piece(
     if !(b > a) || matches!(regime, Regime::Dark | Regime::Interval(_)) {
         return None;
     }
-    // candidate forms: (side of f, c, r, nu form)
-    let mut cands = [(Side::V, 0.0, 0.0, false); 2];
-    let n_c;
-    match side {
-        Side::V => {
-            cands[0] = (Side::V, 0.5 * (a + b), 0.5 * (b - a), false);
-            n_c = 1;
-        }
-        Side::Nu => {
-            if a > 0.0 {
-                // the form likelier to win first: `v` where the kernel is
-                // steep (H > 1; in `nu` its bound is loose), else `nu`
-                let v_form = (Side::V, 0.5 * (1.0 / a + 1.0 / b), 0.5 * (1.0 / a - 1.0 / b), false);
-                let nu_form = (Side::Nu, 0.5 * (a + b), 0.5 * (b - a), true);
-                cands = if f.big_h > 1.0 {
-                    [v_form, nu_form]
-                } else {
-                    [nu_form, v_form]
-                };
-                n_c = 2;
-            } else {
-                // [0, b]: no Gauss rule's ellipse can avoid nu = 0; the
-                // product rule integrates the kernel exactly instead
-                return super::product::zero_piece(f, &bounds[1], regime, b, tolerance);
-            }
-        }
-    }
-    // a first guess of the piece's value: f at the middle times the kernel's integral
+    let Some((cands, n_c)) = forms(side, a, b) else {
+        // [0, b]: no Gauss rule's ellipse can avoid nu = 0; the
+        // product rule integrates the kernel exactly instead
+        return super::product::zero_piece(f, &bounds[1], regime, b, tolerance);
+    };
     let log_tol = fast_ln(tolerance) - LN_MARGIN;
-    let mut best: Option<(usize, usize, Model, f64)> = None;
-    for (i, &(s, c, r, nu)) in cands[..n_c].iter().enumerate() {
+    let mut best: Option<(usize, usize, Model)> = None;
+    for &i in &form_order(f, n_c)[..n_c] {
+        let (s, c, r, nu) = cands[i];
         let prof = ProfileFactor::new(f, s, regime)?;
         let m = Model::new(f, &bounds[side_index(s)], prof, c, r, nu);
-        let p_mid = f.f(s, c, regime) / (1.0 + c * c);
-        let log_k = if nu {
-            f.log_shift - f.big_h / c + fast_ln(2.0 * r)
-        } else {
-            // e^{-H (c - r)} (1 - e^{-2 H r}) / H within a factor 2
-            f.log_shift - f.big_h * (c - r) + fast_ln((2.0 * r).min(1.0 / f.big_h))
-        };
-        let log_est = log_k + fast_ln(p_mid);
+        let log_est = log_first_guess(f, c, r, nu, f.f(s, c, regime) / (1.0 + c * c));
         if let Some(n) = m.nodes(log_tol + log_est) {
             if best.as_ref().is_none_or(|b| n < b.0) {
-                best = Some((n, i, m, log_est));
+                best = Some((n, i, m));
             }
         }
-        // a second form's bound costs about as much as 8 to 10 evaluations
-        // of the integrand (measured, thick-rayleigh): where the kernel is
-        // steep (H > 1) not tried unless it could save more than that; in
-        // thin media unless the first asks for more than 10 (both forms were
-        // bounded there before; with the product rule at nu = 0 and three
-        // rho points the second bound no longer paid at few nodes)
-        let above = if f.big_h > 1.0 {
-            SECOND_FORM_ABOVE
-        } else {
-            SECOND_FORM_ABOVE_THIN
-        };
-        if best.as_ref().is_some_and(|b| b.0 <= above) {
+        if best.as_ref().is_some_and(|b| b.0 <= second_form_above(f)) {
             break;
         }
     }
-    let (n, i, m, _) = best?;
+    let (n, i, m) = best?;
     let (s, c, r, nu) = cands[i];
     let q = rule(f, s, regime, c, r, nu, n);
     checked(f, &m, regime, cands[i], n, q, log_tol, tolerance)
@@ -854,28 +873,14 @@ pub(crate) fn gauss_piece_rgb(
     }
     // the candidate forms in a fixed order; each channel tries them in
     // gauss_piece's order for its own H
-    let mut cands = [(Side::V, 0.0, 0.0, false); 2];
-    let n_c;
-    match side {
-        Side::V => {
-            cands[0] = (Side::V, 0.5 * (a + b), 0.5 * (b - a), false);
-            n_c = 1;
-        }
-        Side::Nu => {
-            if a > 0.0 {
-                cands[0] = (Side::V, 0.5 * (1.0 / a + 1.0 / b), 0.5 * (1.0 / a - 1.0 / b), false);
-                cands[1] = (Side::Nu, 0.5 * (a + b), 0.5 * (b - a), true);
-                n_c = 2;
-            } else {
-                for c in 0..3 {
-                    if active[c] {
-                        out[c] = super::product::zero_piece(&fs[c], &bounds[1], regime, b, tolerance);
-                    }
-                }
-                return out;
+    let Some((cands, n_c)) = forms(side, a, b) else {
+        for c in 0..3 {
+            if active[c] {
+                out[c] = super::product::zero_piece(&fs[c], &bounds[1], regime, b, tolerance);
             }
         }
-    }
+        return out;
+    };
     let log_tol = fast_ln(tolerance) - LN_MARGIN;
     // per form, made by the first channel that tries it: the model (or None
     // where the profile has no factor) and the middle's f / (1 + c^2)
@@ -886,10 +891,9 @@ pub(crate) fn gauss_piece_rgb(
             continue;
         }
         let f = &fs[ch];
-        let order = if n_c == 1 || f.big_h > 1.0 { [0, 1] } else { [1, 0] };
         let mut best: Option<(usize, usize, Model)> = None;
         let mut declined = false;
-        for &j in &order[..n_c] {
+        for &j in &form_order(f, n_c)[..n_c] {
             let (s, c, r, nu) = cands[j];
             let entry = shared[j].get_or_insert_with(|| {
                 ProfileFactor::new(f, s, regime).map(|prof| {
@@ -905,23 +909,13 @@ pub(crate) fn gauss_piece_rgb(
                 break;
             };
             let m = base.for_channel(f);
-            let log_k = if nu {
-                f.log_shift - f.big_h / c + fast_ln(2.0 * r)
-            } else {
-                f.log_shift - f.big_h * (c - r) + fast_ln((2.0 * r).min(1.0 / f.big_h))
-            };
-            let log_est = log_k + fast_ln(*p_mid);
+            let log_est = log_first_guess(f, c, r, nu, *p_mid);
             if let Some(n) = m.nodes(log_tol + log_est) {
                 if best.as_ref().is_none_or(|b| n < b.0) {
                     best = Some((n, j, m));
                 }
             }
-            let above = if f.big_h > 1.0 {
-                SECOND_FORM_ABOVE
-            } else {
-                SECOND_FORM_ABOVE_THIN
-            };
-            if best.as_ref().is_some_and(|b| b.0 <= above) {
+            if best.as_ref().is_some_and(|b| b.0 <= second_form_above(f)) {
                 break;
             }
         }
