@@ -796,6 +796,41 @@ fn monotone_in_t_max_large() {
 
 // ---------------------------------------------------------------- known failures
 
+/// `auto` and `adaptive` at each of `tols` on a query whose mpmath value is
+/// `want` (a regression test's own check): a finite, non-negative error
+/// estimate, no answer from auto's reference fallback, and a relative error
+/// within [`AUTO_FACTOR`] times the tolerance. `label` names the case in a
+/// failure; the answers are returned for a test's further checks.
+fn auto_and_adaptive_meet_mpmath(q: &Query, want: f64, tols: &[f64], label: &str) -> Vec<(Method, Estimate)> {
+    let mut out = Vec::new();
+    for &tol in tols {
+        for m in [
+            Method::Auto { tolerance: tol },
+            Method::Adaptive {
+                tolerance: tol,
+                terms: 0,
+            },
+        ] {
+            let a = airlight(&q.ray(), &q.medium(), &q.light(), &m).unwrap();
+            assert!(
+                a.error_estimate.is_finite() && a.error_estimate >= 0.0,
+                "{label}{m:?}: {a:?}"
+            );
+            assert!(
+                !matches!(a.method, Method::Reference),
+                "{label}{m:?}: fell back to reference"
+            );
+            let rel = (a.value - want).abs() / want;
+            assert!(
+                rel <= AUTO_FACTOR * tol,
+                "{label}{m:?}: {a:?} vs {want:e}, rel {rel:.2e}"
+            );
+            out.push((m, a));
+        }
+    }
+    out
+}
+
 /// The shrunk query of known failure A (adaptive.rs, `eval_piece`, the
 /// `Side::Nu` branch for a piece `[a, b]` with `a <= b/4`): the piece starts at
 /// the `cos_l = 0` kink of a cos_power spot with a non-integer exponent; its
@@ -881,30 +916,7 @@ fn regression_cos_power_zero_at_nu_0() {
             (r.value - want).abs() < 1e-12 * want,
             "cos^{e}, sigma {sigma}: reference {r:?} vs mpmath {want:e}"
         );
-        for tol in [1e-3, 1e-6, TIGHT] {
-            for m in [
-                Method::Auto { tolerance: tol },
-                Method::Adaptive {
-                    tolerance: tol,
-                    terms: 0,
-                },
-            ] {
-                let a = airlight(&q.ray(), &q.medium(), &q.light(), &m).unwrap();
-                assert!(
-                    a.error_estimate.is_finite() && a.error_estimate >= 0.0,
-                    "cos^{e}, sigma {sigma}, {m:?}: {a:?}"
-                );
-                assert!(
-                    !matches!(a.method, Method::Reference),
-                    "cos^{e}, sigma {sigma}, {m:?}: fell back to reference"
-                );
-                let rel = (a.value - want).abs() / want;
-                assert!(
-                    rel <= AUTO_FACTOR * tol,
-                    "cos^{e}, sigma {sigma}, {m:?}: {a:?} vs {want:e}, rel {rel:.2e}"
-                );
-            }
-        }
+        auto_and_adaptive_meet_mpmath(&q, want, &[1e-3, 1e-6, TIGHT], &format!("cos^{e}, sigma {sigma}, "));
     }
 }
 
@@ -1332,21 +1344,8 @@ fn regression_hemisphere_edge_grazing() {
             (r.value - want).abs() < 1e-12 * want,
             "reference {r:?} vs mpmath {want:e}"
         );
-        for tol in [1e-3, 1e-6, TIGHT] {
-            for m in [
-                Method::Auto { tolerance: tol },
-                Method::Adaptive {
-                    tolerance: tol,
-                    terms: 0,
-                },
-            ] {
-                let a = airlight(&q.ray(), &q.medium(), &q.light(), &m).unwrap();
-                assert!(a.error_estimate.is_finite(), "{m:?}: {a:?}");
-                assert!(!matches!(a.method, Method::Reference), "{m:?}: fell back to reference");
-                let rel = (a.value - want).abs() / want;
-                assert!(rel <= AUTO_FACTOR * tol, "{m:?}: {a:?} vs {want:e}, rel {rel:.2e}");
-                assert!(a.work.total() < 100, "{m:?}: {:?}", a.work);
-            }
+        for (m, a) in auto_and_adaptive_meet_mpmath(&q, want, &[1e-3, 1e-6, TIGHT], "") {
+            assert!(a.work.total() < 100, "{m:?}: {:?}", a.work);
         }
     }
 }
@@ -1375,19 +1374,5 @@ fn regression_cos_power_zero_near_nu_0_bounded() {
         profile: Profile::CosPower { exponent: 0.1 },
     };
     let want = 2.6220928879339446843e-5;
-    for tol in [1e-3, 1e-6, TIGHT, 1e-12] {
-        for m in [
-            Method::Auto { tolerance: tol },
-            Method::Adaptive {
-                tolerance: tol,
-                terms: 0,
-            },
-        ] {
-            let a = airlight(&q.ray(), &q.medium(), &q.light(), &m).unwrap();
-            assert!(a.error_estimate.is_finite(), "{m:?}: {a:?}");
-            assert!(!matches!(a.method, Method::Reference), "{m:?}: fell back to reference");
-            let rel = (a.value - want).abs() / want;
-            assert!(rel <= AUTO_FACTOR * tol, "{m:?}: {a:?} vs {want:e}, rel {rel:.2e}");
-        }
-    }
+    auto_and_adaptive_meet_mpmath(&q, want, &[1e-3, 1e-6, TIGHT, 1e-12], "");
 }
