@@ -10,6 +10,7 @@
 
 mod common;
 
+use airlight_core::math::{cross, dot, sub};
 use airlight_core::scene::shadow::{airlight_occluded, Occluder};
 use airlight_core::scene::Transform;
 use airlight_core::{airlight_rgb, Light, MediumRgb, Method, Profile, Ray};
@@ -637,21 +638,8 @@ fn occluded_queries_match_mpmath_and_the_cpu(
     }
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
 fn axpy(s: f64, x: [f64; 3], y: [f64; 3]) -> [f64; 3] {
     [y[0] + s * x[0], y[1] + s * x[1], y[2] + s * x[2]]
-}
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
 }
 fn unit(a: [f64; 3]) -> [f64; 3] {
     let n = dot(a, a).sqrt();
