@@ -152,6 +152,20 @@ struct Kinks {
     x: vec4f,
 }
 
+// the tail of a job (tail_plan) and where its v pieces end
+struct TailPlan {
+    // tail pieces: 0 (none, or dark), 1 ([0, top]) or 2 ([0, top] minus [0, nu_lo])
+    n: i32,
+    top: f32,
+    nu_lo: f32,
+    reg: u32,
+    // the v pieces end at y_end; count: the pieces the tail counts for (MAXP)
+    y_end: f32,
+    count: i32,
+    // the profile's kinks (kinks_v)
+    ks: Kinks,
+}
+
 // the profile's kinks at v > 0 as offsets y = v - x_ref, sorted. A cone's
 // kinks 1 - cos_l = c solve, in dl = v - x_c,
 //   (A - c) dl^2 - 2 (c x_c + w) dl + (K - c (1 + x_c^2)) = 0
@@ -354,15 +368,33 @@ fn airlight(j: Job) -> f32 {
 }
 
 // the air-light of the job for the three channels of ch (the job's geo0.z:
-// the largest H, which the planner grades for)
+// the largest H, which the planner grades for): the tail pieces, then the v
+// pieces up to where the tail begins
 fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
+    let tp = tail_plan(j);
+    var total = vec3f(0.0);
+    // [0, top] minus [0, nu_lo]: one copy of the tail's code in a loop (both
+    // copies would run on lavapipe, where a branch does not skip its code)
+    for (var q = 0; q < tp.n; q++) {
+        let tq = tail_piece(select(tp.top, tp.nu_lo, q == 1), tp.reg, j, ch);
+        total = total + select(tq, -tq, q == 1);
+    }
+    return max(airlight_body(j, ch, tp, total), vec3f(0.0));
+}
+
+// Where the far end v -> inf (t -> inf) is one tail piece [0, top] in nu =
+// 1/v (step 3 of the plan above), and where the v pieces stop: the tail
+// begins at v_t = 1/b_tail, b_tail <= min(1/2, KAPPA dist_nu(0)) and short of
+// the profile's last kink (a table's last knot); it is used when the segment
+// runs past 3 v_t. n = 0 when it is not used or its regime is dark (then
+// y_end still stops the v pieces at 1/top).
+fn tail_plan(j: Job) -> TailPlan {
     let v_lo = j.geo0.x;
     let unbounded = j.geo0.y < 0.0;
     let v_hi = j.geo0.y;
     let x_ref = j.geo2.x;
     let kind = u32(j.geo1.w);
     let sing = phase_sing(j.phase);
-    let sv = sing.x;
     let wp = profile_weight(kind, j.prof);
     let ks = kinks_v(j);
     var b_tail = min(0.5, KAPPA * min(sing.y, 1.0 / wp));
@@ -384,34 +416,61 @@ fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
         }
     }
     let v_t = 1.0 / b_tail;
-    var total = vec3f(0.0);
-    var count = 0;
-    var y_end = j.geo2.z;
+    var tp: TailPlan;
+    tp.n = 0;
+    tp.top = 0.0;
+    tp.nu_lo = 0.0;
+    tp.reg = REG_DARK;
+    tp.y_end = j.geo2.z;
+    tp.count = 0;
+    tp.ks = ks;
     if (unbounded || v_hi > 3.0 * v_t) {
         let top = min(b_tail, 1.0 / v_lo);
         let nu_lo = select(1.0 / v_hi, 0.0, unbounded);
         if (nu_lo * 3.0 <= top) {
             let reg = profile_regime(kind, profile_arg_at(true, 0.5 * top, j), j.prof);
             if (reg != REG_DARK) {
-                // [0, top] minus [0, nu_lo]: one copy of the tail's code in
-                // a loop (both copies would run on lavapipe, where a branch
-                // does not skip its code)
-                let n_ends = select(1, 2, nu_lo > 0.0);
-                for (var q = 0; q < n_ends; q++) {
-                    let tq = tail_piece(select(top, nu_lo, q == 1), reg, j, ch);
-                    total = total + select(tq, -tq, q == 1);
-                }
+                tp.n = select(1, 2, nu_lo > 0.0);
             }
-            y_end = 1.0 / top - x_ref;
-            count = 1;
+            tp.top = top;
+            tp.nu_lo = nu_lo;
+            tp.reg = reg;
+            tp.y_end = 1.0 / top - x_ref;
+            tp.count = 1;
         }
     }
+    return tp;
+}
+
+// tp without its tail: the v pieces run to the job's end (a bounded job whose
+// tail the caller cannot take)
+fn tail_plan_none(tp: TailPlan, j: Job) -> TailPlan {
+    var t = tp;
+    t.n = 0;
+    t.y_end = j.geo2.z;
+    t.count = 0;
+    return t;
+}
+
+// start + the v pieces of the job from its start up to tp.y_end (tail_plan):
+// per kink-free interval (a table's knots: integrate_knots) the graded Gauss
+// pieces, dark intervals skipped
+fn airlight_body(j: Job, ch: Chan, tp: TailPlan, start: vec3f) -> vec3f {
+    let kind = u32(j.geo1.w);
+    let sing = phase_sing(j.phase);
+    let sv = sing.x;
+    let wp = profile_weight(kind, j.prof);
+    let ks = tp.ks;
+    let nk = profile_nknots(kind, j.prof);
+    var total = start;
+    var count = tp.count;
+    let y_end = tp.y_end;
     var a = j.geo2.y;
     if (nk > 0u) {
         if (y_end > a) {
             total = total + integrate_knots(a, y_end, j, ch, sv, wp, &count);
         }
-        return max(total, vec3f(0.0));
+        return total;
     }
     for (var i = 0; i <= ks.n; i++) {
         var b = y_end;
@@ -426,5 +485,5 @@ fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
             a = b;
         }
     }
-    return max(total, vec3f(0.0));
+    return total;
 }

@@ -109,6 +109,27 @@ fn airlight_segment(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, me
 // (q x dir / |dir|, q . dir / |dir|) (frame.wgsl's frame_cx; the renderer's
 // camera rays form it from pixel offsets, docs/gpu.md)
 fn airlight_segment_cx(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium: AirlightMedium, cx: vec4f) -> vec3f {
+    let sj = airlight_segment_job(dir, t_min, t_max, light, medium, cx);
+    if (!sj.ok) {
+        return vec3f(0.0);
+    }
+    return airlight_rgb(sj.j, sj.ch) * sj.att * light.intensity.xyz;
+}
+
+// the job of airlight_segment_cx: the cone cull and the frame (ok: false
+// when the piece is dark or has no frame), the channels, and the
+// attenuation e^{-sigma_t t_min} from the origin to the piece's start (the
+// job's exponent starts there)
+struct AirlightSegmentJob {
+    ok: bool,
+    j: Job,
+    ch: Chan,
+    att: vec3f,
+}
+
+fn airlight_segment_job(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium: AirlightMedium, cx: vec4f) -> AirlightSegmentJob {
+    var sj: AirlightSegmentJob;
+    sj.ok = false;
     let inten = light.intensity.xyz;
     let kind = u32(light.to_light.w);
     let dn = normalize(dir);
@@ -117,7 +138,7 @@ fn airlight_segment_cx(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight,
     let t1 = select(t_max - t_min, -1.0, t_max < 0.0);
     if (all(inten == vec3f(0.0))
         || !segment_may_be_lit_m(light.to_light.xyz - dn * t_min, dn, t1, light.axis.xyz, kind, light.profile, t_min)) {
-        return vec3f(0.0);
+        return sj;
     }
     var fi: FrameIn;
     fi.q = vec4f(light.to_light.xyz, t_min);
@@ -134,14 +155,11 @@ fn airlight_segment_cx(dir: vec3f, t_min: f32, t_max: f32, light: AirlightLight,
     fi.medium = vec4f(max(max(s.x, s.y), s.z), max(max(t.x, t.y), t.z), 0.0, 0.0);
     let fo = frame_res_cx(fi, cx);
     if (!(fo.j.geo0.x > 0.0)) {
-        return vec3f(0.0);
+        return sj;
     }
-    // the job's exponent starts at the segment's start: the attenuation
-    // from the origin to it, e^{-sigma_t t_min}, is a factor
-    var v = airlight_rgb(fo.j, frame_chan(fo, s, t));
-    if (t_min > 0.0) {
-        v = v * exp(-t * t_min);
-    }
-    let sum = v * inten;
-    return sum;
+    sj.ok = true;
+    sj.j = fo.j;
+    sj.ch = frame_chan(fo, s, t);
+    sj.att = select(vec3f(1.0), exp(-t * t_min), t_min > 0.0);
+    return sj;
 }

@@ -100,6 +100,85 @@ fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last
     return vec3f(0.0);
 }
 
+// The tail pieces (airlight.wgsl's tail_plan: the far end t -> inf, a Taylor
+// series against E_n moments; the largest code of the air-light) are not
+// evaluated where each piece's air-light is, but queued and evaluated after
+// the chunk of lights (segment_main): on lavapipe every line of a call runs
+// for the whole SIMD group whether or not a lane takes its branch, so the
+// tail's code inline cost every (light, lit piece) call, and queued it costs
+// each chunk max(1, the busiest lane's queued pieces) evaluations. An entry
+// is one tail piece of one job: what tail_piece reads of the job and its
+// channels, and its weight (+-1 for [0, top] minus [0, nu_lo], times the
+// attenuation to the piece's start and the light's intensity).
+struct TailEntry {
+    // (H per channel, v_lo)
+    hv: vec4f,
+    // (E_lo per channel, A)
+    ea: vec4f,
+    // (ln_pre per channel, b: the piece is [0, b] in nu)
+    lb: vec4f,
+    geo1: vec4f,
+    prof: vec4f,
+    // (weight per channel, regime)
+    wr: vec4f,
+}
+
+// Room: a chunk holds at most LIT_CAP lights, each with at most one
+// unbounded piece (one entry); a bounded piece (two entries) is queued only
+// while TQ - LIT_CAP entries are left for those, and otherwise takes no tail
+// (tail_plan_none: its v pieces run to its end, the planner's pieces as
+// everywhere else). An unbounded job always finds room.
+const TQ: i32 = 16;
+
+struct TailQueue {
+    n: i32,
+    e: array<TailEntry, TQ>,
+}
+
+fn tail_entry(sj: AirlightSegmentJob, b: f32, reg: u32, w: vec3f) -> TailEntry {
+    let j = sj.j;
+    return TailEntry(vec4f(sj.ch.h, j.geo0.x), vec4f(sj.ch.e_lo, j.geo2.w), vec4f(sj.ch.ln_pre, b), j.geo1, j.prof, vec4f(w, f32(reg)));
+}
+
+// the entry's tail piece, weighted: tail_piece on the job and channels it
+// was queued from (the numbers tail_piece reads; the phase is the medium's)
+fn tail_entry_value(e: TailEntry, phase: vec4f) -> vec3f {
+    var j: Job;
+    j.geo0 = vec4f(e.hv.w, 0.0, 0.0, 0.0);
+    j.geo1 = e.geo1;
+    j.geo2 = vec4f(0.0, 0.0, 0.0, e.ea.w);
+    j.geo3 = vec4f(0.0);
+    j.phase = phase;
+    j.prof = e.prof;
+    let ch = Chan(e.hv.xyz, e.ea.xyz, e.lb.xyz);
+    return tail_piece(e.lb.w, u32(e.wr.w), j, ch) * e.wr.xyz;
+}
+
+// the air-light of one lit piece [t_min, t_max] of light's segment (the body
+// of airlight_segment_cx), its tail pieces queued in tq
+fn piece_airlight(d: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium: AirlightMedium, cx: vec4f, tq: ptr<function, TailQueue>) -> vec3f {
+    let sj = airlight_segment_job(d, t_min, t_max, light, medium, cx);
+    if (!sj.ok) {
+        return vec3f(0.0);
+    }
+    var tp = tail_plan(sj.j);
+    let w = sj.att * light.intensity.xyz;
+    if (tp.n > 0) {
+        let n = (*tq).n;
+        let unbounded = sj.j.geo0.y < 0.0;
+        if (n + tp.n <= select(TQ - i32(LIT_CAP), TQ, unbounded)) {
+            (*tq).e[n] = tail_entry(sj, tp.top, tp.reg, w);
+            if (tp.n == 2) {
+                (*tq).e[n + 1] = tail_entry(sj, tp.nu_lo, tp.reg, -w);
+            }
+            (*tq).n = n + tp.n;
+        } else {
+            tp = tail_plan_none(tp, sj.j);
+        }
+    }
+    return max(airlight_body(sj.j, sj.ch, tp, vec3f(0.0)), vec3f(0.0)) * w;
+}
+
 // light li's air-light on the lit pieces of [0, t_max] (t_max < 0:
 // unbounded): per window of the occluded union (shadow.wgsl: one, unless
 // more than SHK intervals overflow the list) the occluders once, then its
@@ -107,7 +186,7 @@ fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last
 // last one up to the window's end), each through the one call site of
 // airlight_segment. A light that is not shadowed has the one piece
 // [0, t_max].
-fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium, k: u32) -> vec3f {
+fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium, k: u32, tq: ptr<function, TailQueue>) -> vec3f {
     let lw = scene[params.offs2.x + 3u * li].xyz;
     let shadowed = light.axis.w > 0.5;
     let unbounded = t_max < 0.0;
@@ -134,7 +213,7 @@ fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium
             }
             // formed here, per piece, not kept live through the occluder walk
             let cx = camera_cx(k, d, 3u + SEG_STRIDE * li);
-            sum = sum + airlight_segment_cx(d, pc.y, pc.z, light, medium, cx);
+            sum = sum + piece_airlight(d, pc.y, pc.z, light, medium, cx, tq);
         }
         if (last) {
             break;
@@ -168,6 +247,8 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
     var sum = vec3f(0.0);
     let n_lights = params.counts2.x;
     var next = 0u;
+    var tq: TailQueue;
+    var tails = vec3f(0.0);
     loop {
         // the lights whose lit cone the segment may meet (segment_may_be_lit),
         // up to LIT_CAP at a time (this invocation's row of workgroup
@@ -203,16 +284,21 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
                 // the frame's cross product and foot from pixel offsets where
                 // the host sent the light's image (camera_cx)
                 let cx = camera_cx(k, d, b);
-                sum = sum + airlight_segment_cx(d, 0.0, t_max, light, medium, cx);
+                sum = sum + piece_airlight(d, 0.0, t_max, light, medium, cx, &tq);
             } else {
                 // the lit pieces (shadow.wgsl; [0, t_max] itself for a light
                 // that is not shadowed)
-                sum = sum + shadowed_airlight(d, t_max, li, light, medium, k);
+                sum = sum + shadowed_airlight(d, t_max, li, light, medium, k, &tq);
             }
         }
+        // the chunk's queued tail pieces (piece_airlight)
+        for (var q = 0; q < tq.n; q++) {
+            tails = tails + tail_entry_value(tq.e[q], medium.phase);
+        }
+        tq.n = 0;
         if (next >= n_lights) {
             break;
         }
     }
-    out[kl] = vec4f(prev.xyz + sum, t_max);
+    out[kl] = vec4f(prev.xyz + sum + max(tails, vec3f(0.0)), t_max);
 }
