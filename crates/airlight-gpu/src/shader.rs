@@ -262,6 +262,7 @@ impl SeriesParams {
         let _ = writeln!(h, "const GLH: i32 = {};", x.len());
         let _ = writeln!(h, "const GL_X = array<f32, {}>({});", x.len(), list(x));
         let _ = writeln!(h, "const GL_W = array<f32, {}>({});", w.len(), list(w));
+        h.push_str(&series_ops(self.terms as usize));
         h
     }
 
@@ -292,6 +293,67 @@ impl SeriesParams {
             max_pieces: 96,
         }
     }
+}
+
+/// The series type `S` of series.wgsl and its operations over all `nt`
+/// coefficients, written out straight-line (constant indices only): the
+/// same arithmetic, in the same order, as the loops
+///
+/// ```text
+/// s_mul:   r_n = sum_{k=0}^{n} a_k b_{n-k}
+/// s_recip: q_0 = 1/a_0,   q_n = -(sum_{k=1}^{n} a_k q_{n-k}) / a_0
+/// s_pow:   y_0 = a_0^p,   y_n = (sum_{k=1}^{n} (p k - (n - k)) a_k y_{n-k}) / a_0 / n
+/// ```
+///
+/// (Knuth, TAOCP vol. 2, 4.7), plus `s_add`, `s_scale` and `s_dot`.
+/// Written as loops over the coefficients, lavapipe evaluated them with the
+/// arrays in memory; straight-line, the stage's frame pass was 15-20%
+/// faster (docs/gpu.md).
+pub fn series_ops(nt: usize) -> String {
+    let mut h = String::new();
+    let sum = |terms: Vec<String>| terms.join(" + ");
+    let _ = writeln!(h, "alias S = array<f32, NT>;");
+    let _ = writeln!(h, "fn s_add(a: S, b: S) -> S {{\n    var r: S;");
+    for i in 0..nt {
+        let _ = writeln!(h, "    r[{i}] = a[{i}] + b[{i}];");
+    }
+    let _ = writeln!(h, "    return r;\n}}");
+    let _ = writeln!(h, "fn s_scale(a: S, c: f32) -> S {{\n    var r: S;");
+    for i in 0..nt {
+        let _ = writeln!(h, "    r[{i}] = a[{i}] * c;");
+    }
+    let _ = writeln!(h, "    return r;\n}}");
+    let _ = writeln!(h, "fn s_mul(a: S, b: S) -> S {{\n    var r: S;");
+    for n in 0..nt {
+        let _ = writeln!(h, "    r[{n}] = {};", sum((0..=n).map(|k| format!("a[{k}] * b[{}]", n - k)).collect()));
+    }
+    let _ = writeln!(h, "    return r;\n}}");
+    let _ = writeln!(h, "fn s_recip(a: S) -> S {{\n    var q: S;\n    let inv = 1.0 / a[0];\n    q[0] = inv;");
+    for n in 1..nt {
+        let _ = writeln!(
+            h,
+            "    q[{n}] = -({}) * inv;",
+            sum((1..=n).map(|k| format!("a[{k}] * q[{}]", n - k)).collect())
+        );
+    }
+    let _ = writeln!(h, "    return q;\n}}");
+    let _ = writeln!(
+        h,
+        "fn s_pow(a: S, p: f32) -> S {{\n    var y: S;\n    y[0] = pow(a[0], p);\n    let inv = 1.0 / a[0];"
+    );
+    for n in 1..nt {
+        let terms = (1..=n)
+            .map(|k| format!("(p * {k}.0 - {}.0) * a[{k}] * y[{}]", n - k, n - k))
+            .collect();
+        let _ = writeln!(h, "    y[{n}] = ({}) * inv / {n}.0;", sum(terms));
+    }
+    let _ = writeln!(h, "    return y;\n}}");
+    let _ = writeln!(
+        h,
+        "fn s_dot(a: S, b: array<f32, NT>) -> f32 {{\n    return {};\n}}",
+        sum((0..nt).map(|i| format!("a[{i}] * b[{i}]")).collect())
+    );
+    h
 }
 
 /// Gauss-Legendre nodes (positive half) and weights, n = 8 and n = 10
