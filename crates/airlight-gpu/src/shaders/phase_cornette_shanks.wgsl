@@ -10,7 +10,7 @@ fn phase_value(omm: f32, opm: f32, p: vec4f) -> f32 {
     let g = p.x;
     let base = omm * (2.0 * g) + (1.0 - g) * (1.0 - g);
     let m2 = (omm * omm + opm * opm) * 0.5;
-    return m2 * pow(base, -1.5) * (3.0 * (1.0 - g * g) / (8.0 * PI_F * (2.0 + g * g)));
+    return m2 / (base * sqrt(base)) * (3.0 * (1.0 - g * g) / (8.0 * PI_F * (2.0 + g * g)));
 }
 fn phase_sing(p: vec4f) -> vec2f {
     let s = hg_sing_v(p.x);

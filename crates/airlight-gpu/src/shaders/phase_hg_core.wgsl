@@ -9,7 +9,9 @@ fn hg_series(g: f32, omm: S) -> S {
 }
 fn hg_value(g: f32, omm: f32) -> f32 {
     let base = omm * (2.0 * g) + (1.0 - g) * (1.0 - g);
-    return pow(base, -1.5) * ((1.0 - g * g) * FRAC_1_4PI_F);
+    // base^{-3/2} as 1/(base sqrt(base)): correctly rounded sqrt and
+    // division, about 2 ulp; pow (exp2 of log2) cost a tenth of the frame
+    return (1.0 - g * g) * FRAC_1_4PI_F / (base * sqrt(base));
 }
 fn hg_sing_v(g: f32) -> f32 {
     return (1.0 - g) / (1.0 + g);
