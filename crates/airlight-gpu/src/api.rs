@@ -80,6 +80,8 @@ pub fn library(medium: &MediumRgb, lights: &[Light], tolerance: f64) -> Result<S
         entry: Entry::Eval,
         phase,
         cos_power,
+        // the library takes any exponent at run time
+        cos_power_int: false,
         cone,
         tabulated: false,
         series: SeriesParams::for_tolerance(tolerance),

@@ -165,6 +165,7 @@ pub fn eval_variant(phase: &airlight_core::Phase, light: &Light, series: SeriesP
         entry: Entry::Eval,
         phase,
         cos_power: kind == crate::shader::LIGHT_COS_POWER,
+        cos_power_int: false,
         cone: kind == crate::shader::LIGHT_CONE,
         tabulated: kind == crate::shader::LIGHT_TABLE,
         series,

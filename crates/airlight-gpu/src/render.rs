@@ -146,12 +146,16 @@ pub fn scene_tables(scene: &Scene) -> (Vec<[f32; 4]>, Vec<u32>) {
 pub fn scene_variant(scene: &Scene, tolerance: f64) -> Variant {
     let (phase, _) = PhaseKind::of(&scene.medium.phase());
     let mut cos_power = false;
+    let mut cos_power_int = true;
     let mut cone = false;
     let mut tabulated = false;
     for (l, _) in &scene.lights {
         match l.profile() {
             Profile::Uniform => {}
-            Profile::CosPower { .. } => cos_power = true,
+            Profile::CosPower { exponent } => {
+                cos_power = true;
+                cos_power_int &= exponent.fract() == 0.0 && (1.0..=16.0).contains(&exponent);
+            }
             Profile::Cone { .. } => cone = true,
             Profile::Tabulated(_) => tabulated = true,
         }
@@ -160,6 +164,7 @@ pub fn scene_variant(scene: &Scene, tolerance: f64) -> Variant {
         entry: Entry::Eval,
         phase,
         cos_power,
+        cos_power_int: cos_power && cos_power_int,
         cone,
         tabulated,
         series: SeriesParams::for_tolerance(tolerance),

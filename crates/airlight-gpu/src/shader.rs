@@ -394,6 +394,12 @@ pub struct Variant {
     pub phase: PhaseKind,
     /// Whether `cos^e` spots are compiled in.
     pub cos_power: bool,
+    /// Every `cos^e` exponent is an integer in 1..=16: `c^e` by binary
+    /// powering (profile_cos_power.wgsl's `cos_power_pow`, relative error at most 9e-7)
+    /// instead of `pow`, which costs lavapipe a tenth of a frame. Set by the
+    /// renderer for its scene ([`crate::render::scene_variant`]); the eval
+    /// variants keep `pow` (one variant for every exponent).
+    pub cos_power_int: bool,
     /// Whether cone spots are compiled in.
     pub cone: bool,
     /// A tabulated (IES) profile is present (profile_table.wgsl; its records
@@ -424,6 +430,7 @@ impl Variant {
             entry: Entry::EiTest,
             phase: PhaseKind::Isotropic,
             cos_power: false,
+            cos_power_int: false,
             cone: false,
             tabulated: false,
             series,
@@ -435,6 +442,7 @@ impl Variant {
                         entry,
                         phase,
                         cos_power: k & 1 != 0,
+                        cos_power_int: false,
                         cone: k & 2 != 0,
                         tabulated: k & 4 != 0,
                         series,
@@ -465,6 +473,7 @@ impl Variant {
         let mut kinds: Vec<(&str, u32)> = Vec::new();
         if self.cos_power {
             kinds.push(("cos_power", LIGHT_COS_POWER));
+            let _ = writeln!(h, "const COS_POWER_INT: bool = {};", self.cos_power_int);
         }
         if self.cone {
             kinds.push(("cone", LIGHT_CONE));
@@ -602,6 +611,7 @@ mod tests {
             entry: Entry::Eval,
             phase: PhaseKind::Isotropic,
             cos_power: false,
+            cos_power_int: false,
             cone: false,
             tabulated: false,
             series: SeriesParams::for_tolerance(1e-6),

@@ -55,6 +55,7 @@ fn ei_f32_matches_reference() {
         entry: Entry::EiTest,
         phase: PhaseKind::Isotropic,
         cos_power: false,
+        cos_power_int: false,
         cone: false,
         tabulated: false,
         series: SeriesParams::for_tolerance(1e-6),

@@ -32,6 +32,7 @@ fn header() -> String {
         entry: shader::Entry::Eval,
         phase: shader::PhaseKind::Hg,
         cos_power: true,
+        cos_power_int: false,
         cone: true,
         tabulated: true,
         series: SeriesParams::for_tolerance(1e-6),
@@ -64,6 +65,10 @@ fn every_module_file_is_registered_and_validates() {
         } else {
             SeriesParams::for_tolerance(1e-6).consts()
         };
+        if m.name == "profile_cos_power" {
+            // Variant::header's const (pow, not binary powering)
+            hdr.push_str("const COS_POWER_INT: bool = false;\n");
+        }
         if m.name == "segment_entry" {
             // frame_source's const, the shadow walk compiled in
             hdr.push_str("const SHADOWS: bool = true;\n");
@@ -137,6 +142,7 @@ fn frame_sources_validate_and_translate() {
             entry: shader::Entry::Eval,
             phase,
             cos_power,
+            cos_power_int: cos_power,
             cone,
             tabulated,
             series: SeriesParams::for_tolerance(1e-4),
@@ -236,6 +242,7 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
         entry: shader::Entry::Eval,
         phase: shader::PhaseKind::Hg,
         cos_power: true,
+        cos_power_int: false,
         cone: true,
         tabulated: true,
         series: SeriesParams::for_tolerance(1e-4),

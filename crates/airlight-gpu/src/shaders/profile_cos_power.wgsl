@@ -28,7 +28,29 @@ fn cos_power_series(c: S, p: vec4f, reg: u32) -> S {
     return s_pow(c, e);
 }
 fn cos_power_value(c: f32, p: vec4f, reg: u32) -> f32 {
-    return select(0.0, pow(c, p.x), c > 0.0);
+    return select(0.0, cos_power_pow(c, p.x), c > 0.0);
+}
+// c^e for c > 0. Where every exponent of the scene is an integer in 1..=16
+// (the generated COS_POWER_INT: shader.rs's Variant::cos_power_int), by
+// binary powering: c^2, c^4, c^8 by squaring and the product of the powers
+// e's bits select, or c^16. With u = 2^-24 (half an ulp), each squaring
+// doubles the relative error it is given and adds u (c^8: 7 u) and each
+// product adds u: relative error at most 15 u = 9e-7 (e = 15, 16). Else pow
+// (exp2 of log2), which costs lavapipe about a tenth of a frame of the
+// stage (docs/gpu.md).
+fn cos_power_pow(c: f32, e: f32) -> f32 {
+    if (COS_POWER_INT) {
+        let n = u32(e);
+        let c2 = c * c;
+        let c4 = c2 * c2;
+        let c8 = c4 * c4;
+        var r = select(1.0, c, (n & 1u) != 0u);
+        r = select(r, r * c2, (n & 2u) != 0u);
+        r = select(r, r * c4, (n & 4u) != 0u);
+        r = select(r, r * c8, (n & 8u) != 0u);
+        return select(r, c8 * c8, n == 16u);
+    }
+    return pow(c, e);
 }
 fn cos_power_kinks(p: vec4f) -> vec3f {
     return vec3f(1.0, 0.0, 0.0);
