@@ -235,9 +235,11 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
     let lib = airlight_gpu::api::library(&m, &[point], 1e-4).unwrap();
     let clash = format!("{lib}\n{USER}\nfn airlight_segment(x: f32) -> f32 {{ return x; }}");
     assert!(shader::validate(&clash).is_err());
-    // the renderer's own air-light pass goes through the same entry's body,
-    // airlight_segment_cx, with the cross product and foot of its camera rays
-    // formed from pixel offsets (segment_entry.wgsl's camera_cx)
+    // the renderer's own air-light pass goes through the same entry's body:
+    // airlight_segment_cx's cull and frame (airlight_segment_job), with the
+    // cross product and foot of its camera rays formed from pixel offsets
+    // (segment_entry.wgsl's camera_cx), and airlight_rgb's parts (tail_plan,
+    // airlight_body; the tail pieces queued, piece_airlight)
     let v = Variant {
         entry: shader::Entry::Eval,
         phase: shader::PhaseKind::Hg,
@@ -253,7 +255,10 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
         .functions
         .iter()
         .any(|(_, f)| f.name.as_deref() == Some("airlight_segment")));
-    assert!(frame.contains("airlight_segment_cx(d, pc.y, pc.z, light, medium, cx)"));
+    assert!(frame.contains("piece_airlight(d, pc.y, pc.z, light, medium, cx, tq)"));
+    assert!(frame.contains("let sj = airlight_segment_job(d, t_min, t_max, light, medium, cx);"));
+    assert!(frame.contains("let sj = airlight_segment_job(dir, t_min, t_max, light, medium, cx);"));
+    assert!(frame.contains("return max(airlight_body(j, ch, tp, total), vec3f(0.0));"));
     assert!(frame.contains("let cx = camera_cx(k, d, b);"));
     assert!(lib
         .contains("return airlight_segment_cx(dir, t_min, t_max, light, medium, frame_cx(light.to_light.xyz, dir));"));

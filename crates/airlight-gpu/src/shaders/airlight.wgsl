@@ -208,31 +208,37 @@ fn kinks_v(j: Job) -> Kinks {
     return k;
 }
 
-// f = profile x phase at v = x_ref + y on the v side, in one regime
-fn f_value_v(y: f32, regime: u32, j: Job) -> f32 {
+// f / (1 + v^2), f = profile x phase, at v = x_ref + y on the v side, in one
+// regime (1 / (1 + v^2) once: the phase's arguments and the kernel's factor)
+fn g_value_v(y: f32, regime: u32, j: Job) -> f32 {
     let x = j.geo2.x + y;
     let inv = 1.0 / (1.0 + x * x);
-    let ph = phase_value(2.0 * x * x * inv, 2.0 * inv, j.phase);
-    if (regime == REG_FULL) {
-        return ph;
+    var f = phase_value(2.0 * x * x * inv, 2.0 * inv, j.phase);
+    if (regime != REG_FULL) {
+        f = f * profile_value(u32(j.geo1.w), profile_arg_at(false, y, j), j.prof, regime);
     }
-    return ph * profile_value(u32(j.geo1.w), profile_arg_at(false, y, j), j.prof, regime);
+    return f * inv;
 }
 
 // Int over [y0 - r, y0 + r] of e^{-H (y - a)} f / (1 + v^2) dy, a = y0 - r,
 // by Gauss-Legendre with the generated GLH node pairs (generated header),
-// for the three channels' H at once (f and 1 / (1 + v^2) once per node)
+// for the three channels' H at once (f and 1 / (1 + v^2) once per node).
+// The kernel at the pair y0 +- r s: e^{-H r (1 +- s)} = e^{-H r} / X and
+// e^{-H r} X, X = e^{H r s} (H r <= 1.25 on graded pieces: X <= 3.5), one
+// exp per pair instead of two; each factor is within a few ulps, as the two
+// exps were. (X's exponent is capped at 80 so that it stays finite: the cap
+// is reached only by a piece the MAXP cap forced, which the error bound does
+// not cover anyway, with H r s > 80; its minus-side weights come out below
+// e^{-H r (1 - s)} there.)
 fn piece_gauss(y0: f32, r: f32, regime: u32, j: Job, hs: vec3f) -> vec3f {
     var sum = vec3f(0.0);
+    let e_r = exp(-hs * r);
     for (var k = 0; k < GLH; k++) {
         let s = GL_X[k];
-        let yp = y0 + r * s;
-        let ym = y0 - r * s;
-        let xp = j.geo2.x + yp;
-        let xm = j.geo2.x + ym;
-        let gp = f_value_v(yp, regime, j) / (1.0 + xp * xp);
-        let gm = f_value_v(ym, regime, j) / (1.0 + xm * xm);
-        sum = sum + GL_W[k] * (exp(-hs * (r * (1.0 + s))) * gp + exp(-hs * (r * (1.0 - s))) * gm);
+        let gp = g_value_v(y0 + r * s, regime, j);
+        let gm = g_value_v(y0 - r * s, regime, j);
+        let x = exp(min(hs * (r * s), vec3f(80.0)));
+        sum = sum + GL_W[k] * ((e_r / x) * gp + (e_r * x) * gm);
     }
     return r * sum;
 }
