@@ -135,9 +135,8 @@ struct TailQueue {
     e: array<TailEntry, TQ>,
 }
 
-fn tail_entry(sj: AirlightSegmentJob, b: f32, reg: u32, w: vec3f) -> TailEntry {
-    let j = sj.j;
-    return TailEntry(vec4f(sj.ch.h, j.geo0.x), vec4f(sj.ch.e_lo, j.geo2.w), vec4f(sj.ch.ln_pre, b), j.geo1, j.prof, vec4f(w, f32(reg)));
+fn tail_entry(j: Job, ch: Chan, b: f32, reg: u32, w: vec3f) -> TailEntry {
+    return TailEntry(vec4f(ch.h, j.geo0.x), vec4f(ch.e_lo, j.geo2.w), vec4f(ch.ln_pre, b), j.geo1, j.prof, vec4f(w, f32(reg)));
 }
 
 // the entry's tail piece, weighted: tail_piece on the job and channels it
@@ -167,9 +166,9 @@ fn piece_airlight(d: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium
         let n = (*tq).n;
         let unbounded = sj.j.geo0.y < 0.0;
         if (n + tp.n <= select(TQ - i32(LIT_CAP), TQ, unbounded)) {
-            (*tq).e[n] = tail_entry(sj, tp.top, tp.reg, w);
+            (*tq).e[n] = tail_entry(sj.j, sj.ch, tp.top, tp.reg, w);
             if (tp.n == 2) {
-                (*tq).e[n + 1] = tail_entry(sj, tp.nu_lo, tp.reg, -w);
+                (*tq).e[n + 1] = tail_entry(sj.j, sj.ch, tp.nu_lo, tp.reg, -w);
             }
             (*tq).n = n + tp.n;
         } else {
