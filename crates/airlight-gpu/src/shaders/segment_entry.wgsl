@@ -107,16 +107,19 @@ fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last
 // for the whole SIMD group whether or not a lane takes its branch, so the
 // tail's code inline cost every (light, lit piece) call, and queued it costs
 // each chunk max(1, the busiest lane's queued pieces) evaluations. An entry
-// is one tail piece of one job: what tail_piece reads of the job and its
-// channels, and its weight (+-1 for [0, top] minus [0, nu_lo], times the
-// attenuation to the piece's start and the light's intensity).
+// is the tail of one job ([0, top], or [0, top] minus [0, nu_lo] in nu): what
+// tail_piece reads of the job and its channels, and its weight (the
+// attenuation to the piece's start times the light's intensity). Its value
+// is clamped at 0 on its own, as airlight_rgb clamps each job's air-light,
+// so that a job whose tail is not finite loses only its own tail.
 struct TailEntry {
     // (H per channel, v_lo)
     hv: vec4f,
     // (E_lo per channel, A)
     ea: vec4f,
-    // (ln_pre per channel, b: the piece is [0, b] in nu)
+    // (ln_pre per channel, top)
     lb: vec4f,
+    // the job's geo1 with x = nu_lo (0: the tail is [0, top])
     geo1: vec4f,
     prof: vec4f,
     // (weight per channel, regime)
@@ -124,10 +127,10 @@ struct TailEntry {
 }
 
 // Room: a chunk holds at most LIT_CAP lights, each with at most one
-// unbounded piece (one entry); a bounded piece (two entries) is queued only
-// while TQ - LIT_CAP entries are left for those, and otherwise takes no tail
-// (tail_plan_none: its v pieces run to its end, the planner's pieces as
-// everywhere else). An unbounded job always finds room.
+// unbounded piece; a bounded piece is queued only while LIT_CAP entries are
+// left for those, and otherwise takes no tail (tail_plan_none: its v pieces
+// run to its end, the planner's pieces as everywhere else). An unbounded job
+// always finds room.
 const TQ: i32 = 16;
 
 struct TailQueue {
@@ -135,22 +138,38 @@ struct TailQueue {
     e: array<TailEntry, TQ>,
 }
 
-fn tail_entry(j: Job, ch: Chan, b: f32, reg: u32, w: vec3f) -> TailEntry {
-    return TailEntry(vec4f(ch.h, j.geo0.x), vec4f(ch.e_lo, j.geo2.w), vec4f(ch.ln_pre, b), j.geo1, j.prof, vec4f(w, f32(reg)));
+fn tail_entry(j: Job, ch: Chan, tp: TailPlan, w: vec3f) -> TailEntry {
+    let nu_lo = select(0.0, tp.nu_lo, tp.n == 2);
+    return TailEntry(
+        vec4f(ch.h, j.geo0.x),
+        vec4f(ch.e_lo, j.geo2.w),
+        vec4f(ch.ln_pre, tp.top),
+        vec4f(nu_lo, j.geo1.yzw),
+        j.prof,
+        vec4f(w, f32(tp.reg)),
+    );
 }
 
-// the entry's tail piece, weighted: tail_piece on the job and channels it
-// was queued from (the numbers tail_piece reads; the phase is the medium's)
+// the entry's tail, weighted: tail_piece on the job and channels it was
+// queued from (the numbers tail_piece reads; the phase is the medium's), as
+// airlight_rgb's loop over the tail's ends
 fn tail_entry_value(e: TailEntry, phase: vec4f) -> vec3f {
     var j: Job;
     j.geo0 = vec4f(e.hv.w, 0.0, 0.0, 0.0);
-    j.geo1 = e.geo1;
+    j.geo1 = vec4f(0.0, e.geo1.yzw);
     j.geo2 = vec4f(0.0, 0.0, 0.0, e.ea.w);
     j.geo3 = vec4f(0.0);
     j.phase = phase;
     j.prof = e.prof;
     let ch = Chan(e.hv.xyz, e.ea.xyz, e.lb.xyz);
-    return tail_piece(e.lb.w, u32(e.wr.w), j, ch) * e.wr.xyz;
+    let nu_lo = e.geo1.x;
+    var total = vec3f(0.0);
+    let n_ends = select(1, 2, nu_lo > 0.0);
+    for (var q = 0; q < n_ends; q++) {
+        let tq = tail_piece(select(e.lb.w, nu_lo, q == 1), u32(e.wr.w), j, ch);
+        total = total + select(tq, -tq, q == 1);
+    }
+    return max(total, vec3f(0.0)) * e.wr.xyz;
 }
 
 // the air-light of one lit piece [t_min, t_max] of light's segment (the body
@@ -165,12 +184,9 @@ fn piece_airlight(d: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium
     if (tp.n > 0) {
         let n = (*tq).n;
         let unbounded = sj.j.geo0.y < 0.0;
-        if (n + tp.n <= select(TQ - i32(LIT_CAP), TQ, unbounded)) {
-            (*tq).e[n] = tail_entry(sj.j, sj.ch, tp.top, tp.reg, w);
-            if (tp.n == 2) {
-                (*tq).e[n + 1] = tail_entry(sj.j, sj.ch, tp.nu_lo, tp.reg, -w);
-            }
-            (*tq).n = n + tp.n;
+        if (n < select(TQ - i32(LIT_CAP), TQ, unbounded)) {
+            (*tq).e[n] = tail_entry(sj.j, sj.ch, tp, w);
+            (*tq).n = n + 1;
         } else {
             tp = tail_plan_none(tp, sj.j);
         }
@@ -299,5 +315,5 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
             break;
         }
     }
-    out[kl] = vec4f(prev.xyz + sum + max(tails, vec3f(0.0)), t_max);
+    out[kl] = vec4f(prev.xyz + sum + tails, t_max);
 }
