@@ -246,6 +246,8 @@ pub struct SeriesParams {
     pub kappa_milli: u32,
     /// Most series pieces one segment may be split into.
     pub max_pieces: u32,
+    /// Nodes of a v piece's Gauss-Legendre rule (6, 8 or 10; [`Self::gauss_rule`]).
+    pub gauss_nodes: u32,
 }
 
 impl SeriesParams {
@@ -267,30 +269,33 @@ impl SeriesParams {
     }
 
     /// The Gauss-Legendre rule of a v piece (airlight.wgsl): the positive
-    /// nodes and their weights of the n-point rule, n = 8 for tolerances
-    /// >= 1e-5, else 10 (error bound in airlight.wgsl: 1.1e-5 and 4.3e-8).
+    /// nodes and their weights of the n-point rule, n = `gauss_nodes`: 6 for
+    /// tolerances >= 1e-3, 8 for >= 1e-5, else 10 (relative error bounds in
+    /// airlight.wgsl: 2.5e-4, 2.8e-6 and 3.6e-9; a tabulated profile takes 8
+    /// at 1e-3, [`Variant::header`]).
     pub fn gauss_rule(&self) -> (&'static [f64], &'static [f64]) {
-        if self.terms <= 12 {
-            (&GL8_X, &GL8_W)
-        } else {
-            (&GL10_X, &GL10_W)
+        match self.gauss_nodes {
+            6 => (&GL6_X, &GL6_W),
+            8 => (&GL8_X, &GL8_W),
+            _ => (&GL10_X, &GL10_W),
         }
     }
 
     /// Terms and ratio for a relative tolerance; f32 bounds the useful range
     /// to about 1e-6.
     pub fn for_tolerance(tol: f64) -> SeriesParams {
-        let (terms, kappa_milli) = if tol >= 1e-3 {
-            (8, 250)
+        let (terms, kappa_milli, gauss_nodes) = if tol >= 1e-3 {
+            (8, 250, 6)
         } else if tol >= 1e-5 {
-            (12, 300)
+            (12, 300, 8)
         } else {
-            (16, 300)
+            (16, 300, 10)
         };
         SeriesParams {
             terms,
             kappa_milli,
             max_pieces: 96,
+            gauss_nodes,
         }
     }
 }
@@ -356,8 +361,10 @@ pub fn series_ops(nt: usize) -> String {
     h
 }
 
-/// Gauss-Legendre nodes (positive half) and weights, n = 8 and n = 10
+/// Gauss-Legendre nodes (positive half) and weights, n = 6, 8 and 10
 /// (roots of P_n, w = 2 / ((1 - x^2) P_n'(x)^2); Abramowitz & Stegun table 25.4).
+const GL6_X: [f64; 3] = [0.2386191860831969, 0.6612093864662645, 0.9324695142031521];
+const GL6_W: [f64; 3] = [0.467913934572691, 0.3607615730481386, 0.1713244923791704];
 const GL8_X: [f64; 4] = [
     0.1834346424956498,
     0.525532409916329,
@@ -455,8 +462,15 @@ impl Variant {
 
     /// The generated header: consts and the profile dispatch.
     pub fn header(&self) -> String {
-        // a table adds up to two pieces per knot crossed (light.rs MAX_KNOTS)
+        // a table adds up to two pieces per knot crossed (light.rs MAX_KNOTS);
+        // its cubics' factor on the ellipse (docs/gpu.md, "Tabulated (IES)
+        // profiles") is bounded for 8 nodes and more
         let series = SeriesParams {
+            gauss_nodes: if self.tabulated {
+                self.series.gauss_nodes.max(8)
+            } else {
+                self.series.gauss_nodes
+            },
             max_pieces: self.series.max_pieces
                 + if self.tabulated {
                     2 * airlight_core::MAX_KNOTS as u32
@@ -595,6 +609,31 @@ pub fn capabilities() -> naga::valid::Capabilities {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn gauss_rules_are_exact_to_degree_2n_minus_1() {
+        for nodes in [6u32, 8, 10] {
+            let p = SeriesParams {
+                gauss_nodes: nodes,
+                ..SeriesParams::for_tolerance(1e-6)
+            };
+            let (x, w) = p.gauss_rule();
+            assert_eq!(2 * x.len() as u32, nodes);
+            // Int_{-1}^{1} t^k dt over the symmetric pairs: 2/(k+1) for even k
+            for k in (0..2 * nodes as i32).step_by(2) {
+                let q: f64 = x.iter().zip(w).map(|(x, w)| 2.0 * w * x.powi(k)).sum();
+                let exact = 2.0 / (k as f64 + 1.0);
+                assert!((q - exact).abs() <= 4e-16 * exact.max(1.0), "n = {nodes}, k = {k}: {q} vs {exact}");
+            }
+            // one degree more is not exact
+            let k = 2 * nodes as i32;
+            let q: f64 = x.iter().zip(w).map(|(x, w)| 2.0 * w * x.powi(k)).sum();
+            assert!((q - 2.0 / (k as f64 + 1.0)).abs() > 1e-6);
+        }
+        assert_eq!(SeriesParams::for_tolerance(1e-3).gauss_nodes, 6);
+        assert_eq!(SeriesParams::for_tolerance(1e-4).gauss_nodes, 8);
+        assert_eq!(SeriesParams::for_tolerance(1e-6).gauss_nodes, 10);
+    }
 
     #[test]
     fn compose_orders_dependencies_once() {

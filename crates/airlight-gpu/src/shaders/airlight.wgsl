@@ -15,21 +15,26 @@
 //    (phase: v = +-i s_phase; cos_l and the kernel's 1/(1+v^2): v = +-i,
 //    weighted by the profile), r <= max(1/4, a), and H r <= 1.
 //    Each piece: the 2 GLH-point Gauss-Legendre rule (GL_X, GL_W, generated:
-//    n = 8 for tolerances >= 1e-5, else 10) on e^{-H (v - a)} f / (1 + v^2).
+//    n = 6 for tolerances >= 1e-3 (KAPPA = 0.25), 8 for >= 1e-5, else 10
+//    (KAPPA = 0.3)) on e^{-H (v - a)} f / (1 + v^2).
 //    Error (Bernstein ellipse, Trefethen ATAP thm 19.3): in the piece's
 //    variable z (v = centre + r z) every singularity lies at distance
-//    D >= (1 + KAPPA)/(1.25 KAPPA) >= 3.47 (the distance grows from a to the
-//    centre; an interval's last piece may be 1.25 r0 wide), so g is analytic
-//    on E_4 (semi-major axis 2.125 < D) and |I - Q_n| <= (64/15) M 4^{-2n} / 15,
-//    M = max over E_4 of |g|, while I >= 2 min over [-1, 1] of g (g > 0).
-//    M / min g is at most the product of the kernel's
-//    ((1 + 1/D)/(1 - 2.125/D))^2 = 11, HG's power 3 of the same (37; Rayleigh,
-//    Schlick, isotropic less), cos^e's e^{0.9 sqrt(e)} (37 for e = 16) and the
-//    exponential's e^{3.125 H r} <= 22.8: 3.4e5 for HG x cos^16, a relative
-//    error <= 1.1e-5 (n = 8) or 4.3e-8 (n = 10) per piece, hence for the sum
-//    of the (positive) pieces. (A piece forced to the end of its interval by
-//    the MAXP cap is not covered by this bound.) The bounds on |g| over
-//    the whole ellipse are pessimistic: measured errors are far smaller
+//    D >= (1 + KAPPA)/(1.25 KAPPA) (4 for KAPPA = 0.25, 3.47 for 0.3: the
+//    distance grows from a to the centre; an interval's last piece may be
+//    1.25 r0 wide), so g is analytic on E_rho for every rho whose semi-major
+//    axis s = (rho + 1/rho)/2 is below D, and
+//    |I - Q_n| <= (64/15) M rho^{-2n} / (rho^2 - 1), M = max over E_rho of |g|,
+//    while I >= 2 min over [-1, 1] of g (g > 0). With F = (1 + 1/D)/(1 - s/D),
+//    M / min g is at most the product of the kernel's F^2, HG's F^3
+//    (Rayleigh, Schlick, isotropic less), cos^e's e^{0.9 sqrt(e)} (37 for
+//    e = 16) and the exponential's e^{(1 + s) H r}, H r <= 1. Minimised over
+//    rho, the relative error per piece, hence for the sum of the (positive)
+//    pieces, is at most 2.5e-4 for n = 6 (rho = 5.49, D = 4), 2.8e-6 for n = 8
+//    and 3.6e-9 for n = 10 (rho = 5.15 and 5.41, D = 3.47), for HG x cos^16
+//    (rho = 4, s = 2.125, gives 1.1e-5 for n = 8). (A piece forced to the end
+//    of its interval by the MAXP cap is not covered by this bound.) A table's
+//    cubics take n >= 8 (docs/gpu.md). The bounds on |g| over the whole
+//    ellipse are pessimistic: measured errors are far smaller
 //    (docs/gpu.md). The cost per piece is 2 GLH evaluations of f, no series.
 // 3. The far end v -> inf (t -> inf) is one tail piece in nu = 1/v, [0, b]
 //    with b <= min(1/2, KAPPA dist_nu(0)), expanded at nu = 0 (moments by
