@@ -82,6 +82,17 @@ fn profile_arg_at(nu_side: bool, y: f32, j: Job) -> f32 {
     return (a * dl * dl - 2.0 * j.geo3.w * x + j.geo3.x) / (1.0 + x * x);
 }
 
+// profile_arg_at on the v side with 1 / (1 + v^2) given (the nodes of a
+// Gauss piece, which have it already)
+fn profile_arg_v(y: f32, inv: f32, j: Job) -> f32 {
+    let x = j.geo2.x + y;
+    if (!omc_form(j)) {
+        return ((x * x - 1.0) * j.geo1.y + 2.0 * j.geo1.z * x) * inv;
+    }
+    let dl = y - j.geo3.z;
+    return (j.geo2.w * dl * dl - 2.0 * j.geo3.w * x + j.geo3.x) * inv;
+}
+
 // Taylor coefficients of f in s, at v = x_ref + y0 + scale s (v side) or
 // nu = y0 + scale s (nu side).
 fn f_series(nu_side: bool, y0: f32, scale: f32, regime: u32, j: Job) -> S {
@@ -220,7 +231,7 @@ fn g_value_v(y: f32, regime: u32, j: Job) -> f32 {
     let inv = 1.0 / (1.0 + x * x);
     var f = phase_value(2.0 * x * x * inv, 2.0 * inv, j.phase);
     if (regime != REG_FULL) {
-        f = f * profile_value(u32(j.geo1.w), profile_arg_at(false, y, j), j.prof, regime);
+        f = f * profile_value(u32(j.geo1.w), profile_arg_v(y, inv, j), j.prof, regime);
     }
     return f * inv;
 }
