@@ -409,7 +409,13 @@ fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
 // begins at v_t = 1/b_tail, b_tail <= min(1/2, KAPPA dist_nu(0)) and short of
 // the profile's last kink (a table's last knot); it is used when the segment
 // runs past 3 v_t. n = 0 when it is not used or its regime is dark (then
-// y_end still stops the v pieces at 1/top).
+// y_end still stops the v pieces at 1/top). A tail shorter than 1e-30 in nu
+// is not used: b_tail is that small only where the profile's last kink lies
+// beyond v = 1e30 (cos^e with the axis perpendicular to the ray, whose kink
+// cos_l = 0 recedes to v = inf), where 0.999 / v_kink rounds to 0 and the
+// series at nu = 0 would divide by cos_l(0) = 0; what such a tail holds is
+// below 1e-30 times the integrand's largest value, and the v pieces run to
+// the job's end instead.
 fn tail_plan(j: Job) -> TailPlan {
     let v_lo = j.geo0.x;
     let unbounded = j.geo0.y < 0.0;
@@ -449,7 +455,7 @@ fn tail_plan(j: Job) -> TailPlan {
     if (unbounded || v_hi > 3.0 * v_t) {
         let top = min(b_tail, 1.0 / v_lo);
         let nu_lo = select(1.0 / v_hi, 0.0, unbounded);
-        if (nu_lo * 3.0 <= top) {
+        if (nu_lo * 3.0 <= top && top > 1e-30) {
             let reg = profile_regime(kind, profile_arg_at(true, 0.5 * top, j), j.prof);
             if (reg != REG_DARK) {
                 tp.n = select(1, 2, nu_lo > 0.0);
