@@ -67,6 +67,31 @@ fn cases() -> Vec<(String, EvalQuery)> {
             }
         }
     }
+    // a profile kink that recedes to v = inf: rays parallel to a cone's inner
+    // or outer edge (1 - cos_l = c has a root at v = inf) and rays
+    // perpendicular to a cos^e spot's axis (cos_l = 0 at nu = 0), unbounded,
+    // starting before and after the foot of the perpendicular; the tail's
+    // [0, 0.999 / v_kink] in nu was 0 there and its series NaN
+    for &(kind, angle) in &[("cone-inner", 20.0), ("cone-outer", 30.0), ("cos8", 90.0), ("cos2", 90.0)] {
+        let a = f64::to_radians(angle);
+        for &t0 in &[-5.0, 2.0, 30.0] {
+            let d = [a.sin(), 0.0, a.cos()];
+            // the ray's line 1.5 inside the cone's edge (or, for cos^e, on
+            // the lit side of the axis' normal plane), 0.4 off the plane y = 0
+            let o = [-1.5 * a.cos() + t0 * d[0], 0.4, 1.5 * a.sin() + t0 * d[2]];
+            let ray = Ray::new(o, d, 0.0, f64::INFINITY).unwrap();
+            let profile = match kind {
+                "cos8" => Profile::cos_power(8.0).unwrap(),
+                "cos2" => Profile::cos_power(2.0).unwrap(),
+                _ => Profile::cone(20.0, 30.0).unwrap(),
+            };
+            let light = Light::spot([0.0; 3], [0.0, 0.0, 1.0], profile).unwrap();
+            out.push((
+                format!("{kind} kink at v = inf: t0={t0}"),
+                query(ray, Phase::hg(0.6).unwrap(), 0.05, 0.1, light),
+            ));
+        }
+    }
     out
 }
 

@@ -50,6 +50,9 @@
 // Each profile takes its natural argument (profile_arg_*): cos_l for cos^e,
 // 1 - cos_l for the cone.
 
+// where the v pieces of a job without a tail stop (tail_plan)
+const V_END: f32 = 1e18;
+
 const REG_DARK: u32 = 0u;
 const REG_FULL: u32 = 1u;
 const REG_SMOOTH: u32 = 2u;
@@ -415,7 +418,15 @@ fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
 // cos_l = 0 recedes to v = inf), where 0.999 / v_kink rounds to 0 and the
 // series at nu = 0 would divide by cos_l(0) = 0; what such a tail holds is
 // below 1e-30 times the integrand's largest value, and the v pieces run to
-// the job's end instead.
+// the job's end instead. Nor is it used for cos^e where cos_l(0) < cos_l(top)
+// / 2: the tail's Taylor series at nu = 0 bounds its error relative to the
+// largest |f| on its disc, which is no bound relative to the integral where
+// f vanishes at nu = 0 to order e (a ray perpendicular to the axis: cos_l(0)
+// = 0, every coefficient of cos^8 below nu^8 is 0, and the tail returned 0
+// for a segment wholly inside it); the v pieces, whose nodes see f itself,
+// run to the job's end, at most to y = V_END (1e18: v^2 stays finite in f32;
+// what lies beyond is below 1e-36 times the largest f, and cos^e ~ v^-e
+// there).
 fn tail_plan(j: Job) -> TailPlan {
     let v_lo = j.geo0.x;
     let unbounded = j.geo0.y < 0.0;
@@ -449,13 +460,14 @@ fn tail_plan(j: Job) -> TailPlan {
     tp.top = 0.0;
     tp.nu_lo = 0.0;
     tp.reg = REG_DARK;
-    tp.y_end = j.geo2.z;
+    tp.y_end = min(j.geo2.z, V_END);
     tp.count = 0;
     tp.ks = ks;
     if (unbounded || v_hi > 3.0 * v_t) {
         let top = min(b_tail, 1.0 / v_lo);
         let nu_lo = select(1.0 / v_hi, 0.0, unbounded);
-        if (nu_lo * 3.0 <= top && top > 1e-30) {
+        let vanishing = kind == 1u && !(profile_arg_at(true, 0.0, j) >= 0.5 * profile_arg_at(true, top, j));
+        if (nu_lo * 3.0 <= top && top > 1e-30 && !vanishing) {
             let reg = profile_regime(kind, profile_arg_at(true, 0.5 * top, j), j.prof);
             if (reg != REG_DARK) {
                 tp.n = select(1, 2, nu_lo > 0.0);
@@ -475,7 +487,7 @@ fn tail_plan(j: Job) -> TailPlan {
 fn tail_plan_none(tp: TailPlan, j: Job) -> TailPlan {
     var t = tp;
     t.n = 0;
-    t.y_end = j.geo2.z;
+    t.y_end = min(j.geo2.z, V_END);
     t.count = 0;
     return t;
 }
