@@ -70,6 +70,7 @@ fn main() {
     let mut g = None;
     let mut rows = Vec::new();
     let (mut host_s, mut submit_s) = (0.0, 0.0);
+    let mut rb_times = Vec::new();
     for _ in 0..repeats.max(1) {
         let c0 = common::process_cpu_s();
         let t = Instant::now();
@@ -79,6 +80,7 @@ fn main() {
         submit_s = t.elapsed().as_secs_f64();
         g = Some(fr.read_back().unwrap());
         gpu_times.push(t.elapsed().as_secs_f64());
+        rb_times.push(t.elapsed().as_secs_f64() - submit_s);
         let c1 = common::process_cpu_s();
         let t = Instant::now();
         rows = cpu_frame();
@@ -92,6 +94,7 @@ fn main() {
         v[v.len() / 2]
     };
     let gpu_s = median(&mut gpu_times);
+    let rb_s = median(&mut rb_times);
     let cpu_s = median(&mut cpu_times);
     let gpu_c = median(&mut gpu_cpu_s);
     let cpu_c = median(&mut cpu_cpu_s);
@@ -112,7 +115,7 @@ fn main() {
     println!(
         "gpu frame through Renderer::render_frame + read_back (median; last: render_frame to the end of poll {submit_s:.3} s, \
          host {host_s:.4} s = per-frame constants + recording; {} segments): {gpu_s:.3} s\n\
-         gpu frames: {gpu_times:.3?}",
+         gpu frames: {gpu_times:.3?}; read_back (median) {rb_s:.3} s",
         fr.stats.gpu_jobs
     );
     println!("cpu frame (median, {threads} threads, Scene::pixel): {cpu_s:.3} s\ncpu frames: {cpu_times:.3?}");
