@@ -330,10 +330,17 @@ pub fn series_ops(nt: usize) -> String {
     let _ = writeln!(h, "    return r;\n}}");
     let _ = writeln!(h, "fn s_mul(a: S, b: S) -> S {{\n    var r: S;");
     for n in 0..nt {
-        let _ = writeln!(h, "    r[{n}] = {};", sum((0..=n).map(|k| format!("a[{k}] * b[{}]", n - k)).collect()));
+        let _ = writeln!(
+            h,
+            "    r[{n}] = {};",
+            sum((0..=n).map(|k| format!("a[{k}] * b[{}]", n - k)).collect())
+        );
     }
     let _ = writeln!(h, "    return r;\n}}");
-    let _ = writeln!(h, "fn s_recip(a: S) -> S {{\n    var q: S;\n    let inv = 1.0 / a[0];\n    q[0] = inv;");
+    let _ = writeln!(
+        h,
+        "fn s_recip(a: S) -> S {{\n    var q: S;\n    let inv = 1.0 / a[0];\n    q[0] = inv;"
+    );
     for n in 1..nt {
         let _ = writeln!(
             h,
@@ -363,7 +370,7 @@ pub fn series_ops(nt: usize) -> String {
 
 /// Gauss-Legendre nodes (positive half) and weights, n = 6, 8 and 10
 /// (roots of P_n, w = 2 / ((1 - x^2) P_n'(x)^2); Abramowitz & Stegun table 25.4).
-const GL6_X: [f64; 3] = [0.2386191860831969, 0.6612093864662645, 0.9324695142031521];
+const GL6_X: [f64; 3] = [0.2386191860831969, 0.6612093864662645, 0.932469514203152];
 const GL6_W: [f64; 3] = [0.467913934572691, 0.3607615730481386, 0.1713244923791704];
 const GL8_X: [f64; 4] = [
     0.1834346424956498,
@@ -623,7 +630,10 @@ mod tests {
             for k in (0..2 * nodes as i32).step_by(2) {
                 let q: f64 = x.iter().zip(w).map(|(x, w)| 2.0 * w * x.powi(k)).sum();
                 let exact = 2.0 / (k as f64 + 1.0);
-                assert!((q - exact).abs() <= 4e-16 * exact.max(1.0), "n = {nodes}, k = {k}: {q} vs {exact}");
+                assert!(
+                    (q - exact).abs() <= 4e-16 * exact.max(1.0),
+                    "n = {nodes}, k = {k}: {q} vs {exact}"
+                );
             }
             // one degree more is not exact
             let k = 2 * nodes as i32;

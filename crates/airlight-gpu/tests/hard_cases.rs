@@ -72,7 +72,12 @@ fn cases() -> Vec<(String, EvalQuery)> {
     // perpendicular to a cos^e spot's axis (cos_l = 0 at nu = 0), unbounded,
     // starting before and after the foot of the perpendicular; the tail's
     // [0, 0.999 / v_kink] in nu was 0 there and its series NaN
-    for &(kind, angle) in &[("cone-inner", 20.0), ("cone-outer", 30.0), ("cos8", 90.0), ("cos2", 90.0)] {
+    for &(kind, angle) in &[
+        ("cone-inner", 20.0),
+        ("cone-outer", 30.0),
+        ("cos8", 90.0),
+        ("cos2", 90.0),
+    ] {
         let a = f64::to_radians(angle);
         for &t0 in &[-5.0, 2.0, 30.0] {
             let d = [a.sin(), 0.0, a.cos()];
