@@ -97,6 +97,31 @@ fn cases() -> Vec<(String, EvalQuery)> {
             ));
         }
     }
+    // cos^e tails over which cos_l changes a lot: a ray lit only far beyond
+    // the foot (cos_l -> d_el = 0.127 as t -> inf, dark at the foot: its
+    // kink 3.9 past the foot), and a ray starting 18 past the foot, where
+    // cos_l grows by 36% over the tail; e = 16 and 100. The tail's Taylor
+    // series once reached the kink (it answered 0) or spanned the growth
+    // (2% off); its length is now bounded by the nearest zero of cos_l
+    // (d_el = 0.7 for e = 100, so that the answer stays far above f32's range)
+    for &(e, de) in &[(16.0, 0.127f64), (100.0, 0.7)] {
+        let dd = [(1.0 - de * de).sqrt(), 0.0, de];
+        let nn = [de, 0.0, -(1.0 - de * de).sqrt()];
+        for &t0 in &[-20.0, 18.0] {
+            let o = [t0 * dd[0] + 0.5 * nn[0], 0.0, t0 * dd[2] + 0.5 * nn[2]];
+            let o = if t0 > 0.0 {
+                [o[0] - 1.0 * nn[0], 0.0, o[2] - 1.0 * nn[2]]
+            } else {
+                o
+            };
+            let ray = Ray::new(o, dd, 0.0, f64::INFINITY).unwrap();
+            let light = Light::spot([0.0; 3], [0.0, 0.0, 1.0], Profile::cos_power(e).unwrap()).unwrap();
+            out.push((
+                format!("cos^{e} tail with a zero of cos_l near it: t0={t0}"),
+                query(ray, Phase::hg(0.6).unwrap(), 0.05, 0.1, light),
+            ));
+        }
+    }
     out
 }
 

@@ -440,6 +440,22 @@ fn tail_plan(j: Job) -> TailPlan {
     if (ks.n > 0) {
         b_tail = min(b_tail, 0.999 / (x_ref + ks.x[ks.n - 1]));
     }
+    if (kind == 1u) {
+        // cos^e: within 2 KAPPA / e of the nearest zero of cos_l in nu, the
+        // roots of (1 - nu^2) d_el + 2 d_c nu (real, of product -1; the
+        // nearer one has |nu_0| = |d_el| / (|d_c| + sqrt(d_c^2 + d_el^2))).
+        // Near it cos_l ~ c_0 (1 - nu / nu_0), and the Taylor coefficients of
+        // (1 - nu / nu_0)^e are C(e, k) nu_0^-k: over [0, beta |nu_0|] the
+        // series' NT-term truncation is about C(e, NT) beta^NT / (1 - beta)^e
+        // relative to the integrand (beta = 2 KAPPA / e; e = 16, NT = 8:
+        // 5e-8; e = 100: 6e-7). The weight sqrt(e) on the poles' distance
+        // does not see the zero: a cos^16 tail over which cos_l grew by 36%
+        // was 2% off, and one ending at a kink (beta = 0.999) answered 0
+        let d_el = j.geo1.y;
+        let d_c = j.geo1.z;
+        let nu0 = abs(d_el) / (abs(d_c) + sqrt(d_c * d_c + d_el * d_el));
+        b_tail = min(b_tail, 2.0 * KAPPA * nu0 / max(j.prof.x, 1.0));
+    }
     // a table's knots: the tail [0, b] in nu stays short of the last one
     let nk = profile_nknots(kind, j.prof);
     for (var i = 0u; i < nk; i++) {
