@@ -6,14 +6,13 @@
 //! to 10 along, sigma_t 1e-4 to 3, every phase family (HG g up to 0.99),
 //! point lights, cos^e with e = 1 to 100, cones of 0.01 to 89 degrees, axes
 //! at random, at a point of the ray, or perpendicular to it (1 in 5).
-//! Required: no NaN, never 0 where the reference is above 1e-30, and 99.5%
-//! of the lit queries within 1e-3 (99% within 1e-4 at tolerance 1e-4).
+//! Required: no NaN, never 0 where the reference is above 1e-30, and 99.9%
+//! of the lit queries within 1e-3 (99.5% within 1e-4 at tolerance 1e-4).
 //! Measured 2026-12-16 (lavapipe): seeds 2 and 3 at 1e-4 and 4 at 1e-3, 1812,
-//! 1802 and 1797 lit queries: 1808, 1801 and 1794 within 1e-4, no NaN, no
-//! zero. The misses are cones whose axis the ray follows within about 1e-4
-//! rad, within 1e-3 of the light (docs/gpu.md, known limitations). Before
-//! the tail's limits of 2026-12-16 (main at 38998fc, seeds 2 and 3): 8 and 4
-//! zeros, all cos^e rays.
+//! 1802 and 1797 lit queries: 1812, 1802 and 1795 within 1e-4, all within
+//! 1e-3, no NaN, no zero. Before the tail's limits and the cone kinks'
+//! second form of 2026-12-16 (main at 38998fc, seeds 2 and 3): 8 and 4 zeros
+//! (all cos^e), and cones followed by the ray within 1e-4 rad up to 20% off.
 
 use airlight_core::{airlight_rgb, Light, MediumRgb, Method, Phase, Profile, Ray};
 use airlight_gpu::EvalQuery;
@@ -174,9 +173,9 @@ fn run(n: usize, seed: u64, tol: f64) {
         println!("  {e:.2e} {s}");
     }
     assert!(bad.is_empty(), "NaN or 0 where the reference is not: {bad:#?}");
-    assert!(ok3 as f64 >= 0.995 * lit as f64, "only {ok3}/{lit} within 1e-3");
+    assert!(ok3 as f64 >= 0.999 * lit as f64, "only {ok3}/{lit} within 1e-3");
     if tol <= 1e-4 {
-        assert!(ok4 as f64 >= 0.99 * lit as f64, "only {ok4}/{lit} within 1e-4");
+        assert!(ok4 as f64 >= 0.995 * lit as f64, "only {ok4}/{lit} within 1e-4");
     }
 }
 

@@ -122,6 +122,23 @@ fn cases() -> Vec<(String, EvalQuery)> {
             ));
         }
     }
+    // rays within 2e-5 to 1e-4 rad of a cone's axis, passing 1e-4 to 3e-4
+    // from the light: the crossing of the axis plane lies at v ~ 1e4 to 1e5,
+    // far from the kinks (v ~ 6 and 8), and the kink quadratic written about
+    // the crossing lost every digit (3.7e-4, 14% and 120x off); the GPU now
+    // solves it in v where that cancels less
+    for &(th, h, t_max) in &[(5e-5, 1e-4, 7.7), (2e-5, 3e-4, f64::INFINITY), (1e-4, 1e-4, 30.0)] {
+        let d = [f64::sin(th), 0.0, f64::cos(th)];
+        // the light at h from the line, on the side that puts the crossing
+        // ahead: (light - foot) . axis = -h sin(th) (the foot 5.64 along)
+        let o = [-5.64 * d[0] - h * f64::cos(th), 0.0, -5.64 * d[2] + h * f64::sin(th)];
+        let ray = Ray::new(o, d, 0.0, t_max).unwrap();
+        let light = Light::spot([0.0; 3], [0.0, 0.0, 1.0], Profile::cone(14.3, 19.5).unwrap()).unwrap();
+        out.push((
+            format!("cone 14.3-19.5 deg, ray {th:e} rad off its axis at h = {h:e}, t_max = {t_max}"),
+            query(ray, Phase::hg(0.6).unwrap(), 0.05, 0.1, light),
+        ));
+    }
     out
 }
 

@@ -157,12 +157,33 @@ fn quad_roots(a: f32, b: f32, c: f32) -> vec3f {
 }
 
 // the offsets y = v - x_ref where 1 - cos_l = c (a cone's or a table's
-// kink): in dl = v - x_c the roots of
+// kink), from whichever of two forms of the quadratic cancels less: in
+// dl = v - x_c the roots of
 //   (A - c) dl^2 - 2 (c x_c + w) dl + (K - c (1 + x_c^2)) = 0,  y = dl + (x_c - x_ref)
+// (exact for roots near the crossing x_c), or in v itself
+//   (A - c) v^2 - 2 (A x_c + w) v + (A x_c^2 + K - c) = 0,  y = v - x_ref
+// (for roots far from it: with x_c = 27000 and a ray within 5e-5 rad of the
+// axis, the first form's b^2 and 4 a c agreed to 5e-8 of their size and its
+// roots were garbage, a cone 20% off). Each form's loss is the smaller of
+// |disc| / (b^2 + |4 a c|) and, for the second, |a0| / (A x_c^2 + K + c)
+// (its constant term's own cancellation, which sets the smaller root)
 // (count, y1, y2)
 fn omc_roots(c: f32, j: Job) -> vec3f {
     let x_c = j.geo2.x + j.geo3.z;
-    let r = quad_roots(j.geo2.w - c, -2.0 * (c * x_c + j.geo3.w), j.geo3.x - c * (1.0 + x_c * x_c));
+    let a = j.geo2.w - c;
+    let b1 = -2.0 * (c * x_c + j.geo3.w);
+    let c1 = j.geo3.x - c * (1.0 + x_c * x_c);
+    let ax2 = j.geo2.w * x_c * x_c;
+    let b2 = -2.0 * (j.geo2.w * x_c + j.geo3.w);
+    let c2 = ax2 + j.geo3.x - c;
+    let q1 = abs(b1 * b1 - 4.0 * a * c1) / max(b1 * b1 + abs(4.0 * a * c1), 1e-38);
+    let q2 = min(abs(b2 * b2 - 4.0 * a * c2) / max(b2 * b2 + abs(4.0 * a * c2), 1e-38),
+        abs(c2) / max(ax2 + j.geo3.x + c, 1e-38));
+    if (q2 > q1) {
+        let r = quad_roots(a, b2, c2);
+        return vec3f(r.x, r.y - j.geo2.x, r.z - j.geo2.x);
+    }
+    let r = quad_roots(a, b1, c1);
     return vec3f(r.x, r.y + j.geo3.z, r.z + j.geo3.z);
 }
 
