@@ -130,7 +130,9 @@ struct TailEntry {
 // unbounded piece; a bounded piece is queued only while LIT_CAP entries are
 // left for those, and otherwise takes no tail (tail_plan_none: its v pieces
 // run to its end, the planner's pieces as everywhere else). An unbounded job
-// always finds room.
+// finds room (one per light and chunk); one that did not (only where several
+// pieces of one light end beyond v = 1e30 in f32) would take tail_plan_none
+// too, whose pieces stop at v = 1e18 (airlight.wgsl's V_END).
 const TQ: i32 = 16;
 
 struct TailQueue {
@@ -199,8 +201,8 @@ fn piece_airlight(d: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium
 // more than SHK intervals overflow the list) the occluders once, then its
 // lit pieces (the gaps between its intervals longer than SH_EPS, and the
 // last one up to the window's end), each through the one call site of
-// airlight_segment. A light that is not shadowed has the one piece
-// [0, t_max].
+// piece_airlight (airlight_segment's body, its tail queued). A light that is
+// not shadowed has the one piece [0, t_max].
 fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium, k: u32, tq: ptr<function, TailQueue>) -> vec3f {
     let lw = scene[params.offs2.x + 3u * li].xyz;
     let shadowed = light.axis.w > 0.5;
