@@ -17,31 +17,8 @@
 use airlight_core::{airlight_rgb, Light, MediumRgb, Method, Phase, Profile, Ray};
 use airlight_gpu::EvalQuery;
 
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64) / ((1u64 << 53) as f64)
-    }
-
-    fn unit(&mut self) -> [f64; 3] {
-        loop {
-            let v = [
-                2.0 * self.next() - 1.0,
-                2.0 * self.next() - 1.0,
-                2.0 * self.next() - 1.0,
-            ];
-            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            if n > 0.1 && n <= 1.0 {
-                return [v[0] / n, v[1] / n, v[2] / n];
-            }
-        }
-    }
-}
+mod common;
+use common::Lcg;
 
 fn queries(n: usize, seed: u64, tol: f64) -> (Vec<EvalQuery>, Vec<String>) {
     let mut g = Lcg(seed);

@@ -258,7 +258,9 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
     assert!(frame.contains("piece_airlight(d, pc.y, pc.z, light, medium, cx, tq)"));
     assert!(frame.contains("let sj = airlight_segment_job(d, t_min, t_max, light, medium, cx);"));
     assert!(frame.contains("let sj = airlight_segment_job(dir, t_min, t_max, light, medium, cx);"));
-    assert!(frame.contains("return max(airlight_body(j, ch, tp, total), vec3f(0.0));"));
+    assert!(frame.contains(
+        "return max(airlight_body(j, ch, tp, tail_value(tp.n, tp.top, tp.nu_lo, tp.reg, j, ch)), vec3f(0.0));"
+    ));
     assert!(frame.contains("let cx = camera_cx(k, d, b);"));
     assert!(lib
         .contains("return airlight_segment_cx(dir, t_min, t_max, light, medium, frame_cx(light.to_light.xyz, dir));"));

@@ -202,8 +202,11 @@ struct TailPlan {
     // the v pieces end at y_end; count: the pieces the tail counts for (MAXP)
     y_end: f32,
     count: i32,
-    // the profile's kinks (kinks_v)
+    // the profile's kinks (kinks_v), the phase's singularity distance and
+    // the profile's weight (phase_sing, profile_weight), for airlight_body
     ks: Kinks,
+    sv: f32,
+    wp: f32,
 }
 
 // the profile's kinks at v > 0 as offsets y = v - x_ref, sorted. A cone's
@@ -418,14 +421,20 @@ fn airlight(j: Job) -> f32 {
 // pieces up to where the tail begins
 fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
     let tp = tail_plan(j);
+    return max(airlight_body(j, ch, tp, tail_value(tp.n, tp.top, tp.nu_lo, tp.reg, j, ch)), vec3f(0.0));
+}
+
+// the tail of n ends: [0, top] (n = 1) or [0, top] minus [0, nu_lo] (n = 2),
+// one copy of the tail's code in a loop (both copies would run on lavapipe,
+// where a branch does not skip its code); airlight_rgb's and the renderer's
+// queued tails (segment_entry.wgsl)
+fn tail_value(n: i32, top: f32, nu_lo: f32, reg: u32, j: Job, ch: Chan) -> vec3f {
     var total = vec3f(0.0);
-    // [0, top] minus [0, nu_lo]: one copy of the tail's code in a loop (both
-    // copies would run on lavapipe, where a branch does not skip its code)
-    for (var q = 0; q < tp.n; q++) {
-        let tq = tail_piece(select(tp.top, tp.nu_lo, q == 1), tp.reg, j, ch);
+    for (var q = 0; q < n; q++) {
+        let tq = tail_piece(select(top, nu_lo, q == 1), reg, j, ch);
         total = total + select(tq, -tq, q == 1);
     }
-    return max(airlight_body(j, ch, tp, total), vec3f(0.0));
+    return total;
 }
 
 // Where the far end v -> inf (t -> inf) is one tail piece [0, top] in nu =
@@ -500,6 +509,8 @@ fn tail_plan(j: Job) -> TailPlan {
     tp.y_end = min(j.geo2.z, V_END);
     tp.count = 0;
     tp.ks = ks;
+    tp.sv = sing.x;
+    tp.wp = wp;
     if (unbounded || v_hi > 3.0 * v_t) {
         let top = min(b_tail, 1.0 / v_lo);
         let nu_lo = select(1.0 / v_hi, 0.0, unbounded);
@@ -534,9 +545,8 @@ fn tail_plan_none(tp: TailPlan, j: Job) -> TailPlan {
 // pieces, dark intervals skipped
 fn airlight_body(j: Job, ch: Chan, tp: TailPlan, start: vec3f) -> vec3f {
     let kind = u32(j.geo1.w);
-    let sing = phase_sing(j.phase);
-    let sv = sing.x;
-    let wp = profile_weight(kind, j.prof);
+    let sv = tp.sv;
+    let wp = tp.wp;
     let ks = tp.ks;
     let nk = profile_nknots(kind, j.prof);
     var total = start;

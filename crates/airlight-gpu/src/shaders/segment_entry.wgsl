@@ -152,9 +152,9 @@ fn tail_entry(j: Job, ch: Chan, tp: TailPlan, w: vec3f) -> TailEntry {
     );
 }
 
-// the entry's tail, weighted: tail_piece on the job and channels it was
-// queued from (the numbers tail_piece reads; the phase is the medium's), as
-// airlight_rgb's loop over the tail's ends
+// the entry's tail, weighted: airlight.wgsl's tail_value on the job and
+// channels it was queued from (the numbers tail_piece reads; the phase is the
+// medium's)
 fn tail_entry_value(e: TailEntry, phase: vec4f) -> vec3f {
     var j: Job;
     j.geo0 = vec4f(e.hv.w, 0.0, 0.0, 0.0);
@@ -165,12 +165,7 @@ fn tail_entry_value(e: TailEntry, phase: vec4f) -> vec3f {
     j.prof = e.prof;
     let ch = Chan(e.hv.xyz, e.ea.xyz, e.lb.xyz);
     let nu_lo = e.geo1.x;
-    var total = vec3f(0.0);
-    let n_ends = select(1, 2, nu_lo > 0.0);
-    for (var q = 0; q < n_ends; q++) {
-        let tq = tail_piece(select(e.lb.w, nu_lo, q == 1), u32(e.wr.w), j, ch);
-        total = total + select(tq, -tq, q == 1);
-    }
+    let total = tail_value(select(1, 2, nu_lo > 0.0), e.lb.w, nu_lo, u32(e.wr.w), j, ch);
     return max(total, vec3f(0.0)) * e.wr.xyz;
 }
 
