@@ -181,9 +181,20 @@ pub fn cross(a: Vec3, b: Vec3) -> Vec3 {
     ]
 }
 #[inline]
-/// `|a|`.
+/// `|a|`: `sqrt(a.a)` where the sum of squares cannot have under- or
+/// overflowed (finite and `>= 1e-289`, as [`hypot_plain`]), else two
+/// [`hypot`] calls. Relative error at most `5/2 u` (`u = 2^-53`: three squares and two
+/// sums `<= 2 u`, halved by the root, and its own rounding) where the
+/// nested `hypot` is within `2 u`; a square root where glibc's two `hypot`
+/// calls measured about 30 ns (perf, the stage at 240x135: `norm` in the cone
+/// cull, the surface shading and the frame were a tenth of the frame time).
 pub fn norm(a: Vec3) -> f64 {
-    hypot(hypot(a[0], a[1]), a[2])
+    let s = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    if (PLAIN_MIN..=f64::MAX).contains(&s) {
+        sqrt(s)
+    } else {
+        hypot(hypot(a[0], a[1]), a[2])
+    }
 }
 
 /// Below this a sum of squares may have lost digits to underflow (`2^-960`

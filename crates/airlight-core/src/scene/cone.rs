@@ -47,7 +47,7 @@ pub fn segment_may_be_lit(light: &Light, o: Vec3, d: Vec3, t0: f64, t1: f64) -> 
     let b = math::dot(d, a);
     // f(t) = (o - l).a + t B - c sqrt((t - x_h)^2 + h^2)
     let a0 = -math::dot(lo, a);
-    let f = |t: f64| a0 + t * b - c * math::hypot(t - x_h, h);
+    let f = |t: f64| a0 + t * b - c * math::hypot_plain(t - x_h, h);
     let margin = |t: f64| 1e-9 * (1.0 + math::norm(lo) + t.abs());
     if t1.is_infinite() && b >= c {
         // f grows (or tends to a constant) without bound: treat as lit.
