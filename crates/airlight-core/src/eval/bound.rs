@@ -376,18 +376,49 @@ impl ProfileFactor {
         }
     }
 
-    /// `ln` of the factor's bound on the ellipse of semi-major axis `ra` about
-    /// `c`, with `lo_one = s_1 - r a` (rounded up); `-inf`: the profile vanishes.
-    fn log_bound(&self, c: f64, ra: f64, lo_one: f64) -> f64 {
+    /// `max |Q|` over the real piece `[c - r, c + r]` (the ends and the
+    /// vertex, rounded up), the base of the Bernstein-lemma form of
+    /// [`ProfileFactor::log_bound`]; 0 for the factor `One`.
+    fn seg_max(&self, c: f64, r: f64) -> f64 {
+        if let FactorKind::One = self.kind {
+            return 0.0;
+        }
+        let [qa, qb, qc] = self.q;
+        let q = |x: f64| math::abs((qa * x + qb) * x + qc);
+        let (lo, hi) = (c - r, c + r);
+        let mut m = q(lo).max(q(hi));
+        if qa != 0.0 {
+            let xv = -qb / (2.0 * qa);
+            if xv > lo && xv < hi {
+                m = m.max(q(xv));
+            }
+        }
+        // the evaluations' rounding: a few eps of |a| x^2 + |b| |x| + |c|
+        let zc = math::abs(c) + r;
+        m + self.round * (1.0 + zc * zc)
+    }
+
+    /// `ln` of the factor's bound on the ellipse `E_rho` (semi-major axis
+    /// `ra` about `c`), with `lo_one = s_1 - r a` (rounded up) and `seg` =
+    /// [`ProfileFactor::seg_max`]; `-inf`: the profile vanishes. `|Q|` on
+    /// `E_rho` is bounded two ways and the smaller taken: the Taylor form
+    /// `|Q(c)| + |Q'(c)| r a + |alpha| (r a)^2` (module docs), and Bernstein's
+    /// lemma for a polynomial of degree 2, `max_{E_rho} |Q| <= rho^2 max_{[c-r, c+r]} |Q|`
+    /// (the maximum principle applied to `Q(z) / phi(z)^2`, `phi` the exterior
+    /// map of the interval; Trefethen, ATAP, Exercise 8.4 / the proof of Thm. 8.1).
+    /// The second is the tight one where `Q`'s terms cancel on the piece
+    /// (a narrow cone's falloff band: `|Q| <= (cos_i - cos_o)(1 + x^2)` there,
+    /// while `|alpha|` is of order 1; on the stage it was 10-30x below the first).
+    fn log_bound(&self, c: f64, ra: f64, lo_one: f64, rho: f64, seg: f64) -> f64 {
         if let FactorKind::One = self.kind {
             return 0.0;
         }
         let [qa, qb, qc] = self.q;
         let zc = math::abs(c) + ra;
-        let qb_up = math::abs((qa * c + qb) * c + qc)
-            + math::abs(2.0 * qa * c + qb) * ra
-            + math::abs(qa) * ra * ra
-            + self.round * (1.0 + zc * zc);
+        let taylor = math::abs((qa * c + qb) * c + qc) + math::abs(2.0 * qa * c + qb) * ra + math::abs(qa) * ra * ra;
+        // (rho^2 rounded up by a few eps; delta: the coefficients' rounding, module docs)
+        let bernstein = rho * rho * (1.0 + 4.0 * f64::EPSILON) * seg;
+        let qb_up = taylor.min(bernstein) + self.round * (1.0 + zc * zc);
         let t = qb_up / (lo_one * lo_one);
         match self.kind {
             FactorKind::One => 0.0,
@@ -413,6 +444,8 @@ pub(super) struct Model {
     terms: [Term; 2],
     n_terms: usize,
     prof: ProfileFactor,
+    /// [`ProfileFactor::seg_max`] on this piece
+    seg: f64,
     /// semi-major axes through `+- i` and the terms' poles
     s_one: f64,
     s_y: [f64; 2],
@@ -469,6 +502,7 @@ impl Model {
             terms,
             n_terms,
             prof,
+            seg: prof.seg_max(c, r),
             s_one,
             s_y,
             c_one: math::sqrt(c * c + 1.0),
@@ -519,12 +553,17 @@ impl Model {
     /// the ellipses, the phase's and the profile's factors are geometry).
     /// Bit for bit the model [`Model::new`] makes on `f` (the same
     /// operations on the same channel-independent parts).
-    pub(super) fn for_channel(&self, f: &Frame) -> Model {
-        let mut m = *self;
-        m.h = f.big_h;
-        m.log_shift = f.log_shift;
-        m.fill();
-        m
+    pub(super) fn for_channel(&self, f: &Frame) -> Rates {
+        self.kernel_rates(f.big_h, f.log_shift)
+    }
+
+    /// The `rho` grid's bound parts of this model (what [`Model::nodes`] reads).
+    fn rates(&self) -> Rates {
+        Rates {
+            lb: self.lb,
+            lr: self.lr,
+            n: self.n_rho,
+        }
     }
 
     /// `lb` on the `rho` grid from the channel-independent parts and the
@@ -534,23 +573,36 @@ impl Model {
         if self.interp {
             return;
         }
-        self.n_rho = 0;
+        let r = self.kernel_rates(self.h, self.log_shift);
+        (self.lb, self.lr, self.n_rho) = (r.lb, r.lr, r.n);
+    }
+
+    /// [`Model::fill`]'s `lb` for the kernel of `h` and `log_shift` (a
+    /// channel's), from the channel-independent parts, without copying the
+    /// model (it was 6% of auto's instructions on the stage, in `memcpy`).
+    fn kernel_rates(&self, h: f64, log_shift: f64) -> Rates {
+        let mut out = Rates {
+            lb: [0.0; RHO_T.len()],
+            lr: [0.0; RHO_T.len()],
+            n: 0,
+        };
         for k in 0..self.n_parts {
             let (ra, la, lp, lr) = self.parts[k];
             let c = self.c;
-            let kernel = self.log_shift
+            let kernel = log_shift
                 + if self.nu {
-                    -self.h * (c - ra) / ((c + ra) * (c + ra))
+                    -h * (c - ra) / ((c + ra) * (c + ra))
                 } else {
-                    -self.h * (c - ra)
+                    -h * (c - ra)
                 };
             let lb = kernel + la + LN_MARGIN + lp;
             if lb.is_finite() {
-                self.lb[self.n_rho] = lb;
-                self.lr[self.n_rho] = lr;
-                self.n_rho += 1;
+                out.lb[out.n] = lb;
+                out.lr[out.n] = lr;
+                out.n += 1;
             }
         }
+        out
     }
 
     /// The parts of [`Model::log_b0`] (not the interpolation form) that do not
@@ -560,18 +612,48 @@ impl Model {
         let (c, r) = (self.c, self.r);
         let a = 0.5 * (rho + 1.0 / rho);
         let ra = r * a;
-        let lo_one = self.s_one - ra;
-        let p = self.phase_sum(ra, lo_one);
+        let lo_one = self.lo_pole(1.0, self.s_one, ra, rho);
+        let p = self.phase_sum(ra, lo_one, rho);
         (
             ra,
             fast_ln(r * 64.0 * p / (15.0 * (rho * rho - 1.0))),
-            self.prof.log_bound(c, ra, lo_one),
+            self.prof.log_bound(c, ra, lo_one, rho, self.seg),
         )
     }
 
-    /// The phase factors' bound `P` on the ellipse of semi-major axis `r a`.
+    /// A lower bound of `sqrt|z^2 + y^2|` on and inside `E_rho` (semi-major
+    /// axis `ra`, `s_y` the semi-major axis through `+- i y`), the larger of two:
+    /// - `s_y - r a`, a lower bound of each of `|z -+ i y|` (module docs);
+    /// - `sqrt(y^2 + x_min^2 - (r b)^2)` where positive: `|z^2 + y^2| >=
+    ///   Re(z^2 + y^2) = y^2 + x^2 - Im(z)^2`, with `|Im z| <= r b` and
+    ///   `|x| >= x_min`, the distance of the ellipse's real extent
+    ///   `[c - r a, c + r a]` from 0; rounded down by `4 eps` of its terms.
+    ///
+    /// The second is the tight one on thin ellipses (`rho` near 1), where the
+    /// first is the distance to the fat ellipse through `+- i y`: on the
+    /// stage's `nu` pieces `[0.04, 1]`, 0.72 against 0.999 for `y = 1`, which
+    /// a `cos^8` profile's `|cos_l|^8 = |N|^8 / |1 + z^2|^8` had raised to 250x.
     #[inline]
-    fn phase_sum(&self, ra: f64, lo_one: f64) -> f64 {
+    fn lo_pole(&self, y: f64, s_y: f64, ra: f64, rho: f64) -> f64 {
+        let c = self.c;
+        let rb = self.r * 0.5 * (rho - 1.0 / rho);
+        let x_min = if c - ra > 0.0 {
+            c - ra
+        } else if c + ra < 0.0 {
+            -(c + ra)
+        } else {
+            0.0
+        };
+        let (pos, neg) = (y * y + x_min * x_min, rb * rb);
+        let re = (pos - neg) - 4.0 * f64::EPSILON * (pos + neg);
+        let re_low = if re > 0.0 { math::sqrt(re) * (1.0 - 2.0 * f64::EPSILON) } else { 0.0 };
+        (s_y - ra).max(re_low)
+    }
+
+    /// The phase factors' bound `P` on the ellipse `E_rho` of semi-major axis
+    /// `r a`; `lo_one` = [`Model::lo_pole`] for `y = 1`.
+    #[inline]
+    fn phase_sum(&self, ra: f64, lo_one: f64, rho: f64) -> f64 {
         let c = self.c;
         let hi_one = self.c_one + ra;
         let zmax = math::abs(c) + ra;
@@ -581,7 +663,7 @@ impl Model {
             // numerator and denominator apart: one division a term
             let (mut num, mut den) = (t.coef, 1.0);
             if t.p2 > 0 {
-                den = ipow(self.s_y[k] - ra, t.p2 as u32);
+                den = ipow(self.lo_pole(t.y, self.s_y[k], ra, rho), t.p2 as u32);
             }
             if t.q2 > 0 {
                 num *= ipow(hi_one, t.q2 as u32);
@@ -603,24 +685,11 @@ impl Model {
         let (c, r) = (self.c, self.r);
         let a = 0.5 * (rho + 1.0 / rho);
         let ra = r * a;
-        let lo_one = self.s_one - ra;
-        let p = self.phase_sum(ra, lo_one);
-        fast_ln(4.0 * p / (rho - 1.0)) + LN_MARGIN + self.prof.log_bound(c, ra, lo_one)
+        let lo_one = self.lo_pole(1.0, self.s_one, ra, rho);
+        let p = self.phase_sum(ra, lo_one, rho);
+        fast_ln(4.0 * p / (rho - 1.0)) + LN_MARGIN + self.prof.log_bound(c, ra, lo_one, rho, self.seg)
     }
 
-    /// The fewest nodes on the menu whose bound is below `e^{log_target}`,
-    /// or `None`.
-    fn nodes(&self, log_target: f64) -> Option<usize> {
-        let mut best = f64::INFINITY;
-        for k in 0..self.n_rho {
-            // n nodes: the theorem's I_{n-1} (ATAP numbers rules by n + 1 points)
-            let n = 1.0 + (self.lb[k] - log_target) / (2.0 * self.lr[k]);
-            if !n.is_nan() {
-                best = best.min(n);
-            }
-        }
-        NODES.iter().copied().find(|&n| n as f64 >= best && n <= MAX_GAUSS)
-    }
 
     /// The interpolation form: the lowest degree `d <= max` whose bound
     /// `e^{lb - d ln rho}` is below `e^{log_target}`, or `None`.
@@ -643,9 +712,36 @@ impl Model {
             .fold(f64::INFINITY, f64::min)
     }
 
+}
+
+/// A Gauss model's bound on its `rho` grid for one channel: `ln` of the
+/// bound's factor `lb` and `ln rho` (`lr`) at each of its `n` points; what
+/// the node count and the a-posteriori check read.
+#[derive(Clone, Copy)]
+pub(super) struct Rates {
+    lb: [f64; RHO_T.len()],
+    lr: [f64; RHO_T.len()],
+    n: usize,
+}
+
+impl Rates {
+    /// The fewest nodes on the menu whose bound is below `e^{log_target}`,
+    /// or `None`.
+    fn nodes(&self, log_target: f64) -> Option<usize> {
+        let mut best = f64::INFINITY;
+        for k in 0..self.n {
+            // n nodes: the theorem's I_{n-1} (ATAP numbers rules by n + 1 points)
+            let n = 1.0 + (self.lb[k] - log_target) / (2.0 * self.lr[k]);
+            if !n.is_nan() {
+                best = best.min(n);
+            }
+        }
+        NODES.iter().copied().find(|&n| n as f64 >= best && n <= MAX_GAUSS)
+    }
+
     /// Whether the bound for `n` nodes is below `e^{log_target}`.
     fn meets(&self, n: usize, log_target: f64) -> bool {
-        (0..self.n_rho).any(|k| self.lb[k] - 2.0 * (n as f64 - 1.0) * self.lr[k] <= log_target)
+        (0..self.n).any(|k| self.lb[k] - 2.0 * (n as f64 - 1.0) * self.lr[k] <= log_target)
     }
 }
 
@@ -789,11 +885,11 @@ pub(crate) fn gauss_piece(
         return super::product::zero_piece(f, &bounds[1], regime, b, tolerance);
     };
     let log_tol = fast_ln(tolerance) - LN_MARGIN;
-    let mut best: Option<(usize, usize, Model)> = None;
+    let mut best: Option<(usize, usize, Rates)> = None;
     for &i in &form_order(f, n_c)[..n_c] {
         let (s, c, r, nu) = cands[i];
         let prof = ProfileFactor::new(f, s, regime)?;
-        let m = Model::new(f, &bounds[side_index(s)], prof, c, r, nu);
+        let m = Model::new(f, &bounds[side_index(s)], prof, c, r, nu).rates();
         let log_est = log_first_guess(f, c, r, nu, f.f(s, c, regime) / (1.0 + c * c));
         if let Some(n) = m.nodes(log_tol + log_est) {
             if best.as_ref().is_none_or(|b| n < b.0) {
@@ -818,7 +914,7 @@ pub(crate) fn gauss_piece(
 #[inline]
 fn checked(
     f: &Frame,
-    m: &Model,
+    m: &Rates,
     regime: Regime,
     cand: (Side, f64, f64, bool),
     mut n: usize,
@@ -885,13 +981,13 @@ pub(crate) fn gauss_piece_rgb(
     // per form, made by the first channel that tries it: the model (or None
     // where the profile has no factor) and the middle's f / (1 + c^2)
     let mut shared: [Option<Option<(Model, f64)>>; 2] = [None, None];
-    let mut choice: [Option<(usize, usize, Model)>; 3] = [None, None, None];
+    let mut choice: [Option<(usize, usize, Rates)>; 3] = [None, None, None];
     for ch in 0..3 {
         if !active[ch] {
             continue;
         }
         let f = &fs[ch];
-        let mut best: Option<(usize, usize, Model)> = None;
+        let mut best: Option<(usize, usize, Rates)> = None;
         let mut declined = false;
         for &j in &form_order(f, n_c)[..n_c] {
             let (s, c, r, nu) = cands[j];
