@@ -428,6 +428,27 @@ impl ProfileFactor {
     }
 }
 
+/// [`Model::lo_pole`] for the ellipse `E_rho` about `[c - r, c + r]`.
+#[inline]
+fn pole_low(c: f64, r: f64, y: f64, s_y: f64, ra: f64, rho: f64) -> f64 {
+    let rb = r * 0.5 * (rho - 1.0 / rho);
+    let x_min = if c - ra > 0.0 {
+        c - ra
+    } else if c + ra < 0.0 {
+        -(c + ra)
+    } else {
+        0.0
+    };
+    let (pos, neg) = (y * y + x_min * x_min, rb * rb);
+    let re = (pos - neg) - 4.0 * f64::EPSILON * (pos + neg);
+    let re_low = if re > 0.0 {
+        math::sqrt(re) * (1.0 - 2.0 * f64::EPSILON)
+    } else {
+        0.0
+    };
+    (s_y - ra).max(re_low)
+}
+
 /// The bound's pieces on one interval in one form.
 #[derive(Clone, Copy)]
 pub(super) struct Model {
@@ -635,19 +656,7 @@ impl Model {
     /// a `cos^8` profile's `|cos_l|^8 = |N|^8 / |1 + z^2|^8` had raised to 250x.
     #[inline]
     fn lo_pole(&self, y: f64, s_y: f64, ra: f64, rho: f64) -> f64 {
-        let c = self.c;
-        let rb = self.r * 0.5 * (rho - 1.0 / rho);
-        let x_min = if c - ra > 0.0 {
-            c - ra
-        } else if c + ra < 0.0 {
-            -(c + ra)
-        } else {
-            0.0
-        };
-        let (pos, neg) = (y * y + x_min * x_min, rb * rb);
-        let re = (pos - neg) - 4.0 * f64::EPSILON * (pos + neg);
-        let re_low = if re > 0.0 { math::sqrt(re) * (1.0 - 2.0 * f64::EPSILON) } else { 0.0 };
-        (s_y - ra).max(re_low)
+        pole_low(self.c, self.r, y, s_y, ra, rho)
     }
 
     /// The phase factors' bound `P` on the ellipse `E_rho` of semi-major axis
@@ -690,7 +699,6 @@ impl Model {
         fast_ln(4.0 * p / (rho - 1.0)) + LN_MARGIN + self.prof.log_bound(c, ra, lo_one, rho, self.seg)
     }
 
-
     /// The interpolation form: the lowest degree `d <= max` whose bound
     /// `e^{lb - d ln rho}` is below `e^{log_target}`, or `None`.
     pub(super) fn degree(&self, log_target: f64, max: usize) -> Option<usize> {
@@ -711,7 +719,6 @@ impl Model {
             .map(|k| self.lb[k] - d as f64 * self.lr[k])
             .fold(f64::INFINITY, f64::min)
     }
-
 }
 
 /// A Gauss model's bound on its `rho` grid for one channel: `ln` of the
@@ -1088,6 +1095,102 @@ mod tests {
     use crate::frame::Geometry;
     use crate::light::Light;
     use crate::medium::{Medium, Ray};
+
+    /// The two tighter factors of the bound against dense samples of the
+    /// ellipse `E_rho` (1000 points), 5000 random cases each, thin ellipses (`rho - 1`
+    /// down to 1e-4) and ellipses next to the poles included: `|Q|` (Taylor
+    /// form or Bernstein's lemma, `e^{`[`ProfileFactor::log_bound`]`}` with `L_1 = 1`)
+    /// is never below the largest sampled `|Q(z)|`, and [`pole_low`] never
+    /// above the smallest sampled `sqrt|z^2 + y^2|` (the minimum modulus
+    /// principle: `z^2 + y^2` has no zero inside, so the boundary's minimum is
+    /// the ellipse's). Also counted: how often each new form is the tighter one.
+    #[test]
+    fn bernstein_and_real_part_factors_hold() {
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut bern_wins, mut re_wins, mut poles) = (0, 0, 0);
+        for case in 0..5_000 {
+            let c = 6.0 * rnd() - 3.0;
+            let r = 10f64.powf(-3.0 + 3.3 * rnd());
+            let rho = 1.0 + 10f64.powf(-4.0 + 4.5 * rnd());
+            let (a, b) = (0.5 * (rho + 1.0 / rho), 0.5 * (rho - 1.0 / rho));
+            let ra = r * a;
+            let bound_at = |z: (f64, f64), f: &dyn Fn(f64, f64) -> f64| f(z.0, z.1);
+            let on = |k: usize| {
+                let t = core::f64::consts::TAU * k as f64 / 1000.0;
+                (c + ra * t.cos(), r * b * t.sin())
+            };
+            // a quadratic whose roots lie near the piece half the time (its
+            // terms cancel there, as a narrow cone's falloff band's do)
+            let alpha = 4.0 * rnd() - 2.0;
+            let (x1, x2) = if case % 2 == 0 {
+                (c + r * (2.4 * rnd() - 1.2), c + r * (2.4 * rnd() - 1.2))
+            } else {
+                (6.0 * rnd() - 3.0, 6.0 * rnd() - 3.0)
+            };
+            let q = [alpha, -alpha * (x1 + x2), alpha * x1 * x2];
+            let pf = ProfileFactor {
+                kind: FactorKind::Power {
+                    scale: 1.0,
+                    power: 1.0,
+                    branch: false,
+                },
+                q,
+                round: 8.0 * f64::EPSILON * (q[0].abs() + q[1].abs() + q[2].abs()),
+            };
+            let seg = pf.seg_max(c, r);
+            // (as the model uses it: fast_ln's error inside LN_MARGIN)
+            let bound = pf.log_bound(c, ra, 1.0, rho, seg).exp();
+            let taylor = (q[0] * c + q[1]) * c + q[2];
+            let taylor = taylor.abs() + (2.0 * q[0] * c + q[1]).abs() * ra + q[0].abs() * ra * ra;
+            if rho * rho * seg < taylor {
+                bern_wins += 1;
+            }
+            let qmax = (0..1000)
+                .map(|k| {
+                    bound_at(on(k), &|x, y| {
+                        // Q(x + i y) = (q0 (x^2 - y^2) + q1 x + q2) + i (2 q0 x y + q1 y)
+                        let re = q[0] * (x * x - y * y) + q[1] * x + q[2];
+                        let im = 2.0 * q[0] * x * y + q[1] * y;
+                        re.hypot(im)
+                    })
+                })
+                .fold(0.0, f64::max);
+            assert!(
+                qmax <= bound * (1.0 + 1e-12) + 1e-300,
+                "case {case}: max |Q| {qmax:e} above its bound {bound:e} (c {c}, r {r}, rho {rho}, q {q:?})"
+            );
+            // the poles +- i y, the ellipse kept off them
+            let y = 10f64.powf(-3.0 + 3.7 * rnd());
+            let s_y = semi_major(c, r, y);
+            if !(ra < s_y) {
+                continue;
+            }
+            poles += 1;
+            let low = pole_low(c, r, y, s_y, ra, rho);
+            if low > s_y - ra {
+                re_wins += 1;
+            }
+            let pmin = (0..1000)
+                .map(|k| {
+                    bound_at(on(k), &|x, yy| {
+                        let re = x * x - yy * yy + y * y;
+                        let im = 2.0 * x * yy;
+                        re.hypot(im).sqrt()
+                    })
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                low <= pmin * (1.0 + 1e-12),
+                "case {case}: lower bound {low:e} above min sqrt|z^2 + y^2| {pmin:e} (c {c}, r {r}, rho {rho}, y {y})"
+            );
+        }
+        std::println!("Bernstein's lemma tighter in {bern_wins} of 5000; the real part in {re_wins} of {poles}");
+        assert!(bern_wins > 250 && re_wins > 250, "the new forms are exercised");
+    }
 
     #[test]
     fn fast_ln_within_its_stated_error() {
