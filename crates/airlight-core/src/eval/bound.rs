@@ -404,8 +404,12 @@ impl ProfileFactor {
     /// `E_rho` is bounded two ways and the smaller taken: the Taylor form
     /// `|Q(c)| + |Q'(c)| r a + |alpha| (r a)^2` (module docs), and Bernstein's
     /// lemma for a polynomial of degree 2, `max_{E_rho} |Q| <= rho^2 max_{[c-r, c+r]} |Q|`
-    /// (the maximum principle applied to `Q(z) / phi(z)^2`, `phi` the exterior
-    /// map of the interval; Trefethen, ATAP, Exercise 8.4 / the proof of Thm. 8.1).
+    /// (Bernstein's inequality for polynomials on ellipses: `Q(z) / phi(z)^2`,
+    /// `phi(z) = w + sqrt(w^2 - 1)` with `w = (z - c) / r` the exterior map of
+    /// the interval, is analytic outside it and at infinity (`Q` has degree 2)
+    /// with `|phi| -> 1` on the interval, so by the maximum principle
+    /// `|Q| <= max_[c-r, c+r] |Q| |phi|^2 = rho^2 max |Q|` on `E_rho`, and inside by
+    /// the maximum principle again).
     /// The second is the tight one where `Q`'s terms cancel on the piece
     /// (a narrow cone's falloff band: `|Q| <= (cos_i - cos_o)(1 + x^2)` there,
     /// while `|alpha|` is of order 1; on the stage it was 10-30x below the first).
