@@ -50,7 +50,13 @@
 //! ```
 //!
 //! with `delta = 8 eps (|d_el| + |d_c| + |c0|)(1 + (|c| + r a)^2)` for the rounding of `Q(c)`
-//! (a narrow cone's `c0` near 1 cancels). The profile's branches:
+//! (a narrow cone's `c0` near 1 cancels). Two tightenings, each the smaller
+//! or larger of two valid bounds ([`ProfileFactor::log_bound`], [`pole_low`];
+//! test `bernstein_and_real_part_factors_hold`): the numerator also by
+//! Bernstein's lemma, `|Q| <= rho^2 max_[c-r, c+r] |Q|` on `E_rho` (tight where
+//! `Q`'s terms cancel on the piece), and `|1 + z^2|` (and the phase's
+//! `|z^2 + y^2|`) from below also by its real part, `1 + x_min^2 - (r b)^2`
+//! (tight on thin ellipses). The profile's branches:
 //! - cone falloff `F = s^2`, `s = (cos_l - cos_o)/(cos_i - cos_o)`: a polynomial in
 //!   `cos_l`, analytic wherever `cos_l` is (no new singularity):
 //!   `|F| <= (T(cos_o) / (cos_i - cos_o))^2`;
