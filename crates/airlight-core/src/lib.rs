@@ -58,3 +58,17 @@ pub use eval::{airlight, airlight_rgb, check_tolerance, Estimate, Expansion, Met
 pub use light::{Cone, Light, Profile, Regime, Table, MAX_KNOTS};
 pub use medium::{Medium, MediumRgb, Ray};
 pub use phase::Phase;
+
+/// Helpers of the unit tests.
+#[cfg(test)]
+pub(crate) mod test_util {
+    /// A seeded uniform draw in [0, 1): the 64-bit LCG (Knuth's MMIX
+    /// constants) that every unit test's random geometry uses, its top 53
+    /// bits as the fraction.
+    pub(crate) fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+}

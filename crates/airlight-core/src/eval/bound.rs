@@ -1116,11 +1116,7 @@ mod tests {
     /// the ellipse's). Also counted: how often each new form is the tighter one.
     #[test]
     fn bernstein_and_real_part_factors_hold() {
-        let mut seed = 7u64;
-        let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_util::uniform(7);
         let (mut bern_wins, mut re_wins, mut poles) = (0, 0, 0);
         for case in 0..5_000 {
             let c = 6.0 * rnd() - 3.0;
@@ -1300,11 +1296,7 @@ mod tests {
     /// median, so that auto's choice is not wastefully expensive).
     #[test]
     fn profile_bounds_hold_and_how_loose() {
-        let mut seed = 20261216u64;
-        let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_util::uniform(20261216);
         let profiles = [
             Profile::cone(6.0, 11.0).unwrap(),
             Profile::cone(20.0, 40.0).unwrap(),

@@ -228,11 +228,7 @@ mod tests {
     /// [`Cut::dropped`]; and the kept part is what [`Cut::clip`] says.
     #[test]
     fn dropped_bounds_the_tail() {
-        let mut seed = 20261216u64;
-        let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_util::uniform(20261216);
         let phases = [
             Phase::Isotropic,
             Phase::Rayleigh,

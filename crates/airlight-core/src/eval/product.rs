@@ -259,11 +259,7 @@ mod tests {
     /// never above the bound it reports; and it is chosen on most of them.
     #[test]
     fn zero_pieces_meet_their_bounds() {
-        let mut seed = 20261216u64;
-        let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::test_util::uniform(20261216);
         let phases = [
             Phase::Isotropic,
             Phase::Rayleigh,

@@ -370,11 +370,7 @@ mod tests {
 
     /// A deterministic soup of small triangles.
     fn soup(n: usize) -> Vec<Triangle> {
-        let mut s = 12345u64;
-        let mut r = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut r = crate::test_util::uniform(12345);
         (0..n)
             .map(|i| {
                 let c = [r() * 10.0 - 5.0, r() * 10.0 - 5.0, r() * 10.0 - 5.0];

@@ -79,11 +79,8 @@ mod tests {
 
     #[test]
     fn never_rejects_a_lit_segment() {
-        let mut s = 7u64;
-        let mut r = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut u = crate::test_util::uniform(7);
+        let mut r = || u() * 2.0 - 1.0;
         let mut rejected = 0;
         for k in 0..2000 {
             let profile = if k % 2 == 0 {
