@@ -280,7 +280,7 @@ fn render_sequence(a: &RenderArgs, overrides: Overrides, frames: Range<u32>, gpu
     // the first frame's files are created before any work, so that an
     // unwritable path fails at once
     let mut first = Some(outputs(frames.start)?);
-    let (mut device_s, mut host_s) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut device_s, mut host_s, mut wall_s) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
     if gpu {
         let g = airlight_gpu::Gpu::with_timestamps().map_err(|e| format!("--backend gpu: {e}"))?;
         let timer = airlight_gpu::FrameTimer::new(&g.device, &g.queue);
@@ -318,8 +318,9 @@ fn render_sequence(a: &RenderArgs, overrides: Overrides, frames: Range<u32>, gpu
                 a.exposure,
             )?;
             eprintln!(
-                "frame {k}: device {:.3} ms, host {:.3} ms{} -> {}",
+                "frame {k}: device {:.3} ms, wall {:.3} ms, host {:.3} ms{} -> {}",
                 ft.device_s * 1e3,
+                ft.wall_s * 1e3,
                 ft.host_s * 1e3,
                 if k == frames.start {
                     " (first: pipeline compilation included)"
@@ -330,6 +331,7 @@ fn render_sequence(a: &RenderArgs, overrides: Overrides, frames: Range<u32>, gpu
             );
             device_s.push(ft.device_s);
             host_s.push(ft.host_s);
+            wall_s.push(ft.wall_s);
         }
     } else {
         let pool = thread_pool(a)?;
@@ -359,12 +361,13 @@ fn render_sequence(a: &RenderArgs, overrides: Overrides, frames: Range<u32>, gpu
     let med = |v: &[f64]| airlight_gpu::timing::median(&v[steady..]).unwrap_or(0.0);
     if gpu {
         eprintln!(
-            "{n} frames, {}x{} x {} spp, method {}: median device {:.3} ms, host {:.3} ms per frame{}",
+            "{n} frames, {}x{} x {} spp, method {}: median device {:.3} ms, wall {:.3} ms, host {:.3} ms per frame{}",
             scene.camera.width(),
             scene.camera.height(),
             scene.settings.samples_per_pixel,
             method_label(&scene.settings.method),
             med(&device_s) * 1e3,
+            med(&wall_s) * 1e3,
             med(&host_s) * 1e3,
             if steady == 1 { " (the first frame left out)" } else { "" }
         );

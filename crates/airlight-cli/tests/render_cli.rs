@@ -335,6 +335,7 @@ fn frames_on_the_gpu_print_device_time_and_match_single_frames() {
         "frame 2: device",
         "3 frames",
         "median device",
+        "ms, wall ",
     ] {
         assert!(err.contains(k), "{k}: {err}");
     }

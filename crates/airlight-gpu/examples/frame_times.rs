@@ -14,7 +14,9 @@
 //!
 //! Device time: timestamp queries around the frame's compute pass where the
 //! adapter has `wgpu::Features::TIMESTAMP_QUERY`, else the wall time from the
-//! submission to the end of `poll(wait)`. Host time: `render_frame` itself
+//! submission to the end of `poll(wait)`; wall: that wall time, always (on
+//! lavapipe the timestamps leave out most of the dispatches' work, so wall
+//! is the figure there; `airlight_gpu::timing`). Host time: `render_frame` itself
 //! (per-frame constants, recording, submission). The first frame of each
 //! scene (pipeline compilation, lavapipe: 10-30 s) is reported apart and
 //! left out of the medians. The camera moves a little every frame, so each
@@ -77,7 +79,7 @@ fn main() {
         r.render_frame(&c0).expect("frame");
         r.wait().expect("wait");
         let first_s = t.elapsed().as_secs_f64();
-        let (mut dev, mut host) = (Vec::new(), Vec::new());
+        let (mut dev, mut host, mut wall) = (Vec::new(), Vec::new(), Vec::new());
         for f in 0..frames {
             // a small dolly along the view, so every frame has new constants
             let p = c0.position();
@@ -89,13 +91,15 @@ fn main() {
             let ft = timer.frame(device, queue, &mut r, &cam).expect("frame");
             dev.push(ft.device_s);
             host.push(ft.host_s);
+            wall.push(ft.wall_s);
         }
         println!(
-            "{entry} {w}x{h}, {} lights{}: first frame (compilation) {:.3} s; median over {frames} frames: device {:.3} ms, host {:.3} ms",
+            "{entry} {w}x{h}, {} lights{}: first frame (compilation) {:.3} s; median over {frames} frames: device {:.3} ms, wall {:.3} ms, host {:.3} ms",
             scene.lights.len(),
             if scene.has_volumetric_shadows() { ", volumetric shadows" } else { "" },
             first_s,
             median(&dev).expect("frames") * 1e3,
+            median(&wall).expect("frames") * 1e3,
             median(&host).expect("frames") * 1e3
         );
     }

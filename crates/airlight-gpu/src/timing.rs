@@ -1,9 +1,16 @@
 //! Per-frame device time of a [`Renderer`] frame: GPU timestamps written at
 //! the start and end of the frame's compute pass where the device was
 //! created with `wgpu::Features::TIMESTAMP_QUERY` ([`Gpu::with_timestamps`]
-//! asks for it when the adapter has it), else the wall time from the
+//! asks for it when the adapter has it), and always the wall time from the
 //! submission to the end of `poll(wait)` (which adds the driver's submit and
 //! wake-up latency: an upper bound of the device time).
+//!
+//! On lavapipe (Mesa 22.3) the timestamps do not bracket the dispatches'
+//! work: a 480x270 stage frame without its air-light pass reads 2-4 ms of
+//! timestamps against 53 ms of wall time, 80% of the process's samples in
+//! the shader code, and removing the render pass's shadow rays takes 26 ms
+//! off the wall time and nothing off the timestamps (docs/gpu.md). So on a
+//! CPU adapter the wall time is the figure; on a GPU the timestamps.
 //!
 //! Host time is the time [`Renderer::render_frame_timed`] itself takes: the
 //! per-frame constants, the recording and the submission.
@@ -43,6 +50,9 @@ pub struct FrameTime {
     pub device_s: f64,
     /// The host's time in `render_frame_timed` (constants, recording, submission).
     pub host_s: f64,
+    /// From the start of `render_frame_timed` to the end of the wait for the
+    /// frame: host time, submission, the device's work and the wake-up.
+    pub wall_s: f64,
 }
 
 /// Times frames of a [`Renderer`] on one device.
@@ -111,11 +121,13 @@ impl FrameTimer {
         let t = Instant::now();
         renderer.render_frame_timed(camera, self.query.as_ref().map(|q| &q.set))?;
         let host_s = t.elapsed().as_secs_f64();
+        renderer.wait()?;
+        let wall_s = t.elapsed().as_secs_f64();
         let Some(q) = &self.query else {
-            renderer.wait()?;
             return Ok(FrameTime {
-                device_s: t.elapsed().as_secs_f64(),
+                device_s: wall_s,
                 host_s,
+                wall_s,
             });
         };
         let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -132,6 +144,7 @@ impl FrameTimer {
         Ok(FrameTime {
             device_s: ts[1].wrapping_sub(ts[0]) as f64 * self.period_ns * 1e-9,
             host_s,
+            wall_s,
         })
     }
 }
