@@ -487,6 +487,13 @@ impl Variant {
             ..self.series
         };
         let mut h = series.consts();
+        // the profile kinds present, for the render pass's light_profile
+        // (render_entry.wgsl): a kind that is absent compiles away there
+        let _ = writeln!(
+            h,
+            "const HAS_COS_POWER: bool = {};\nconst HAS_CONE: bool = {};\nconst HAS_TABLE: bool = {};",
+            self.cos_power, self.cone, self.tabulated
+        );
         if self.entry != Entry::Eval || self.closed_form() {
             return h;
         }

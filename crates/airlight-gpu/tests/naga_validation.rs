@@ -69,6 +69,13 @@ fn every_module_file_is_registered_and_validates() {
             // Variant::header's const (pow, not binary powering)
             hdr.push_str("const COS_POWER_INT: bool = false;\n");
         }
+        if m.name != "airlight" {
+            // Variant::header's profile kinds, every kind compiled in
+            // (render_entry's light_profile)
+            hdr.push_str(
+                "const HAS_COS_POWER: bool = true;\nconst HAS_CONE: bool = true;\nconst HAS_TABLE: bool = true;\n",
+            );
+        }
         if m.name == "segment_entry" {
             // frame_source's const, the shadow walk compiled in
             hdr.push_str("const SHADOWS: bool = true;\n");

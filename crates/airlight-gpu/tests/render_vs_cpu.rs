@@ -113,6 +113,7 @@ fn example_scenes_match_the_cpu_renderer() {
     }
     assert!(failed.is_empty(), "below {SHARE} of pixels: {failed:?}");
     many_occluded_intervals_per_segment(&mut r, &gpu);
+    many_lights_reach_one_point(&mut r, &gpu);
     frame_renderer_reuses_its_resources(&mut r, &gpu);
     tiled_frames_equal_the_untiled(&mut r, &gpu);
     rays_aimed_at_lights(&mut r, &gpu, false);
@@ -219,6 +220,113 @@ tolerance = 1e-4
     assert!(
         within as f64 >= SHARE * n as f64,
         "row of occluders: {within}/{n} within {REL:e}"
+    );
+}
+
+/// Twelve spots in a ring over a floor, every one reaching the floor's
+/// middle, and a box that shadows part of it from some of them: the render
+/// pass gathers the lights that reach a surface point in chunks of
+/// render_entry.wgsl's RD_CAP = 8 before their shadow rays, so points
+/// reached by more than 8 lights take a second chunk (checked here, with
+/// the CPU's count); the stage's variant (HG, cone + cos^e), so no new
+/// pipeline.
+fn many_lights_reach_one_point(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) {
+    let mut text = String::from(
+        r#"[camera]
+position = [0.0, 6.0, -5.0]
+look_at  = [0.0, 0.0, 0.5]
+fov_y    = 50.0
+width    = 40
+height   = 30
+[medium]
+sigma_s = 0.05
+sigma_t = 0.06
+phase   = { type = "hg", g = 0.55 }
+[[objects]]
+type   = "plane"
+point  = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+albedo = 0.4
+[[objects]]
+type   = "box"
+min    = [-0.4, 0.0, -0.4]
+max    = [0.4, 1.2, 0.4]
+albedo = 0.6
+[render]
+method = "auto"
+tolerance = 1e-4
+"#,
+    );
+    for k in 0..12 {
+        let a = std::f64::consts::TAU * k as f64 / 12.0;
+        let (x, z) = (3.0 * a.cos(), 3.0 * a.sin());
+        let profile = if k % 2 == 0 {
+            r#"{ type = "cone", inner_angle = 25.0, outer_angle = 40.0 }"#
+        } else {
+            r#"{ type = "cos_power", exponent = 2.0 }"#
+        };
+        text.push_str(&format!(
+            "[[lights]]\ntype = \"spot\"\nposition = [{x}, 4.0, {z}]\ndirection = [{}, -4.0, {}]\n\
+             intensity = [{}, 20.0, {}]\nprofile = {profile}\n",
+            -x,
+            -z,
+            10.0 + k as f64,
+            30.0 - k as f64
+        ));
+    }
+    let scene = airlight_scene::from_str(&text, airlight_scene::Format::Toml).unwrap_or_else(|e| panic!("{e}"));
+    let got = cache
+        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
+        .unwrap()
+        .image;
+    let (w, h) = (40usize, 30usize);
+    let o = scene.camera.position();
+    let (mut errs, mut most) = (Vec::new(), 0);
+    for j in 0..h {
+        for i in 0..w {
+            let d = scene.camera.direction(i as u32, j as u32, 0.5, 0.5);
+            if let Some(x) = scene.intersect(o, d, 0.0, f64::INFINITY) {
+                // the lights in front of the hit point whose profile is lit there
+                let p = [o[0] + x.t * d[0], o[1] + x.t * d[1], o[2] + x.t * d[2]];
+                let nr = x.normal;
+                let n = if nr[0] * d[0] + nr[1] * d[1] + nr[2] * d[2] > 0.0 {
+                    [-nr[0], -nr[1], -nr[2]]
+                } else {
+                    nr
+                };
+                let reach = scene
+                    .lights
+                    .iter()
+                    .filter(|(l, _)| {
+                        let q = l.position();
+                        let wv = [q[0] - p[0], q[1] - p[1], q[2] - p[2]];
+                        wv[0] * n[0] + wv[1] * n[1] + wv[2] * n[2] > 0.0 && l.profile_towards(p) > 0.0
+                    })
+                    .count();
+                most = most.max(reach);
+            }
+            let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
+            let g = got.pixels[j * w + i];
+            let mut e = 0.0f64;
+            for c in 0..3 {
+                e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
+            }
+            if e > REL {
+                eprintln!("  twelve spots: pixel ({i}, {j}) error {e:.2e}: cpu {want:?} gpu {g:?}");
+            }
+            errs.push(e);
+        }
+    }
+    let (median, max, n) = common::quantiles(errs.clone());
+    let within = errs.iter().filter(|&&e| e <= REL).count();
+    eprintln!(
+        "twelve spots over a floor: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e}; \
+         up to {most} lights reach one surface point"
+    );
+    assert!(most > 8, "no surface point is reached by more than 8 lights: {most}");
+    assert!(
+        within as f64 >= SHARE * n as f64,
+        "twelve spots: {within}/{n} within {REL:e}"
     );
 }
 

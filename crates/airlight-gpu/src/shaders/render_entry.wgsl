@@ -27,7 +27,7 @@ fn light_profile(k: u32, p: vec3f) -> f32 {
     }
     let u = dp / r;
     let axis = scene[b + 1u].xyz;
-    if (kind == 1u) {
+    if (HAS_COS_POWER && kind == 1u) {
         let c = dot(u, axis);
         if (c <= 0.0) {
             return 0.0;
@@ -36,8 +36,11 @@ fn light_profile(k: u32, p: vec3f) -> f32 {
     }
     let w = u - axis;
     let omc = 0.5 * dot(w, w);
-    if (kind == 3u) {
+    if (HAS_TABLE && kind == 3u) {
         return tab_at(u32(scene[b + 1u].w), omc);
+    }
+    if (!HAS_CONE) {
+        return 0.0;
     }
     let omc_in = scene[b + 1u].w;
     let omc_out = scene[b + 2u].w;
@@ -108,8 +111,20 @@ fn band_samples() -> u32 {
     return params.counts2.z * params.offs3.z * params.counts2.y;
 }
 
+// the lights that reach a sample's surface point (in front of it, profile
+// above 0), up to RD_CAP at a time, with their geometric factor
+// prof cos_n / (pi r^2): one row of workgroup memory per invocation
+// (8 x 2 x 4 bytes x 64 = 4 KiB). The shadow rays run over these only: on
+// lavapipe (Mesa 22.3) a branch is a mask, so a shadow ray inside the loop
+// over all lights ran (masked) for every light that reaches no lane's
+// point: 100 street lamps cost 460 ms of render pass at 480x270 against
+// 47 ms for the stage's 4 lights
+const RD_CAP: u32 = 8u;
+var<workgroup> rd_lit: array<array<u32, RD_CAP>, 64>;
+var<workgroup> rd_g: array<array<f32, RD_CAP>, 64>;
+
 @compute @workgroup_size(64)
-fn render_main(@builtin(global_invocation_id) id: vec3u) {
+fn render_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocation_index) lid: u32) {
     let kl = id.x + id.y * 65535u * 64u;
     if (kl >= band_samples()) {
         return;
@@ -134,28 +149,48 @@ fn render_main(@builtin(global_invocation_id) id: vec3u) {
     let origin = p + n * eps;
     let albedo = scene[params.offs2.y + hit.object].xyz;
     var l = vec3f(0.0);
-    for (var lk = 0u; lk < params.counts2.x; lk++) {
-        let b = params.offs2.x + 3u * lk;
-        let inten = scene[b + 2u].xyz;
-        let wv = scene[b].xyz - p;
-        let r = length(wv);
-        if (!(r > 0.0) || all(inten == vec3f(0.0))) {
-            continue;
+    let n_lights = params.counts2.x;
+    var next = 0u;
+    loop {
+        var n_lit = 0u;
+        loop {
+            if (next >= n_lights || n_lit == RD_CAP) {
+                break;
+            }
+            let lk = next;
+            next = next + 1u;
+            let b = params.offs2.x + 3u * lk;
+            let inten = scene[b + 2u].xyz;
+            let wv = scene[b].xyz - p;
+            let r = length(wv);
+            if (!(r > 0.0) || all(inten == vec3f(0.0))) {
+                continue;
+            }
+            let cos_n = dot(n, wv / r);
+            if (cos_n <= 0.0) {
+                continue;
+            }
+            let prof = light_profile(lk, p);
+            if (prof == 0.0) {
+                continue;
+            }
+            rd_lit[lid][n_lit] = lk;
+            rd_g[lid][n_lit] = prof * cos_n / (r * r) * R_PI;
+            n_lit = n_lit + 1u;
         }
-        let wl = wv / r;
-        let cos_n = dot(n, wl);
-        if (cos_n <= 0.0) {
-            continue;
+        for (var i = 0u; i < n_lit; i++) {
+            let lk = rd_lit[lid][i];
+            let b = params.offs2.x + 3u * lk;
+            let wv = scene[b].xyz - p;
+            let r = length(wv);
+            if (scene_occluded(origin, wv / r, 0.0, r - 2.0 * eps)) {
+                continue;
+            }
+            l = l + albedo * scene[b + 2u].xyz * rd_g[lid][i] * transmittance(r);
         }
-        let prof = light_profile(lk, p);
-        if (prof == 0.0) {
-            continue;
+        if (next >= n_lights) {
+            break;
         }
-        if (scene_occluded(origin, wl, 0.0, r - 2.0 * eps)) {
-            continue;
-        }
-        let g = prof * cos_n / (r * r) * R_PI;
-        l = l + albedo * inten * g * transmittance(r);
     }
     let tr = transmittance(hit.t);
     out[kl] = vec4f(select(tr * l, vec3f(0.0), l == vec3f(0.0)), hit.t);
