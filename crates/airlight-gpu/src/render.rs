@@ -7,7 +7,7 @@
 //! 1. **Render pass** (`render_main`, `render_entry.wgsl`, `intersect.wgsl`,
 //!    f32): one invocation per camera sample (the CPU renderer's pixel
 //!    centres and stratified offsets, [`airlight_core::scene::sample_offset`])
-//!    intersects the planes, spheres and the triangles' BVH (fixed stack),
+//!    intersects the planes, spheres and the triangles' BVH (stackless, by escape links),
 //!    shades the Lambertian surface with one shadow ray per light and writes
 //!    `(e^{-sigma_t t_hit} L_surface, t_hit)`.
 //! 2. **Air-light pass** (`segment_main`, `segment_entry.wgsl`): per sample
@@ -236,6 +236,7 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
         buf.push(v4(t.e1, 0.0));
         buf.push(v4(t.e2, 0.0));
     }
+    p.offs3[3] = push_escapes(&scene.bvh.nodes, &mut buf);
     let (tables, bases) = scene_tables(scene);
     p.offs2[0] = buf.len() as u32;
     for (k, (l, i)) in scene.lights.iter().enumerate() {
@@ -268,6 +269,46 @@ fn pack(scene: &Scene) -> (Vec<[f32; 4]>, Params) {
     (buf, p)
 }
 
+/// The escape links of a BVH for the device's stackless walks
+/// (intersect.wgsl's `bvh_trace`, shadow.wgsl's `sh_mesh`): node `k`'s is
+/// the node a depth-first walk (left child first) visits next when it skips
+/// `k`'s subtree, its right sibling if `k` is a left child, else its
+/// parent's escape; `nodes.len()` (past the last node) for the root and the
+/// right spine. Each node is visited at most once, so a walk ends after at
+/// most `nodes.len()` steps.
+fn escapes(nodes: &[airlight_core::scene::bvh::BvhNode]) -> Vec<u32> {
+    let n = nodes.len();
+    let mut esc = vec![n as u32; n];
+    let mut work = vec![0usize];
+    while let Some(k) = work.pop() {
+        if k >= n || nodes[k].count > 0 {
+            continue;
+        }
+        let a = nodes[k].left_first as usize;
+        if a + 1 < n {
+            esc[a] = (a + 1) as u32;
+            esc[a + 1] = esc[k];
+            work.push(a);
+            work.push(a + 1);
+        }
+    }
+    esc
+}
+
+/// Appends `nodes`' escape links, four to a vec4 (exact in f32 below 2^24),
+/// and returns where they start.
+fn push_escapes(nodes: &[airlight_core::scene::bvh::BvhNode], buf: &mut Vec<[f32; 4]>) -> u32 {
+    let at = buf.len() as u32;
+    for c in escapes(nodes).chunks(4) {
+        let mut v = [0.0f32; 4];
+        for (x, &e) in v.iter_mut().zip(c) {
+            *x = e as f32;
+        }
+        buf.push(v);
+    }
+    at
+}
+
 /// Per light, the occluders of its volumetric shadows (shadow.wgsl's
 /// `sh_collect`): the core's selection ([`airlight_core::scene::LightShadow`]:
 /// the planes and spheres that may reach the light's cone, a BVH of the
@@ -290,7 +331,7 @@ fn pack_casters(scene: &Scene, buf: &mut Vec<[f32; 4]>, p: &mut Params) {
         buf.extend(planes.iter().map(|&i| [i as f32, 0.0, 0.0, 0.0]));
         let sl = buf.len();
         buf.extend(spheres.iter().map(|&i| [i as f32, 0.0, 0.0, 0.0]));
-        let (nb, tb, nn) = match sel.and_then(|s| s.mesh.as_ref()) {
+        let (nb, tb, nn, eb) = match sel.and_then(|s| s.mesh.as_ref()) {
             Some(bvh) => {
                 let nb = buf.len();
                 for nd in &bvh.nodes {
@@ -303,7 +344,8 @@ fn pack_casters(scene: &Scene, buf: &mut Vec<[f32; 4]>, p: &mut Params) {
                     buf.push(v4(t.e1, 0.0));
                     buf.push(v4(t.e2, 0.0));
                 }
-                (nb, tb, if bvh.triangles.is_empty() { 0 } else { bvh.nodes.len() })
+                let eb = push_escapes(&bvh.nodes, buf);
+                (nb, tb, if bvh.triangles.is_empty() { 0 } else { bvh.nodes.len() }, eb)
             }
             None => (
                 p.offs[2] as usize,
@@ -313,10 +355,11 @@ fn pack_casters(scene: &Scene, buf: &mut Vec<[f32; 4]>, p: &mut Params) {
                 } else {
                     scene.bvh.nodes.len()
                 },
+                p.offs3[3],
             ),
         };
         buf[cs + 2 * k] = [pl as f32, planes.len() as f32, sl as f32, spheres.len() as f32];
-        buf[cs + 2 * k + 1] = [nb as f32, tb as f32, nn as f32, 0.0];
+        buf[cs + 2 * k + 1] = [nb as f32, tb as f32, nn as f32, eb as f32];
     }
 }
 
@@ -1040,6 +1083,67 @@ mod tests {
                     let n = v.round();
                     assert!((v - n).abs() < 1e-9 && n as u64 % 2 == 1, "spp {spp}, sample {s}: {v}");
                 }
+            }
+        }
+    }
+
+    /// The escape links walk a BVH in the depth-first preorder of a stack walk
+    /// (left child first), every node once, and end past the last node: BVHs
+    /// of 1 to 300 triangles (one leaf up to several levels), each walked
+    /// both ways.
+    #[test]
+    fn escape_links_walk_the_tree_in_preorder() {
+        use airlight_core::scene::bvh::{Bvh, Triangle};
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut r = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in [1usize, 2, 3, 5, 8, 17, 64, 300] {
+            let tris: Vec<Triangle> = (0..n)
+                .map(|k| {
+                    let c = [10.0 * r(), 10.0 * r(), 10.0 * r()];
+                    Triangle::new(
+                        [c, [c[0] + 0.3, c[1], c[2]], [c[0], c[1] + 0.2 * r(), c[2] + 0.3]],
+                        k as u32,
+                    )
+                })
+                .collect();
+            let bvh = Bvh::build(tris);
+            let nodes = &bvh.nodes;
+            // preorder by a stack
+            let mut want = Vec::new();
+            let mut stack = vec![0usize];
+            while let Some(k) = stack.pop() {
+                want.push(k);
+                if nodes[k].count == 0 {
+                    let a = nodes[k].left_first as usize;
+                    stack.push(a + 1);
+                    stack.push(a);
+                }
+            }
+            // by escape links, descending everywhere
+            let esc = escapes(nodes);
+            let mut got = Vec::new();
+            let mut k = 0usize;
+            while k < nodes.len() {
+                assert!(got.len() < nodes.len(), "{n} triangles: the walk does not end");
+                got.push(k);
+                k = if nodes[k].count == 0 {
+                    nodes[k].left_first as usize
+                } else {
+                    esc[k] as usize
+                };
+            }
+            assert_eq!(got, want, "{n} triangles");
+            assert_eq!(got.len(), nodes.len());
+            // skipping the root's left subtree goes to its right child
+            if nodes[0].count == 0 {
+                let a = nodes[0].left_first as usize;
+                assert_eq!(esc[a] as usize, a + 1);
+                assert_eq!(esc[a + 1] as usize, nodes.len());
             }
         }
     }

@@ -3,13 +3,14 @@
 // same tests as scene/shapes.rs and scene/bvh.rs:
 // - plane: t = (p - o).n / (d.n);
 // - sphere: discriminant from the perpendicular distance, roots q and c/q;
-// - triangle: Moeller-Trumbore; BVH: near child first, a fixed stack of
-//   MAX_DEPTH + 2 = 50 entries (the build caps the depth at 48).
+// - triangle: Moeller-Trumbore; BVH: a stackless depth-first walk by escape
+//   links (render.rs's escapes), no depth limit.
 // Layout of `scene` (vec4f each; integers stored as exact f32 values, so no
 // bit patterns travel through float registers):
 //   plane k:    [pl + 2k] = (point, object),  [pl + 2k + 1] = (unit normal, 0)
 //   sphere k:   [sp + 2k] = (center, radius), [sp + 2k + 1] = (object, 0, 0, 0)
-//   node k:     [nd + 2k] = (min, left_first), [nd + 2k + 1] = (max, count)
+//   node k:     [nd + 2k] = (min, left_first), [nd + 2k + 1] = (max, count);
+//               its escape link: [es + k / 4][k % 4] (es = offs3.w)
 //   triangle k: [tr + 3k] = (v0, object), [tr + 3k + 1] = (e1, 0), [tr + 3k + 2] = (e2, 0)
 //   light k:    [li + 3k] = (position, kind), [li + 3k + 1] = (axis, p0),
 //               [li + 3k + 2] = (intensity rgb, p1)
@@ -30,7 +31,7 @@ struct Params {
     counts2: vec4u,    // lights, samples per pixel, width, height
     offs: vec4u,       // offsets of planes, spheres, nodes, triangles
     offs2: vec4u,      // offsets of lights, albedos, sample offsets, tables
-    offs3: vec4u,      // offset of the lights' occluder records (shadow.wgsl), band's first row, band's rows, 0
+    offs3: vec4u,      // offset of the lights' occluder records (shadow.wgsl), band's first row, band's rows, the BVH's escape links
 }
 
 @group(0) @binding(0) var<storage, read> scene: array<vec4f>;
@@ -43,7 +44,6 @@ fn table_data(i: u32) -> vec4f {
 
 const T_INF: f32 = 3.0e38;
 const NO_HIT: f32 = -1.0;
-const BVH_STACK: i32 = 50;
 
 struct Hit {
     t: f32,       // NO_HIT when nothing is hit
@@ -165,28 +165,37 @@ struct TriHit {
     k: u32,
 }
 
-// nearest triangle hit in (t_min, t_max), or the first one when `any`
+// node k's escape link of the escape array at eb (render.rs's escapes: the
+// node a depth-first walk visits next when it skips k's subtree; the node
+// count past the last), four to a vec4
+fn bvh_escape(eb: u32, k: u32) -> u32 {
+    return u32(scene[eb + (k >> 2u)][k & 3u]);
+}
+
+// nearest triangle hit in (t_min, t_max), or the first one when `any`.
+// Stackless: a depth-first walk (left child first) by escape links, each
+// node visited at most once, its box tested against (t_min, t_max) with
+// t_max the nearest hit so far. No stack: a private array indexed at run
+// time costs lavapipe by its size (BVH_STACK 50 against 12 was 20 ms of a
+// 148 ms render pass at 960x540), and it capped the depth.
 fn bvh_trace(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32, any: bool) -> TriHit {
     var best: TriHit;
     best.t = NO_HIT;
     best.k = 0u;
-    if (params.counts.z == 0u) {
-        return best;
-    }
+    let nn = params.counts.z;
+    let eb = params.offs3.w;
     let ri = ray_inv(d);
     var t_max = t_max_in;
-    if (hit_node(o, ri, 0u, t_min, t_max) < 0.0) {
-        return best;
-    }
-    var stack: array<u32, BVH_STACK>;
-    var sp = 0;
     var node = 0u;
     loop {
+        if (node >= nn) {
+            break;
+        }
         let nb = params.offs.z + 2u * node;
         let first = u32(scene[nb].w);
         let count = u32(scene[nb + 1u].w);
-        var descended = false;
-        if (count > 0u) {
+        let enter = hit_node(o, ri, node, t_min, t_max) >= 0.0;
+        if (enter && count > 0u) {
             for (var k = first; k < first + count; k++) {
                 let t = hit_triangle(o, d, k, t_min, t_max);
                 if (t >= 0.0) {
@@ -198,52 +207,8 @@ fn bvh_trace(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32, any: bool) -> TriHit
                     }
                 }
             }
-        } else {
-            let a = first;
-            let b = first + 1u;
-            let ta = hit_node(o, ri, a, t_min, t_max);
-            let tb = hit_node(o, ri, b, t_min, t_max);
-            if (ta >= 0.0 && tb >= 0.0) {
-                var near = a;
-                var far = b;
-                if (tb < ta) {
-                    near = b;
-                    far = a;
-                }
-                if (sp < BVH_STACK) {
-                    stack[sp] = far;
-                    sp = sp + 1;
-                }
-                node = near;
-                descended = true;
-            } else if (ta >= 0.0) {
-                node = a;
-                descended = true;
-            } else if (tb >= 0.0) {
-                node = b;
-                descended = true;
-            }
         }
-        if (descended) {
-            continue;
-        }
-        // pop the next node the ray can still reach before t_max
-        var found = false;
-        loop {
-            if (sp == 0) {
-                break;
-            }
-            sp = sp - 1;
-            let c = stack[sp];
-            if (hit_node(o, ri, c, t_min, t_max) >= 0.0) {
-                node = c;
-                found = true;
-                break;
-            }
-        }
-        if (!found) {
-            return best;
-        }
+        node = select(bvh_escape(eb, node), first, enter && count == 0u);
     }
     return best;
 }

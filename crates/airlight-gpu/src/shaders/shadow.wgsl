@@ -320,9 +320,9 @@ fn sh_node_meets(nb0: u32, k: u32, bmin: vec3f, bmax: vec3f, sn: vec3f, so: f32,
     return abs(x) <= rr + mg * (abs(sn.x) + abs(sn.y) + abs(sn.z));
 }
 
-// the triangles of the BVH whose nodes are at nb0 (nn of them) and
-// triangles at tb0 (the scene's, or a light's own selection)
-fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, nb0: u32, tb0: u32, nn: u32) {
+// the triangles of the BVH whose nodes are at nb0 (nn of them), triangles
+// at tb0 and escape links at eb0 (the scene's, or a light's own selection)
+fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, nb0: u32, tb0: u32, nn: u32, eb0: u32) {
     if (nn == 0u) {
         return;
     }
@@ -365,33 +365,23 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, nb0: u32, tb0
         snn = vec3f(0.0);
         son = 0.0;
     }
-    var stack: array<u32, BVH_STACK>;
-    var top = 0;
-    if (sh_node_meets(nb0, 0u, bmin, bmax, snn, son, mg)) {
-        stack[0] = 0u;
-        top = 1;
-    }
+    // stackless (intersect.wgsl's bvh_trace): depth-first by escape links,
+    // the subtrees whose grown boxes miss the sheet skipped
+    var node = 0u;
     loop {
-        if (top == 0) {
+        if (node >= nn) {
             break;
         }
-        top = top - 1;
-        let node = stack[top];
         let nb = nb0 + 2u * node;
         let first = u32(scene[nb].w);
         let count = u32(scene[nb + 1u].w);
-        if (count > 0u) {
+        let meets = sh_node_meets(nb0, node, bmin, bmax, snn, son, mg);
+        if (meets && count > 0u) {
             for (var k = first; k < first + count; k++) {
                 sh_triangle(sp, l, o, d, tb0, k);
             }
-            continue;
         }
-        for (var c = 0u; c < 2u; c++) {
-            if (top < BVH_STACK && sh_node_meets(nb0, first + c, bmin, bmax, snn, son, mg)) {
-                stack[top] = first + c;
-                top = top + 1;
-            }
-        }
+        node = select(bvh_escape(eb0, node), first, meets && count == 0u);
     }
 }
 
@@ -413,5 +403,5 @@ fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, li: u32) {
     for (var i = 0u; i < u32(c0.w); i++) {
         sh_sphere(sp, l, o, d, u32(scene[sl + i].x));
     }
-    sh_mesh(sp, l, o, d, u32(c1.x), u32(c1.y), u32(c1.z));
+    sh_mesh(sp, l, o, d, u32(c1.x), u32(c1.y), u32(c1.z), u32(c1.w));
 }
