@@ -114,6 +114,7 @@ fn example_scenes_match_the_cpu_renderer() {
     assert!(failed.is_empty(), "below {SHARE} of pixels: {failed:?}");
     many_occluded_intervals_per_segment(&mut r, &gpu);
     many_lights_reach_one_point(&mut r, &gpu);
+    rays_parallel_to_box_faces(&mut r, &gpu);
     frame_renderer_reuses_its_resources(&mut r, &gpu);
     tiled_frames_equal_the_untiled(&mut r, &gpu);
     rays_aimed_at_lights(&mut r, &gpu, false);
@@ -328,6 +329,91 @@ tolerance = 1e-4
         within as f64 >= SHARE * n as f64,
         "twelve spots: {within}/{n} within {REL:e}"
     );
+}
+
+/// A camera looking straight down with an odd image size: the middle
+/// column's and row's rays have a direction component that is exactly 0,
+/// parallel to box faces, and the middle ray starts on two boxes' face
+/// planes (x = 0 and z = 0): the BVH's slab test (intersect.wgsl's
+/// hit_node, branch-free) must treat a parallel slab as unbounded when the
+/// origin is inside it or on its face and as missed when outside, as the
+/// CPU does. Lights on the same axes, so shadow rays are parallel too;
+/// the stage's variant, so no new pipeline.
+fn rays_parallel_to_box_faces(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) {
+    let text = r#"[camera]
+position = [0.0, 6.0, 0.0]
+look_at  = [0.0, 0.0, 0.0]
+up       = [0.0, 0.0, 1.0]
+fov_y    = 60.0
+width    = 33
+height   = 31
+[medium]
+sigma_s = 0.05
+sigma_t = 0.06
+phase   = { type = "hg", g = 0.3 }
+[[lights]]
+type = "spot"
+position  = [0.0, 5.0, 2.0]
+direction = [0.0, -1.0, 0.0]
+intensity = 30.0
+profile   = { type = "cone", inner_angle = 30.0, outer_angle = 45.0 }
+[[lights]]
+type = "spot"
+position  = [2.0, 4.0, 0.0]
+direction = [0.0, -1.0, 0.0]
+intensity = 20.0
+profile   = { type = "cos_power", exponent = 2.0 }
+[[objects]]
+type   = "plane"
+point  = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+albedo = 0.4
+[[objects]]
+type   = "box"
+min    = [0.0, 0.0, 0.5]
+max    = [1.0, 1.0, 2.0]
+albedo = 0.6
+[[objects]]
+type   = "box"
+min    = [-2.0, 0.0, 0.0]
+max    = [-0.5, 0.5, 1.5]
+albedo = 0.5
+[[objects]]
+type   = "box"
+min    = [0.5, 0.0, -2.0]
+max    = [1.5, 2.0, -0.8]
+albedo = 0.7
+[render]
+method = "auto"
+tolerance = 1e-4
+"#;
+    let scene = airlight_scene::from_str(text, airlight_scene::Format::Toml).unwrap_or_else(|e| panic!("{e}"));
+    let got = cache
+        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
+        .unwrap()
+        .image;
+    let (w, h) = (33usize, 31usize);
+    let d = scene.camera.direction(16, 15, 0.5, 0.5);
+    assert!(d[0] == 0.0 && d[2] == 0.0, "the middle ray is not axis-aligned: {d:?}");
+    let mut errs = Vec::new();
+    for j in 0..h {
+        for i in 0..w {
+            let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
+            let g = got.pixels[j * w + i];
+            let mut e = 0.0f64;
+            for c in 0..3 {
+                e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
+            }
+            if e > REL {
+                eprintln!("  parallel rays: pixel ({i}, {j}) error {e:.2e}: cpu {want:?} gpu {g:?}");
+            }
+            errs.push(e);
+        }
+    }
+    let (median, max, n) = common::quantiles(errs.clone());
+    let within = errs.iter().filter(|&&e| e <= REL).count();
+    eprintln!("rays parallel to box faces: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e}");
+    assert_eq!(within, n, "rays parallel to box faces: {within}/{n} within {REL:e}");
 }
 
 /// The frame API on one `Renderer`: a second frame from a moved camera of

@@ -135,29 +135,22 @@ fn hit_triangle(o: vec3f, d: vec3f, k: u32, t_min: f32, t_max: f32) -> f32 {
     return NO_HIT;
 }
 
-// entry distance into node k's box if the ray enters it before t_max
+// entry distance into node k's box if the ray enters it before t_max. The
+// three slabs at once, without branches (on lavapipe both sides of a branch
+// run): a slab the ray is parallel to bounds nothing, or misses when o lies
+// outside it (the same answers as the test per axis with a branch)
 fn hit_node(o: vec3f, ri: RayInv, k: u32, t_min: f32, t_max: f32) -> f32 {
     let b = params.offs.z + 2u * k;
     let mn = scene[b].xyz;
     let mx = scene[b + 1u].xyz;
-    var lo = t_min;
-    var hi = t_max;
-    for (var a = 0; a < 3; a++) {
-        if (ri.par[a]) {
-            if (o[a] < mn[a] || o[a] > mx[a]) {
-                return NO_HIT;
-            }
-        } else {
-            let t0 = (mn[a] - o[a]) * ri.inv[a];
-            let t1 = (mx[a] - o[a]) * ri.inv[a];
-            lo = max(lo, min(t0, t1));
-            hi = min(hi, max(t0, t1));
-        }
-    }
-    if (lo <= hi) {
-        return lo;
-    }
-    return NO_HIT;
+    let t0 = (mn - o) * ri.inv;
+    let t1 = (mx - o) * ri.inv;
+    let tl = select(min(t0, t1), vec3f(-T_INF), ri.par);
+    let th = select(max(t0, t1), vec3f(T_INF), ri.par);
+    let outside = ri.par & ((o < mn) | (o > mx));
+    let lo = max(t_min, max(tl.x, max(tl.y, tl.z)));
+    let hi = min(t_max, min(th.x, min(th.y, th.z)));
+    return select(NO_HIT, lo, lo <= hi && !any(outside));
 }
 
 struct TriHit {
