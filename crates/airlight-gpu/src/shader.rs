@@ -571,9 +571,14 @@ impl Variant {
     }
 }
 
-/// The WGSL of the render pass (camera rays, intersection, surface shading).
+/// The WGSL of the render pass alone (camera rays, intersection, surface
+/// shading), every profile kind compiled in (a frame's module,
+/// [`frame_source`], has only its scene's).
 pub fn render_source() -> Result<String, GpuError> {
-    compose(&["render_entry"], "// render pass: no generated constants\n")
+    compose(
+        &["render_entry"],
+        "// render pass: every profile kind\nconst HAS_COS_POWER: bool = true;\nconst HAS_CONE: bool = true;\nconst HAS_TABLE: bool = true;\n",
+    )
 }
 
 /// The WGSL of the resolve pass (`resolve_main`: the mean of each pixel's
