@@ -8,7 +8,8 @@
 //!    f32): one invocation per camera sample (the CPU renderer's pixel
 //!    centres and stratified offsets, [`airlight_core::scene::sample_offset`])
 //!    intersects the planes, spheres and the triangles' BVH (stackless, by escape links),
-//!    shades the Lambertian surface with one shadow ray per light and writes
+//!    shades the Lambertian surface with one shadow ray per light that
+//!    reaches the point (gathered first, eight at a time) and writes
 //!    `(e^{-sigma_t t_hit} L_surface, t_hit)`.
 //! 2. **Air-light pass** (`segment_main`, `segment_entry.wgsl`): per sample
 //!    the same camera ray and its segment `[0, t_hit]`, per light and medium

@@ -2,8 +2,9 @@
 //! the start and end of the frame's compute pass where the device was
 //! created with `wgpu::Features::TIMESTAMP_QUERY` ([`Gpu::with_timestamps`]
 //! asks for it when the adapter has it), and always the wall time from the
-//! submission to the end of `poll(wait)` (which adds the driver's submit and
-//! wake-up latency: an upper bound of the device time).
+//! start of the frame's recording to the end of `poll(wait)` (which adds the
+//! host's recording, the driver's submit and the wake-up latency: an upper
+//! bound of the device time).
 //!
 //! On lavapipe (Mesa 22.3) the timestamps do not bracket the dispatches'
 //! work: a 480x270 stage frame without its air-light pass reads 2-4 ms of
