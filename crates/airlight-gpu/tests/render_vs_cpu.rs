@@ -11,9 +11,9 @@
 
 mod common;
 
-use airlight_core::scene::Camera;
+use airlight_core::scene::{Camera, Scene};
 use airlight_core::Method;
-use airlight_gpu::{gpu_or_skip, Pipelines, RenderOptions, Renderer};
+use airlight_gpu::{gpu_or_skip, Image, Pipelines, RenderOptions, Renderer};
 
 /// Relative tolerance per pixel (the CPU and GPU air-light are each within
 /// 1e-4; f32 surfaces and hit distances add ~1e-6).
@@ -24,6 +24,49 @@ const SHARE: f64 = 0.999;
 /// Absolute floor of the denominator, W/(m^2 sr): radiances below it count
 /// as black (the example scenes' lit pixels are 1e-3 and brighter).
 const FLOOR: f64 = 1e-6;
+
+/// Per pixel of `got` (row-major): the CPU renderer's radiance of `scene`
+/// (`Scene::pixel`) and the pixel's error, the largest over its channels of
+/// `|gpu - cpu| / max(|cpu|, FLOOR)`; every GPU value must be finite, and
+/// the pixels beyond REL are printed under `label`.
+fn pixel_errors(label: &str, scene: &Scene, got: &Image) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let (w, h) = (got.width, got.height);
+    let (mut wants, mut errs) = (Vec::with_capacity(w * h), Vec::with_capacity(w * h));
+    for j in 0..h {
+        for i in 0..w {
+            let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
+            let g = got.pixels[j * w + i];
+            let mut e = 0.0f64;
+            for c in 0..3 {
+                assert!(g[c].is_finite(), "{label}: pixel ({i}, {j}) is {g:?}");
+                e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
+            }
+            if e > REL {
+                eprintln!("  {label}: pixel ({i}, {j}) error {e:.2e}: cpu {want:?} gpu {g:?}");
+            }
+            wants.push(want);
+            errs.push(e);
+        }
+    }
+    (wants, errs)
+}
+
+/// The errors' median and maximum, how many are within REL, and how many
+/// there are.
+fn error_summary(errs: &[f64]) -> (f64, f64, usize, usize) {
+    let (median, max, n) = common::quantiles(errs.to_vec());
+    (median, max, errs.iter().filter(|&&e| e <= REL).count(), n)
+}
+
+/// A TOML scene and its GPU image through the test's shared pipelines.
+fn render_text(text: &str, cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> (Scene, Image) {
+    let scene = airlight_scene::from_str(text, airlight_scene::Format::Toml).unwrap_or_else(|e| panic!("{e}"));
+    let got = cache
+        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
+        .unwrap()
+        .image;
+    (scene, got)
+}
 
 /// Returns the share of pixels within REL, the largest error and the number
 /// of pixels whose CPU radiance the volumetric shadows change by more than REL
@@ -41,44 +84,32 @@ fn compare(name: &str, spp: u32, r: &mut Pipelines, gpu: &airlight_gpu::Gpu) -> 
     let mut open = scene.clone();
     open.settings.volumetric_shadows = false;
     let t = std::time::Instant::now();
-    let (w, h) = (64usize, 36usize);
+    let w = got.image.width;
+    let (wants, errs) = pixel_errors(name, &scene, &got.image);
     let mut shadowed = 0;
-    let mut errs = Vec::with_capacity(w * h);
-    let mut worst = (0.0f64, 0usize, [0.0f64; 3], [0.0f32; 3]);
-    let mut peak = 0.0f64;
-    for j in 0..h {
-        for i in 0..w {
-            let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
-            let unlit = open.pixel(i as u32, j as u32).unwrap().radiance();
-            if (0..3).any(|c| (unlit[c] - want[c]).abs() > REL * want[c].abs().max(FLOOR)) {
-                shadowed += 1;
-            }
-            let g = got.image.pixels[j * w + i];
-            let mut e = 0.0f64;
-            for c in 0..3 {
-                assert!(g[c].is_finite(), "{name}: pixel ({i}, {j}) is {g:?}");
-                e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
-                peak = peak.max(want[c]);
-            }
-            if e > REL {
-                eprintln!("  {name}: pixel ({i}, {j}) error {e:.2e}: cpu {want:?} gpu {g:?}");
-            }
-            if e > worst.0 {
-                worst = (e, j * w + i, want, g);
-            }
-            errs.push(e);
+    for (k, want) in wants.iter().enumerate() {
+        let unlit = open.pixel((k % w) as u32, (k / w) as u32).unwrap().radiance();
+        if (0..3).any(|c| (unlit[c] - want[c]).abs() > REL * want[c].abs().max(FLOOR)) {
+            shadowed += 1;
         }
     }
+    // the first of the largest errors, and the brightest channel
+    let mut worst = 0;
+    for (k, &e) in errs.iter().enumerate() {
+        if e > errs[worst] {
+            worst = k;
+        }
+    }
+    let peak = wants.iter().flatten().fold(0.0f64, |a, &b| a.max(b));
     let cpu_s = t.elapsed().as_secs_f64();
-    let (median, max, n) = common::quantiles(errs.clone());
-    let within = errs.iter().filter(|&&e| e <= REL).count();
+    let (median, max, within, n) = error_summary(&errs);
     eprintln!(
         "{name} spp {spp}: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e} \
          (pixel ({}, {}): cpu {:?} gpu {:?}); peak {peak:.3e}; {shadowed} pixels changed by the shadows; gpu {gpu_s:.2} s ({} jobs, eval {:.2} s), cpu {cpu_s:.2} s",
-        worst.1 % w,
-        worst.1 / w,
-        worst.2,
-        worst.3,
+        worst % w,
+        worst / w,
+        wants[worst],
+        got.image.pixels[worst],
         got.stats.gpu_jobs,
         got.stats.eval_s,
     );
@@ -168,15 +199,10 @@ tolerance = 1e-4
             z + 0.5
         ));
     }
-    let scene = airlight_scene::from_str(&text, airlight_scene::Format::Toml).unwrap_or_else(|e| panic!("{e}"));
-    let got = cache
-        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
-        .unwrap()
-        .image;
+    let (scene, got) = render_text(&text, cache, gpu);
     let mut open = scene.clone();
     open.settings.volumetric_shadows = false;
-    let (w, h) = (48usize, 27usize);
-    let (mut errs, mut shadowed) = (Vec::new(), 0);
+    let (w, h) = (got.width, got.height);
     // the most lit intervals of one camera segment (the CPU's), over the pixels
     let mut most = 0;
     let o = scene.camera.position();
@@ -189,26 +215,15 @@ tolerance = 1e-4
             }
         }
     }
-    for j in 0..h {
-        for i in 0..w {
-            let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
-            let unlit = open.pixel(i as u32, j as u32).unwrap().radiance();
-            let g = got.pixels[j * w + i];
-            let mut e = 0.0f64;
-            for c in 0..3 {
-                e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
-                if (unlit[c] - want[c]).abs() > 0.05 * want[c].abs().max(FLOOR) {
-                    shadowed += 1;
-                }
-            }
-            if e > REL {
-                eprintln!("  row of occluders: pixel ({i}, {j}) error {e:.2e}: cpu {want:?} gpu {g:?}");
-            }
-            errs.push(e);
-        }
+    let (wants, errs) = pixel_errors("row of occluders", &scene, &got);
+    let mut shadowed = 0;
+    for (k, want) in wants.iter().enumerate() {
+        let unlit = open.pixel((k % w) as u32, (k / w) as u32).unwrap().radiance();
+        shadowed += (0..3)
+            .filter(|&c| (unlit[c] - want[c]).abs() > 0.05 * want[c].abs().max(FLOOR))
+            .count();
     }
-    let (median, max, n) = common::quantiles(errs.clone());
-    let within = errs.iter().filter(|&&e| e <= REL).count();
+    let (median, max, within, n) = error_summary(&errs);
     eprintln!(
         "row of 24 balls and 12 slabs: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e}; \
          {shadowed} channel values changed by > 5% by the shadows; up to {most} lit intervals a segment"
@@ -275,14 +290,10 @@ tolerance = 1e-4
             30.0 - k as f64
         ));
     }
-    let scene = airlight_scene::from_str(&text, airlight_scene::Format::Toml).unwrap_or_else(|e| panic!("{e}"));
-    let got = cache
-        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
-        .unwrap()
-        .image;
-    let (w, h) = (40usize, 30usize);
+    let (scene, got) = render_text(&text, cache, gpu);
+    let (w, h) = (got.width, got.height);
     let o = scene.camera.position();
-    let (mut errs, mut most) = (Vec::new(), 0);
+    let mut most = 0;
     for j in 0..h {
         for i in 0..w {
             let d = scene.camera.direction(i as u32, j as u32, 0.5, 0.5);
@@ -306,20 +317,10 @@ tolerance = 1e-4
                     .count();
                 most = most.max(reach);
             }
-            let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
-            let g = got.pixels[j * w + i];
-            let mut e = 0.0f64;
-            for c in 0..3 {
-                e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
-            }
-            if e > REL {
-                eprintln!("  twelve spots: pixel ({i}, {j}) error {e:.2e}: cpu {want:?} gpu {g:?}");
-            }
-            errs.push(e);
         }
     }
-    let (median, max, n) = common::quantiles(errs.clone());
-    let within = errs.iter().filter(|&&e| e <= REL).count();
+    let (_, errs) = pixel_errors("twelve spots", &scene, &got);
+    let (median, max, within, n) = error_summary(&errs);
     eprintln!(
         "twelve spots over a floor: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e}; \
          up to {most} lights reach one surface point"
@@ -387,31 +388,11 @@ albedo = 0.7
 method = "auto"
 tolerance = 1e-4
 "#;
-    let scene = airlight_scene::from_str(text, airlight_scene::Format::Toml).unwrap_or_else(|e| panic!("{e}"));
-    let got = cache
-        .render(&gpu.device, &gpu.queue, &scene, &RenderOptions::default())
-        .unwrap()
-        .image;
-    let (w, h) = (33usize, 31usize);
+    let (scene, got) = render_text(text, cache, gpu);
     let d = scene.camera.direction(16, 15, 0.5, 0.5);
     assert!(d[0] == 0.0 && d[2] == 0.0, "the middle ray is not axis-aligned: {d:?}");
-    let mut errs = Vec::new();
-    for j in 0..h {
-        for i in 0..w {
-            let want = scene.pixel(i as u32, j as u32).unwrap().radiance();
-            let g = got.pixels[j * w + i];
-            let mut e = 0.0f64;
-            for c in 0..3 {
-                e = e.max((g[c] as f64 - want[c]).abs() / want[c].abs().max(FLOOR));
-            }
-            if e > REL {
-                eprintln!("  parallel rays: pixel ({i}, {j}) error {e:.2e}: cpu {want:?} gpu {g:?}");
-            }
-            errs.push(e);
-        }
-    }
-    let (median, max, n) = common::quantiles(errs.clone());
-    let within = errs.iter().filter(|&&e| e <= REL).count();
+    let (_, errs) = pixel_errors("parallel rays", &scene, &got);
+    let (median, max, within, n) = error_summary(&errs);
     eprintln!("rays parallel to box faces: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e}");
     assert_eq!(within, n, "rays parallel to box faces: {within}/{n} within {REL:e}");
 }
