@@ -487,13 +487,7 @@ impl Variant {
             ..self.series
         };
         let mut h = series.consts();
-        // the profile kinds present, for the render pass's light_profile
-        // (render_entry.wgsl): a kind that is absent compiles away there
-        let _ = writeln!(
-            h,
-            "const HAS_COS_POWER: bool = {};\nconst HAS_CONE: bool = {};\nconst HAS_TABLE: bool = {};",
-            self.cos_power, self.cone, self.tabulated
-        );
+        h.push_str(&profile_kind_consts(self.cos_power, self.cone, self.tabulated));
         if self.entry != Entry::Eval || self.closed_form() {
             return h;
         }
@@ -571,14 +565,18 @@ impl Variant {
     }
 }
 
+/// The generated consts of the profile kinds present, for the render pass's
+/// `light_profile` (render_entry.wgsl): a kind that is absent compiles away
+/// there. Part of every [`Variant::header`].
+pub fn profile_kind_consts(cos_power: bool, cone: bool, tabulated: bool) -> String {
+    format!("const HAS_COS_POWER: bool = {cos_power};\nconst HAS_CONE: bool = {cone};\nconst HAS_TABLE: bool = {tabulated};\n")
+}
+
 /// The WGSL of the render pass alone (camera rays, intersection, surface
 /// shading), every profile kind compiled in (a frame's module,
 /// [`frame_source`], has only its scene's).
 pub fn render_source() -> Result<String, GpuError> {
-    compose(
-        &["render_entry"],
-        "// render pass: every profile kind\nconst HAS_COS_POWER: bool = true;\nconst HAS_CONE: bool = true;\nconst HAS_TABLE: bool = true;\n",
-    )
+    compose(&["render_entry"], &profile_kind_consts(true, true, true))
 }
 
 /// The WGSL of the resolve pass (`resolve_main`: the mean of each pixel's

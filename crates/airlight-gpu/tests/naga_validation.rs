@@ -72,9 +72,7 @@ fn every_module_file_is_registered_and_validates() {
         if m.name != "airlight" {
             // Variant::header's profile kinds, every kind compiled in
             // (render_entry's light_profile)
-            hdr.push_str(
-                "const HAS_COS_POWER: bool = true;\nconst HAS_CONE: bool = true;\nconst HAS_TABLE: bool = true;\n",
-            );
+            hdr.push_str(&shader::profile_kind_consts(true, true, true));
         }
         if m.name == "segment_entry" {
             // frame_source's const, the shadow walk compiled in
