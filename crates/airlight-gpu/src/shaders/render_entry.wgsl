@@ -10,22 +10,18 @@
 
 const R_PI: f32 = 0.31830988618379067;
 
-// the profile towards p: kind 0 uniform, 1 cos^e (p0 = e), 2 cone from
+// light k's profile in the unit direction u from the light (towards the
+// lit point, whose distance the caller has checked is not 0): kind 0
+// uniform, 1 cos^e (p0 = e), 2 cone from
 // omc = 1 - cos_l = |u - axis|^2 / 2 (p0 = omc_inner, p1 = omc_outer), no
 // difference of two numbers near 1; 3 a table (table.wgsl, p0 = its base)
 // from the same omc
-fn light_profile(k: u32, p: vec3f) -> f32 {
+fn light_profile(k: u32, u: vec3f) -> f32 {
     let b = params.offs2.x + 3u * k;
     let kind = u32(scene[b].w);
     if (kind == 0u) {
         return 1.0;
     }
-    let dp = p - scene[b].xyz;
-    let r = length(dp);
-    if (r == 0.0) {
-        return 0.0;
-    }
-    let u = dp / r;
     let axis = scene[b + 1u].xyz;
     if (HAS_COS_POWER && kind == 1u) {
         let c = dot(u, axis);
@@ -166,11 +162,14 @@ fn render_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocati
             if (!(r > 0.0) || all(inten == vec3f(0.0))) {
                 continue;
             }
-            let cos_n = dot(n, wv / r);
+            let wl = wv / r;
+            let cos_n = dot(n, wl);
             if (cos_n <= 0.0) {
                 continue;
             }
-            let prof = light_profile(lk, p);
+            // the unit direction from the light to p: -wl, exactly
+            // (p - l) / |p - l|
+            let prof = light_profile(lk, -wl);
             if (prof == 0.0) {
                 continue;
             }
