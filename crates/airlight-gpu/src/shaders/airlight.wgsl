@@ -222,20 +222,28 @@ fn kinks_v(j: Job) -> Kinks {
     let d_el = j.geo1.y;
     let d_c = j.geo1.z;
     let cone = omc_form(j);
-    for (var i = 0; i < i32(cs.x); i++) {
-        let c = select(cs.y, cs.z, i == 1);
-        var r: vec3f;
-        if (cone) {
-            r = omc_roots(c, j);
-        } else {
-            r = quad_roots(d_el - c, 2.0 * d_c, -(d_el + c));
-            r = vec3f(r.x, r.y - j.geo2.x, r.z - j.geo2.x);
-        }
-        for (var m = 0; m < i32(r.x); m++) {
-            let y = select(r.y, r.z, m == 1);
-            if (j.geo2.x + y > 0.0 && k.n < 4) {
-                k.x[k.n] = y;
-                k.n = k.n + 1;
+    // (loop_note: the exit test at the end; cs.x >= 1 for every kind with kinks)
+    var i = 0;
+    if (cs.x > 0.0) {
+        loop {
+            let c = select(cs.y, cs.z, i == 1);
+            var r: vec3f;
+            if (cone) {
+                r = omc_roots(c, j);
+            } else {
+                r = quad_roots(d_el - c, 2.0 * d_c, -(d_el + c));
+                r = vec3f(r.x, r.y - j.geo2.x, r.z - j.geo2.x);
+            }
+            for (var m = 0; m < i32(r.x); m++) {
+                let y = select(r.y, r.z, m == 1);
+                if (j.geo2.x + y > 0.0 && k.n < 4) {
+                    k.x[k.n] = y;
+                    k.n = k.n + 1;
+                }
+            }
+            i = i + 1;
+            if (i >= i32(cs.x)) {
+                break;
             }
         }
     }
@@ -293,10 +301,12 @@ fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, ch: Chan, sv: f32, wp: f32
     let x_ref = j.geo2.x;
     var total = vec3f(0.0);
     var a = lo;
+    // the exit test at the end of the body (loop_note in segment_entry.wgsl):
+    // a test at the top ran one more masked Gauss piece per call on lavapipe
+    if (a >= hi || *count >= MAXP) {
+        return total;
+    }
     loop {
-        if (a >= hi || *count >= MAXP) {
-            break;
-        }
         let xa = x_ref + a;
         let d = min(sqrt(xa * xa + sv * sv), sqrt(xa * xa + 1.0) / wp);
         // D = d / r >= (1 + KAPPA)/KAPPA and H r <= 1 (the Gauss rule's bound)
@@ -314,6 +324,9 @@ fn integrate_v(lo: f32, hi: f32, regime: u32, j: Job, ch: Chan, sv: f32, wp: f32
         total = total + exp(ch.ln_pre + ch.e_lo - ch.h * (a - j.geo2.y)) * piece_gauss(y0, r, regime, j, ch.h);
         *count = *count + 1;
         a = b;
+        if (a >= hi || *count >= MAXP) {
+            break;
+        }
     }
     return total;
 }
@@ -401,12 +414,18 @@ fn tail_piece(b: f32, regime: u32, j: Job, ch: Chan) -> vec3f {
     var out = vec3f(0.0);
     // a run-time trip count (1 or 3): the shader compiler keeps one copy of
     // the moments instead of unrolling three (14 s more compilation on lavapipe)
+    // (nch >= 1: the exit test at the end, segment_entry.wgsl's loop_note)
     let nch = chan_count(ch);
-    for (var i = 0; i < nch; i++) {
+    var i = 0;
+    loop {
         let big_h = ch.h[i];
         let m = moments_tail(b, big_h);
         let e = ch.ln_pre[i] + ch.e_lo[i] - big_h * (1.0 / b - j.geo0.x);
         out[i] = exp(e) * b * s_dot(c, m);
+        i = i + 1;
+        if (i >= nch) {
+            break;
+        }
     }
     return select(out, vec3f(out.x), nch == 1);
 }
@@ -430,9 +449,18 @@ fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
 // queued tails (segment_entry.wgsl)
 fn tail_value(n: i32, top: f32, nu_lo: f32, reg: u32, j: Job, ch: Chan) -> vec3f {
     var total = vec3f(0.0);
-    for (var q = 0; q < n; q++) {
-        let tq = tail_piece(select(top, nu_lo, q == 1), reg, j, ch);
-        total = total + select(tq, -tq, q == 1);
+    if (n > 0) {
+        // the exit test at the end (loop_note): a test at the top ran one
+        // more masked tail piece, the largest code of the air-light
+        var q = 0;
+        loop {
+            let tq = tail_piece(select(top, nu_lo, q == 1), reg, j, ch);
+            total = total + select(tq, -tq, q == 1);
+            q = q + 1;
+            if (q >= n) {
+                break;
+            }
+        }
     }
     return total;
 }
@@ -559,7 +587,9 @@ fn airlight_body(j: Job, ch: Chan, tp: TailPlan, start: vec3f) -> vec3f {
         }
         return total;
     }
-    for (var i = 0; i <= ks.n; i++) {
+    // (ks.n + 1 >= 1 intervals: the exit test at the end, loop_note)
+    var i = 0;
+    loop {
         var b = y_end;
         if (i < ks.n) {
             b = min(ks.x[i], y_end);
@@ -570,6 +600,10 @@ fn airlight_body(j: Job, ch: Chan, tp: TailPlan, start: vec3f) -> vec3f {
                 total = total + integrate_v(a, b, reg, j, ch, sv, wp, &count);
             }
             a = b;
+        }
+        i = i + 1;
+        if (i > ks.n) {
+            break;
         }
     }
     return total;

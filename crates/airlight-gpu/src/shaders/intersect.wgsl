@@ -179,17 +179,21 @@ fn bvh_trace(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32, any: bool) -> TriHit
     let eb = params.offs3.w;
     let ri = ray_inv(d);
     var t_max = t_max_in;
+    // the loops test at the end of the body, entered where there is work
+    // (segment_entry.wgsl's loop_note: on lavapipe a test at the top ran one
+    // more masked body)
+    if (nn == 0u) {
+        return best;
+    }
     var node = 0u;
     loop {
-        if (node >= nn) {
-            break;
-        }
         let nb = params.offs.z + 2u * node;
         let first = u32(scene[nb].w);
         let count = u32(scene[nb + 1u].w);
         let enter = hit_node(o, ri, node, t_min, t_max) >= 0.0;
         if (enter && count > 0u) {
-            for (var k = first; k < first + count; k++) {
+            var k = first;
+            loop {
                 let t = hit_triangle(o, d, k, t_min, t_max);
                 if (t >= 0.0) {
                     t_max = t;
@@ -199,9 +203,16 @@ fn bvh_trace(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32, any: bool) -> TriHit
                         return best;
                     }
                 }
+                k = k + 1u;
+                if (k >= first + count) {
+                    break;
+                }
             }
         }
         node = select(bvh_escape(eb, node), first, enter && count == 0u);
+        if (node >= nn) {
+            break;
+        }
     }
     return best;
 }

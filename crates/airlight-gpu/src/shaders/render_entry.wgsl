@@ -149,43 +149,51 @@ fn render_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocati
     var next = 0u;
     loop {
         var n_lit = 0u;
-        loop {
-            if (next >= n_lights || n_lit == RD_CAP) {
-                break;
+        // the loops test at the end of the body (segment_entry.wgsl's
+        // loop_note: a test at the top ran one more masked body on lavapipe,
+        // here a shadow ray), entered only where there is work
+        if (next < n_lights) {
+            loop {
+                let lk = next;
+                next = next + 1u;
+                let b = params.offs2.x + 3u * lk;
+                let inten = scene[b + 2u].xyz;
+                let wv = scene[b].xyz - p;
+                let r = length(wv);
+                if (r > 0.0 && !all(inten == vec3f(0.0))) {
+                    let wl = wv / r;
+                    let cos_n = dot(n, wl);
+                    if (cos_n > 0.0) {
+                        // the unit direction from the light to p: -wl, exactly
+                        // (p - l) / |p - l|
+                        let prof = light_profile(lk, -wl);
+                        if (prof != 0.0) {
+                            rd_lit[lid][n_lit] = lk;
+                            rd_g[lid][n_lit] = prof * cos_n / (r * r) * R_PI;
+                            n_lit = n_lit + 1u;
+                        }
+                    }
+                }
+                if (next >= n_lights || n_lit == RD_CAP) {
+                    break;
+                }
             }
-            let lk = next;
-            next = next + 1u;
-            let b = params.offs2.x + 3u * lk;
-            let inten = scene[b + 2u].xyz;
-            let wv = scene[b].xyz - p;
-            let r = length(wv);
-            if (!(r > 0.0) || all(inten == vec3f(0.0))) {
-                continue;
-            }
-            let wl = wv / r;
-            let cos_n = dot(n, wl);
-            if (cos_n <= 0.0) {
-                continue;
-            }
-            // the unit direction from the light to p: -wl, exactly
-            // (p - l) / |p - l|
-            let prof = light_profile(lk, -wl);
-            if (prof == 0.0) {
-                continue;
-            }
-            rd_lit[lid][n_lit] = lk;
-            rd_g[lid][n_lit] = prof * cos_n / (r * r) * R_PI;
-            n_lit = n_lit + 1u;
         }
-        for (var i = 0u; i < n_lit; i++) {
-            let lk = rd_lit[lid][i];
-            let b = params.offs2.x + 3u * lk;
-            let wv = scene[b].xyz - p;
-            let r = length(wv);
-            if (scene_occluded(origin, wv / r, 0.0, r - 2.0 * eps)) {
-                continue;
+        if (n_lit > 0u) {
+            var i = 0u;
+            loop {
+                let lk = rd_lit[lid][i];
+                let b = params.offs2.x + 3u * lk;
+                let wv = scene[b].xyz - p;
+                let r = length(wv);
+                if (!scene_occluded(origin, wv / r, 0.0, r - 2.0 * eps)) {
+                    l = l + albedo * scene[b + 2u].xyz * rd_g[lid][i] * transmittance(r);
+                }
+                i = i + 1u;
+                if (i >= n_lit) {
+                    break;
+                }
             }
-            l = l + albedo * scene[b + 2u].xyz * rd_g[lid][i] * transmittance(r);
         }
         if (next >= n_lights) {
             break;

@@ -218,14 +218,18 @@ fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium
         let last = e >= t1;
         var a = sp.s;
         var m = 0;
-        loop {
-            let pc = next_piece(&a, &m, sp.n, e, last, unbounded, scale);
-            if (pc.x == 0.0) {
-                break;
+        var pc = next_piece(&a, &m, sp.n, e, last, unbounded, scale);
+        if (pc.x != 0.0) {
+            // the exit test at the end (loop_note)
+            loop {
+                // formed here, per piece, not kept live through the occluder walk
+                let cx = camera_cx(k, d, 3u + SEG_STRIDE * li);
+                sum = sum + piece_airlight(d, pc.y, pc.z, light, medium, cx, tq);
+                pc = next_piece(&a, &m, sp.n, e, last, unbounded, scale);
+                if (pc.x == 0.0) {
+                    break;
+                }
             }
-            // formed here, per piece, not kept live through the occluder walk
-            let cx = camera_cx(k, d, 3u + SEG_STRIDE * li);
-            sum = sum + piece_airlight(d, pc.y, pc.z, light, medium, cx, tq);
         }
         if (last) {
             break;
@@ -268,44 +272,70 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
         // 22.3) a branch is a mask, not a jump: every line of a loop body
         // runs for the whole SIMD group, so a culled light left in the
         // loop cost its whole air-light code; a loop runs as often as its
-        // busiest lane needs (at least once)
+        // busiest lane needs (at least once; loop_note below)
         var n_lit = 0u;
-        loop {
-            if (next >= n_lights || n_lit == LIT_CAP) {
-                break;
-            }
-            let b = 3u + SEG_STRIDE * next;
-            let q = seg_lights[b];
-            let ax = seg_lights[b + 1u];
-            if (any(seg_lights[b + 3u].xyz != vec3f(0.0))
-                && segment_may_be_lit(q.xyz, d, t_max, ax.xyz, u32(q.w), seg_lights[b + 2u])) {
-                seg_lit[sh_id][n_lit] = next;
-                n_lit = n_lit + 1u;
-            }
-            next = next + 1u;
-        }
-        for (var i = 0u; i < n_lit; i++) {
-            let li = seg_lit[sh_id][i];
-            let b = 3u + SEG_STRIDE * li;
-            let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
-            // the shader compiler inlines each call site of airlight(): one
-            // is live per module (SHADOWS, a generated const, removes the
-            // other; four live sites took lavapipe over ten minutes to compile)
-            if (!SHADOWS) {
-                // no light of the scene is shadowed: the segment in one piece;
-                // the frame's cross product and foot from pixel offsets where
-                // the host sent the light's image (camera_cx)
-                let cx = camera_cx(k, d, b);
-                sum = sum + piece_airlight(d, 0.0, t_max, light, medium, cx, &tq);
-            } else {
-                // the lit pieces (shadow.wgsl; [0, t_max] itself for a light
-                // that is not shadowed)
-                sum = sum + shadowed_airlight(d, t_max, li, light, medium, k, &tq);
+        if (next < n_lights) {
+            loop {
+                let b = 3u + SEG_STRIDE * next;
+                let q = seg_lights[b];
+                let ax = seg_lights[b + 1u];
+                if (any(seg_lights[b + 3u].xyz != vec3f(0.0))
+                    && segment_may_be_lit(q.xyz, d, t_max, ax.xyz, u32(q.w), seg_lights[b + 2u])) {
+                    seg_lit[sh_id][n_lit] = next;
+                    n_lit = n_lit + 1u;
+                }
+                next = next + 1u;
+                if (next >= n_lights || n_lit == LIT_CAP) {
+                    break;
+                }
             }
         }
-        // the chunk's queued tail pieces (piece_airlight)
-        for (var q = 0; q < tq.n; q++) {
-            tails = tails + tail_entry_value(tq.e[q], medium.phase);
+        // loop_note: on lavapipe (Mesa 22.3) a break is a mask, not a jump:
+        // the body runs on to its end, masked, after every lane has left,
+        // and the loop ends at the test at the bottom. So a loop with its
+        // exit test at the top ran its whole body once more after the last
+        // lane's last iteration (here an air-light; in airlight.wgsl's piece
+        // loops a Gauss piece per kink-free interval; in the BVH walks a node
+        // and a triangle). The hot loops therefore test as the last statement
+        // of the body and are entered only where there is work (an `if`
+        // around them); a WGSL `continuing { break if }` block measured
+        // slower than the plain test (docs/gpu.md, fourth round)
+        var i = 0u;
+        if (n_lit > 0u) {
+            loop {
+                let li = seg_lit[sh_id][i];
+                let b = 3u + SEG_STRIDE * li;
+                let light = AirlightLight(seg_lights[b], seg_lights[b + 1u], seg_lights[b + 2u], seg_lights[b + 3u]);
+                // the shader compiler inlines each call site of airlight(): one
+                // is live per module (SHADOWS, a generated const, removes the
+                // other; four live sites took lavapipe over ten minutes to compile)
+                if (!SHADOWS) {
+                    // no light of the scene is shadowed: the segment in one piece;
+                    // the frame's cross product and foot from pixel offsets where
+                    // the host sent the light's image (camera_cx)
+                    let cx = camera_cx(k, d, b);
+                    sum = sum + piece_airlight(d, 0.0, t_max, light, medium, cx, &tq);
+                } else {
+                    // the lit pieces (shadow.wgsl; [0, t_max] itself for a light
+                    // that is not shadowed)
+                    sum = sum + shadowed_airlight(d, t_max, li, light, medium, k, &tq);
+                }
+                i = i + 1u;
+                if (i >= n_lit) {
+                    break;
+                }
+            }
+        }
+        // the chunk's queued tail pieces (piece_airlight; loop_note)
+        var q = 0;
+        if (tq.n > 0) {
+            loop {
+                tails = tails + tail_entry_value(tq.e[q], medium.phase);
+                q = q + 1;
+                if (q >= tq.n) {
+                    break;
+                }
+            }
         }
         tq.n = 0;
         if (next >= n_lights) {

@@ -258,11 +258,17 @@ fn sh_sphere(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
             }
         }
     }
+    // (n_iv >= 2: the exit test at the end, segment_entry.wgsl's loop_note)
     let n_iv = select(2, 3, f > 0.0);
-    for (var i = 0; i < n_iv; i++) {
+    var i = 0;
+    loop {
         let iv = select(select(iv2, iv1, i == 1), iv0, i == 0);
         if (iv.x > 0.0) {
             sh_insert(sp, iv.y, iv.z);
+        }
+        i = i + 1;
+        if (i >= n_iv) {
+            break;
         }
     }
 }
@@ -367,21 +373,28 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, nb0: u32, tb0
     }
     // stackless (intersect.wgsl's bvh_trace): depth-first by escape links,
     // the subtrees whose grown boxes miss the sheet skipped
+    // (the loops test at the end of the body: segment_entry.wgsl's loop_note;
+    // nn > 0 here)
     var node = 0u;
     loop {
-        if (node >= nn) {
-            break;
-        }
         let nb = nb0 + 2u * node;
         let first = u32(scene[nb].w);
         let count = u32(scene[nb + 1u].w);
         let meets = sh_node_meets(nb0, node, bmin, bmax, snn, son, mg);
         if (meets && count > 0u) {
-            for (var k = first; k < first + count; k++) {
+            var k = first;
+            loop {
                 sh_triangle(sp, l, o, d, tb0, k);
+                k = k + 1u;
+                if (k >= first + count) {
+                    break;
+                }
             }
         }
         node = select(bvh_escape(eb0, node), first, meets && count == 0u);
+        if (node >= nn) {
+            break;
+        }
     }
 }
 
@@ -395,13 +408,31 @@ fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, li: u32) {
     let cb = params.offs3.x + 2u * li;
     let c0 = scene[cb];
     let c1 = scene[cb + 1u];
+    // (the loops test at the end of the body, entered where there is work:
+    // segment_entry.wgsl's loop_note)
     let pl = u32(c0.x);
-    for (var i = 0u; i < u32(c0.y); i++) {
-        sh_plane(sp, l, o, d, u32(scene[pl + i].x));
+    let np = u32(c0.y);
+    if (np > 0u) {
+        var i = 0u;
+        loop {
+            sh_plane(sp, l, o, d, u32(scene[pl + i].x));
+            i = i + 1u;
+            if (i >= np) {
+                break;
+            }
+        }
     }
     let sl = u32(c0.z);
-    for (var i = 0u; i < u32(c0.w); i++) {
-        sh_sphere(sp, l, o, d, u32(scene[sl + i].x));
+    let ns = u32(c0.w);
+    if (ns > 0u) {
+        var i = 0u;
+        loop {
+            sh_sphere(sp, l, o, d, u32(scene[sl + i].x));
+            i = i + 1u;
+            if (i >= ns) {
+                break;
+            }
+        }
     }
     sh_mesh(sp, l, o, d, u32(c1.x), u32(c1.y), u32(c1.z), u32(c1.w));
 }
