@@ -60,12 +60,18 @@ fn airlight(j: Job) -> f32 {
 fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
     var out = vec3f(0.0);
     var jc = j;
+    // (nch >= 1: the exit test at the end, segment_entry.wgsl's loop_note)
     let nch = chan_count(ch);
-    for (var i = 0; i < nch; i++) {
+    var i = 0;
+    loop {
         jc.geo0.z = ch.h[i];
         jc.geo0.w = ch.e_lo[i];
         jc.geo1.x = ch.ln_pre[i];
         out[i] = airlight(jc);
+        i = i + 1;
+        if (i >= nch) {
+            break;
+        }
     }
     return select(out, vec3f(out.x), nch == 1);
 }

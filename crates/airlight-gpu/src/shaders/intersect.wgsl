@@ -224,24 +224,39 @@ fn scene_hit(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32) -> Hit {
     h.n = vec3f(0.0, 1.0, 0.0);
     h.object = 0u;
     var t_max = t_max_in;
-    for (var k = 0u; k < params.counts.x; k++) {
-        let t = hit_plane(o, d, k, t_min, t_max);
-        if (t >= 0.0) {
-            t_max = t;
-            let b = params.offs.x + 2u * k;
-            h.t = t;
-            h.n = scene[b + 1u].xyz;
-            h.object = u32(scene[b].w);
+    // (the loops test at the end of the body: segment_entry.wgsl's loop_note)
+    if (params.counts.x > 0u) {
+        var k = 0u;
+        loop {
+            let t = hit_plane(o, d, k, t_min, t_max);
+            if (t >= 0.0) {
+                t_max = t;
+                let b = params.offs.x + 2u * k;
+                h.t = t;
+                h.n = scene[b + 1u].xyz;
+                h.object = u32(scene[b].w);
+            }
+            k = k + 1u;
+            if (k >= params.counts.x) {
+                break;
+            }
         }
     }
-    for (var k = 0u; k < params.counts.y; k++) {
-        let t = hit_sphere(o, d, k, t_min, t_max);
-        if (t >= 0.0) {
-            t_max = t;
-            let s = scene[params.offs.y + 2u * k];
-            h.t = t;
-            h.n = (o + d * t - s.xyz) / s.w;
-            h.object = u32(scene[params.offs.y + 2u * k + 1u].x);
+    if (params.counts.y > 0u) {
+        var k = 0u;
+        loop {
+            let t = hit_sphere(o, d, k, t_min, t_max);
+            if (t >= 0.0) {
+                t_max = t;
+                let s = scene[params.offs.y + 2u * k];
+                h.t = t;
+                h.n = (o + d * t - s.xyz) / s.w;
+                h.object = u32(scene[params.offs.y + 2u * k + 1u].x);
+            }
+            k = k + 1u;
+            if (k >= params.counts.y) {
+                break;
+            }
         }
     }
     let th = bvh_trace(o, d, t_min, t_max, false);
@@ -256,14 +271,28 @@ fn scene_hit(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32) -> Hit {
 
 // true when a surface blocks (t_min, t_max)
 fn scene_occluded(o: vec3f, d: vec3f, t_min: f32, t_max: f32) -> bool {
-    for (var k = 0u; k < params.counts.x; k++) {
-        if (hit_plane(o, d, k, t_min, t_max) >= 0.0) {
-            return true;
+    if (params.counts.x > 0u) {
+        var k = 0u;
+        loop {
+            if (hit_plane(o, d, k, t_min, t_max) >= 0.0) {
+                return true;
+            }
+            k = k + 1u;
+            if (k >= params.counts.x) {
+                break;
+            }
         }
     }
-    for (var k = 0u; k < params.counts.y; k++) {
-        if (hit_sphere(o, d, k, t_min, t_max) >= 0.0) {
-            return true;
+    if (params.counts.y > 0u) {
+        var k = 0u;
+        loop {
+            if (hit_sphere(o, d, k, t_min, t_max) >= 0.0) {
+                return true;
+            }
+            k = k + 1u;
+            if (k >= params.counts.y) {
+                break;
+            }
         }
     }
     return bvh_trace(o, d, t_min, t_max, true).t >= 0.0;

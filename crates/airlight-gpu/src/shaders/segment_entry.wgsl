@@ -74,27 +74,30 @@ fn camera_cx(k: u32, d: vec3f, b: u32) -> vec4f {
 // from entry *m on (*m == n: the piece up to the window's end e; last: e is
 // the segment's end t1); gaps and pieces no longer than SH_EPS are skipped
 fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last: bool, unbounded: bool, scale: f32) -> vec3f {
+    // (the exit test at the end of the body: loop_note below)
+    if (*m > n) {
+        return vec3f(0.0);
+    }
     loop {
         let k = *m;
-        if (k > n) {
-            break;
-        }
         *m = k + 1;
         let pa = *a;
         if (k < n) {
             let lo = sh_lo[sh_id][k];
             let hi = sh_hi[sh_id][k];
-            if (hi - lo <= sh_eps_at(scale, hi)) {
-                continue;
-            }
-            *a = max(pa, hi);
-            if (lo - pa > sh_eps_at(scale, lo)) {
-                return vec3f(1.0, pa, lo);
+            if (hi - lo > sh_eps_at(scale, hi)) {
+                *a = max(pa, hi);
+                if (lo - pa > sh_eps_at(scale, lo)) {
+                    return vec3f(1.0, pa, lo);
+                }
             }
         } else if (last && unbounded) {
             return vec3f(1.0, pa, -1.0);
         } else if (e - pa > sh_eps_at(scale, e)) {
             return vec3f(1.0, pa, e);
+        }
+        if (*m > n) {
+            break;
         }
     }
     return vec3f(0.0);
