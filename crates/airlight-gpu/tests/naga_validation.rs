@@ -243,8 +243,8 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
     // the renderer's own air-light pass goes through the same entry's body:
     // airlight_segment_cx's cull and frame (airlight_segment_job), with the
     // cross product and foot of its camera rays formed from pixel offsets
-    // (segment_entry.wgsl's camera_cx), and airlight_rgb's parts (tail_plan,
-    // airlight_body; the tail pieces queued, piece_airlight)
+    // (segment_entry.wgsl's camera_cx), at its two call sites: the segment
+    // in one piece, and each lit piece of a shadowed one
     let v = Variant {
         entry: shader::Entry::Eval,
         phase: shader::PhaseKind::Hg,
@@ -260,8 +260,8 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
         .functions
         .iter()
         .any(|(_, f)| f.name.as_deref() == Some("airlight_segment")));
-    assert!(frame.contains("piece_airlight(d, pc.y, pc.z, light, medium, cx, tq)"));
-    assert!(frame.contains("let sj = airlight_segment_job(d, t_min, t_max, light, medium, cx);"));
+    assert!(frame.contains("sum = sum + airlight_segment_cx(d, pc.y, pc.z, light, medium, cx);"));
+    assert!(frame.contains("sum = sum + airlight_segment_cx(d, 0.0, t_max, light, medium, cx);"));
     assert!(frame.contains("let sj = airlight_segment_job(dir, t_min, t_max, light, medium, cx);"));
     assert!(frame.contains(
         "return max(airlight_body(j, ch, tp, tail_value(tp.n, tp.top, tp.nu_lo, tp.reg, j, ch)), vec3f(0.0));"

@@ -445,8 +445,7 @@ fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
 
 // the tail of n ends: [0, top] (n = 1) or [0, top] minus [0, nu_lo] (n = 2),
 // one copy of the tail's code in a loop (both copies would run on lavapipe,
-// where a branch does not skip its code); airlight_rgb's and the renderer's
-// queued tails (segment_entry.wgsl)
+// where a branch does not skip its code)
 fn tail_value(n: i32, top: f32, nu_lo: f32, reg: u32, j: Job, ch: Chan) -> vec3f {
     var total = vec3f(0.0);
     if (n > 0) {
@@ -556,16 +555,6 @@ fn tail_plan(j: Job) -> TailPlan {
         }
     }
     return tp;
-}
-
-// tp without its tail: the v pieces run to the job's end (a bounded job whose
-// tail the caller cannot take)
-fn tail_plan_none(tp: TailPlan, j: Job) -> TailPlan {
-    var t = tp;
-    t.n = 0;
-    t.y_end = min(j.geo2.z, V_END);
-    t.count = 0;
-    return t;
 }
 
 // start + the v pieces of the job from its start up to tp.y_end (tail_plan):

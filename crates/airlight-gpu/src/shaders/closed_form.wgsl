@@ -76,29 +76,3 @@ fn airlight_rgb(j: Job, ch: Chan) -> vec3f {
     return select(out, vec3f(out.x), nch == 1);
 }
 
-// the series variants' split of airlight_rgb (airlight.wgsl: tail_plan,
-// airlight_body, tail_value), which the renderer's air-light pass calls to
-// defer the tail: the closed form has no tail piece (n = 0), and its body is
-// the whole air-light
-struct TailPlan {
-    n: i32,
-    top: f32,
-    nu_lo: f32,
-    reg: u32,
-}
-
-fn tail_plan(j: Job) -> TailPlan {
-    return TailPlan(0, 0.0, 0.0, 0u);
-}
-
-fn tail_plan_none(tp: TailPlan, j: Job) -> TailPlan {
-    return tp;
-}
-
-fn airlight_body(j: Job, ch: Chan, tp: TailPlan, start: vec3f) -> vec3f {
-    return start + airlight_rgb(j, ch);
-}
-
-fn tail_value(n: i32, top: f32, nu_lo: f32, reg: u32, j: Job, ch: Chan) -> vec3f {
-    return vec3f(0.0);
-}

@@ -7,9 +7,13 @@
 // its cross product and foot from pixel offsets, camera_cx below) and the
 // air-light, through the body of the library's public entry,
 // airlight_segment_cx (airlight_api.wgsl: the cone cull, the frame, the
-// variant's airlight()) on
-// each lit piece of the segment (shadow.wgsl), added to out[k].xyz; a light
-// whose lit cone the segment misses costs only segment_may_be_lit.
+// variant's airlight_rgb, its tail included) on each lit piece of the
+// segment (shadow.wgsl), added to out[k].xyz; a light whose lit cone the
+// segment misses costs only segment_may_be_lit. (The tails were queued and
+// evaluated once per chunk of lights until the fourth round of docs/gpu.md:
+// with the loops tested at the end, the queue's private array cost more
+// than the masked tails it saved; 273 against 299 ms a 960x540 stage frame
+// without shadows, 439 against 498 ms with them.)
 // seg_lights: an AirlightMedium ([0] sigma_s (w: 1 grey), [1] sigma_t, [2]
 // phase params), then per light (SEG_STRIDE = 6 vec4) an AirlightLight of 4
 // vec4: (q, kind), (axis, shadows: 1 when the light's air-light is shadowed,
@@ -103,105 +107,14 @@ fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last
     return vec3f(0.0);
 }
 
-// The tail pieces (airlight.wgsl's tail_plan: the far end t -> inf, a Taylor
-// series against E_n moments; the largest code of the air-light) are not
-// evaluated where each piece's air-light is, but queued and evaluated after
-// the chunk of lights (segment_main): on lavapipe every line of a call runs
-// for the whole SIMD group whether or not a lane takes its branch, so the
-// tail's code inline cost every (light, lit piece) call, and queued it costs
-// each chunk max(1, the busiest lane's queued pieces) evaluations. An entry
-// is the tail of one job ([0, top], or [0, top] minus [0, nu_lo] in nu): what
-// tail_piece reads of the job and its channels, and its weight (the
-// attenuation to the piece's start times the light's intensity). Its value
-// is clamped at 0 on its own, as airlight_rgb clamps each job's air-light,
-// so that a job whose tail is not finite loses only its own tail.
-struct TailEntry {
-    // (H per channel, v_lo)
-    hv: vec4f,
-    // (E_lo per channel, A)
-    ea: vec4f,
-    // (ln_pre per channel, top)
-    lb: vec4f,
-    // the job's geo1 with x = nu_lo (0: the tail is [0, top])
-    geo1: vec4f,
-    prof: vec4f,
-    // (weight per channel, regime)
-    wr: vec4f,
-}
-
-// Room: a chunk holds at most LIT_CAP lights, each with at most one
-// unbounded piece; a bounded piece is queued only while LIT_CAP entries are
-// left for those, and otherwise takes no tail (tail_plan_none: its v pieces
-// run to its end, the planner's pieces as everywhere else). An unbounded job
-// finds room (one per light and chunk); one that did not (only where several
-// pieces of one light end beyond v = 1e30 in f32) would take tail_plan_none
-// too, whose pieces stop at v = 1e18 (airlight.wgsl's V_END).
-const TQ: i32 = 16;
-
-struct TailQueue {
-    n: i32,
-    e: array<TailEntry, TQ>,
-}
-
-fn tail_entry(j: Job, ch: Chan, tp: TailPlan, w: vec3f) -> TailEntry {
-    let nu_lo = select(0.0, tp.nu_lo, tp.n == 2);
-    return TailEntry(
-        vec4f(ch.h, j.geo0.x),
-        vec4f(ch.e_lo, j.geo2.w),
-        vec4f(ch.ln_pre, tp.top),
-        vec4f(nu_lo, j.geo1.yzw),
-        j.prof,
-        vec4f(w, f32(tp.reg)),
-    );
-}
-
-// the entry's tail, weighted: airlight.wgsl's tail_value on the job and
-// channels it was queued from (the numbers tail_piece reads; the phase is the
-// medium's)
-fn tail_entry_value(e: TailEntry, phase: vec4f) -> vec3f {
-    var j: Job;
-    j.geo0 = vec4f(e.hv.w, 0.0, 0.0, 0.0);
-    j.geo1 = vec4f(0.0, e.geo1.yzw);
-    j.geo2 = vec4f(0.0, 0.0, 0.0, e.ea.w);
-    j.geo3 = vec4f(0.0);
-    j.phase = phase;
-    j.prof = e.prof;
-    let ch = Chan(e.hv.xyz, e.ea.xyz, e.lb.xyz);
-    let nu_lo = e.geo1.x;
-    let total = tail_value(select(1, 2, nu_lo > 0.0), e.lb.w, nu_lo, u32(e.wr.w), j, ch);
-    return max(total, vec3f(0.0)) * e.wr.xyz;
-}
-
-// the air-light of one lit piece [t_min, t_max] of light's segment (the body
-// of airlight_segment_cx), its tail pieces queued in tq
-fn piece_airlight(d: vec3f, t_min: f32, t_max: f32, light: AirlightLight, medium: AirlightMedium, cx: vec4f, tq: ptr<function, TailQueue>) -> vec3f {
-    let sj = airlight_segment_job(d, t_min, t_max, light, medium, cx);
-    if (!sj.ok) {
-        return vec3f(0.0);
-    }
-    var tp = tail_plan(sj.j);
-    let w = sj.att * light.intensity.xyz;
-    if (tp.n > 0) {
-        let n = (*tq).n;
-        let unbounded = sj.j.geo0.y < 0.0;
-        if (n < select(TQ - i32(LIT_CAP), TQ, unbounded)) {
-            (*tq).e[n] = tail_entry(sj.j, sj.ch, tp, w);
-            (*tq).n = n + 1;
-        } else {
-            tp = tail_plan_none(tp, sj.j);
-        }
-    }
-    return max(airlight_body(sj.j, sj.ch, tp, vec3f(0.0)), vec3f(0.0)) * w;
-}
-
 // light li's air-light on the lit pieces of [0, t_max] (t_max < 0:
 // unbounded): per window of the occluded union (shadow.wgsl: one, unless
 // more than SHK intervals overflow the list) the occluders once, then its
 // lit pieces (the gaps between its intervals longer than SH_EPS, and the
 // last one up to the window's end), each through the one call site of
-// piece_airlight (airlight_segment's body, its tail queued). A light that is
-// not shadowed has the one piece [0, t_max].
-fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium, k: u32, tq: ptr<function, TailQueue>) -> vec3f {
+// airlight_segment_cx (the library's entry, airlight_api.wgsl). A light
+// that is not shadowed has the one piece [0, t_max].
+fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium, k: u32) -> vec3f {
     let lw = scene[params.offs2.x + 3u * li].xyz;
     let shadowed = light.axis.w > 0.5;
     let unbounded = t_max < 0.0;
@@ -227,7 +140,7 @@ fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium
             loop {
                 // formed here, per piece, not kept live through the occluder walk
                 let cx = camera_cx(k, d, 3u + SEG_STRIDE * li);
-                sum = sum + piece_airlight(d, pc.y, pc.z, light, medium, cx, tq);
+                sum = sum + airlight_segment_cx(d, pc.y, pc.z, light, medium, cx);
                 pc = next_piece(&a, &m, sp.n, e, last, unbounded, scale);
                 if (pc.x == 0.0) {
                     break;
@@ -266,8 +179,6 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
     var sum = vec3f(0.0);
     let n_lights = params.counts2.x;
     var next = 0u;
-    var tq: TailQueue;
-    var tails = vec3f(0.0);
     loop {
         // the lights whose lit cone the segment may meet (segment_may_be_lit),
         // up to LIT_CAP at a time (this invocation's row of workgroup
@@ -317,11 +228,11 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
                     // the frame's cross product and foot from pixel offsets where
                     // the host sent the light's image (camera_cx)
                     let cx = camera_cx(k, d, b);
-                    sum = sum + piece_airlight(d, 0.0, t_max, light, medium, cx, &tq);
+                    sum = sum + airlight_segment_cx(d, 0.0, t_max, light, medium, cx);
                 } else {
                     // the lit pieces (shadow.wgsl; [0, t_max] itself for a light
                     // that is not shadowed)
-                    sum = sum + shadowed_airlight(d, t_max, li, light, medium, k, &tq);
+                    sum = sum + shadowed_airlight(d, t_max, li, light, medium, k);
                 }
                 i = i + 1u;
                 if (i >= n_lit) {
@@ -329,21 +240,9 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
                 }
             }
         }
-        // the chunk's queued tail pieces (piece_airlight; loop_note)
-        var q = 0;
-        if (tq.n > 0) {
-            loop {
-                tails = tails + tail_entry_value(tq.e[q], medium.phase);
-                q = q + 1;
-                if (q >= tq.n) {
-                    break;
-                }
-            }
-        }
-        tq.n = 0;
         if (next >= n_lights) {
             break;
         }
     }
-    out[kl] = vec4f(prev.xyz + sum + tails, t_max);
+    out[kl] = vec4f(prev.xyz + sum, t_max);
 }
