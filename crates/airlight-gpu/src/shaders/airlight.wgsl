@@ -223,8 +223,8 @@ fn kinks_v(j: Job) -> Kinks {
     let d_c = j.geo1.z;
     let cone = omc_form(j);
     // (loop_note: the exit test at the end; cs.x >= 1 for every kind with kinks)
-    var i = 0;
     if (cs.x > 0.0) {
+        var i = 0;
         loop {
             let c = select(cs.y, cs.z, i == 1);
             var r: vec3f;

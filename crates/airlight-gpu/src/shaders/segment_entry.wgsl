@@ -214,8 +214,8 @@ fn segment_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocat
         // of the body and are entered only where there is work (an `if`
         // around them); a WGSL `continuing { break if }` block measured
         // slower than the plain test (docs/gpu.md, fourth round)
-        var i = 0u;
         if (n_lit > 0u) {
+            var i = 0u;
             loop {
                 let li = seg_lit[sh_id][i];
                 let b = 3u + SEG_STRIDE * li;
