@@ -67,6 +67,8 @@ pub const MODULES: &[Module] = &[
     module!("render_entry", ["intersect", "table"]),
     module!("shadow", ["intersect"]),
     module!("airlight_api", ["frame", "job"]),
+    module!("window", ["airlight", "shadow", "airlight_api", "frame"]),
+    module!("window_closed", ["closed_form", "shadow", "airlight_api"]),
     module!("segment_entry", ["render_entry", "airlight_api", "shadow"]),
     module!("resolve_entry", []),
 ];
@@ -596,7 +598,10 @@ pub fn frame_source(v: Variant, shadows: bool) -> Result<String, GpuError> {
         entry: Entry::Eval,
         ..v
     };
-    let mut roots = vec!["segment_entry"];
+    // a shadowed segment's lit pieces (window.wgsl: one job a window with
+    // the planner; window_closed.wgsl: a closed form a piece)
+    let window = if ev.closed_form() { "window_closed" } else { "window" };
+    let mut roots = vec!["segment_entry", window];
     // the frame path reads its tables from the scene buffer (intersect.wgsl)
     roots.extend(
         ev.roots()

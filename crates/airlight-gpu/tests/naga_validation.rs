@@ -11,6 +11,8 @@ use airlight_gpu::shader::{self, compose, SeriesParams, Variant, MODULES};
 /// it), validated with a stand-in.
 fn context(name: &str) -> &'static [&'static str] {
     match name {
+        // the frame's modules read tables from the scene buffer (intersect.wgsl)
+        "window" => &["phase_hg", "profile_cos_power", "profile_cone", "profile_table"],
         "airlight" => &[
             "phase_hg",
             "profile_cos_power",
@@ -21,7 +23,7 @@ fn context(name: &str) -> &'static [&'static str] {
         "table" | "profile_table" => &["table_eval"],
         "eval_entry" => &["closed_form"],
         "frame_entry" => &["closed_form"],
-        "segment_entry" => &["closed_form"],
+        "segment_entry" => &["closed_form", "window_closed"],
         "airlight_api" => &["closed_form"],
         _ => &[],
     }
@@ -60,7 +62,7 @@ fn every_module_file_is_registered_and_validates() {
         assert_eq!(disk, m.source, "{}", m.name);
         let mut roots = vec![m.name];
         roots.extend_from_slice(context(m.name));
-        let mut hdr = if m.name == "airlight" {
+        let mut hdr = if m.name == "airlight" || m.name == "window" {
             h.clone()
         } else {
             SeriesParams::for_tolerance(1e-6).consts()
@@ -69,7 +71,7 @@ fn every_module_file_is_registered_and_validates() {
             // Variant::header's const (pow, not binary powering)
             hdr.push_str("const COS_POWER_INT: bool = false;\n");
         }
-        if m.name != "airlight" {
+        if m.name != "airlight" && m.name != "window" {
             // Variant::header's profile kinds, every kind compiled in
             // (render_entry's light_profile)
             hdr.push_str(&shader::profile_kind_consts(true, true, true));
@@ -243,8 +245,10 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
     // the renderer's own air-light pass goes through the same entry's body:
     // airlight_segment_cx's cull and frame (airlight_segment_job), with the
     // cross product and foot of its camera rays formed from pixel offsets
-    // (segment_entry.wgsl's camera_cx), at its two call sites: the segment
-    // in one piece, and each lit piece of a shadowed one
+    // (segment_entry.wgsl's camera_cx): the segment in one piece through
+    // airlight_segment_cx, a shadowed one's lit pieces a window at a time
+    // from one airlight_segment_job (window.wgsl), or, in the closed form's
+    // variants, each through airlight_segment_cx (window_closed.wgsl)
     let v = Variant {
         entry: shader::Entry::Eval,
         phase: shader::PhaseKind::Hg,
@@ -260,7 +264,21 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
         .functions
         .iter()
         .any(|(_, f)| f.name.as_deref() == Some("airlight_segment")));
-    assert!(frame.contains("sum = sum + airlight_segment_cx(d, pc.y, pc.z, light, medium, cx);"));
+    assert!(frame.contains("let sj = airlight_segment_job(d, first.y, pl.z, light, medium, cx);"));
+    assert!(frame.contains("let tp = tail_plan_from(j, v_from);"));
+    assert!(!frame.contains("sum = sum + airlight_segment_cx(d, pc.y, pc.z, light, medium, cx);"));
+    let iso = Variant {
+        phase: shader::PhaseKind::Isotropic,
+        cos_power: false,
+        cone: false,
+        tabulated: false,
+        ..v
+    };
+    assert!(iso.closed_form());
+    let closed = shader::frame_source(iso, true).unwrap();
+    shader::validate(&closed).unwrap();
+    assert!(closed.contains("sum = sum + airlight_segment_cx(d, pc.y, pc.z, light, medium, cx);"));
+    assert!(!closed.contains("tail_plan_from"));
     assert!(frame.contains("sum = sum + airlight_segment_cx(d, 0.0, t_max, light, medium, cx);"));
     assert!(frame.contains("let sj = airlight_segment_job(dir, t_min, t_max, light, medium, cx);"));
     assert!(frame.contains(

@@ -485,7 +485,15 @@ fn tail_value(n: i32, top: f32, nu_lo: f32, reg: u32, j: Job, ch: Chan) -> vec3f
 // what lies beyond is below 1e-36 times the largest f, and cos^e ~ v^-e
 // there).
 fn tail_plan(j: Job) -> TailPlan {
-    let v_lo = j.geo0.x;
+    return tail_plan_from(j, j.geo0.x);
+}
+
+// tail_plan for a tail that may begin no earlier than v_from >= v_lo (the
+// start of the last lit piece of a shadowed segment's job,
+// segment_entry.wgsl's window_airlight: the tail then lies inside that
+// piece, as the piece's own job would put it; v_from = v_lo: tail_plan)
+fn tail_plan_from(j: Job, v_from: f32) -> TailPlan {
+    let v_lo = v_from;
     let unbounded = j.geo0.y < 0.0;
     let v_hi = j.geo0.y;
     let x_ref = j.geo2.x;

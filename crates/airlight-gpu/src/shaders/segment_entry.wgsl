@@ -73,47 +73,13 @@ fn camera_cx(k: u32, d: vec3f, b: u32) -> vec4f {
     return vec4f(qf * c, qf * (1.0 + x_l * cs.x + y_l * cs.y));
 }
 
-// the next lit piece (ok, a, b; b < 0: unbounded) of the window [a, e] whose
-// occluded intervals are the n entries of this invocation's list (shadow.wgsl),
-// from entry *m on (*m == n: the piece up to the window's end e; last: e is
-// the segment's end t1); gaps and pieces no longer than SH_EPS are skipped
-fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last: bool, unbounded: bool, scale: f32) -> vec3f {
-    // (the exit test at the end of the body: loop_note below)
-    if (*m > n) {
-        return vec3f(0.0);
-    }
-    loop {
-        let k = *m;
-        *m = k + 1;
-        let pa = *a;
-        if (k < n) {
-            let lo = sh_lo[sh_id][k];
-            let hi = sh_hi[sh_id][k];
-            if (hi - lo > sh_eps_at(scale, hi)) {
-                *a = max(pa, hi);
-                if (lo - pa > sh_eps_at(scale, lo)) {
-                    return vec3f(1.0, pa, lo);
-                }
-            }
-        } else if (last && unbounded) {
-            return vec3f(1.0, pa, -1.0);
-        } else if (e - pa > sh_eps_at(scale, e)) {
-            return vec3f(1.0, pa, e);
-        }
-        if (*m > n) {
-            break;
-        }
-    }
-    return vec3f(0.0);
-}
-
 // light li's air-light on the lit pieces of [0, t_max] (t_max < 0:
 // unbounded): per window of the occluded union (shadow.wgsl: one, unless
-// more than SHK intervals overflow the list) the occluders once, then its
-// lit pieces (the gaps between its intervals longer than SH_EPS, and the
-// last one up to the window's end), each through the one call site of
-// airlight_segment_cx (the library's entry, airlight_api.wgsl). A light
-// that is not shadowed has the one piece [0, t_max].
+// more than SHK intervals overflow the list) the occluders once, then the
+// window's lit pieces (the gaps between its intervals longer than SH_EPS,
+// and the last one up to the window's end) from one job (window_airlight).
+// A light that is not shadowed has the one piece [0, t_max], whose job is
+// airlight_segment_cx's.
 fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium, k: u32) -> vec3f {
     let lw = scene[params.offs2.x + 3u * li].xyz;
     let shadowed = light.axis.w > 0.5;
@@ -132,21 +98,9 @@ fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium
         }
         let e = sp.e;
         let last = e >= t1;
-        var a = sp.s;
-        var m = 0;
-        var pc = next_piece(&a, &m, sp.n, e, last, unbounded, scale);
-        if (pc.x != 0.0) {
-            // the exit test at the end (loop_note)
-            loop {
-                // formed here, per piece, not kept live through the occluder walk
-                let cx = camera_cx(k, d, 3u + SEG_STRIDE * li);
-                sum = sum + airlight_segment_cx(d, pc.y, pc.z, light, medium, cx);
-                pc = next_piece(&a, &m, sp.n, e, last, unbounded, scale);
-                if (pc.x == 0.0) {
-                    break;
-                }
-            }
-        }
+        // formed here, per window, not kept live through the occluder walk
+        let cx = camera_cx(k, d, 3u + SEG_STRIDE * li);
+        sum = sum + window_airlight(d, cx, light, medium, sp.n, sp.s, e, last, unbounded, scale);
         if (last) {
             break;
         }

@@ -436,3 +436,37 @@ fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, li: u32) {
     }
     sh_mesh(sp, l, o, d, u32(c1.x), u32(c1.y), u32(c1.z), u32(c1.w));
 }
+
+// the next lit piece (ok, a, b; b < 0: unbounded) of the window [a, e] whose
+// occluded intervals are the n entries of this invocation's list (shadow.wgsl),
+// from entry *m on (*m == n: the piece up to the window's end e; last: e is
+// the segment's end t1); gaps and pieces no longer than SH_EPS are skipped
+fn next_piece(a: ptr<function, f32>, m: ptr<function, i32>, n: i32, e: f32, last: bool, unbounded: bool, scale: f32) -> vec3f {
+    // (the exit test at the end of the body: segment_entry.wgsl's loop_note)
+    if (*m > n) {
+        return vec3f(0.0);
+    }
+    loop {
+        let k = *m;
+        *m = k + 1;
+        let pa = *a;
+        if (k < n) {
+            let lo = sh_lo[sh_id][k];
+            let hi = sh_hi[sh_id][k];
+            if (hi - lo > sh_eps_at(scale, hi)) {
+                *a = max(pa, hi);
+                if (lo - pa > sh_eps_at(scale, lo)) {
+                    return vec3f(1.0, pa, lo);
+                }
+            }
+        } else if (last && unbounded) {
+            return vec3f(1.0, pa, -1.0);
+        } else if (e - pa > sh_eps_at(scale, e)) {
+            return vec3f(1.0, pa, e);
+        }
+        if (*m > n) {
+            break;
+        }
+    }
+    return vec3f(0.0);
+}
