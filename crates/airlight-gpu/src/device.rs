@@ -15,11 +15,14 @@ pub struct Gpu {
 }
 
 /// The limits requested: WebGPU's defaults (every adapter wgpu supports
-/// offers them), with storage buffers as large as the adapter allows.
+/// offers them), with storage and uniform buffers as large as the adapter
+/// allows.
 pub fn required_limits(adapter: &wgpu::Adapter) -> wgpu::Limits {
     let a = adapter.limits();
     wgpu::Limits {
         max_storage_buffer_binding_size: a.max_storage_buffer_binding_size,
+        // the renderer's uniform pages of the scene (render.rs's buffer_layout)
+        max_uniform_buffer_binding_size: a.max_uniform_buffer_binding_size,
         max_buffer_size: a.max_buffer_size,
         ..wgpu::Limits::downlevel_defaults()
     }

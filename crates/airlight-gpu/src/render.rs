@@ -46,7 +46,7 @@ use airlight_core::{Method, Profile};
 
 use crate::device::{groups_for, pipeline, Gpu};
 use crate::error::GpuError;
-use crate::shader::{self, profile_params, Entry, PhaseKind, SeriesParams, Variant};
+use crate::shader::{self, profile_params, BufferLayout, Entry, PhaseKind, SeriesParams, Variant};
 
 /// A rendered image: linear RGB radiance, row-major, top row first.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -76,6 +76,16 @@ pub struct RenderOptions {
     /// image (docs/gpu.md): the device frame before that remedy, for tests
     /// that measure what the offsets buy. Off by default.
     pub plain_frame: bool,
+    /// Bind the scene and the lights' constants as storage buffers even
+    /// where they fit uniform buffers (the layout before docs/gpu.md's fifth
+    /// round; the image is the same, bit for bit): for tests and
+    /// measurements. Off by default.
+    pub storage_buffers: bool,
+    /// The vec4s of one uniform page of the scene (a power of two; default:
+    /// the device's `max_uniform_buffer_binding_size` / 16, at most 4096):
+    /// for tests of a scene split over several pages.
+    #[doc(hidden)]
+    pub uniform_page: Option<u32>,
 }
 
 /// What a render did, besides the image.
@@ -455,8 +465,9 @@ fn light_image(camera: &Camera, spp: u32, q: [f64; 3]) -> [[f32; 4]; 2] {
 /// and reused across frames and scenes.
 #[derive(Default)]
 pub struct Pipelines {
-    /// Keyed by the variant and whether the walk of shadowed lights is in.
-    frames: BTreeMap<(Variant, bool), (wgpu::ComputePipeline, wgpu::ComputePipeline)>,
+    /// Keyed by the variant, whether the walk of shadowed lights is in, and
+    /// how the scene and the lights are bound.
+    frames: BTreeMap<(Variant, bool, BufferLayout), (wgpu::ComputePipeline, wgpu::ComputePipeline)>,
     resolve: Option<wgpu::ComputePipeline>,
 }
 
@@ -473,9 +484,10 @@ impl Pipelines {
         device: &wgpu::Device,
         variant: Variant,
         shadows: bool,
+        layout: BufferLayout,
     ) -> Result<(wgpu::ComputePipeline, wgpu::ComputePipeline, wgpu::ComputePipeline), GpuError> {
-        if let btree_map::Entry::Vacant(e) = self.frames.entry((variant, shadows)) {
-            let src = shader::frame_source(variant, shadows)?;
+        if let btree_map::Entry::Vacant(e) = self.frames.entry((variant, shadows, layout)) {
+            let src = shader::frame_source_with(variant, shadows, layout)?;
             let shade = pipeline(device, &src, "render_main", "airlight render")?;
             let seg = pipeline(device, &src, "segment_main", "airlight air-light")?;
             e.insert((shade, seg));
@@ -484,7 +496,7 @@ impl Pipelines {
             let src = shader::resolve_source()?;
             self.resolve = Some(pipeline(device, &src, "resolve_main", "airlight resolve")?);
         }
-        let (a, b) = &self.frames[&(variant, shadows)];
+        let (a, b) = &self.frames[&(variant, shadows, layout)];
         Ok((a.clone(), b.clone(), self.resolve.clone().expect("compiled above")))
     }
 
@@ -565,11 +577,66 @@ pub struct Renderer {
     /// Light positions (f64), for the per-frame constants relative to the camera.
     light_pos: Vec<[f64; 3]>,
     air: bool,
-    scene_buf: wgpu::Buffer,
+    /// How the scene and the lights are bound (buffer_layout).
+    layout: BufferLayout,
+    storage_buffers: bool,
+    uniform_page: Option<u32>,
+    /// The scene: one storage buffer, or layout.scene_pages uniform pages.
+    scene_bufs: Vec<wgpu::Buffer>,
     seg_buf: wgpu::Buffer,
     target: Option<Target>,
     /// Statistics of the last frame (build_s: the host's per-frame upload).
     pub stats: RenderStats,
+}
+
+/// How a scene of `scene_len` vec4s with `lights_len` vec4s of light
+/// constants is bound on `device` (shader::BufferLayout): uniform buffers
+/// where they fit the device's `max_uniform_buffer_binding_size` (pages of
+/// at most 4096 vec4s, or `page` where a test asks for smaller ones; at most
+/// MAX_SCENE_PAGES of them) and its `max_uniform_buffers_per_shader_stage`
+/// (the pass's params take one), else storage buffers; all storage where
+/// `storage` asks for it. The lights' array and the pages are declared at
+/// their full length, so that a scene of another size reuses the pipelines
+/// while it needs as many pages.
+fn buffer_layout(
+    device: &wgpu::Device,
+    storage: bool,
+    page: Option<u32>,
+    scene_len: usize,
+    lights_len: usize,
+) -> BufferLayout {
+    if storage {
+        return BufferLayout::STORAGE;
+    }
+    let lim = device.limits();
+    let most = (lim.max_uniform_buffer_binding_size / 16).min(4096) as u32;
+    if most == 0 {
+        return BufferLayout::STORAGE;
+    }
+    let full = 1u32 << (31 - most.leading_zeros());
+    let page = page.map_or(full, |p| p.clamp(1, full));
+    let page = 1u32 << (31 - page.leading_zeros());
+    let mut left = lim.max_uniform_buffers_per_shader_stage.saturating_sub(1);
+    let lights = if lights_len <= full as usize && left >= 1 {
+        left -= 1;
+        full
+    } else {
+        0
+    };
+    let pages = scene_len.max(1).div_ceil(page as usize) as u32;
+    if pages <= shader::MAX_SCENE_PAGES && pages <= left {
+        BufferLayout {
+            scene_pages: pages,
+            page,
+            lights,
+        }
+    } else {
+        BufferLayout {
+            scene_pages: 0,
+            page: 0,
+            lights,
+        }
+    }
 }
 
 fn storage_buffer(device: &wgpu::Device, label: &str, bytes: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
@@ -611,11 +678,19 @@ impl Renderer {
         let variant = scene_variant(scene, tol);
         // the frame module's SHADOWS: the walk of shadowed lights is compiled in
         let shadows = scene.has_volumetric_shadows();
-        let (shade, segment, resolve) = cache.get(device, variant, shadows)?;
+        let packed = (pack(scene), pack_segment(scene, opts.plain_frame));
+        let layout = buffer_layout(
+            device,
+            opts.storage_buffers,
+            opts.uniform_page,
+            packed.0 .0.len(),
+            packed.1.len(),
+        );
+        let (shade, segment, resolve) = cache.get(device, variant, shadows, layout)?;
         let mut pipelines = Pipelines::new();
         pipelines
             .frames
-            .insert((variant, shadows), (shade.clone(), segment.clone()));
+            .insert((variant, shadows, layout), (shade.clone(), segment.clone()));
         pipelines.resolve = Some(resolve.clone());
         let u = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
         let mut r = Renderer {
@@ -635,12 +710,15 @@ impl Renderer {
             lights_rel: Vec::new(),
             light_pos: Vec::new(),
             air: false,
-            scene_buf: storage_buffer(device, "scene", 16, u),
+            layout,
+            storage_buffers: opts.storage_buffers,
+            uniform_page: opts.uniform_page,
+            scene_bufs: Vec::new(),
             seg_buf: storage_buffer(device, "segment lights", 16, u),
             target: None,
             stats: RenderStats::default(),
         };
-        r.set_scene_inner(scene, cache)?;
+        r.set_scene_packed(scene, packed, cache)?;
         Ok(r)
     }
 
@@ -656,6 +734,18 @@ impl Renderer {
     }
 
     fn set_scene_inner(&mut self, scene: &Scene, cache: &mut Pipelines) -> Result<(), GpuError> {
+        let packed = (pack(scene), pack_segment(scene, self.plain_frame));
+        self.set_scene_packed(scene, packed, cache)
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn set_scene_packed(
+        &mut self,
+        scene: &Scene,
+        packed: ((Vec<[f32; 4]>, Params), Vec<[f32; 4]>),
+        cache: &mut Pipelines,
+    ) -> Result<(), GpuError> {
+        let ((buf, params), lights) = packed;
         let tol = self
             .tolerance_opt
             .unwrap_or_else(|| scene_tolerance(&scene.settings.method));
@@ -663,9 +753,16 @@ impl Renderer {
         let variant = scene_variant(scene, tol);
         // the frame module's SHADOWS: the walk of shadowed lights is compiled in
         let shadows = scene.has_volumetric_shadows();
+        let layout = buffer_layout(
+            &self.device,
+            self.storage_buffers,
+            self.uniform_page,
+            buf.len(),
+            lights.len(),
+        );
         let mut rebind = false;
-        if variant != self.variant || shadows != self.shadows || self.target.is_none() {
-            let (a, b, c) = cache.get(&self.device, variant, shadows)?;
+        if variant != self.variant || shadows != self.shadows || layout != self.layout || self.target.is_none() {
+            let (a, b, c) = cache.get(&self.device, variant, shadows, layout)?;
             self.shade = a;
             self.segment = b;
             self.resolve = c;
@@ -673,22 +770,41 @@ impl Renderer {
             self.shadows = shadows;
             rebind = true;
         }
-        let (buf, params) = pack(scene);
-        let lights = pack_segment(scene, self.plain_frame);
         let u = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
-        let scene_bytes = (buf.len() * 16).max(16) as u64;
-        if self.scene_buf.size() != scene_bytes {
-            self.scene_buf = storage_buffer(&self.device, "scene", scene_bytes, u);
+        let uni = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
+        // the scene: one storage buffer, or full uniform pages (a binding
+        // covers its array's whole declared length)
+        let sizes: Vec<u64> = if layout.scene_pages == 0 {
+            vec![(buf.len() * 16).max(16) as u64]
+        } else {
+            vec![layout.page as u64 * 16; layout.scene_pages as usize]
+        };
+        if layout != self.layout || self.scene_bufs.iter().map(|b| b.size()).ne(sizes.iter().copied()) {
+            let usage = if layout.scene_pages == 0 { u } else { uni };
+            self.scene_bufs = sizes
+                .iter()
+                .map(|&n| storage_buffer(&self.device, "scene", n, usage))
+                .collect();
             rebind = true;
         }
-        if !buf.is_empty() {
-            self.queue.write_buffer(&self.scene_buf, 0, bytemuck::cast_slice(&buf));
+        let per = if layout.scene_pages == 0 {
+            buf.len().max(1)
+        } else {
+            layout.page as usize
+        };
+        for (b, chunk) in self.scene_bufs.iter().zip(buf.chunks(per)) {
+            self.queue.write_buffer(b, 0, bytemuck::cast_slice(chunk));
         }
-        let seg_bytes = (lights.len() * 16).max(16) as u64;
-        if self.seg_buf.size() != seg_bytes {
-            self.seg_buf = storage_buffer(&self.device, "segment lights", seg_bytes, u);
+        let (seg_bytes, seg_usage) = if layout.lights == 0 {
+            ((lights.len() * 16).max(16) as u64, u)
+        } else {
+            (layout.lights as u64 * 16, uni)
+        };
+        if layout != self.layout || self.seg_buf.size() != seg_bytes {
+            self.seg_buf = storage_buffer(&self.device, "segment lights", seg_bytes, seg_usage);
             rebind = true;
         }
+        self.layout = layout;
         self.scene_host = buf;
         self.params = params;
         self.lights_rel = lights;
@@ -700,6 +816,12 @@ impl Renderer {
         }
         self.params.counts2[1] = spp;
         Ok(())
+    }
+
+    /// How the scene and the lights' constants are bound on this device
+    /// (uniform pages where they fit, else storage buffers; docs/gpu.md).
+    pub fn buffer_layout(&self) -> BufferLayout {
+        self.layout
     }
 
     /// The storage texture the frames land in (rgba32float, the camera's
@@ -798,26 +920,36 @@ impl Renderer {
         }
         let d = &self.device;
         let (ps, rs) = (std::mem::size_of::<Params>(), std::mem::size_of::<ResolveParams>());
+        // the scene's storage buffer at 0, or its uniform pages
+        let scene_entries: Vec<wgpu::BindGroupEntry<'_>> = self
+            .scene_bufs
+            .iter()
+            .zip(shader::SCENE_PAGE_BINDINGS)
+            .map(|(buf, binding)| entry(binding, buf))
+            .collect();
         let binds = (0..n)
             .map(|b| {
                 let b_shade = d.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("render pass"),
                     layout: &self.shade.get_bind_group_layout(0),
                     entries: &[
-                        entry(0, &self.scene_buf),
-                        entry(1, &samples),
-                        slice(2, &params_buf, b * strides.0, ps),
-                    ],
+                        &scene_entries[..],
+                        &[entry(1, &samples), slice(2, &params_buf, b * strides.0, ps)],
+                    ]
+                    .concat(),
                 });
                 let b_seg = d.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("air-light pass"),
                     layout: &self.segment.get_bind_group_layout(0),
                     entries: &[
-                        entry(0, &self.scene_buf),
-                        entry(1, &samples),
-                        slice(2, &params_buf, b * strides.0, ps),
-                        entry(3, &self.seg_buf),
-                    ],
+                        &scene_entries[..],
+                        &[
+                            entry(1, &samples),
+                            slice(2, &params_buf, b * strides.0, ps),
+                            entry(3, &self.seg_buf),
+                        ],
+                    ]
+                    .concat(),
                 });
                 let b_res = d.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("resolve pass"),

@@ -612,6 +612,105 @@ pub fn frame_source(v: Variant, shadows: bool) -> Result<String, GpuError> {
     compose(&roots, &header)
 }
 
+/// How a frame module binds the scene buffer and the lights' constants
+/// (render.rs chooses per scene and device): storage buffers, or uniform
+/// buffers where they fit. On lavapipe (Mesa 22.3) a storage-buffer load at
+/// a per-invocation address is a loop over the SIMD lanes that inserts each
+/// lane's value into a vector kept in a stack slot and reloads it, a
+/// store-forwarding stall per lane and component on a CPU without AVX-512
+/// (about 20 cycles each on an AMD EPYC), whereas a uniform-buffer load
+/// gathers with constant lane indices, in registers (docs/gpu.md, fifth
+/// round). The values read are the same either way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct BufferLayout {
+    /// Uniform pages the scene buffer is split into (0: one storage
+    /// buffer), at most [`MAX_SCENE_PAGES`], bound at
+    /// [`SCENE_PAGE_BINDINGS`].
+    pub scene_pages: u32,
+    /// vec4s a page holds (a power of two).
+    pub page: u32,
+    /// vec4s of the lights' uniform buffer (0: a storage buffer).
+    pub lights: u32,
+}
+
+impl BufferLayout {
+    /// Both buffers as storage buffers.
+    pub const STORAGE: BufferLayout = BufferLayout {
+        scene_pages: 0,
+        page: 0,
+        lights: 0,
+    };
+}
+
+/// The most uniform pages of the scene a frame module reads.
+pub const MAX_SCENE_PAGES: u32 = 4;
+
+/// The bindings of the scene's uniform pages (page 0 takes the storage
+/// buffer's binding 0).
+pub const SCENE_PAGE_BINDINGS: [u32; MAX_SCENE_PAGES as usize] = [0, 4, 5, 6];
+
+const SCENE_STORAGE_DECL: &str = "@group(0) @binding(0) var<storage, read> scene: array<vec4f>;
+fn scene_at(i: u32) -> vec4f {
+    return scene[i];
+}
+";
+
+const LIGHTS_STORAGE_DECL: &str = "@group(0) @binding(3) var<storage, read> seg_lights: array<vec4f>;";
+
+/// The WGSL of the scene's uniform pages and their `scene_at` (in place of
+/// intersect.wgsl's storage buffer): vec4 i lies on page i / page at
+/// i % page; every page is read at that offset and the one i lies on is
+/// selected (on lavapipe both sides of a branch would run anyway; a gather
+/// from a uniform buffer costs a few instructions a lane).
+pub fn uniform_scene(pages: u32, page: u32) -> String {
+    assert!((1..=MAX_SCENE_PAGES).contains(&pages) && page.is_power_of_two());
+    let mut s = String::new();
+    for (p, b) in SCENE_PAGE_BINDINGS.iter().enumerate().take(pages as usize) {
+        let name = if p == 0 {
+            "scene".to_string()
+        } else {
+            format!("scene_p{p}")
+        };
+        let _ = writeln!(s, "@group(0) @binding({b}) var<uniform> {name}: array<vec4f, {page}>;");
+    }
+    let _ = writeln!(s, "fn scene_at(i: u32) -> vec4f {{");
+    let _ = writeln!(s, "    let o = i & {}u;", page - 1);
+    let _ = writeln!(s, "    var r = scene[o];");
+    for p in 1..pages {
+        let _ = writeln!(s, "    r = select(r, scene_p{p}[o], i >= {}u);", p * page);
+    }
+    let _ = writeln!(s, "    return r;");
+    let _ = writeln!(s, "}}");
+    s
+}
+
+/// [`frame_source`] with the scene and the lights bound as `layout` says.
+pub fn frame_source_with(v: Variant, shadows: bool, layout: BufferLayout) -> Result<String, GpuError> {
+    let mut src = frame_source(v, shadows)?;
+    let swap = |src: &mut String, from: &str, to: &str| -> Result<(), GpuError> {
+        if src.matches(from).count() != 1 {
+            return Err(GpuError::Shader(format!("frame module: expected one {from:?}")));
+        }
+        *src = src.replacen(from, to, 1);
+        Ok(())
+    };
+    if layout.scene_pages > 0 {
+        swap(
+            &mut src,
+            SCENE_STORAGE_DECL,
+            &uniform_scene(layout.scene_pages, layout.page),
+        )?;
+    }
+    if layout.lights > 0 {
+        let decl = format!(
+            "@group(0) @binding(3) var<uniform> seg_lights: array<vec4f, {}>;",
+            layout.lights
+        );
+        swap(&mut src, LIGHTS_STORAGE_DECL, &decl)?;
+    }
+    Ok(src)
+}
+
 /// Parses and validates WGSL with naga, with exactly the capabilities the
 /// device is created with (no f64, no extensions): what the tests and
 /// [`crate::device`] both use.

@@ -154,11 +154,41 @@ fn frame_sources_validate_and_translate() {
             tabulated,
             series: SeriesParams::for_tolerance(1e-4),
         };
+        // the scene and the lights as storage buffers, as one uniform page
+        // and as four (render.rs's buffer_layout), the lights uniform alone
+        let layouts = [
+            shader::BufferLayout::STORAGE,
+            shader::BufferLayout {
+                scene_pages: 1,
+                page: 1024,
+                lights: 1024,
+            },
+            shader::BufferLayout {
+                scene_pages: 4,
+                page: 4096,
+                lights: 4096,
+            },
+            shader::BufferLayout {
+                scene_pages: 0,
+                page: 0,
+                lights: 256,
+            },
+        ];
         for shadows in [false, true] {
-            let src = shader::frame_source(v, shadows).unwrap();
-            let (module, info) = shader::validate(&src).unwrap_or_else(|e| panic!("frame {v:?} {shadows}: {e}"));
-            for entry in ["render_main", "segment_main"] {
-                write_all_backends(&format!("frame {v:?} shadows {shadows} {entry}"), entry, &module, &info);
+            for layout in layouts {
+                let src = shader::frame_source_with(v, shadows, layout).unwrap();
+                assert_eq!(src.contains("var<uniform> scene:"), layout.scene_pages > 0);
+                assert_eq!(src.contains("var<uniform> seg_lights:"), layout.lights > 0);
+                let (module, info) =
+                    shader::validate(&src).unwrap_or_else(|e| panic!("frame {v:?} {shadows} {layout:?}: {e}"));
+                for entry in ["render_main", "segment_main"] {
+                    write_all_backends(
+                        &format!("frame {v:?} shadows {shadows} {layout:?} {entry}"),
+                        entry,
+                        &module,
+                        &info,
+                    );
+                }
             }
         }
     }

@@ -13,6 +13,7 @@ mod common;
 
 use airlight_core::scene::{Camera, Scene};
 use airlight_core::Method;
+use airlight_gpu::shader::BufferLayout;
 use airlight_gpu::{gpu_or_skip, Image, Pipelines, RenderOptions, Renderer};
 
 /// Relative tolerance per pixel (the CPU and GPU air-light are each within
@@ -148,6 +149,7 @@ fn example_scenes_match_the_cpu_renderer() {
     rays_parallel_to_box_faces(&mut r, &gpu);
     frame_renderer_reuses_its_resources(&mut r, &gpu);
     tiled_frames_equal_the_untiled(&mut r, &gpu);
+    buffer_layouts_give_the_same_frame(&mut r, &gpu);
     rays_aimed_at_lights(&mut r, &gpu, false);
     rays_aimed_at_lights(&mut r, &gpu, true);
 }
@@ -542,6 +544,110 @@ volumetric_shadows = false
         "tiling: the stage in bands of 5 and 1 rows and a scene tiled by a {}-byte binding limit (4 bands) equal their untiled frames bit for bit",
         7 * row
     );
+}
+
+/// The scene and the lights' constants bound as uniform pages (the default
+/// where they fit), as storage buffers (`RenderOptions::storage_buffers`) or
+/// over several small pages (`uniform_page`) read the same values, so the
+/// frames agree bit for bit: the stage at 64x36 with 3 samples (its default
+/// pipelines compiled above) over four pages of 128 vec4s, and a scene of
+/// the closed-form variant (cheap to compile) over one page, over two or
+/// more, with too many pages (the scene falls back to a storage buffer, the
+/// lights stay uniform) and all storage. The 100-light street of
+/// example_scenes_match_the_cpu_renderer takes three pages of 4096 on
+/// lavapipe.
+fn buffer_layouts_give_the_same_frame(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) {
+    let frame = |cache: &mut Pipelines, scene: &Scene, storage: bool, page: Option<u32>| {
+        let opts = RenderOptions {
+            storage_buffers: storage,
+            uniform_page: page,
+            ..RenderOptions::default()
+        };
+        let mut fr = Renderer::with_pipelines(&gpu.device, &gpu.queue, scene, &opts, cache).unwrap();
+        fr.render_frame(&scene.camera).unwrap();
+        (fr.read_back().unwrap(), fr.buffer_layout())
+    };
+    let mut stage = common::scene("stage.toml", 64, 36, Method::Auto { tolerance: 1e-4 });
+    stage.settings.samples_per_pixel = 3;
+    let (whole, l0) = frame(cache, &stage, false, None);
+    assert_eq!(l0.scene_pages, 1, "{l0:?}");
+    assert!(l0.lights > 0, "{l0:?}");
+    assert!(whole.pixels.iter().any(|p| p[0] > 0.0), "a black stage");
+    let (paged, l1) = frame(cache, &stage, false, Some(128));
+    assert_eq!((l1.scene_pages, l1.page), (4, 128), "{l1:?}");
+    assert!(
+        paged == whole,
+        "the stage over four uniform pages differs from one page"
+    );
+
+    let cheap = airlight_scene::from_str(
+        r#"[camera]
+position = [0.0, 1.0, -5.0]
+look_at  = [0.0, 1.0, 0.0]
+fov_y    = 50.0
+width    = 40
+height   = 23
+[medium]
+sigma_s = [0.05, 0.04, 0.03]
+sigma_t = [0.08, 0.07, 0.06]
+[[lights]]
+type = "point"
+position = [1.0, 3.0, 0.0]
+intensity = 30.0
+[[lights]]
+type = "point"
+position = [-2.0, 1.0, 2.0]
+intensity = [5.0, 10.0, 20.0]
+[[objects]]
+type = "sphere"
+center = [0.0, 1.0, 0.0]
+radius = 0.7
+albedo = 0.6
+[[objects]]
+type = "box"
+min = [-2.5, 0.0, 0.5]
+max = [-1.5, 1.2, 1.5]
+albedo = 0.5
+[[objects]]
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+albedo = 0.4
+[render]
+volumetric_shadows = false
+"#,
+        airlight_scene::Format::Toml,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let (one, c0) = frame(cache, &cheap, false, None);
+    assert_eq!(c0.scene_pages, 1, "{c0:?}");
+    assert!(one.pixels.iter().any(|p| p[2] > 0.0), "a black scene");
+    let mut seen = vec![format!("{c0:?}")];
+    // the smallest page of 32, 64, ... that holds the scene in at most four
+    let mut multi = None;
+    for page in [32, 64, 128, 256] {
+        let (img, l) = frame(cache, &cheap, false, Some(page));
+        if l.scene_pages == 0 {
+            continue;
+        }
+        assert!(img == one, "{l:?}: the frame differs from the one-page frame");
+        seen.push(format!("{l:?}"));
+        multi = Some(l);
+        break;
+    }
+    let multi = multi.expect("a page size that splits the small scene over two to four pages");
+    assert!((2..=4).contains(&multi.scene_pages), "{multi:?}");
+    for (storage, page) in [(false, Some(1)), (true, None)] {
+        let (img, l) = frame(cache, &cheap, storage, page);
+        if storage {
+            assert_eq!(l, BufferLayout::STORAGE);
+        } else {
+            assert_eq!((l.scene_pages, l.lights > 0), (0, true), "{l:?}");
+        }
+        assert!(img == one, "{l:?}: the frame differs from the one-page frame");
+        seen.push(format!("{l:?}"));
+    }
+    eprintln!("buffer layouts: the stage over 1 and 4 uniform pages, a small scene over {seen:?}: the same frames bit for bit");
 }
 
 /// The camera looks almost straight at lights (docs/gpu.md, "The ray-light

@@ -34,12 +34,21 @@ struct Params {
     offs3: vec4u,      // offset of the lights' occluder records (shadow.wgsl), band's first row, band's rows, the BVH's escape links
 }
 
-@group(0) @binding(0) var<storage, read> scene: array<vec4f>;
 @group(0) @binding(2) var<uniform> params: Params;
+
+// The scene buffer (render.rs's pack) and its vec4 i. A storage buffer here;
+// where the scene fits, the renderer binds it as up to four uniform pages
+// instead (shader::frame_source swaps this declaration and function for the
+// generated ones of shader::uniform_scene): on lavapipe a storage load
+// gathers lane by lane through a stack slot (docs/gpu.md, fifth round)
+@group(0) @binding(0) var<storage, read> scene: array<vec4f>;
+fn scene_at(i: u32) -> vec4f {
+    return scene[i];
+}
 
 // the tabulated profiles' records (table.wgsl) of the frame path
 fn table_data(i: u32) -> vec4f {
-    return scene[params.offs2.w + i];
+    return scene_at(params.offs2.w + i);
 }
 
 const T_INF: f32 = 3.0e38;
@@ -65,8 +74,8 @@ fn ray_inv(d: vec3f) -> RayInv {
 
 fn hit_plane(o: vec3f, d: vec3f, k: u32, t_min: f32, t_max: f32) -> f32 {
     let b = params.offs.x + 2u * k;
-    let p = scene[b].xyz;
-    let n = scene[b + 1u].xyz;
+    let p = scene_at(b).xyz;
+    let n = scene_at(b + 1u).xyz;
     let dn = dot(d, n);
     if (dn == 0.0) {
         return NO_HIT;
@@ -79,7 +88,7 @@ fn hit_plane(o: vec3f, d: vec3f, k: u32, t_min: f32, t_max: f32) -> f32 {
 }
 
 fn hit_sphere(o: vec3f, d: vec3f, k: u32, t_min: f32, t_max: f32) -> f32 {
-    let s = scene[params.offs.y + 2u * k];
+    let s = scene_at(params.offs.y + 2u * k);
     let oc = s.xyz - o;
     let r = s.w;
     let b = dot(oc, d);
@@ -109,9 +118,9 @@ fn hit_sphere(o: vec3f, d: vec3f, k: u32, t_min: f32, t_max: f32) -> f32 {
 
 fn hit_triangle(o: vec3f, d: vec3f, k: u32, t_min: f32, t_max: f32) -> f32 {
     let b = params.offs.w + 3u * k;
-    let v0 = scene[b].xyz;
-    let e1 = scene[b + 1u].xyz;
-    let e2 = scene[b + 2u].xyz;
+    let v0 = scene_at(b).xyz;
+    let e1 = scene_at(b + 1u).xyz;
+    let e2 = scene_at(b + 2u).xyz;
     let p = cross(d, e2);
     let det = dot(e1, p);
     if (det == 0.0) {
@@ -141,8 +150,8 @@ fn hit_triangle(o: vec3f, d: vec3f, k: u32, t_min: f32, t_max: f32) -> f32 {
 // outside it (the same answers as the test per axis with a branch)
 fn hit_node(o: vec3f, ri: RayInv, k: u32, t_min: f32, t_max: f32) -> f32 {
     let b = params.offs.z + 2u * k;
-    let mn = scene[b].xyz;
-    let mx = scene[b + 1u].xyz;
+    let mn = scene_at(b).xyz;
+    let mx = scene_at(b + 1u).xyz;
     let t0 = (mn - o) * ri.inv;
     let t1 = (mx - o) * ri.inv;
     let tl = select(min(t0, t1), vec3f(-T_INF), ri.par);
@@ -162,7 +171,7 @@ struct TriHit {
 // node a depth-first walk visits next when it skips k's subtree; the node
 // count past the last), four to a vec4
 fn bvh_escape(eb: u32, k: u32) -> u32 {
-    return u32(scene[eb + (k >> 2u)][k & 3u]);
+    return u32(scene_at(eb + (k >> 2u))[k & 3u]);
 }
 
 // nearest triangle hit in (t_min, t_max), or the first one when `any`.
@@ -188,8 +197,8 @@ fn bvh_trace(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32, any: bool) -> TriHit
     var node = 0u;
     loop {
         let nb = params.offs.z + 2u * node;
-        let first = u32(scene[nb].w);
-        let count = u32(scene[nb + 1u].w);
+        let first = u32(scene_at(nb).w);
+        let count = u32(scene_at(nb + 1u).w);
         let enter = hit_node(o, ri, node, t_min, t_max) >= 0.0;
         if (enter && count > 0u) {
             var k = first;
@@ -233,8 +242,8 @@ fn scene_hit(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32) -> Hit {
                 t_max = t;
                 let b = params.offs.x + 2u * k;
                 h.t = t;
-                h.n = scene[b + 1u].xyz;
-                h.object = u32(scene[b].w);
+                h.n = scene_at(b + 1u).xyz;
+                h.object = u32(scene_at(b).w);
             }
             k = k + 1u;
             if (k >= params.counts.x) {
@@ -248,10 +257,10 @@ fn scene_hit(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32) -> Hit {
             let t = hit_sphere(o, d, k, t_min, t_max);
             if (t >= 0.0) {
                 t_max = t;
-                let s = scene[params.offs.y + 2u * k];
+                let s = scene_at(params.offs.y + 2u * k);
                 h.t = t;
                 h.n = (o + d * t - s.xyz) / s.w;
-                h.object = u32(scene[params.offs.y + 2u * k + 1u].x);
+                h.object = u32(scene_at(params.offs.y + 2u * k + 1u).x);
             }
             k = k + 1u;
             if (k >= params.counts.y) {
@@ -263,8 +272,8 @@ fn scene_hit(o: vec3f, d: vec3f, t_min: f32, t_max_in: f32) -> Hit {
     if (th.t >= 0.0) {
         let b = params.offs.w + 3u * th.k;
         h.t = th.t;
-        h.n = normalize(cross(scene[b + 1u].xyz, scene[b + 2u].xyz));
-        h.object = u32(scene[b].w);
+        h.n = normalize(cross(scene_at(b + 1u).xyz, scene_at(b + 2u).xyz));
+        h.object = u32(scene_at(b).w);
     }
     return h;
 }

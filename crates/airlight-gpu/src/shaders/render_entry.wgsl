@@ -18,28 +18,28 @@ const R_PI: f32 = 0.31830988618379067;
 // from the same omc
 fn light_profile(k: u32, u: vec3f) -> f32 {
     let b = params.offs2.x + 3u * k;
-    let kind = u32(scene[b].w);
+    let kind = u32(scene_at(b).w);
     if (kind == 0u) {
         return 1.0;
     }
-    let axis = scene[b + 1u].xyz;
+    let axis = scene_at(b + 1u).xyz;
     if (HAS_COS_POWER && kind == 1u) {
         let c = dot(u, axis);
         if (c <= 0.0) {
             return 0.0;
         }
-        return pow(c, scene[b + 1u].w);
+        return pow(c, scene_at(b + 1u).w);
     }
     let w = u - axis;
     let omc = 0.5 * dot(w, w);
     if (HAS_TABLE && kind == 3u) {
-        return tab_at(u32(scene[b + 1u].w), omc);
+        return tab_at(u32(scene_at(b + 1u).w), omc);
     }
     if (!HAS_CONE) {
         return 0.0;
     }
-    let omc_in = scene[b + 1u].w;
-    let omc_out = scene[b + 2u].w;
+    let omc_in = scene_at(b + 1u).w;
+    let omc_out = scene_at(b + 2u).w;
     if (omc >= omc_out) {
         return 0.0;
     }
@@ -76,7 +76,7 @@ fn camera_sample(k: u32) -> CamSample {
     let s = k - px * spp;
     let i = px % w;
     let j = px / w;
-    let so = scene[params.offs2.z + s];
+    let so = scene_at(params.offs2.z + s);
     let wf = f32(w);
     let hf = f32(hgt);
     let tan_half = params.cam_pos.w;
@@ -143,7 +143,7 @@ fn render_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocati
     let ap = abs(p);
     let eps = params.sigma_t.w * (1.0 + max(ap.x, max(ap.y, ap.z)));
     let origin = p + n * eps;
-    let albedo = scene[params.offs2.y + hit.object].xyz;
+    let albedo = scene_at(params.offs2.y + hit.object).xyz;
     var l = vec3f(0.0);
     let n_lights = params.counts2.x;
     var next = 0u;
@@ -157,8 +157,8 @@ fn render_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocati
                 let lk = next;
                 next = next + 1u;
                 let b = params.offs2.x + 3u * lk;
-                let inten = scene[b + 2u].xyz;
-                let wv = scene[b].xyz - p;
+                let inten = scene_at(b + 2u).xyz;
+                let wv = scene_at(b).xyz - p;
                 let r = length(wv);
                 if (r > 0.0 && !all(inten == vec3f(0.0))) {
                     let wl = wv / r;
@@ -184,10 +184,10 @@ fn render_main(@builtin(global_invocation_id) id: vec3u, @builtin(local_invocati
             loop {
                 let lk = rd_lit[lid][i];
                 let b = params.offs2.x + 3u * lk;
-                let wv = scene[b].xyz - p;
+                let wv = scene_at(b).xyz - p;
                 let r = length(wv);
                 if (!scene_occluded(origin, wv / r, 0.0, r - 2.0 * eps)) {
-                    l = l + albedo * scene[b + 2u].xyz * rd_g[lid][i] * transmittance(r);
+                    l = l + albedo * scene_at(b + 2u).xyz * rd_g[lid][i] * transmittance(r);
                 }
                 i = i + 1u;
                 if (i >= n_lit) {

@@ -27,6 +27,8 @@
 // A ray whose cross product with q is 0 (aimed at the light) gets no frame
 // (frame.wgsl) and that light's air-light is left out of the sample, as the
 // CPU renderer does for a ray through a light.
+// A storage buffer here; a uniform buffer where the lights fit one
+// (shader::frame_source_with, render.rs's buffer_layout), as the scene's pages.
 @group(0) @binding(3) var<storage, read> seg_lights: array<vec4f>;
 
 // per light, vec4s in seg_lights
@@ -81,7 +83,7 @@ fn camera_cx(k: u32, d: vec3f, b: u32) -> vec4f {
 // A light that is not shadowed has the one piece [0, t_max], whose job is
 // airlight_segment_cx's.
 fn shadowed_airlight(d: vec3f, t_max: f32, li: u32, light: AirlightLight, medium: AirlightMedium, k: u32) -> vec3f {
-    let lw = scene[params.offs2.x + 3u * li].xyz;
+    let lw = scene_at(params.offs2.x + 3u * li).xyz;
     let shadowed = light.axis.w > 0.5;
     let unbounded = t_max < 0.0;
     let t1 = select(t_max, SH_INF, unbounded);

@@ -130,8 +130,8 @@ fn sh_clip(lo: f32, hi: f32, a: f32, b: f32) -> vec3f {
 
 fn sh_plane(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
     let b = params.offs.x + 2u * k;
-    let p = scene[b].xyz;
-    let n = scene[b + 1u].xyz;
+    let p = scene_at(b).xyz;
+    let n = scene_at(b + 1u).xyz;
     let s = dot(n, l - p);
     if (s == 0.0) {
         return;
@@ -177,7 +177,7 @@ fn sh_cone_iv(sp: ptr<function, Spans>, lo: f32, hi: f32, pa: f32, pb: f32) -> v
 // a branch does not skip its code, each of the former fourteen inlined
 // sh_insert calls ran for every ball.
 fn sh_sphere(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
-    let sph = scene[params.offs.y + 2u * k];
+    let sph = scene_at(params.offs.y + 2u * k);
     let c = sph.xyz;
     let r = sph.w;
     let e = c - l;
@@ -276,9 +276,9 @@ fn sh_sphere(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, k: u32) {
 // triangle k of the triangle array at tb
 fn sh_triangle(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, tb: u32, k: u32) {
     let b = tb + 3u * k;
-    let v0 = scene[b].xyz;
-    let e1 = scene[b + 1u].xyz;
-    let e2 = scene[b + 2u].xyz;
+    let v0 = scene_at(b).xyz;
+    let e1 = scene_at(b + 1u).xyz;
+    let e2 = scene_at(b + 2u).xyz;
     let n = cross(e1, e2);
     let s = dot(n, l - v0);
     if (s == 0.0) {
@@ -314,8 +314,8 @@ fn sh_triangle(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, tb: u32, 
 // offset so = sn . l)?
 fn sh_node_meets(nb0: u32, k: u32, bmin: vec3f, bmax: vec3f, sn: vec3f, so: f32, mg: f32) -> bool {
     let nb = nb0 + 2u * k;
-    let lo = scene[nb].xyz - vec3f(mg);
-    let hi = scene[nb + 1u].xyz + vec3f(mg);
+    let lo = scene_at(nb).xyz - vec3f(mg);
+    let hi = scene_at(nb + 1u).xyz + vec3f(mg);
     if (any(bmin > hi) || any(bmax < lo)) {
         return false;
     }
@@ -342,8 +342,8 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, nb0: u32, tb0
     } else {
         // the wedge inside the root box: the quadrilateral l, p0, p0 + T d, l + T d
         let rb = nb0;
-        let rmin = scene[rb].xyz;
-        let rmax = scene[rb + 1u].xyz;
+        let rmin = scene_at(rb).xyz;
+        let rmax = scene_at(rb + 1u).xyz;
         var far = 0.0;
         for (var c = 0u; c < 8u; c++) {
             let x = select(rmin, rmax, vec3<bool>((c & 1u) != 0u, (c & 2u) != 0u, (c & 4u) != 0u));
@@ -378,8 +378,8 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, nb0: u32, tb0
     var node = 0u;
     loop {
         let nb = nb0 + 2u * node;
-        let first = u32(scene[nb].w);
-        let count = u32(scene[nb + 1u].w);
+        let first = u32(scene_at(nb).w);
+        let count = u32(scene_at(nb + 1u).w);
         let meets = sh_node_meets(nb0, node, bmin, bmax, snn, son, mg);
         if (meets && count > 0u) {
             var k = first;
@@ -406,8 +406,8 @@ fn sh_mesh(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, nb0: u32, tb0
 // offsets, the lists one index per vec4 (x)
 fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, li: u32) {
     let cb = params.offs3.x + 2u * li;
-    let c0 = scene[cb];
-    let c1 = scene[cb + 1u];
+    let c0 = scene_at(cb);
+    let c1 = scene_at(cb + 1u);
     // (the loops test at the end of the body, entered where there is work:
     // segment_entry.wgsl's loop_note)
     let pl = u32(c0.x);
@@ -415,7 +415,7 @@ fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, li: u32) {
     if (np > 0u) {
         var i = 0u;
         loop {
-            sh_plane(sp, l, o, d, u32(scene[pl + i].x));
+            sh_plane(sp, l, o, d, u32(scene_at(pl + i).x));
             i = i + 1u;
             if (i >= np) {
                 break;
@@ -427,7 +427,7 @@ fn sh_collect(sp: ptr<function, Spans>, l: vec3f, o: vec3f, d: vec3f, li: u32) {
     if (ns > 0u) {
         var i = 0u;
         loop {
-            sh_sphere(sp, l, o, d, u32(scene[sl + i].x));
+            sh_sphere(sp, l, o, d, u32(scene_at(sl + i).x));
             i = i + 1u;
             if (i >= ns) {
                 break;
