@@ -79,7 +79,7 @@ fn main() {
         r.render_frame(&c0).expect("frame");
         r.wait().expect("wait");
         let first_s = t.elapsed().as_secs_f64();
-        let (mut dev, mut host, mut wall) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut dev, mut host, mut wall, mut build) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for f in 0..frames {
             // a small dolly along the view, so every frame has new constants
             let p = c0.position();
@@ -91,16 +91,18 @@ fn main() {
             let ft = timer.frame(device, queue, &mut r, &cam).expect("frame");
             dev.push(ft.device_s);
             host.push(ft.host_s);
+            build.push(ft.build_s);
             wall.push(ft.wall_s);
         }
         println!(
-            "{entry} {w}x{h}, {} lights{}: first frame (compilation) {:.3} s; median over {frames} frames: device {:.3} ms, wall {:.3} ms, host {:.3} ms",
+            "{entry} {w}x{h}, {} lights{}: first frame (compilation) {:.3} s; median over {frames} frames: device {:.3} ms, wall {:.3} ms, host {:.3} ms (before the submission {:.3} ms)",
             scene.lights.len(),
             if scene.has_volumetric_shadows() { ", volumetric shadows" } else { "" },
             first_s,
             median(&dev).expect("frames") * 1e3,
             median(&wall).expect("frames") * 1e3,
-            median(&host).expect("frames") * 1e3
+            median(&host).expect("frames") * 1e3,
+            median(&build).expect("frames") * 1e3
         );
     }
 }

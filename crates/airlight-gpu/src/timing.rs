@@ -51,6 +51,11 @@ pub struct FrameTime {
     pub device_s: f64,
     /// The host's time in `render_frame_timed` (constants, recording, submission).
     pub host_s: f64,
+    /// The part of `host_s` before the submission (constants, uploads,
+    /// recording: `RenderStats::build_s`). On lavapipe the submission wakes
+    /// the driver's worker threads, which on a machine of few cores can
+    /// preempt the host thread inside `host_s` but not inside this.
+    pub build_s: f64,
     /// From the start of `render_frame_timed` to the end of the wait for the
     /// frame: host time, submission, the device's work and the wake-up.
     pub wall_s: f64,
@@ -122,12 +127,14 @@ impl FrameTimer {
         let t = Instant::now();
         renderer.render_frame_timed(camera, self.query.as_ref().map(|q| &q.set))?;
         let host_s = t.elapsed().as_secs_f64();
+        let build_s = renderer.stats.build_s;
         renderer.wait()?;
         let wall_s = t.elapsed().as_secs_f64();
         let Some(q) = &self.query else {
             return Ok(FrameTime {
                 device_s: wall_s,
                 host_s,
+                build_s,
                 wall_s,
             });
         };
@@ -145,6 +152,7 @@ impl FrameTimer {
         Ok(FrameTime {
             device_s: ts[1].wrapping_sub(ts[0]) as f64 * self.period_ns * 1e-9,
             host_s,
+            build_s,
             wall_s,
         })
     }
