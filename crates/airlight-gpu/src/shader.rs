@@ -662,8 +662,19 @@ const LIGHTS_STORAGE_DECL: &str = "@group(0) @binding(3) var<storage, read> seg_
 /// i % page; every page is read at that offset and the one i lies on is
 /// selected (on lavapipe both sides of a branch would run anyway; a gather
 /// from a uniform buffer costs a few instructions a lane).
-pub fn uniform_scene(pages: u32, page: u32) -> String {
-    assert!((1..=MAX_SCENE_PAGES).contains(&pages) && page.is_power_of_two());
+/// An error names the argument out of range (1 to [`MAX_SCENE_PAGES`]
+/// pages; a power of two for the page).
+pub fn uniform_scene(pages: u32, page: u32) -> Result<String, GpuError> {
+    if !(1..=MAX_SCENE_PAGES).contains(&pages) {
+        return Err(GpuError::Input(format!(
+            "scene_pages: {pages} uniform pages of the scene, expected 1 to {MAX_SCENE_PAGES}"
+        )));
+    }
+    if !page.is_power_of_two() {
+        return Err(GpuError::Input(format!(
+            "page: {page} vec4s a uniform page, expected a power of two"
+        )));
+    }
     let mut s = String::new();
     for (p, b) in SCENE_PAGE_BINDINGS.iter().enumerate().take(pages as usize) {
         let name = if p == 0 {
@@ -681,7 +692,7 @@ pub fn uniform_scene(pages: u32, page: u32) -> String {
     }
     let _ = writeln!(s, "    return r;");
     let _ = writeln!(s, "}}");
-    s
+    Ok(s)
 }
 
 /// [`frame_source`] with the scene and the lights bound as `layout` says.
@@ -698,7 +709,7 @@ pub fn frame_source_with(v: Variant, shadows: bool, layout: BufferLayout) -> Res
         swap(
             &mut src,
             SCENE_STORAGE_DECL,
-            &uniform_scene(layout.scene_pages, layout.page),
+            &uniform_scene(layout.scene_pages, layout.page)?,
         )?;
     }
     if layout.lights > 0 {
@@ -730,6 +741,42 @@ pub fn capabilities() -> naga::valid::Capabilities {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn uniform_scene_layouts_out_of_range_are_errors() {
+        let v = Variant {
+            entry: Entry::Eval,
+            phase: PhaseKind::Isotropic,
+            cos_power: false,
+            cos_power_int: false,
+            cone: false,
+            tabulated: false,
+            series: SeriesParams::for_tolerance(1e-3),
+        };
+        for (pages, page, field) in [(5, 1024, "scene_pages"), (2, 1000, "page"), (1, 0, "page")] {
+            let layout = BufferLayout {
+                scene_pages: pages,
+                page,
+                lights: 0,
+            };
+            let e = frame_source_with(v, false, layout).unwrap_err();
+            assert!(e.to_string().contains(field), "{e}");
+        }
+        let ok = frame_source_with(
+            v,
+            false,
+            BufferLayout {
+                scene_pages: 2,
+                page: 1024,
+                lights: 512,
+            },
+        )
+        .unwrap();
+        assert!(ok.contains("var<uniform> scene_p1: array<vec4f, 1024>;"));
+        assert!(ok.contains("r = select(r, scene_p1[o], i >= 1024u);"));
+        assert!(ok.contains("var<uniform> seg_lights: array<vec4f, 512>;"));
+        validate(&ok).unwrap();
+    }
 
     #[test]
     fn gauss_rules_are_exact_to_degree_2n_minus_1() {
