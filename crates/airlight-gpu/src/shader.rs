@@ -742,17 +742,22 @@ pub fn capabilities() -> naga::valid::Capabilities {
 mod tests {
     use super::*;
 
-    #[test]
-    fn uniform_scene_layouts_out_of_range_are_errors() {
-        let v = Variant {
+    /// The closed form's eval variant (isotropic phase, point lights).
+    fn isotropic_point(tol: f64) -> Variant {
+        Variant {
             entry: Entry::Eval,
             phase: PhaseKind::Isotropic,
             cos_power: false,
             cos_power_int: false,
             cone: false,
             tabulated: false,
-            series: SeriesParams::for_tolerance(1e-3),
-        };
+            series: SeriesParams::for_tolerance(tol),
+        }
+    }
+
+    #[test]
+    fn uniform_scene_layouts_out_of_range_are_errors() {
+        let v = isotropic_point(1e-3);
         for (pages, page, field) in [(5, 1024, "scene_pages"), (2, 1000, "page"), (1, 0, "page")] {
             let layout = BufferLayout {
                 scene_pages: pages,
@@ -817,15 +822,7 @@ mod tests {
 
     #[test]
     fn isotropic_point_variant_has_no_series_machinery() {
-        let v = Variant {
-            entry: Entry::Eval,
-            phase: PhaseKind::Isotropic,
-            cos_power: false,
-            cos_power_int: false,
-            cone: false,
-            tabulated: false,
-            series: SeriesParams::for_tolerance(1e-6),
-        };
+        let v = isotropic_point(1e-6);
         let src = v.source().unwrap();
         assert!(src.contains("module closed_form"));
         assert!(!src.contains("module series") && !src.contains("module moments") && !src.contains("profile_"));

@@ -427,6 +427,54 @@ fn frame_renderer_reuses_its_resources(cache: &mut Pipelines, gpu: &airlight_gpu
     assert!(first.pixels.iter().any(|p| p[0] > 0.0), "a black stage");
 }
 
+/// A scene of the closed-form variant (isotropic phase, point lights, no
+/// volumetric shadows: cheap to compile), 40x23 pixels with 2 samples each,
+/// for the tests of how a frame is dispatched and bound; its box's triangles
+/// and BVH make it long enough to span several small uniform pages in which
+/// an off-by-one page choice shows.
+fn small_closed_form_scene() -> Scene {
+    airlight_scene::from_str(
+        r#"[camera]
+position = [0.0, 1.0, -5.0]
+look_at  = [0.0, 1.0, 0.0]
+fov_y    = 50.0
+width    = 40
+height   = 23
+[medium]
+sigma_s = [0.05, 0.04, 0.03]
+sigma_t = [0.08, 0.07, 0.06]
+[[lights]]
+type = "point"
+position = [1.0, 3.0, 0.0]
+intensity = 30.0
+[[lights]]
+type = "point"
+position = [-2.0, 1.0, 2.0]
+intensity = [5.0, 10.0, 20.0]
+[[objects]]
+type = "sphere"
+center = [0.0, 1.0, 0.0]
+radius = 0.7
+albedo = 0.6
+[[objects]]
+type = "box"
+min = [-2.5, 0.0, 0.5]
+max = [-1.5, 1.2, 1.5]
+albedo = 0.5
+[[objects]]
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+albedo = 0.4
+[render]
+samples_per_pixel = 2
+volumetric_shadows = false
+"#,
+        airlight_scene::Format::Toml,
+    )
+    .unwrap_or_else(|e| panic!("{e}"))
+}
+
 /// Tiling (render.rs, "Bands"): a frame dispatched in bands of rows equals
 /// the untiled frame bit for bit. First the stage at 64x36 with 3 samples per
 /// pixel (its pipelines, compiled above) under `RenderOptions::band_rows` of
@@ -467,41 +515,7 @@ fn tiled_frames_equal_the_untiled(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu
     assert!(e.to_string().contains("band_rows"), "{e}");
 
     // the device's limit: 40x23 pixels, 2 samples each, 16 bytes a sample
-    let cheap = airlight_scene::from_str(
-        r#"[camera]
-position = [0.0, 1.0, -5.0]
-look_at  = [0.0, 1.0, 0.0]
-fov_y    = 50.0
-width    = 40
-height   = 23
-[medium]
-sigma_s = [0.05, 0.04, 0.03]
-sigma_t = [0.08, 0.07, 0.06]
-[[lights]]
-type = "point"
-position = [1.0, 3.0, 0.0]
-intensity = 30.0
-[[lights]]
-type = "point"
-position = [-2.0, 1.0, 2.0]
-intensity = [5.0, 10.0, 20.0]
-[[objects]]
-type = "sphere"
-center = [0.0, 1.0, 0.0]
-radius = 0.7
-albedo = 0.6
-[[objects]]
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-albedo = 0.4
-[render]
-samples_per_pixel = 2
-volumetric_shadows = false
-"#,
-        airlight_scene::Format::Toml,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let cheap = small_closed_form_scene();
     let row = 40 * 2 * 16u64;
     let whole = cache
         .render(&gpu.device, &gpu.queue, &cheap, &RenderOptions::default())
@@ -550,9 +564,10 @@ volumetric_shadows = false
 /// where they fit), as storage buffers (`RenderOptions::storage_buffers`) or
 /// over several small pages (`uniform_page`) read the same values, so the
 /// frames agree bit for bit: the stage at 64x36 with 3 samples (its default
-/// pipelines compiled above) over four pages of 128 vec4s, and a scene of
-/// the closed-form variant (cheap to compile) over one page, over two or
-/// more, with too many pages (the scene falls back to a storage buffer, the
+/// pipelines compiled above) over four pages of 128 vec4s, and the tiling
+/// test's small scene of the closed-form variant (`small_closed_form_scene`,
+/// its pipelines compiled there) over one page, over two to four, with too
+/// many pages (the scene falls back to a storage buffer, the
 /// lights stay uniform) and all storage. The 100-light street of
 /// example_scenes_match_the_cpu_renderer takes three pages of 4096 on
 /// lavapipe.
@@ -580,52 +595,14 @@ fn buffer_layouts_give_the_same_frame(cache: &mut Pipelines, gpu: &airlight_gpu:
         "the stage over four uniform pages differs from one page"
     );
 
-    let cheap = airlight_scene::from_str(
-        r#"[camera]
-position = [0.0, 1.0, -5.0]
-look_at  = [0.0, 1.0, 0.0]
-fov_y    = 50.0
-width    = 40
-height   = 23
-[medium]
-sigma_s = [0.05, 0.04, 0.03]
-sigma_t = [0.08, 0.07, 0.06]
-[[lights]]
-type = "point"
-position = [1.0, 3.0, 0.0]
-intensity = 30.0
-[[lights]]
-type = "point"
-position = [-2.0, 1.0, 2.0]
-intensity = [5.0, 10.0, 20.0]
-[[objects]]
-type = "sphere"
-center = [0.0, 1.0, 0.0]
-radius = 0.7
-albedo = 0.6
-[[objects]]
-type = "box"
-min = [-2.5, 0.0, 0.5]
-max = [-1.5, 1.2, 1.5]
-albedo = 0.5
-[[objects]]
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-albedo = 0.4
-[render]
-volumetric_shadows = false
-"#,
-        airlight_scene::Format::Toml,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let cheap = small_closed_form_scene();
     let (one, c0) = frame(cache, &cheap, false, None);
     assert_eq!(c0.scene_pages, 1, "{c0:?}");
     assert!(one.pixels.iter().any(|p| p[2] > 0.0), "a black scene");
     let mut seen = vec![format!("{c0:?}")];
-    // the smallest page of 32, 64, ... that holds the scene in at most four
+    // the smallest page of 4, 8, ... that holds the scene in at most four
     let mut multi = None;
-    for page in [32, 64, 128, 256] {
+    for page in [4, 8, 16, 32, 64] {
         let (img, l) = frame(cache, &cheap, false, Some(page));
         if l.scene_pages == 0 {
             continue;

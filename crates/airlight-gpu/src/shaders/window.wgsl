@@ -20,8 +20,9 @@ fn job_y_at(t: f32, h: f32, x_h: f32, j: Job) -> f32 {
 // The air-light of the lit pieces of one window [s, e] (the occluded
 // intervals: the n entries of this invocation's list; last: e is the
 // segment's end) from one job: its frame, tail plan and tail once for all
-// the pieces instead of once per piece (a job per piece measured slower:
-// docs/gpu.md, fifth round). The job spans the first piece's start to the
+// the pieces instead of once per piece (a job per piece measured slower on
+// the lighthouse, the same on the stage and the park: docs/gpu.md, fifth
+// round). The job spans the first piece's start to the
 // last one's end (the cone cull on that span); each piece's ends become
 // offsets y on its v axis (job_y_at: the frame's own formula), and one
 // sorted walk meets the pieces with the profile's kink intervals, each
