@@ -67,6 +67,14 @@
 //!   nearest root (`|p - (c - r)| + |p - (c + r)| = 2 r a`); inside it `cos_l` is
 //!   analytic and non-zero on a simply connected set, so the branch that is
 //!   real on the piece is analytic and `|cos_l^e| = |cos_l|^e <= T(0)^e`;
+//!   `T(0)` is also bounded by **the angle form** and the smaller taken: with
+//!   `z = cot(th/2)` (the half-angle substitution) `cos_l = A cos(th - th0)`,
+//!   `A <= 1`, and `|cos(a + i b)|^2 = cos^2 a + sinh^2 b`, so `|cos_l|` on the
+//!   ellipse is at most `A` times `sqrt(cos^2 + sinh^2)` of how far `th` can
+//!   move off the real piece's range ([`ProfileFactor::angle_bound`]); tight on
+//!   thin ellipses, where `T(0)`, the numerator's maximum over the
+//!   denominator's minimum, is loose and `e` powers the looseness (the
+//!   looseness test's median 10^5.2 to 10^4.2, p90 10^30 to 10^9.2);
 //! - a tabulated profile's cubic `I = y_i + m_i t + A_i t^2 + B_i t^3`,
 //!   `t = cos_l - c_i` (light.rs, `Table`): `|I| <= |y_i| + T (|m_i| + T (|A_i| + T |B_i|))`,
 //!   `T = T(c_i)`.
@@ -281,11 +289,14 @@ pub(crate) struct ProfileFactor {
 #[derive(Clone, Copy)]
 enum FactorKind {
     One,
-    /// `(scale T)^power`; `branch`: non-integer power, the roots of `N` are branch points
+    /// `(scale T)^power`; `branch`: non-integer power, the roots of `N` are
+    /// branch points; `trig`: `c0 = 0` (the profile is `cos_l^power`), so
+    /// that `T` is also bounded by the angle form ([`ProfileFactor::angle_bound`])
     Power {
         scale: f64,
         power: f64,
         branch: bool,
+        trig: bool,
     },
     /// `|y| + T (|m| + T (|a| + T |b|))`
     Cubic {
@@ -316,6 +327,7 @@ impl ProfileFactor {
                     scale: 1.0 / (k.omc_outer() - k.omc_inner()),
                     power: 2.0,
                     branch: false,
+                    trig: false,
                 },
             )),
             (Regime::Smooth, Profile::CosPower { exponent }) => Some(make(
@@ -324,6 +336,7 @@ impl ProfileFactor {
                     scale: 1.0,
                     power: *exponent,
                     branch: math::floor(*exponent) != *exponent,
+                    trig: true,
                 },
             )),
             (Regime::Interval(i), Profile::Tabulated(t)) => {
@@ -432,9 +445,87 @@ impl ProfileFactor {
         let t = qb_up / (lo_one * lo_one);
         match self.kind {
             FactorKind::One => 0.0,
-            FactorKind::Power { scale, power, .. } => power * (fast_ln(scale * t) + LN_MARGIN),
+            FactorKind::Power { scale, power, trig, .. } => {
+                let t = if trig {
+                    t.min(self.angle_bound(c, ra, lo_one, rho))
+                } else {
+                    t
+                };
+                power * (fast_ln(scale * t) + LN_MARGIN)
+            }
             FactorKind::Cubic { k } => fast_ln(k[0] + t * (k[1] + t * (k[2] + t * k[3]))) + LN_MARGIN,
         }
+    }
+}
+
+impl ProfileFactor {
+    /// `|cos_l|` on and inside the ellipse `E_rho` of semi-major axis `ra`
+    /// about `c` (`lo_one^2` a lower bound of `|1 + z^2|` there), for `c0 = 0`,
+    /// by the angle form (module docs): with `Q = P (z^2 - 1) + 2 S z` (`P =
+    /// q[0]`, `S = q[1] / 2` on either side), `cos_l = P cos th + S sin th = A
+    /// cos(th - th0)`, `A = sqrt(P^2 + S^2)`, `th(z) = 2 arccot z` (the
+    /// half-angle substitution; analytic where `1 + z^2 != 0`, `th' = -2/(1 +
+    /// z^2)`, real on the real axis). On the vertical segment from `Re z` to
+    /// `z` (length at most the half-height `r b`), `|th'| <= 2 / lo_one^2`, so
+    /// `|th(z) - th(Re z)| <= delta = 2 r b / lo_one^2`, and
+    /// [`ProfileFactor::angle_range`] over `Re z` in `[c - r a, c + r a]`
+    /// gives the bound. Tight on thin ellipses, where it tends to the largest
+    /// real `|cos_l|` on the piece; the Taylor form `T(0)` divides the
+    /// numerator's maximum by the denominator's minimum, which a `cos^e`
+    /// factor then raises to the `e`-th power. Test `angle_form_bounds_cos_l`.
+    fn angle_bound(&self, c: f64, ra: f64, lo_one: f64, rho: f64) -> f64 {
+        // the ellipse's half-height r b = r a (rho - 1/rho) / (rho + 1/rho)
+        let rb = ra * (rho * rho - 1.0) / (rho * rho + 1.0);
+        self.angle_range(c - ra, c + ra, rb * 2.0 / (lo_one * lo_one))
+    }
+
+    /// The angle form's bound of `|cos_l|` on a region whose points `z` have
+    /// `Re z` in `[x_lo, x_hi]` and `|th(z) - th(Re z)| <= delta`: with `a =
+    /// th - th0`, `|cos_l| = A sqrt(cos^2(Re a) + sinh^2(Im a))`, `|Im a| <=
+    /// delta`, and `Re a` within `delta` of the real range of `a` over `[x_lo,
+    /// x_hi]`, on which `|cos a|` is largest at an end unless `sin a` changes
+    /// sign (then 1; also where the range straddles `x = 0`, where it may be
+    /// longer than `pi`); at an end, `|cos(a + t)| <= |cos a| |cos t| + |sin a|
+    /// |sin t| <= |cos a| + |t| |sin a|`, `A cos a = cos_l(x)` and `A sin a = S cos th - P sin th`
+    /// at the end `x` (rational in `x`: `cos th = (x^2 - 1)/(x^2 + 1)`, `sin th
+    /// = 2 x/(1 + x^2)`).
+    fn angle_range(&self, x_lo: f64, x_hi: f64, delta: f64) -> f64 {
+        let [p, qb, _] = self.q;
+        let s = 0.5 * qb;
+        let amp = math::sqrt(p * p + s * s) * (1.0 + 4.0 * f64::EPSILON);
+        // (cos_l(x) and A sin a to a few eps of |P| + |S|)
+        let slack = 8.0 * f64::EPSILON * (math::abs(p) + math::abs(s));
+        let delta = delta * (1.0 + 1e-12);
+        let at = |x: f64| {
+            let d = 1.0 + x * x;
+            let (ct, st) = ((x * x - 1.0) / d, 2.0 * x / d);
+            (p * ct + s * st, s * ct - p * st)
+        };
+        let ((c_lo, s_lo), (c_hi, s_hi)) = (at(x_lo), at(x_hi));
+        let straddles = !(x_lo > 0.0 || x_hi < 0.0);
+        let same_sign = s_lo.abs() > slack && s_hi.abs() > slack && (s_lo > 0.0) == (s_hi > 0.0);
+        let re = if straddles || !same_sign {
+            amp
+        } else {
+            let end = |c: f64, sn: f64| math::abs(c) + slack + delta * (math::abs(sn) + slack);
+            amp.min(end(c_lo, s_lo).max(end(c_hi, s_hi)))
+        };
+        let im = amp * sinh_up(delta);
+        math::sqrt(re * re + im * im) * (1.0 + 4.0 * f64::EPSILON)
+    }
+}
+
+/// An upper bound of `sinh x` for `x >= 0` (`inf` where it overflows): `x +
+/// 1.001 x^3 / 6` below 1/8 (the rest of the series, at most `x^5 cosh(x) /
+/// 120`, is below `0.001 x^3 / 6` there), else `(e^x - e^{-x}) / 2` raised by
+/// `1e-13` (its cancellation costs at most `9 eps` relative from 1/8 on).
+#[inline]
+fn sinh_up(x: f64) -> f64 {
+    if x < 0.125 {
+        x + x * x * x * (1.001 / 6.0)
+    } else {
+        let e = math::exp(x);
+        0.5 * (e - 1.0 / e) * (1.0 + 1e-13)
     }
 }
 
@@ -1106,6 +1197,81 @@ mod tests {
     use crate::light::Light;
     use crate::medium::{Medium, Ray};
 
+    /// The angle form of `|cos_l|` ([`ProfileFactor::angle_bound`]) against
+    /// dense samples of the ellipse (1000 points; `cos_l` is analytic inside,
+    /// so the boundary's maximum is the ellipse's): 5000 random cases, axes
+    /// of every direction (`A = sqrt(P^2 + S^2)` from 0.05 to 1), pieces on
+    /// both sides of 0, thin ellipses and ellipses next to the poles `+- i`
+    /// included; never below the sampled maximum. Also counted: how often it
+    /// is tighter than the Taylor form `T(0)`, and by how much at the median.
+    #[test]
+    fn angle_form_bounds_cos_l() {
+        let mut rnd = crate::test_util::uniform(8);
+        let (mut checked, mut wins, mut gains) = (0, 0, Vec::new());
+        for case in 0..5_000 {
+            let c = 6.0 * rnd() - 3.0;
+            let r = 10f64.powf(-3.0 + 3.3 * rnd());
+            let rho = 1.0 + 10f64.powf(-4.0 + 4.5 * rnd());
+            let (a, b) = (0.5 * (rho + 1.0 / rho), 0.5 * (rho - 1.0 / rho));
+            let ra = r * a;
+            let s_one = semi_major(c, r, 1.0);
+            if !(ra < s_one) {
+                continue;
+            }
+            let lo_one = pole_low(c, r, 1.0, s_one, ra, rho);
+            let amp = 0.05 + 0.95 * rnd();
+            let th0 = core::f64::consts::TAU * rnd();
+            let (p, sv) = (amp * th0.cos(), amp * th0.sin());
+            let q = [p, 2.0 * sv, -p];
+            let pf = ProfileFactor {
+                kind: FactorKind::Power {
+                    scale: 1.0,
+                    power: 1.0,
+                    branch: false,
+                    trig: true,
+                },
+                q,
+                round: 8.0 * f64::EPSILON * (q[0].abs() + q[1].abs() + q[2].abs()),
+            };
+            let bound = pf.angle_bound(c, ra, lo_one, rho);
+            let cmax = (0..1000)
+                .map(|k| {
+                    let t = core::f64::consts::TAU * k as f64 / 1000.0;
+                    let (x, y) = (c + ra * t.cos(), r * b * t.sin());
+                    // Q(z) / (1 + z^2), z = x + i y
+                    let (qre, qim) = (q[0] * (x * x - y * y) + q[1] * x + q[2], 2.0 * q[0] * x * y + q[1] * y);
+                    let (dre, dim) = (1.0 + x * x - y * y, 2.0 * x * y);
+                    qre.hypot(qim) / dre.hypot(dim)
+                })
+                .fold(0.0, f64::max);
+            assert!(
+                cmax <= bound * (1.0 + 1e-12),
+                "case {case}: max |cos_l| {cmax:e} above its angle bound {bound:e} (c {c}, r {r}, rho {rho}, P {p}, S {sv})"
+            );
+            checked += 1;
+            let seg = pf.seg_max(c, r);
+            let taylor = (math::abs((q[0] * c + q[1]) * c + q[2])
+                + math::abs(2.0 * q[0] * c + q[1]) * ra
+                + math::abs(q[0]) * ra * ra)
+                .min(rho * rho * seg)
+                / (lo_one * lo_one);
+            if bound < taylor {
+                wins += 1;
+            }
+            gains.push(taylor / bound.min(taylor));
+        }
+        gains.sort_by(f64::total_cmp);
+        std::println!(
+            "angle form: {checked} ellipses, tighter than the Taylor form in {wins}, median gain {:.2}x, p90 {:.2}x",
+            gains[gains.len() / 2],
+            gains[gains.len() * 9 / 10]
+        );
+        assert!(
+            checked > 3000 && wins > 1000,
+            "the angle form is exercised ({checked}, {wins})"
+        );
+    }
+
     /// The two tighter factors of the bound against dense samples of the
     /// ellipse `E_rho` (1000 points), 5000 random cases each, thin ellipses (`rho - 1`
     /// down to 1e-4) and ellipses next to the poles included: `|Q|` (Taylor
@@ -1143,6 +1309,7 @@ mod tests {
                     scale: 1.0,
                     power: 1.0,
                     branch: false,
+                    trig: false,
                 },
                 q,
                 round: 8.0 * f64::EPSILON * (q[0].abs() + q[1].abs() + q[2].abs()),
