@@ -456,9 +456,7 @@ impl ProfileFactor {
             FactorKind::Cubic { k } => fast_ln(k[0] + t * (k[1] + t * (k[2] + t * k[3]))) + LN_MARGIN,
         }
     }
-}
 
-impl ProfileFactor {
     /// `|cos_l|` on and inside the ellipse `E_rho` of semi-major axis `ra`
     /// about `c` (`lo_one^2` a lower bound of `|1 + z^2|` there), for `c0 = 0`,
     /// by the angle form (module docs): with `Q = P (z^2 - 1) + 2 S z` (`P =
@@ -1197,6 +1195,24 @@ mod tests {
     use crate::light::Light;
     use crate::medium::{Medium, Ray};
 
+    /// A random ellipse of the factor tests: the piece `[c - r, c + r]`
+    /// (`c` in `[-3, 3]`, `r` from 1e-3 to 2), `rho - 1` from 1e-4 to 3, and
+    /// the ellipse's semi-axes `(r a, r b)`.
+    fn random_ellipse(rnd: &mut impl FnMut() -> f64) -> (f64, f64, f64, f64, f64) {
+        let c = 6.0 * rnd() - 3.0;
+        let r = 10f64.powf(-3.0 + 3.3 * rnd());
+        let rho = 1.0 + 10f64.powf(-4.0 + 4.5 * rnd());
+        let (a, b) = (0.5 * (rho + 1.0 / rho), 0.5 * (rho - 1.0 / rho));
+        (c, r, rho, r * a, r * b)
+    }
+
+    /// Point `k` of the 1000 equally spaced in angle on the ellipse of
+    /// semi-axes `(ra, rb)` about `c`.
+    fn on_ellipse(c: f64, ra: f64, rb: f64, k: usize) -> (f64, f64) {
+        let t = core::f64::consts::TAU * k as f64 / 1000.0;
+        (c + ra * t.cos(), rb * t.sin())
+    }
+
     /// The angle form of `|cos_l|` ([`ProfileFactor::angle_bound`]) against
     /// dense samples of the ellipse (1000 points; `cos_l` is analytic inside,
     /// so the boundary's maximum is the ellipse's): 5000 random cases, axes
@@ -1209,11 +1225,7 @@ mod tests {
         let mut rnd = crate::test_util::uniform(8);
         let (mut checked, mut wins, mut gains) = (0, 0, Vec::new());
         for case in 0..5_000 {
-            let c = 6.0 * rnd() - 3.0;
-            let r = 10f64.powf(-3.0 + 3.3 * rnd());
-            let rho = 1.0 + 10f64.powf(-4.0 + 4.5 * rnd());
-            let (a, b) = (0.5 * (rho + 1.0 / rho), 0.5 * (rho - 1.0 / rho));
-            let ra = r * a;
+            let (c, r, rho, ra, rb) = random_ellipse(&mut rnd);
             let s_one = semi_major(c, r, 1.0);
             if !(ra < s_one) {
                 continue;
@@ -1236,8 +1248,7 @@ mod tests {
             let bound = pf.angle_bound(c, ra, lo_one, rho);
             let cmax = (0..1000)
                 .map(|k| {
-                    let t = core::f64::consts::TAU * k as f64 / 1000.0;
-                    let (x, y) = (c + ra * t.cos(), r * b * t.sin());
+                    let (x, y) = on_ellipse(c, ra, rb, k);
                     // Q(z) / (1 + z^2), z = x + i y
                     let (qre, qim) = (q[0] * (x * x - y * y) + q[1] * x + q[2], 2.0 * q[0] * x * y + q[1] * y);
                     let (dre, dim) = (1.0 + x * x - y * y, 2.0 * x * y);
@@ -1285,16 +1296,9 @@ mod tests {
         let mut rnd = crate::test_util::uniform(7);
         let (mut bern_wins, mut re_wins, mut poles) = (0, 0, 0);
         for case in 0..5_000 {
-            let c = 6.0 * rnd() - 3.0;
-            let r = 10f64.powf(-3.0 + 3.3 * rnd());
-            let rho = 1.0 + 10f64.powf(-4.0 + 4.5 * rnd());
-            let (a, b) = (0.5 * (rho + 1.0 / rho), 0.5 * (rho - 1.0 / rho));
-            let ra = r * a;
+            let (c, r, rho, ra, rb) = random_ellipse(&mut rnd);
             let bound_at = |z: (f64, f64), f: &dyn Fn(f64, f64) -> f64| f(z.0, z.1);
-            let on = |k: usize| {
-                let t = core::f64::consts::TAU * k as f64 / 1000.0;
-                (c + ra * t.cos(), r * b * t.sin())
-            };
+            let on = |k: usize| on_ellipse(c, ra, rb, k);
             // a quadratic whose roots lie near the piece half the time (its
             // terms cancel there, as a narrow cone's falloff band's do)
             let alpha = 4.0 * rnd() - 2.0;
