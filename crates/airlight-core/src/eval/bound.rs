@@ -74,7 +74,7 @@
 //!   move off the real piece's range ([`ProfileFactor::angle_bound`]); tight on
 //!   thin ellipses, where `T(0)`, the numerator's maximum over the
 //!   denominator's minimum, is loose and `e` powers the looseness (the
-//!   looseness test's median 10^5.2 to 10^4.2, p90 10^30 to 10^9.2);
+//!   looseness test's median 10^5.2 to 10^4.2, p90 10^30 to 10^9.1);
 //! - a tabulated profile's cubic `I = y_i + m_i t + A_i t^2 + B_i t^3`,
 //!   `t = cos_l - c_i` (light.rs, `Table`): `|I| <= |y_i| + T (|m_i| + T (|A_i| + T |B_i|))`,
 //!   `T = T(c_i)`.
