@@ -19,10 +19,34 @@ macro_rules! unary {
 }
 
 unary!(
-    sqrt => sqrt, exp => exp, ln => log, sin => sin, cos => cos, exp_m1 => expm1,
+    sqrt => sqrt, ln => log, sin => sin, cos => cos, exp_m1 => expm1,
     ln_1p => log1p, abs => fabs, floor => floor, ceil => ceil, log2 => log2, log10 => log10,
     acos => acos, tan => tan, cbrt => cbrt,
 );
+
+/// Below this `e^x` rounds to 0 in f64 (`e^x < 2^-1075` for `x < ln 2^-1075 =
+/// -745.1332...`); a little below it, with margin for the argument's own rounding.
+const EXP_ZERO_BELOW: f64 = -745.2;
+
+#[inline(always)]
+/// `e^x` (`std` or `libm::exp`), with arguments below `-745.2` answered 0
+/// without the call: the correctly rounded value there is 0 either way, and
+/// glibc's `exp` takes its errno-setting slow path for them (24 ns against
+/// 6 ns on the bench machine), which thick media hit on the kernel's
+/// `e^{-sigma_t r}` of distant points.
+pub fn exp(x: f64) -> f64 {
+    if x < EXP_ZERO_BELOW {
+        return 0.0;
+    }
+    #[cfg(feature = "std")]
+    {
+        x.exp()
+    }
+    #[cfg(all(not(feature = "std"), feature = "libm"))]
+    {
+        libm::exp(x)
+    }
+}
 
 #[inline(always)]
 /// `x^y` (`std` or `libm::pow`).
@@ -233,6 +257,42 @@ pub fn normalize(a: Vec3) -> Option<Vec3> {
 #[allow(clippy::excessive_precision)] // reference values as printed
 mod tests {
     use super::*;
+
+    /// `exp`'s early zero answers exactly what the library's `exp` does:
+    /// 0 below the cut, the smallest subnormals just above it, NaN for NaN.
+    #[test]
+    fn exp_early_zero_is_the_library_value() {
+        let lib = |x: f64| -> f64 {
+            #[cfg(feature = "std")]
+            {
+                x.exp()
+            }
+            #[cfg(all(not(feature = "std"), feature = "libm"))]
+            {
+                libm::exp(x)
+            }
+        };
+        // the cut's neighbourhood: exp(-745.1332) is the last nonzero value
+        let mut x = -746.0;
+        while x < -744.0 {
+            assert_eq!(exp(x).to_bits(), lib(x).to_bits(), "exp({x})");
+            x += 1.0 / 1024.0;
+        }
+        for x in [
+            f64::NEG_INFINITY,
+            -1e300,
+            -745.2,
+            -745.133_219_101_941_1,
+            -745.133,
+            -708.5,
+            0.0,
+            700.0,
+        ] {
+            assert_eq!(exp(x).to_bits(), lib(x).to_bits(), "exp({x})");
+        }
+        assert!(exp(-745.133) > 0.0);
+        assert!(exp(f64::NAN).is_nan());
+    }
 
     #[test]
     fn offset_cross_is_accurate_for_a_light_near_the_line() {
