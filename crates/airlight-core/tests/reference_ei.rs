@@ -193,3 +193,59 @@ fn ei_regions_match_reference() {
     }
     assert!(worst.is_empty(), "{} comparisons above 1e-14", worst.len());
 }
+
+/// `e123_scaled` (`e^u E_n(u)`, n = 1, 2, 3, `Re u >= 0`) against the 40-digit
+/// mpmath values of `tests/data/en_scaled.jsonl` (the method's lines, the
+/// switch between the upward recurrence and the fraction, every row of the
+/// fraction's term table, `|u|` up to 1e12, `|u|` down to 1e-12): each value
+/// within its returned error bound, and within 1e-14 relative (`S_3` 2e-14:
+/// the upward recurrence below `|u| = 9.49` amplifies `S_1`'s error by up to
+/// `|u|^2/2`, 1.1e-14 measured at the switch); the worst
+/// relative error per set and `n` is printed (the figures quoted in
+/// `special/ei.rs`).
+#[test]
+fn e123_matches_reference() {
+    use airlight_core::special::e123_scaled;
+    let text = std::fs::read_to_string(common::data_path("en_scaled.jsonl")).unwrap();
+    let mut worst: std::collections::BTreeMap<(String, usize), f64> = Default::default();
+    let mut fails = vec![];
+    let mut count = 0;
+    for l in text.lines().filter(|l| !l.trim().is_empty()) {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        let u = C::new(v["u"][0].as_f64().unwrap(), v["u"][1].as_f64().unwrap());
+        let set = v["set"].as_str().unwrap().to_string();
+        let p = |s: &serde_json::Value| s.as_str().unwrap().parse::<f64>().unwrap();
+        let (got, bound) = e123_scaled(u);
+        for n in 0..3 {
+            let key = format!("s{}", n + 1);
+            let want = C::new(p(&v[&key][0]), p(&v[&key][1]));
+            let d = got[n] - want;
+            let l1 = d.re.abs() + d.im.abs();
+            let rel = d.norm() / want.norm();
+            let w = worst.entry((set.clone(), n + 1)).or_insert(0.0);
+            *w = w.max(rel);
+            // the bound, plus the reference's own rounding to 20 digits
+            let within = l1 <= bound[n] + 1e-19 * (want.re.abs() + want.im.abs());
+            let close = rel <= if n == 2 { 2e-14 } else { 1e-14 };
+            if !within || !close || rel.is_nan() {
+                fails.push(format!(
+                    "{set} u={u} S_{}: got {} want {want} rel {rel:.2e} bound {:.2e}",
+                    n + 1,
+                    got[n],
+                    bound[n] / want.norm()
+                ));
+            }
+            count += 1;
+        }
+    }
+    for ((set, n), w) in &worst {
+        println!("{set:8} S_{n}: max rel {w:.2e}");
+    }
+    assert!(count > 3000, "{count} values");
+    assert!(
+        fails.is_empty(),
+        "{} of {count} off:\n{}",
+        fails.len(),
+        fails.join("\n")
+    );
+}

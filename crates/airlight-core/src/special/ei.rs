@@ -380,6 +380,93 @@ fn e1s_fixed_cf(u: C) -> C {
     }
 }
 
+/// `e^u E3(u)` for `Re u >= 0`, `|u| > TAYLOR_RMAX`: the continued fraction
+/// `1/(u+3 - 3/(u+5 - 8/(u+7 - ...)))` (DLMF 8.19.17 contracted, `a_k =
+/// -(k-1)(k+1)`) to [`e1s_fixed_cf`]'s tabulated number of terms plus 3
+/// (`tests/data/generators/en3_cf_terms.py`: `n = 3` needs at most 3 terms
+/// more than `n = 1` for a truncation error below `1e-17` relative, measured
+/// at each row's lower radius), by the same forward recurrence; from `|u| =
+/// 2^20` the asymptotic series `(1/u)(1 - 3/u + 12/u^2 - 60/u^3 + 360/u^4)`
+/// (error below `2520/|u|^5`).
+fn e3s_fixed_cf(u: C) -> C {
+    let r2 = u.re * u.re + u.im * u.im;
+    if !(r2 < CF_RMAX * CF_RMAX) {
+        let w = recip(u);
+        return w * (((((w * 360.0) - 60.0) * w + 12.0) * w - 3.0) * w + 1.0);
+    }
+    let wide = math::abs(u.im) > u.re;
+    let mut n = 0;
+    for &(r, n0, n1) in CF_TERMS.iter().rev() {
+        if r2 >= r * r {
+            n = 3 + if wide { n1 } else { n0 };
+            break;
+        }
+    }
+    // A_1 = 1, B_1 = u + 3; A_k = b_k A_{k-1} + a_k A_{k-2}, b_k = u + 2k + 1, a_k = -(k-1)(k+1)
+    let (mut pa, mut a) = (C::new(0.0, 0.0), C::new(1.0, 0.0));
+    let (mut pb, mut b) = (C::new(1.0, 0.0), u + 3.0);
+    for k in 2..=n {
+        let bk = u + (2 * k + 1) as f64;
+        let ak = -(((k - 1) * (k + 1)) as f64);
+        let na = bk * a + pa * ak;
+        let nb = bk * b + pb * ak;
+        pa = a;
+        a = na;
+        pb = b;
+        b = nb;
+    }
+    a * recip(b)
+}
+
+/// `|Re z| + |Im z|`.
+#[inline(always)]
+fn l1(z: C) -> f64 {
+    math::abs(z.re) + math::abs(z.im)
+}
+
+/// The scaled generalised exponential integrals `[S_1, S_2, S_3]`, `S_n(u) =
+/// e^u E_n(u) = Int_0^inf e^{-u t} (1 + t)^{-n} dt`, for `Re u >= 0`, `u != 0`
+/// (the closed forms' arguments `u = H (v + i)`; [`crate::eval`]'s Rayleigh
+/// closed form), with an absolute error bound of each (as `|Re| + |Im|`).
+///
+/// - `|u| <= 9.49` (the Taylor table's radius): `S_1` by [`e1_scaled`], then
+///   upward `S_2 = 1 - u S_1`, `S_3 = (1 - u S_2)/2` (the recurrence `n S_{n+1}
+///   = 1 - u S_n`). Upward the error grows by `|u|/n` a step where `u S_n` is
+///   near 1, so the bound carries it: `e_{n+1} = (|u| e_n + 2 eps (1 + |u S_n|))/n`,
+///   `e_1 = 4 eps |S_1|`; at `|u| = 9.49` about `50 eps` relative for `S_3`.
+/// - `|u| > 9.49`: `S_3` by its continued fraction ([`e3s_fixed_cf`]), then
+///   downward `S_2 = (1 - 2 S_3)/u`, `S_1 = (1 - S_2)/u`, where the error
+///   shrinks by `n/|u| < 1/3` a step: each within `8 eps |S_n|`.
+///
+/// Tests: `tests/reference_ei.rs::e123_matches_reference` (1154 mpmath points
+/// of `tests/data/en_scaled.jsonl`: the method's lines, the switch at 9.49,
+/// every row of the fraction's term table, `|u|` to 1e12): every value within
+/// its bound and within `1e-14` relative (`S_3` `2e-14`). Measured peaks:
+/// `S_1` 5.4e-16, `S_2` 2.4e-15, `S_3` 1.1e-14 at the switch (upward side),
+/// 6.4e-15 below `|u| = 9`, 5.2e-15 on the method's lines, 3.0e-16 beyond.
+pub fn e123_scaled(u: C) -> ([C; 3], [f64; 3]) {
+    let eps = f64::EPSILON;
+    let r2 = u.re * u.re + u.im * u.im;
+    if r2 > TAYLOR_RMAX * TAYLOR_RMAX {
+        let s3 = e3s_fixed_cf(u);
+        let w = recip(u);
+        let s2 = (C::new(1.0, 0.0) - s3 * 2.0) * w;
+        let s1 = (C::new(1.0, 0.0) - s2) * w;
+        let s = [s1, s2, s3];
+        return (s, [8.0 * eps * l1(s1), 8.0 * eps * l1(s2), 8.0 * eps * l1(s3)]);
+    }
+    let s1 = e1_scaled(u);
+    let us1 = u * s1;
+    let s2 = C::new(1.0, 0.0) - us1;
+    let us2 = u * s2;
+    let s3 = (C::new(1.0, 0.0) - us2) * 0.5;
+    let au = l1(u);
+    let e1 = 4.0 * eps * l1(s1);
+    let e2 = au * e1 + 2.0 * eps * (1.0 + l1(us1));
+    let e3 = 0.5 * (au * e2 + 2.0 * eps * (1.0 + l1(us2)));
+    ([s1, s2, s3], [e1, e2, e3])
+}
+
 /// `e^z E1(z)` by the continued fraction `1/(z+1 - 1/(z+3 - 4/(z+5 - ...)))`:
 /// modified Lentz finds the number of terms, then the fraction is evaluated
 /// backward over them (stable; no accumulated product rounding).
