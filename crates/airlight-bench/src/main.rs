@@ -127,7 +127,7 @@ fn main() -> ExitCode {
         let tc = Instant::now();
         let mut stats = Vec::new();
         for p in &points {
-            if matches!(p.method, Method::ClosedForm) && !c.isotropic {
+            if matches!(p.method, Method::ClosedForm) && !c.closed_form {
                 continue;
             }
             let s = sweep::measure(p, c, &settings);

@@ -75,8 +75,10 @@ pub struct Category {
     pub description: String,
     /// True for the thick categories of the targets (`H >= 10` on every query).
     pub thick: bool,
-    /// True where the closed form applies (isotropic phase, point light).
+    /// True for isotropic phase and point light (the isotropic targets).
     pub isotropic: bool,
+    /// True where the closed form applies (isotropic or Rayleigh phase, point light).
+    pub closed_form: bool,
     pub queries: Vec<Query>,
 }
 
@@ -259,6 +261,7 @@ pub fn categories(n: usize, seed: u64) -> Vec<Category> {
                 description: format!("{p} phase, point light, far ray, H in [{:e}, {:e}]", range.0, range.1),
                 thick,
                 isotropic: p == "isotropic",
+                closed_form: p == "isotropic" || p == "rayleigh",
                 queries: draw_queries(&spec, n, &mut rng),
             });
         }
@@ -278,6 +281,7 @@ pub fn categories(n: usize, seed: u64) -> Vec<Category> {
                 description: format!("{l} light, {g} ray, every phase, H in [1e-3, 1e2] (capped)"),
                 thick: false,
                 isotropic: false,
+                closed_form: false,
                 queries: draw_queries(&spec, n, &mut rng),
             });
         }
@@ -301,6 +305,7 @@ pub fn categories(n: usize, seed: u64) -> Vec<Category> {
             description: format!("{name} segments, every phase, light and geometry"),
             thick: false,
             isotropic: false,
+            closed_form: false,
             queries,
         });
     }

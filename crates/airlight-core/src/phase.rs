@@ -139,6 +139,16 @@ impl Phase {
         }
     }
 
+    /// True when the phase function is Rayleigh's `3 (1 + mu^2) / (16 pi)`
+    /// (also Cornette-Shanks at `g = 0`).
+    pub fn is_rayleigh(&self) -> bool {
+        match *self {
+            Phase::Rayleigh => true,
+            Phase::CornetteShanks { g } => g == 0.0,
+            _ => false,
+        }
+    }
+
     /// phase(mu) in f64.
     pub fn eval(&self, mu: f64) -> f64 {
         let mu = mu.clamp(-1.0, 1.0);

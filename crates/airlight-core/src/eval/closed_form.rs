@@ -18,6 +18,16 @@
 //! difference of two `E1` by their series, the logarithms' difference as the
 //! logarithm of `(v_b + i)/(v_a + i)` (`value_of`, `series_value`).
 //!
+//! **Rayleigh** (`3 (1 + mu^2)/(16 pi)`, also Cornette-Shanks at `g = 0`):
+//! with `mu = (1 - v^2)/(1 + v^2)` the integrand is `(3/(8 pi)) R(v)` times
+//! the kernel, `R = (1 + v^4)/(1 + v^2)^3`, a rational function with poles
+//! only at `+- i` (of order 3), so by partial fractions the whole air-light
+//! is `E_1`, `E_2`, `E_3` of the same two arguments
+//! ([`crate::special::e123_scaled`]; `rayleigh_ei_value`), and inside the
+//! series disc one `E1` difference and elementary terms
+//! (`rayleigh_series_value`). Same error estimate and the same fallback in
+//! `auto`.
+//!
 //! Error: a few ulps of the two `e^z E1(z)` values, amplified by the
 //! cancellation between them when the segment is short or far from the light
 //! (the difference of the two is then much smaller than each): the estimate
@@ -30,7 +40,8 @@ use crate::frame::{line_offset, on_line, Frame};
 use crate::light::{Light, Profile};
 use crate::math::{self, FRAC_1_4PI};
 use crate::medium::{Medium, Ray};
-use crate::special::{e1, e1_scaled_c, e1_series_divided_difference};
+use crate::phase::Phase;
+use crate::special::{e1, e123_scaled, e1_scaled_c, e1_series_divided_difference};
 use num_complex::Complex64 as C;
 
 /// `(v_a, v_b)`: the first reformulation's variable at `t_min` and `t_max`:
@@ -69,11 +80,20 @@ pub(crate) fn v_range(f: &Frame) -> (f64, f64) {
 
 /// True when the closed form is exact for this frame.
 pub fn applies(f: &Frame) -> bool {
-    matches!(f.profile, Profile::Uniform) && f.phase.is_isotropic()
+    applies_to(f.profile, &f.phase)
+}
+
+/// True when the closed form is exact for a light of this profile in a
+/// medium of this phase: a point light (uniform profile) and an isotropic or
+/// a Rayleigh phase ([`Phase::is_rayleigh`]).
+#[inline]
+pub(crate) fn applies_to(profile: &Profile, phase: &Phase) -> bool {
+    matches!(profile, Profile::Uniform) && (phase.is_isotropic() || phase.is_rayleigh())
 }
 
 /// What the closed form needs of a frame: `H`, the ends `v_a`, `v_b`
-/// ([`v_range`]), `log_shift = sigma_t (t_min - x_h)` and `pre = 2 sigma_s / h`.
+/// ([`v_range`]), `log_shift = sigma_t (t_min - x_h)`, `pre = 2 sigma_s / h`
+/// and whether the phase is Rayleigh's (else isotropic).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Ends {
     big_h: f64,
@@ -81,6 +101,7 @@ pub(crate) struct Ends {
     vb: f64,
     log_shift: f64,
     pre: f64,
+    rayleigh: bool,
 }
 
 impl Ends {
@@ -94,6 +115,7 @@ impl Ends {
             vb,
             log_shift: f.log_shift,
             pre: f.pre,
+            rayleigh: f.phase.is_rayleigh(),
         }
     }
 
@@ -152,6 +174,7 @@ impl Ends {
             vb,
             log_shift: sigma_t * (t_min - x_h),
             pre: 2.0 * medium.sigma_s() / h,
+            rayleigh: medium.phase().is_rayleigh(),
         })
     }
 }
@@ -183,10 +206,13 @@ pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     let rb2 = h * h * (vb * vb + 1.0);
     // (v_b <= 1e150: (v_b - v_a)(v_b + v_a) stays finite)
-    if (rb2 <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + 1.0) <= 1.0) {
-        return series_value(k);
+    let disc = (rb2 <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + 1.0) <= 1.0);
+    match (k.rayleigh, disc) {
+        (false, true) => series_value(k),
+        (false, false) => ei_value(k),
+        (true, true) => rayleigh_series_value(k),
+        (true, false) => rayleigh_ei_value(k),
     }
-    ei_value(k)
 }
 
 /// [`value_of`] by the two `e^z E1(z)` everywhere (the formula of the module docs).
@@ -273,6 +299,140 @@ fn series_value(k: &Ends) -> (f64, f64) {
     (scale * m, math::abs(scale) * 4.0 * f64::EPSILON * size)
 }
 
+/// `3 / (8 pi)`: Rayleigh's `f / (1 + v^2) = (3/(16 pi)) (1 + mu^2) / (1 + v^2)
+/// = (3/(8 pi)) R(v)`.
+const FRAC_3_8PI: f64 = 3.0 / (8.0 * core::f64::consts::PI);
+
+/// Rayleigh's closed form outside the series disc (the analogue of
+/// [`ei_value`]). With `mu = (1 - v^2)/(1 + v^2)` (the contract's scattering
+/// cosine in `v`, either half), `1 + mu^2 = 2 (1 + v^4)/(1 + v^2)^2`, so the
+/// integrand is `(3/(8 pi)) R(v)` times the kernel, `R(v) = (1 + v^4)/(1 +
+/// v^2)^3 = 1/(1+v^2) - 2/(1+v^2)^2 + 2/(1+v^2)^3`, and by partial fractions at
+/// `v = -i`
+///
+/// ```text
+/// R(v) = 2 Re[ c_1/(v + i) + c_2/(v + i)^2 + c_3/(v + i)^3 ],  c_1 = 3i/8, c_2 = 1/8, c_3 = -i/4,
+/// Int_v^inf e^{-H (t - v)} (t + i)^{-n} dt = (v + i)^{1-n} S_n(H (v + i)),  S_n(u) = e^u E_n(u),
+/// ```
+///
+/// so `Int_{v_a}^{v_b} e^{-H (v - v_a)} R dv = T(v_a) - e^{-H (v_b - v_a)} T(v_b)`,
+/// `T(v) = 2 Re sum_n c_n (v + i)^{1-n} S_n(H (v + i))` ([`e123_scaled`]: one
+/// continued fraction, or one `E1` and two recurrence steps, an end).
+/// The far end is skipped as [`ei_value`]'s (`|S_n(u)| <= 1/Re u`, `|(v +
+/// i)^{1-n}| <= 1`: `|T(v_b)| <= 1.5 / (H v_b)`). Error: the ends' `S_n`
+/// bounds and `4 eps` of each term's size, times the prefactor; the
+/// cancellation between the ends (a short segment far from the light)
+/// shows in it as in the isotropic form's.
+#[inline]
+fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
+    let (va, vb, h) = (k.va, k.vb, k.big_h);
+    let end = |v: f64| -> (f64, f64) {
+        let (s, e) = e123_scaled(C::new(h * v, h));
+        let w = C::new(v, 1.0).inv();
+        let (ws, w2s) = (w * s[1], w * w * s[2]);
+        // 2 Re[(3i/8) S_1 + (1/8) w S_2 - (i/4) w^2 S_3]
+        let t = 2.0 * (-0.375 * s[0].im + 0.125 * ws.re + 0.25 * w2s.im);
+        let aw = l1(w);
+        let size = 0.375 * l1(s[0]) + 0.125 * l1(ws) + 0.25 * l1(w2s);
+        let err = 2.0 * (0.375 * e[0] + 0.125 * aw * e[1] + 0.25 * aw * aw * e[2]) + 8.0 * f64::EPSILON * size;
+        (t, err)
+    };
+    let (ta, ea) = end(va);
+    let (tb, eb) = if vb.is_finite() {
+        let damp = math::exp(-h * (vb - va));
+        if 1.5 * damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(ta) * (h * vb) {
+            (0.0, 0.0)
+        } else {
+            let (t, e) = end(vb);
+            (damp * t, damp * e)
+        }
+    } else {
+        (0.0, 0.0)
+    };
+    let scale = k.pre * FRAC_3_8PI * math::exp(k.log_shift - h * va);
+    (scale * (ta - tb), math::abs(scale) * (ea + eb))
+}
+
+/// Rayleigh's closed form in the series disc (`|u_b| <= 1`, or `|u_a| <= 1`
+/// for an unbounded ray; the analogue of [`series_value`]). `E_2` and `E_3`
+/// by `n E_{n+1}(u) = e^{-u} - u E_n(u)` turn [`rayleigh_ei_value`]'s sum
+/// into `A E_1(u) + e^{-u} E(v)` at each end, `A = c_1 - c_2 H + c_3 H^2/2`,
+/// `E(v) = c_2/(v + i) + c_3 (1 - u)/(2 (v + i)^2)`, so that
+///
+/// ```text
+/// L_m = pre (3/(8 pi)) e^{sigma_t (t_min - x_h)} [ 2 Re(e^{i H} A (E1(u_a) - E1(u_b)))
+///       + e^{-H v_a} P(v_a) - e^{-H v_b} P(v_b) ],
+/// P(v) = 2 Re E(v) = v (v^2 - 1) / (4 (1 + v^2)^2) + H / (4 (1 + v^2)),
+/// ```
+///
+/// with the difference of the two `E1` as in [`series_value`] (the ratio's
+/// logarithm and the divided difference of the series: no cancellation
+/// between the ends in it) and `P` elementary. Error estimate (absolute):
+/// `8 eps` times the prefactor times the parts' sizes, plus the ends' own
+/// rounding as in [`series_value`]. On a short segment neither part is a
+/// difference of the ends' values: `P(v_a) - P(v_b)` by its divided
+/// difference and `e^{-H (v_b - v_a)}` through `expm1` (the test
+/// `rayleigh_series_form_agrees_with_the_ei_form`: segments of relative
+/// length 1e-12 to 1e-6 within 7.4e-16 of Simpson's rule; 4.5e-8 when the two
+/// `P` were subtracted).
+fn rayleigh_series_value(k: &Ends) -> (f64, f64) {
+    let (va, vb, h) = (k.va, k.vb, k.big_h);
+    let (sh, ch) = math::sin_cos(h);
+    let ua = C::new(h * va, h);
+    // D = E1(u_a) - E1(u_b)
+    let (d, dsize) = if vb.is_finite() {
+        let ub = C::new(h * vb, h);
+        let ln_re = 0.5 * math::ln_1p((vb - va) * (vb + va) / (1.0 + va * va));
+        let ln_im = math::atan2(va - vb, 1.0 + va * vb);
+        let dq = e1_series_divided_difference(ua, ub) * (h * (vb - va));
+        let d = C::new(ln_re, ln_im) + dq;
+        (d, math::abs(ln_re) + math::abs(ln_im) + l1(dq))
+    } else {
+        let e = e1(ua);
+        (e, l1(e))
+    };
+    let a = C::new(-0.125 * h, 0.375 - 0.125 * h * h);
+    let ad = a * d;
+    // Re(e^{iH} A D)
+    let m1 = ch * ad.re - sh * ad.im;
+    let p = |v: f64| -> (f64, f64) {
+        let q = 1.0 + v * v;
+        let r1 = v * (v * v - 1.0) / (4.0 * q * q);
+        let r2 = h / (4.0 * q);
+        (r1 + r2, math::abs(r1) + r2)
+    };
+    let (pa, pa_size) = p(va);
+    // e^{H v_a} (e^{-H v_a} P(v_a) - e^{-H v_b} P(v_b)) = (P(v_a) - P(v_b)) - P(v_b) expm1(-H (v_b - v_a)),
+    // P(v_a) - P(v_b) by its divided difference (no cancellation on a short
+    // segment): with q = 1 + v^2, (v_a^3 - v_a)/q_a^2 - (v_b^3 - v_b)/q_b^2 =
+    // (v_a - v_b) N / (q_a q_b)^2, N = -(v_a v_b + 1)((v_a - 1)(v_b - 1) - 2)((v_a + 1)(v_b + 1) - 2),
+    // and 1/q_a - 1/q_b = (v_b - v_a)(v_b + v_a)/(q_a q_b)
+    let (dp, dp_size) = if vb.is_finite() {
+        let (qa, qb) = (1.0 + va * va, 1.0 + vb * vb);
+        let f1 = va * vb + 1.0;
+        let f2 = (va - 1.0) * (vb - 1.0) - 2.0;
+        let f3 = (va + 1.0) * (vb + 1.0) - 2.0;
+        let qq = qa * qb;
+        let t1 = -f1 * f2 * f3 / (qq * qq);
+        let t2 = h * (va + vb) / qq;
+        let diff = 0.25 * (va - vb) * (t1 - t2);
+        let (pb, pb_size) = p(vb);
+        let em = math::exp_m1(-h * (vb - va));
+        let tail = -pb * em;
+        let size = 0.25 * (vb - va) * (f1 * (math::abs(f2) + 2.0) * (math::abs(f3) + 2.0) / (qq * qq) + t2)
+            + math::abs(tail)
+            + pb_size;
+        (diff + tail, size)
+    } else {
+        (pa, pa_size)
+    };
+    let m = 2.0 * m1 + math::exp(-h * va) * dp;
+    let size =
+        2.0 * l1(a) * dsize + dp_size + va / (1.0 + va * va) + if vb.is_finite() { vb / (1.0 + vb * vb) } else { 0.0 };
+    let scale = k.pre * FRAC_3_8PI * math::exp(k.log_shift);
+    (scale * m, math::abs(scale) * 8.0 * f64::EPSILON * size)
+}
+
 /// `|Re z| + |Im z|`, within `[|z|, sqrt(2) |z|]`: the error estimates' size of a complex number.
 #[inline(always)]
 fn l1(z: C) -> f64 {
@@ -284,7 +444,7 @@ pub fn evaluate(f: &Frame) -> Result<Estimate, EvalError> {
     if !applies(f) {
         return Err(EvalError::Unsupported {
             method: "closed_form",
-            reason: "exact only for a point light in an isotropic medium; use auto or adaptive",
+            reason: "exact only for a point light in an isotropic or Rayleigh medium; use auto or adaptive",
         });
     }
     let (v, err) = value(f);
@@ -402,6 +562,7 @@ mod tests {
                 vb,
                 log_shift: -r(),
                 pre: 1.0,
+                rayleigh: false,
             };
             let (vs, es) = series_value(&e);
             let (ve, ee) = ei_value(&e);
@@ -430,5 +591,112 @@ mod tests {
              short segments against Simpson's rule: {worst_short:.2e}"
         );
         assert!(worst <= 1e-14);
+    }
+
+    /// Rayleigh's two forms agree inside the series disc within the sum of
+    /// their estimates (the draws of [`series_form_agrees_with_the_ei_form`]),
+    /// and on the short segments, where the `S_n` form cancels, the series form
+    /// agrees with Simpson's rule on `e^{-H v} R(v)` to 1e-13.
+    #[test]
+    fn rayleigh_series_form_agrees_with_the_ei_form() {
+        let mut s = 7u64;
+        let (mut worst, mut worst_short) = (0.0f64, 0.0f64);
+        for k in 0..3000 {
+            let mut r = || next(&mut s);
+            let va = 10f64.powf(9.0 * r() - 6.0);
+            let vb = match k % 4 {
+                0 => f64::INFINITY,
+                1 => va * (1.0 + 10f64.powf(-6.0 - 6.0 * r())),
+                _ => va + 10f64.powf(6.0 * r() - 3.0),
+            };
+            let edge = if vb.is_finite() { vb } else { va };
+            let big_h = 10f64.powf(-6.0 * r()) / (edge * edge + 1.0).sqrt();
+            let e = Ends {
+                big_h,
+                va,
+                vb,
+                log_shift: -r(),
+                pre: 1.0,
+                rayleigh: true,
+            };
+            let (vs, es) = rayleigh_series_value(&e);
+            let (ve, ee) = rayleigh_ei_value(&e);
+            assert!(
+                (vs - ve).abs() <= es + ee,
+                "case {k}: {e:?}: series {vs} (+- {es}) vs S_n {ve} (+- {ee})"
+            );
+            assert!(vs > 0.0, "case {k}: {e:?}: {vs}");
+            if k % 4 == 1 {
+                let g = |v: f64| {
+                    let q = 1.0 + v * v;
+                    math::exp(-big_h * v) * (1.0 + v * v * v * v) / (q * q * q)
+                };
+                let vm = 0.5 * (va + vb);
+                let simpson = (vb - va) / 6.0 * (g(va) + 4.0 * g(vm) + g(vb));
+                let mid = FRAC_3_8PI * math::exp(e.log_shift) * simpson;
+                let rel = (vs - mid).abs() / mid;
+                assert!(rel <= 1e-13, "case {k}: {e:?}: series {vs} vs Simpson {mid}: {rel:.2e}");
+                worst_short = worst_short.max(rel);
+            } else if ee <= 1e-14 * ve {
+                worst = worst.max((vs - ve).abs() / vs);
+            }
+        }
+        println!(
+            "Rayleigh series vs S_n form where the latter's estimate is below 1e-14: worst relative difference \
+             {worst:.2e}; short segments against Simpson's rule: {worst_short:.2e}"
+        );
+        assert!(worst <= 1e-14);
+    }
+
+    /// Rayleigh's closed form (both forms, through [`value`]) against the
+    /// reference quadrature on random frames: lights on both sides of the foot,
+    /// near the line and far from it, finite and unbounded segments, `sigma_t`
+    /// from 1e-4 to 1e2 (`H` from about 1e-6 to 1e3). The difference within the
+    /// closed form's estimate plus the reference's own `1e-11`; where the
+    /// estimate is below `1e-14` of the value, the worst difference is printed.
+    #[test]
+    fn rayleigh_matches_the_reference_quadrature() {
+        let mut s = 23u64;
+        let (mut n, mut n_disc, mut worst) = (0, 0, 0.0f64);
+        for k in 0..800 {
+            let mut r = || next(&mut s);
+            let o = [r() * 10.0 - 5.0, r() * 10.0 - 5.0, r() * 10.0 - 5.0];
+            let d = [r() - 0.5, r() - 0.5, r() - 0.5];
+            let t_min = if k % 3 == 0 { 0.0 } else { r() * 3.0 };
+            let t_max = if k % 2 == 0 {
+                f64::INFINITY
+            } else {
+                t_min + 10f64.powf(3.0 * r() - 1.0)
+            };
+            let Ok(ray) = Ray::new(o, d, t_min, t_max) else {
+                continue;
+            };
+            let p = ray.at(r() * 30.0 - 10.0);
+            let off = 10f64.powf(2.0 * r() - 2.0);
+            let light = Light::point([p[0] + off * d[1], p[1] - off * d[0], p[2] + off * 0.3]).unwrap();
+            let sigma_t = 10f64.powf(6.0 * r() - 4.0);
+            let medium = Medium::new(sigma_t * r(), sigma_t, Phase::Rayleigh).unwrap();
+            let Ok(Geometry::Frame(f)) = Geometry::new(&ray, &medium, &light) else {
+                continue;
+            };
+            assert!(applies(&f));
+            let k_ends = Ends::of(&f);
+            let rb = if k_ends.vb.is_finite() { k_ends.vb } else { k_ends.va };
+            if k_ends.big_h * k_ends.big_h * (rb * rb + 1.0) <= 1.0 {
+                n_disc += 1;
+            }
+            let (v, e) = value(&f);
+            let want = crate::eval::reference::evaluate(&f).value;
+            assert!(
+                (v - want).abs() <= e + 1e-11 * want.abs(),
+                "case {k}: {k_ends:?}: closed {v} (+- {e:.2e}) vs reference {want}"
+            );
+            if e <= 1e-14 * v.abs() && want > 0.0 {
+                worst = worst.max((v - want).abs() / want);
+            }
+            n += 1;
+        }
+        println!("Rayleigh closed form vs reference on {n} frames ({n_disc} in the series disc): worst relative difference {worst:.2e}");
+        assert!(n > 600 && n_disc > 30, "{n} frames, {n_disc} in the disc");
     }
 }
