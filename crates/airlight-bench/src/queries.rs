@@ -77,7 +77,7 @@ pub struct Category {
     pub thick: bool,
     /// True for isotropic phase and point light (the isotropic targets).
     pub isotropic: bool,
-    /// True where the closed form applies (isotropic or Rayleigh phase, point light).
+    /// True where the closed form applies (isotropic, Rayleigh or Schlick phase, point light).
     pub closed_form: bool,
     pub queries: Vec<Query>,
 }
@@ -261,7 +261,7 @@ pub fn categories(n: usize, seed: u64) -> Vec<Category> {
                 description: format!("{p} phase, point light, far ray, H in [{:e}, {:e}]", range.0, range.1),
                 thick,
                 isotropic: p == "isotropic",
-                closed_form: p == "isotropic" || p == "rayleigh",
+                closed_form: p == "isotropic" || p == "rayleigh" || p == "schlick",
                 queries: draw_queries(&spec, n, &mut rng),
             });
         }

@@ -118,7 +118,7 @@ fn closed_form_is_exact_where_it_applies() {
         }
     }
     println!("closed_form: max {worst:.2e} over {n} lines");
-    assert!(n >= 5, "only {n} isotropic or Rayleigh point-light lines");
+    assert!(n >= 5, "only {n} isotropic, Rayleigh or Schlick point-light lines");
 }
 
 /// The factor by which a measured error may exceed its documented figure in

@@ -180,7 +180,8 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 }
 
 fn closed_form_applies(q: &Query) -> bool {
-    matches!(q.profile, Profile::Uniform) && (q.phase.is_isotropic() || q.phase.is_rayleigh())
+    matches!(q.profile, Profile::Uniform)
+        && (q.phase.is_isotropic() || q.phase.is_rayleigh() || matches!(q.phase, Phase::Schlick { .. }))
 }
 
 // ---------------------------------------------------------------- methods

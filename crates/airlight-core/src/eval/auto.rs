@@ -2,9 +2,10 @@
 //!
 //! 1. Nothing to integrate (a ray that misses a spotlight's cone): the
 //!    adaptive method's kink split finds only dark pieces and does no work.
-//! 2. A point light in an isotropic or a Rayleigh medium: the closed form (two
-//!    complex Ei evaluations; Rayleigh: `E_1` to `E_3` at each end, one
-//!    continued fraction or one `E1` and two recurrence steps), exact but for rounding, unless its own rounding estimate
+//! 2. A point light in an isotropic, a Rayleigh or a Schlick medium: the
+//!    closed form (two complex Ei evaluations; Rayleigh and Schlick: `E_1` to
+//!    `E_3` at each end, one continued fraction or one `E1` and two recurrence
+//!    steps), exact but for rounding, unless its own rounding estimate
 //!    (the two Ei terms cancel on a short or distant segment) exceeds a tenth
 //!    of the tolerance (then 3).
 //! 3. Everything else: the adaptive method's kink split, each kink-free

@@ -28,6 +28,12 @@
 //! (`rayleigh_series_value`). Same error estimate and the same fallback in
 //! `auto`.
 //!
+//! **Schlick** (`(1 - k^2)/(4 pi (1 - k mu)^2)`): `f / (1 + v^2) = (1/(4 pi)) s^2
+//! (1 + v^2)/(v^2 + s^2)^2`, `s = sqrt((1 - k)/(1 + k))`: double poles at `+- i
+//! s`, so `E_1` and `E_2` of `H (v + i s)` at the two ends (`schlick_ei_value`,
+//! `schlick_series_value`). Henyey-Greenstein's `(1 + g^2 - 2 g mu)^{-3/2}` has
+//! branch points instead of poles and gets no closed form.
+//!
 //! Error: a few ulps of the two `e^z E1(z)` values, amplified by the
 //! cancellation between them when the segment is short or far from the light
 //! (the difference of the two is then much smaller than each): the estimate
@@ -84,16 +90,49 @@ pub fn applies(f: &Frame) -> bool {
 }
 
 /// True when the closed form is exact for a light of this profile in a
-/// medium of this phase: a point light (uniform profile) and an isotropic or
-/// a Rayleigh phase ([`Phase::is_rayleigh`]).
+/// medium of this phase: a point light (uniform profile) and an isotropic, a
+/// Rayleigh ([`Phase::is_rayleigh`]) or a Schlick phase ([`Kind::of`]).
 #[inline]
 pub(crate) fn applies_to(profile: &Profile, phase: &Phase) -> bool {
-    matches!(profile, Profile::Uniform) && (phase.is_isotropic() || phase.is_rayleigh())
+    matches!(profile, Profile::Uniform) && Kind::of(phase).is_some()
+}
+
+/// The phases the closed form integrates exactly: those whose `f / (1 + v^2)`
+/// is a rational function of `v` (`mu = (1 - v^2)/(1 + v^2)` on either half).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Kind {
+    /// `1/(4 pi)`: poles `+- i`, simple.
+    Isotropic,
+    /// `3 (1 + mu^2)/(16 pi)`: poles `+- i` of order 3.
+    Rayleigh,
+    /// `(1 - k^2)/(4 pi (1 - k mu)^2)`: double poles `+- i s`, `s = sqrt((1 - k)/(1 + k))`.
+    Schlick {
+        /// `s`.
+        s: f64,
+    },
+}
+
+impl Kind {
+    /// The kind of a phase, `None` where the closed form does not apply.
+    #[inline]
+    pub(crate) fn of(phase: &Phase) -> Option<Kind> {
+        if phase.is_isotropic() {
+            Some(Kind::Isotropic)
+        } else if phase.is_rayleigh() {
+            Some(Kind::Rayleigh)
+        } else if let Phase::Schlick { k } = *phase {
+            Some(Kind::Schlick {
+                s: math::sqrt((1.0 - k) / (1.0 + k)),
+            })
+        } else {
+            None
+        }
+    }
 }
 
 /// What the closed form needs of a frame: `H`, the ends `v_a`, `v_b`
 /// ([`v_range`]), `log_shift = sigma_t (t_min - x_h)`, `pre = 2 sigma_s / h`
-/// and whether the phase is Rayleigh's (else isotropic).
+/// and the phase's [`Kind`].
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Ends {
     big_h: f64,
@@ -101,7 +140,7 @@ pub(crate) struct Ends {
     vb: f64,
     log_shift: f64,
     pre: f64,
-    rayleigh: bool,
+    kind: Kind,
 }
 
 impl Ends {
@@ -115,7 +154,7 @@ impl Ends {
             vb,
             log_shift: f.log_shift,
             pre: f.pre,
-            rayleigh: f.phase.is_rayleigh(),
+            kind: Kind::of(&f.phase).unwrap_or(Kind::Isotropic),
         }
     }
 
@@ -174,7 +213,7 @@ impl Ends {
             vb,
             log_shift: sigma_t * (t_min - x_h),
             pre: 2.0 * medium.sigma_s() / h,
-            rayleigh: medium.phase().is_rayleigh(),
+            kind: Kind::of(&medium.phase()).unwrap_or(Kind::Isotropic),
         })
     }
 }
@@ -207,11 +246,20 @@ pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
     let rb2 = h * h * (vb * vb + 1.0);
     // (v_b <= 1e150: (v_b - v_a)(v_b + v_a) stays finite)
     let disc = (rb2 <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + 1.0) <= 1.0);
-    match (k.rayleigh, disc) {
-        (false, true) => series_value(k),
-        (false, false) => ei_value(k),
-        (true, true) => rayleigh_series_value(k),
-        (true, false) => rayleigh_ei_value(k),
+    match (k.kind, disc) {
+        (Kind::Isotropic, true) => series_value(k),
+        (Kind::Isotropic, false) => ei_value(k),
+        (Kind::Rayleigh, true) => rayleigh_series_value(k),
+        (Kind::Rayleigh, false) => rayleigh_ei_value(k),
+        (Kind::Schlick { s }, _) => {
+            // the disc of u = H (v + i s)
+            let sb = h * h * (vb * vb + s * s);
+            if (sb <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + s * s) <= 1.0) {
+                schlick_series_value(k, s)
+            } else {
+                schlick_ei_value(k, s)
+            }
+        }
     }
 }
 
@@ -372,7 +420,7 @@ fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
 /// rounding as in [`series_value`]. On a short segment neither part is a
 /// difference of the ends' values: `P(v_a) - P(v_b)` by its divided
 /// difference and `e^{-H (v_b - v_a)}` through `expm1` (the test
-/// `rayleigh_series_form_agrees_with_the_ei_form`: segments of relative
+/// `rational_series_forms_agree_with_the_ei_forms`: segments of relative
 /// length 1e-12 to 1e-6 within 7.4e-16 of Simpson's rule; 4.5e-8 when the two
 /// `P` were subtracted).
 fn rayleigh_series_value(k: &Ends) -> (f64, f64) {
@@ -433,6 +481,107 @@ fn rayleigh_series_value(k: &Ends) -> (f64, f64) {
     (scale * m, math::abs(scale) * 8.0 * f64::EPSILON * size)
 }
 
+/// Schlick's closed form outside the series disc of `u = H (v + i s)`. With
+/// `mu = (1 - v^2)/(1 + v^2)`, `1 - k mu = (1 + k)(v^2 + s^2)/(1 + v^2)`, `s^2 =
+/// (1 - k)/(1 + k)`, so `f / (1 + v^2) = (1/(4 pi)) s^2 (1 + v^2)/(v^2 + s^2)^2`,
+/// and by partial fractions at `v = -i s`
+///
+/// ```text
+/// s^2 (1 + v^2)/(v^2 + s^2)^2 = 2 Re[ b_1/(v + i s) + b_2/(v + i s)^2 ],  b_1 = i (1 + s^2)/(4 s), b_2 = (s^2 - 1)/4,
+/// ```
+///
+/// (`k = 0`: `s = 1`, `b_1 = i/2`, `b_2 = 0`, the isotropic form), each term
+/// integrated as in [`rayleigh_ei_value`]: `T(v) = 2 Re[b_1 S_1(u) + b_2 (v +
+/// i s)^{-1} S_2(u)]` at each end, `u = H (v + i s)`. The far end is skipped
+/// where `2 (|b_1| + |b_2|/s) e^{-H (v_b - v_a)}/(H v_b)` (its bound) is below
+/// `2^-56 |T(v_a)|`. Near `k = +-1` the two terms are larger than their sum
+/// (by about `1/s^2` or `s^2` where `v` is far from `s`): the estimate, `8 eps`
+/// of each term's size plus the `S_n` bounds, says so and `auto` falls back.
+#[inline]
+fn schlick_ei_value(k: &Ends, s: f64) -> (f64, f64) {
+    let (va, vb, h) = (k.va, k.vb, k.big_h);
+    let b1 = 0.25 * (1.0 + s * s) / s; // b_1 = i b1
+    let b2 = 0.25 * (s * s - 1.0);
+    let end = |v: f64| -> (f64, f64) {
+        let (sn, e) = e123_scaled(C::new(h * v, h * s));
+        let w = C::new(v, s).inv();
+        let ws = w * sn[1];
+        // 2 Re[i b1 S_1 + b2 w S_2]
+        let t = 2.0 * (-b1 * sn[0].im + b2 * ws.re);
+        let size = b1 * l1(sn[0]) + math::abs(b2) * l1(ws);
+        let err = 2.0 * (b1 * e[0] + math::abs(b2) * l1(w) * e[1]) + 8.0 * f64::EPSILON * size;
+        (t, err)
+    };
+    let (ta, ea) = end(va);
+    let (tb, eb) = if vb.is_finite() {
+        let damp = math::exp(-h * (vb - va));
+        if 2.0 * (b1 + math::abs(b2) / s) * damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(ta) * (h * vb) {
+            (0.0, 0.0)
+        } else {
+            let (t, e) = end(vb);
+            (damp * t, damp * e)
+        }
+    } else {
+        (0.0, 0.0)
+    };
+    let scale = k.pre * FRAC_1_4PI * math::exp(k.log_shift - h * va);
+    (scale * (ta - tb), math::abs(scale) * (ea + eb))
+}
+
+/// Schlick's closed form in the series disc (`H |v_b + i s| <= 1`, or
+/// `H |v_a + i s| <= 1` for an unbounded ray), as [`rayleigh_series_value`]:
+/// `E_2 = e^{-u} - u E_1` turns each end's sum into `A E_1(u) + e^{-u} b_2/(v + i s)`,
+/// `A = b_1 - b_2 H`, so
+///
+/// ```text
+/// L_m = pre (1/(4 pi)) e^{sigma_t (t_min - x_h)} [ 2 Re(e^{i H s} A (E1(u_a) - E1(u_b)))
+///       + e^{-H v_a} P(v_a) - e^{-H v_b} P(v_b) ],   P(v) = 2 b_2 v/(v^2 + s^2),
+/// ```
+///
+/// the `E1` difference by the ratio's logarithm `ln((v_b + i s)/(v_a + i s))`
+/// and the series' divided difference, `P(v_a) - P(v_b) = 2 b_2 (v_a - v_b)(s^2 -
+/// v_a v_b)/((v_a^2 + s^2)(v_b^2 + s^2))` and `expm1`: no difference of the
+/// ends' values on a short segment. Error estimate as [`rayleigh_series_value`]'s.
+fn schlick_series_value(k: &Ends, s: f64) -> (f64, f64) {
+    let (va, vb, h) = (k.va, k.vb, k.big_h);
+    let (sh, ch) = math::sin_cos(h * s);
+    let s2 = s * s;
+    let b1 = 0.25 * (1.0 + s2) / s;
+    let b2 = 0.25 * (s2 - 1.0);
+    let ua = C::new(h * va, h * s);
+    let (d, dsize) = if vb.is_finite() {
+        let ub = C::new(h * vb, h * s);
+        let ln_re = 0.5 * math::ln_1p((vb - va) * (vb + va) / (va * va + s2));
+        let ln_im = math::atan2(s * (va - vb), va * vb + s2);
+        let dq = e1_series_divided_difference(ua, ub) * (h * (vb - va));
+        let d = C::new(ln_re, ln_im) + dq;
+        (d, math::abs(ln_re) + math::abs(ln_im) + l1(dq))
+    } else {
+        let e = e1(ua);
+        (e, l1(e))
+    };
+    let a = C::new(-b2 * h, b1);
+    let ad = a * d;
+    let m1 = ch * ad.re - sh * ad.im;
+    let (qa, pa) = (va * va + s2, 2.0 * b2 * va / (va * va + s2));
+    let (dp, dp_size) = if vb.is_finite() {
+        let qb = vb * vb + s2;
+        let diff = 2.0 * b2 * (va - vb) * (s2 - va * vb) / (qa * qb);
+        let pb = 2.0 * b2 * vb / qb;
+        let tail = -pb * math::exp_m1(-h * (vb - va));
+        let size = 2.0 * math::abs(b2) * (vb - va) * (s2 + va * vb) / (qa * qb) + math::abs(tail) + math::abs(pb);
+        (diff + tail, size)
+    } else {
+        (pa, math::abs(pa))
+    };
+    let m = 2.0 * m1 + math::exp(-h * va) * dp;
+    // the ends' own rounding: v s^2 (1 + v^2)/(v^2 + s^2)^2 at each end
+    let g = |v: f64, q: f64| v * s2 * (1.0 + v * v) / (q * q);
+    let size = 2.0 * l1(a) * dsize + dp_size + g(va, qa) + if vb.is_finite() { g(vb, vb * vb + s2) } else { 0.0 };
+    let scale = k.pre * FRAC_1_4PI * math::exp(k.log_shift);
+    (scale * m, math::abs(scale) * 8.0 * f64::EPSILON * size)
+}
+
 /// `|Re z| + |Im z|`, within `[|z|, sqrt(2) |z|]`: the error estimates' size of a complex number.
 #[inline(always)]
 fn l1(z: C) -> f64 {
@@ -444,7 +593,7 @@ pub fn evaluate(f: &Frame) -> Result<Estimate, EvalError> {
     if !applies(f) {
         return Err(EvalError::Unsupported {
             method: "closed_form",
-            reason: "exact only for a point light in an isotropic or Rayleigh medium; use auto or adaptive",
+            reason: "exact only for a point light in an isotropic, Rayleigh or Schlick medium; use auto or adaptive",
         });
     }
     let (v, err) = value(f);
@@ -562,7 +711,7 @@ mod tests {
                 vb,
                 log_shift: -r(),
                 pre: 1.0,
-                rayleigh: false,
+                kind: Kind::Isotropic,
             };
             let (vs, es) = series_value(&e);
             let (ve, ee) = ei_value(&e);
@@ -593,47 +742,69 @@ mod tests {
         assert!(worst <= 1e-14);
     }
 
-    /// Rayleigh's two forms agree inside the series disc within the sum of
-    /// their estimates (the draws of [`series_form_agrees_with_the_ei_form`]),
-    /// and on the short segments, where the `S_n` form cancels, the series form
-    /// agrees with Simpson's rule on `e^{-H v} R(v)` to 1e-13.
+    /// The integrand of a kind's closed form in `v` without the kernel and the
+    /// prefactor's exponential: `f / (1 + v^2)`.
+    fn rational(kind: Kind, v: f64) -> f64 {
+        let q = 1.0 + v * v;
+        match kind {
+            Kind::Isotropic => FRAC_1_4PI / q,
+            Kind::Rayleigh => FRAC_3_8PI * (1.0 + v * v * v * v) / (q * q * q),
+            Kind::Schlick { s } => {
+                let d = v * v + s * s;
+                FRAC_1_4PI * s * s * q / (d * d)
+            }
+        }
+    }
+
+    /// Rayleigh's and Schlick's (`k` from -0.9 to 0.95) two forms agree inside
+    /// the series disc within the sum of their estimates (the draws of
+    /// [`series_form_agrees_with_the_ei_form`]), and on the short segments,
+    /// where the `S_n` form cancels, the series form agrees with Simpson's
+    /// rule on `e^{-H v} f/(1 + v^2)` to 1e-13.
     #[test]
-    fn rayleigh_series_form_agrees_with_the_ei_form() {
+    fn rational_series_forms_agree_with_the_ei_forms() {
         let mut s = 7u64;
         let (mut worst, mut worst_short) = (0.0f64, 0.0f64);
-        for k in 0..3000 {
+        let kinds = [-0.9f64, -0.5, 0.3, 0.7, 0.95].map(|k| Kind::Schlick {
+            s: ((1.0 - k) / (1.0 + k)).sqrt(),
+        });
+        for k in 0..6000 {
+            let kind = if k % 2 == 0 { Kind::Rayleigh } else { kinds[(k / 2) % 5] };
+            let ps = match kind {
+                Kind::Schlick { s } => s,
+                _ => 1.0,
+            };
             let mut r = || next(&mut s);
             let va = 10f64.powf(9.0 * r() - 6.0);
-            let vb = match k % 4 {
+            let vb = match (k / 2) % 4 {
                 0 => f64::INFINITY,
                 1 => va * (1.0 + 10f64.powf(-6.0 - 6.0 * r())),
                 _ => va + 10f64.powf(6.0 * r() - 3.0),
             };
             let edge = if vb.is_finite() { vb } else { va };
-            let big_h = 10f64.powf(-6.0 * r()) / (edge * edge + 1.0).sqrt();
+            let big_h = 10f64.powf(-6.0 * r()) / (edge * edge + ps * ps).sqrt();
             let e = Ends {
                 big_h,
                 va,
                 vb,
                 log_shift: -r(),
                 pre: 1.0,
-                rayleigh: true,
+                kind,
             };
-            let (vs, es) = rayleigh_series_value(&e);
-            let (ve, ee) = rayleigh_ei_value(&e);
+            let ((vs, es), (ve, ee)) = match kind {
+                Kind::Schlick { s } => (schlick_series_value(&e, s), schlick_ei_value(&e, s)),
+                _ => (rayleigh_series_value(&e), rayleigh_ei_value(&e)),
+            };
             assert!(
                 (vs - ve).abs() <= es + ee,
                 "case {k}: {e:?}: series {vs} (+- {es}) vs S_n {ve} (+- {ee})"
             );
             assert!(vs > 0.0, "case {k}: {e:?}: {vs}");
-            if k % 4 == 1 {
-                let g = |v: f64| {
-                    let q = 1.0 + v * v;
-                    math::exp(-big_h * v) * (1.0 + v * v * v * v) / (q * q * q)
-                };
+            if (k / 2) % 4 == 1 {
+                let g = |v: f64| math::exp(-big_h * v) * rational(kind, v);
                 let vm = 0.5 * (va + vb);
                 let simpson = (vb - va) / 6.0 * (g(va) + 4.0 * g(vm) + g(vb));
-                let mid = FRAC_3_8PI * math::exp(e.log_shift) * simpson;
+                let mid = math::exp(e.log_shift) * simpson;
                 let rel = (vs - mid).abs() / mid;
                 assert!(rel <= 1e-13, "case {k}: {e:?}: series {vs} vs Simpson {mid}: {rel:.2e}");
                 worst_short = worst_short.max(rel);
@@ -642,23 +813,24 @@ mod tests {
             }
         }
         println!(
-            "Rayleigh series vs S_n form where the latter's estimate is below 1e-14: worst relative difference \
-             {worst:.2e}; short segments against Simpson's rule: {worst_short:.2e}"
+            "Rayleigh and Schlick series vs S_n forms where the latter's estimate is below 1e-14: worst relative \
+             difference {worst:.2e}; short segments against Simpson's rule: {worst_short:.2e}"
         );
         assert!(worst <= 1e-14);
     }
 
-    /// Rayleigh's closed form (both forms, through [`value`]) against the
-    /// reference quadrature on random frames: lights on both sides of the foot,
+    /// Rayleigh's and Schlick's (`k` from -0.95 to 0.95) closed forms (both
+    /// forms each, through [`value`]) against the reference quadrature on random frames: lights on both sides of the foot,
     /// near the line and far from it, finite and unbounded segments, `sigma_t`
     /// from 1e-4 to 1e2 (`H` from about 1e-6 to 1e3). The difference within the
-    /// closed form's estimate plus the reference's own `1e-11`; where the
+    /// closed form's estimate plus the reference's own `1e-11` (and `1e-300`:
+    /// a value far below the normal range, as in the stress tests); where the
     /// estimate is below `1e-14` of the value, the worst difference is printed.
     #[test]
-    fn rayleigh_matches_the_reference_quadrature() {
+    fn rational_kinds_match_the_reference_quadrature() {
         let mut s = 23u64;
         let (mut n, mut n_disc, mut worst) = (0, 0, 0.0f64);
-        for k in 0..800 {
+        for k in 0..1600 {
             let mut r = || next(&mut s);
             let o = [r() * 10.0 - 5.0, r() * 10.0 - 5.0, r() * 10.0 - 5.0];
             let d = [r() - 0.5, r() - 0.5, r() - 0.5];
@@ -675,28 +847,37 @@ mod tests {
             let off = 10f64.powf(2.0 * r() - 2.0);
             let light = Light::point([p[0] + off * d[1], p[1] - off * d[0], p[2] + off * 0.3]).unwrap();
             let sigma_t = 10f64.powf(6.0 * r() - 4.0);
-            let medium = Medium::new(sigma_t * r(), sigma_t, Phase::Rayleigh).unwrap();
+            let phase = if k % 2 == 0 {
+                Phase::Rayleigh
+            } else {
+                Phase::Schlick { k: 1.9 * r() - 0.95 }
+            };
+            let medium = Medium::new(sigma_t * r(), sigma_t, phase).unwrap();
             let Ok(Geometry::Frame(f)) = Geometry::new(&ray, &medium, &light) else {
                 continue;
             };
             assert!(applies(&f));
             let k_ends = Ends::of(&f);
             let rb = if k_ends.vb.is_finite() { k_ends.vb } else { k_ends.va };
-            if k_ends.big_h * k_ends.big_h * (rb * rb + 1.0) <= 1.0 {
+            let ps = match k_ends.kind {
+                Kind::Schlick { s } => s,
+                _ => 1.0,
+            };
+            if k_ends.big_h * k_ends.big_h * (rb * rb + ps * ps) <= 1.0 {
                 n_disc += 1;
             }
             let (v, e) = value(&f);
             let want = crate::eval::reference::evaluate(&f).value;
             assert!(
-                (v - want).abs() <= e + 1e-11 * want.abs(),
+                (v - want).abs() <= e + 1e-11 * want.abs() + 1e-300,
                 "case {k}: {k_ends:?}: closed {v} (+- {e:.2e}) vs reference {want}"
             );
-            if e <= 1e-14 * v.abs() && want > 0.0 {
+            if e <= 1e-14 * v.abs() && want > 1e-290 {
                 worst = worst.max((v - want).abs() / want);
             }
             n += 1;
         }
-        println!("Rayleigh closed form vs reference on {n} frames ({n_disc} in the series disc): worst relative difference {worst:.2e}");
-        assert!(n > 600 && n_disc > 30, "{n} frames, {n_disc} in the disc");
+        println!("Rayleigh and Schlick closed forms vs reference on {n} frames ({n_disc} in the series disc): worst relative difference {worst:.2e}");
+        assert!(n > 1200 && n_disc > 60, "{n} frames, {n_disc} in the disc");
     }
 }

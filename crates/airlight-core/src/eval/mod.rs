@@ -6,7 +6,7 @@
 //! | method | what it is |
 //! |---|---|
 //! | `reference` | adaptive Gauss-Kronrod on the direct t-integral (f64 truth) |
-//! | `closed_form` | point light, isotropic or Rayleigh phase: two complex Ei terms (Rayleigh: `E_1` to `E_3` at each end), exact |
+//! | `closed_form` | point light, isotropic, Rayleigh or Schlick phase: two complex Ei terms (Rayleigh: `E_1` to `E_3` at each end; Schlick: `E_1`, `E_2` at `H (v + i s)`), exact |
 //! | `first` | the paper's first reformulation: Taylor in v over the whole domain |
 //! | `dual` | the paper's combined formulation: v before the foot, w after |
 //! | `adaptive` | beyond the paper: kink splits, error-driven subdivision, midpoint Taylor per piece |
@@ -55,7 +55,7 @@ pub enum Method {
     },
     /// Adaptive Gauss-Kronrod on the direct integral, the f64 truth ([`reference`](mod@reference)).
     Reference,
-    /// Exact for a point light in an isotropic or a Rayleigh medium ([`closed_form`]).
+    /// Exact for a point light in an isotropic, a Rayleigh or a Schlick medium ([`closed_form`]).
     ClosedForm,
     /// The paper's first reformulation ([`first`]).
     First {

@@ -96,7 +96,7 @@ pub(crate) fn check(medium: &Medium, light: &Light, method: &Method) -> Result<(
     if *method == Method::ClosedForm && !closed_form::applies_to(light.profile_ref(), &medium.phase()) {
         return Err(EvalError::Unsupported {
             method: "closed_form",
-            reason: "exact only for a point light in an isotropic or Rayleigh medium; use auto or adaptive",
+            reason: "exact only for a point light in an isotropic, Rayleigh or Schlick medium; use auto or adaptive",
         });
     }
     Ok(())
@@ -108,7 +108,7 @@ pub(crate) fn check(medium: &Medium, light: &Light, method: &Method) -> Result<(
 /// `plan`: `auto`'s or `adaptive`'s plan when prepared; without one, the
 /// method makes it when it needs it (`auto` only after the closed form
 /// declined, so that a one-shot isotropic query pays for no plan). A point
-/// light in an isotropic or Rayleigh medium under `auto` or `closed_form` gets the closed
+/// light in an isotropic, Rayleigh or Schlick medium under `auto` or `closed_form` gets the closed
 /// form on the numbers of [`Geometry::new_plain_h`]'s frame (`h` by the plain
 /// root, 30 ns less), computed without the frame
 /// ([`closed_form::Ends::new`]); where `auto`'s closed form declines (its
@@ -121,7 +121,7 @@ pub(crate) fn evaluate_ray(
     method: Method,
     plan: Option<&Plan>,
 ) -> Result<Estimate, EvalError> {
-    // a point light in an isotropic or Rayleigh medium: the closed form straight from the
+    // a point light in an isotropic, Rayleigh or Schlick medium: the closed form straight from the
     // ray (closed_form::Ends::new: the numbers of Geometry::new_plain_h's
     // frame without building it); auto goes on with the usual frame only where
     // the closed form's rounding estimate declines, and the degenerate cases
@@ -171,7 +171,7 @@ pub(crate) fn evaluate_ray(
 /// together ([`auto::evaluate_planned_rgb`]: one frame's geometry, one kink
 /// split, the plain Gauss pieces' bounds and profile x phase values shared),
 /// each channel's value bit for bit what it gets alone; where that does not
-/// apply (the closed form's point light in an isotropic or Rayleigh medium, a channel
+/// apply (the closed form's point light in an isotropic, Rayleigh or Schlick medium, a channel
 /// without scattering, a light on the ray's line, a cut kernel in a thick
 /// channel) and for every other method, the channels one by one. `plan`:
 /// `auto`'s plan when prepared (the plan depends on the phase and the

@@ -434,7 +434,7 @@ fn l1(z: C) -> f64 {
 ///   = 1 - u S_n`). Upward the error grows by `|u|/n` a step where `u S_n` is
 ///   near 1, so the bound carries it: `e_{n+1} = (|u| e_n + 2 eps (1 + |u S_n|))/n`,
 ///   `e_1 = 4 eps |S_1|`; at `|u| = 9.49` about `50 eps` relative for `S_3`.
-/// - `|u| > 9.49`: `S_3` by its continued fraction ([`e3s_fixed_cf`]), then
+/// - `|u| > 9.49`: `S_3` by its continued fraction (`e3s_fixed_cf`), then
 ///   downward `S_2 = (1 - 2 S_3)/u`, `S_1 = (1 - S_2)/u`, where the error
 ///   shrinks by `n/|u| < 1/3` a step: each within `8 eps |S_n|`.
 ///
