@@ -19,7 +19,7 @@ macro_rules! unary {
 }
 
 unary!(
-    sqrt => sqrt, ln => log, sin => sin, cos => cos, exp_m1 => expm1,
+    sqrt => sqrt, exp => exp, ln => log, sin => sin, cos => cos, exp_m1 => expm1,
     ln_1p => log1p, abs => fabs, floor => floor, ceil => ceil, log2 => log2, log10 => log10,
     acos => acos, tan => tan, cbrt => cbrt,
 );
@@ -29,23 +29,18 @@ unary!(
 const EXP_ZERO_BELOW: f64 = -745.2;
 
 #[inline(always)]
-/// `e^x` (`std` or `libm::exp`), with arguments below `-745.2` answered 0
-/// without the call: the correctly rounded value there is 0 either way, and
-/// glibc's `exp` takes its errno-setting slow path for them (24 ns against
-/// 6 ns on the bench machine), which thick media hit on the kernel's
-/// `e^{-sigma_t r}` of distant points.
-pub fn exp(x: f64) -> f64 {
+/// [`exp`] with arguments below `-745.2` answered 0 without the call: the
+/// correctly rounded value there is 0 either way, and glibc's `exp` takes its
+/// errno-setting slow path for them (24 ns against 6 ns on the bench
+/// machine). For the call sites that underflow often (the closed form's
+/// damping of the far end in a thick medium); not for [`exp`] itself, whose
+/// extra branch cost the stage's Gauss nodes loop 3% more instructions
+/// (callgrind, 160x90, auto 1e-2: 850.5M to 876.2M).
+pub fn exp_flush(x: f64) -> f64 {
     if x < EXP_ZERO_BELOW {
         return 0.0;
     }
-    #[cfg(feature = "std")]
-    {
-        x.exp()
-    }
-    #[cfg(all(not(feature = "std"), feature = "libm"))]
-    {
-        libm::exp(x)
-    }
+    exp(x)
 }
 
 #[inline(always)]
@@ -258,10 +253,10 @@ pub fn normalize(a: Vec3) -> Option<Vec3> {
 mod tests {
     use super::*;
 
-    /// `exp`'s early zero answers exactly what the library's `exp` does:
+    /// `exp_flush`'s early zero answers exactly what the library's `exp` does:
     /// 0 below the cut, the smallest subnormals just above it, NaN for NaN.
     #[test]
-    fn exp_early_zero_is_the_library_value() {
+    fn exp_flush_is_the_library_value() {
         let lib = |x: f64| -> f64 {
             #[cfg(feature = "std")]
             {
@@ -275,7 +270,7 @@ mod tests {
         // the cut's neighbourhood: exp(-745.1332) is the last nonzero value
         let mut x = -746.0;
         while x < -744.0 {
-            assert_eq!(exp(x).to_bits(), lib(x).to_bits(), "exp({x})");
+            assert_eq!(exp_flush(x).to_bits(), lib(x).to_bits(), "exp({x})");
             x += 1.0 / 1024.0;
         }
         for x in [
@@ -288,10 +283,10 @@ mod tests {
             0.0,
             700.0,
         ] {
-            assert_eq!(exp(x).to_bits(), lib(x).to_bits(), "exp({x})");
+            assert_eq!(exp_flush(x).to_bits(), lib(x).to_bits(), "exp({x})");
         }
-        assert!(exp(-745.133) > 0.0);
-        assert!(exp(f64::NAN).is_nan());
+        assert!(exp_flush(-745.133) > 0.0);
+        assert!(exp_flush(f64::NAN).is_nan());
     }
 
     #[test]

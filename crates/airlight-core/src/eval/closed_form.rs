@@ -269,7 +269,7 @@ fn ei_value(k: &Ends) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     let wa = e1_scaled_c(C::new(h * va, h));
     let wb = if vb.is_finite() {
-        let damp = math::exp(-h * (vb - va));
+        let damp = math::exp_flush(-h * (vb - va));
         // |S(u)| <= 1/Re u on Re u > 0 (S(u) = Int_0^inf e^{-u t}/(1 + t) dt),
         // so |damp Im S_b| <= damp / (H v_b): where that is below 2^-56 |Im S_a|
         // the far end moves m0 by at most 2^-56 of itself (a quarter of an ulp)
@@ -284,7 +284,7 @@ fn ei_value(k: &Ends) -> (f64, f64) {
     };
     let m0 = (wb - wa).im;
     let log_front = k.log_shift - h * va; // = -sigma_t r(t_min)
-    let scale = k.pre * FRAC_1_4PI * math::exp(log_front);
+    let scale = k.pre * FRAC_1_4PI * math::exp_flush(log_front);
     let v = scale * m0;
     // (|S| by |Re S| + |Im S|, between |S| and sqrt(2) |S|: a square root on
     // the way out costs more than the value's own last steps)
@@ -387,7 +387,7 @@ fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
     };
     let (ta, ea) = end(va);
     let (tb, eb) = if vb.is_finite() {
-        let damp = math::exp(-h * (vb - va));
+        let damp = math::exp_flush(-h * (vb - va));
         if 1.5 * damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(ta) * (h * vb) {
             (0.0, 0.0)
         } else {
@@ -397,7 +397,7 @@ fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
     } else {
         (0.0, 0.0)
     };
-    let scale = k.pre * FRAC_3_8PI * math::exp(k.log_shift - h * va);
+    let scale = k.pre * FRAC_3_8PI * math::exp_flush(k.log_shift - h * va);
     (scale * (ta - tb), math::abs(scale) * (ea + eb))
 }
 
@@ -514,7 +514,7 @@ fn schlick_ei_value(k: &Ends, s: f64) -> (f64, f64) {
     };
     let (ta, ea) = end(va);
     let (tb, eb) = if vb.is_finite() {
-        let damp = math::exp(-h * (vb - va));
+        let damp = math::exp_flush(-h * (vb - va));
         if 2.0 * (b1 + math::abs(b2) / s) * damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(ta) * (h * vb) {
             (0.0, 0.0)
         } else {
@@ -524,7 +524,7 @@ fn schlick_ei_value(k: &Ends, s: f64) -> (f64, f64) {
     } else {
         (0.0, 0.0)
     };
-    let scale = k.pre * FRAC_1_4PI * math::exp(k.log_shift - h * va);
+    let scale = k.pre * FRAC_1_4PI * math::exp_flush(k.log_shift - h * va);
     (scale * (ta - tb), math::abs(scale) * (ea + eb))
 }
 
