@@ -363,6 +363,74 @@ fn auto_1e_6_matches_reference_large() {
     auto_matches_reference(cases(CASES_LARGE), 1e-6);
 }
 
+// ---------------------------------------------------------------- closed form vs reference
+
+/// The space of [`query`] with a point light in a medium whose phase has a
+/// closed form: isotropic, Rayleigh, Cornette-Shanks at `g = 0` and Schlick
+/// (`k` from [`strategies::asymmetry`], `+-0.9999` included).
+fn closed_form_query() -> impl Strategy<Value = Query> {
+    let phase = prop_oneof![
+        Just(Phase::Isotropic),
+        Just(Phase::Rayleigh),
+        Just(Phase::CornetteShanks { g: 0.0 }),
+        asymmetry().prop_map(|k| Phase::Schlick { k }),
+        asymmetry().prop_map(|k| Phase::Schlick { k }),
+    ];
+    (query(), phase).prop_map(|(q, phase)| Query {
+        phase,
+        profile: Profile::Uniform,
+        ..q
+    })
+}
+
+/// `closed_form`'s value within its own error estimate of the reference
+/// (plus the reference's trust and `TINY`), everywhere on its domain: the
+/// estimate is what `auto` judges it by, so an estimate that understates the
+/// error (the Rayleigh and Schlick partial fractions cancelling near
+/// `k = +-1`, the ends cancelling on a short segment) would let `auto`
+/// accept a wrong value.
+fn closed_form_within_its_estimate(n: u32) {
+    let tally = Tally::default();
+    run("closed_form within its estimate", n, closed_form_query(), &tally, |q| {
+        let r = match airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference) {
+            Err(EvalError::LightOnSegment) => {
+                tally.add("light on segment");
+                return Ok(());
+            }
+            r => r.map_err(|e| TestCaseError::fail(format!("reference: {e:?}")))?,
+        };
+        let c = airlight(&q.ray(), &q.medium(), &q.light(), &Method::ClosedForm)
+            .map_err(|e| TestCaseError::fail(format!("closed_form: {e:?}")))?;
+        let slack = c.error_estimate + r.error_estimate + 1e-12 * r.value + TINY;
+        tally.add(if c.error_estimate <= 1e-7 * c.value {
+            "compared (estimate <= 1e-7)"
+        } else {
+            "compared (estimate > 1e-7)"
+        });
+        prop_assert!(
+            (c.value - r.value).abs() <= slack,
+            "closed_form {} (est {:e}) vs reference {} (est {:e}): rel {:.3e}",
+            c.value,
+            c.error_estimate,
+            r.value,
+            r.error_estimate,
+            ((c.value - r.value) / r.value).abs()
+        );
+        Ok(())
+    });
+}
+
+#[test]
+fn closed_form_meets_its_estimate() {
+    closed_form_within_its_estimate(cases(CASES));
+}
+
+#[test]
+#[ignore = "large: run with --ignored"]
+fn closed_form_meets_its_estimate_large() {
+    closed_form_within_its_estimate(cases(CASES_LARGE));
+}
+
 // ---------------------------------------------------------------- cos^e zero at nu = 0
 
 /// The space of [`query`] with a `cos^e` spot (the exponents of

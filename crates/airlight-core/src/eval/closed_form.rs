@@ -268,19 +268,19 @@ pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
 fn ei_value(k: &Ends) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     let wa = e1_scaled_c(C::new(h * va, h));
-    let wb = if vb.is_finite() {
+    let (wb, damp) = if vb.is_finite() {
         let damp = math::exp_flush(-h * (vb - va));
         // |S(u)| <= 1/Re u on Re u > 0 (S(u) = Int_0^inf e^{-u t}/(1 + t) dt),
         // so |damp Im S_b| <= damp / (H v_b): where that is below 2^-56 |Im S_a|
         // the far end moves m0 by at most 2^-56 of itself (a quarter of an ulp)
         // and is not computed (a thick medium: the kernel has died out there)
         if damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(wa.im) * (h * vb) {
-            C::new(0.0, 0.0)
+            (C::new(0.0, 0.0), damp)
         } else {
-            e1_scaled_c(C::new(h * vb, h)) * damp
+            (e1_scaled_c(C::new(h * vb, h)) * damp, damp)
         }
     } else {
-        C::new(0.0, 0.0)
+        (C::new(0.0, 0.0), 0.0)
     };
     let m0 = (wb - wa).im;
     let log_front = k.log_shift - h * va; // = -sigma_t r(t_min)
@@ -288,8 +288,28 @@ fn ei_value(k: &Ends) -> (f64, f64) {
     let v = scale * m0;
     // (|S| by |Re S| + |Im S|, between |S| and sqrt(2) |S|: a square root on
     // the way out costs more than the value's own last steps)
-    let err = 4.0 * f64::EPSILON * (l1(wa) + l1(wb));
+    let err = 4.0 * f64::EPSILON * (l1(wa) + l1(wb)) + ends_rounding(va, vb, damp, |v| 1.0 / (1.0 + v * v));
     (v, math::abs(scale) * err)
+}
+
+/// The ends' own rounding in the units of the integral over `v` (the
+/// prefactor's `e^{-H v_a}` taken out): `v_a` and `v_b` are within `4.5 u =
+/// 2.25 eps` of the exact variable at `t_min`, `t_max` (`Ends::new`,
+/// [`var_at`](crate::frame::var_at)), which moves the integral by at most
+/// `2.25 eps v g(v)` at `v_a` and `2.25 eps v g(v) e^{-H (v_b - v_a)}` at
+/// `v_b`, `g` the integrand without the kernel. On a short segment in a
+/// thick medium this, not the `S` values' rounding, is the error: the
+/// stress property `closed_form_meets_its_estimate` found an isotropic
+/// segment of length `9e-5` in `v` at `H = 600`, 2.3e-12 off where the `S`
+/// terms' estimate said 6.4e-14.
+#[inline]
+fn ends_rounding(va: f64, vb: f64, damp: f64, g: impl Fn(f64) -> f64) -> f64 {
+    let b = if vb.is_finite() && damp > 0.0 {
+        damp * vb * g(vb)
+    } else {
+        0.0
+    };
+    2.25 * f64::EPSILON * (va * g(va) + b)
 }
 
 /// [`value_of`] where `|u_b| <= 1` (or, for an unbounded ray, `|u_a| <= 1`),
@@ -386,19 +406,25 @@ fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
         (t, err)
     };
     let (ta, ea) = end(va);
-    let (tb, eb) = if vb.is_finite() {
+    let (tb, eb, damp) = if vb.is_finite() {
         let damp = math::exp_flush(-h * (vb - va));
         if 1.5 * damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(ta) * (h * vb) {
-            (0.0, 0.0)
+            (0.0, 0.0, damp)
         } else {
             let (t, e) = end(vb);
-            (damp * t, damp * e)
+            (damp * t, damp * e, damp)
         }
     } else {
-        (0.0, 0.0)
+        (0.0, 0.0, 0.0)
     };
     let scale = k.pre * FRAC_3_8PI * math::exp_flush(k.log_shift - h * va);
-    (scale * (ta - tb), math::abs(scale) * (ea + eb))
+    // R = (1 + v^4)/(1 + v^2)^3 = (1 - 2 (v/q)^2)/q, finite for every v
+    let ends = ends_rounding(va, vb, damp, |v| {
+        let q = 1.0 + v * v;
+        let x = v / q;
+        (1.0 - 2.0 * x * x) / q
+    });
+    (scale * (ta - tb), math::abs(scale) * (ea + eb + ends))
 }
 
 /// Rayleigh's closed form in the series disc (`|u_b| <= 1`, or `|u_a| <= 1`
@@ -445,7 +471,8 @@ fn rayleigh_series_value(k: &Ends) -> (f64, f64) {
     let m1 = ch * ad.re - sh * ad.im;
     let p = |v: f64| -> (f64, f64) {
         let q = 1.0 + v * v;
-        let r1 = v * (v * v - 1.0) / (4.0 * q * q);
+        // v (v^2 - 1)/(4 q^2) as (v/q)(1 - 2/q)/4: no overflow for a large v
+        let r1 = 0.25 * (v / q) * (1.0 - 2.0 / q);
         let r2 = h / (4.0 * q);
         (r1 + r2, math::abs(r1) + r2)
     };
@@ -460,16 +487,16 @@ fn rayleigh_series_value(k: &Ends) -> (f64, f64) {
         let f1 = va * vb + 1.0;
         let f2 = (va - 1.0) * (vb - 1.0) - 2.0;
         let f3 = (va + 1.0) * (vb + 1.0) - 2.0;
-        let qq = qa * qb;
-        let t1 = -f1 * f2 * f3 / (qq * qq);
-        let t2 = h * (va + vb) / qq;
+        // (the products f1 f2 f3 and (q_a q_b)^2 as ratios: v_b <= 1e150 keeps
+        // each factor finite, the products would overflow)
+        let t1 = -(f1 / qa) * (f2 / qb) * ((f3 / qa) / qb);
+        let t2 = h * ((va + vb) / qa) / qb;
         let diff = 0.25 * (va - vb) * (t1 - t2);
         let (pb, pb_size) = p(vb);
         let em = math::exp_m1(-h * (vb - va));
         let tail = -pb * em;
-        let size = 0.25 * (vb - va) * (f1 * (math::abs(f2) + 2.0) * (math::abs(f3) + 2.0) / (qq * qq) + t2)
-            + math::abs(tail)
-            + pb_size;
+        let t1_size = (f1 / qa) * ((math::abs(f2) + 2.0) / qb) * (((math::abs(f3) + 2.0) / qa) / qb);
+        let size = 0.25 * (vb - va) * (t1_size + t2) + math::abs(tail) + pb_size;
         (diff + tail, size)
     } else {
         (pa, pa_size)
@@ -513,19 +540,24 @@ fn schlick_ei_value(k: &Ends, s: f64) -> (f64, f64) {
         (t, err)
     };
     let (ta, ea) = end(va);
-    let (tb, eb) = if vb.is_finite() {
+    let (tb, eb, damp) = if vb.is_finite() {
         let damp = math::exp_flush(-h * (vb - va));
         if 2.0 * (b1 + math::abs(b2) / s) * damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(ta) * (h * vb) {
-            (0.0, 0.0)
+            (0.0, 0.0, damp)
         } else {
             let (t, e) = end(vb);
-            (damp * t, damp * e)
+            (damp * t, damp * e, damp)
         }
     } else {
-        (0.0, 0.0)
+        (0.0, 0.0, 0.0)
     };
     let scale = k.pre * FRAC_1_4PI * math::exp_flush(k.log_shift - h * va);
-    (scale * (ta - tb), math::abs(scale) * (ea + eb))
+    // s^2 (1 + v^2)/(v^2 + s^2)^2 = s^2 (1 + (1 - s^2)/d)/d, finite for every v
+    let ends = ends_rounding(va, vb, damp, |v| {
+        let d = v * v + s * s;
+        s * s * (1.0 + (1.0 - s * s) / d) / d
+    });
+    (scale * (ta - tb), math::abs(scale) * (ea + eb + ends))
 }
 
 /// Schlick's closed form in the series disc (`H |v_b + i s| <= 1`, or
@@ -566,17 +598,17 @@ fn schlick_series_value(k: &Ends, s: f64) -> (f64, f64) {
     let (qa, pa) = (va * va + s2, 2.0 * b2 * va / (va * va + s2));
     let (dp, dp_size) = if vb.is_finite() {
         let qb = vb * vb + s2;
-        let diff = 2.0 * b2 * (va - vb) * (s2 - va * vb) / (qa * qb);
+        let diff = 2.0 * b2 * ((va - vb) / qa) * ((s2 - va * vb) / qb);
         let pb = 2.0 * b2 * vb / qb;
         let tail = -pb * math::exp_m1(-h * (vb - va));
-        let size = 2.0 * math::abs(b2) * (vb - va) * (s2 + va * vb) / (qa * qb) + math::abs(tail) + math::abs(pb);
+        let size = 2.0 * math::abs(b2) * ((vb - va) / qa) * ((s2 + va * vb) / qb) + math::abs(tail) + math::abs(pb);
         (diff + tail, size)
     } else {
         (pa, math::abs(pa))
     };
     let m = 2.0 * m1 + math::exp(-h * va) * dp;
     // the ends' own rounding: v s^2 (1 + v^2)/(v^2 + s^2)^2 at each end
-    let g = |v: f64, q: f64| v * s2 * (1.0 + v * v) / (q * q);
+    let g = |v: f64, q: f64| v * s2 * (1.0 + (1.0 - s2) / q) / q;
     let size = 2.0 * l1(a) * dsize + dp_size + g(va, qa) + if vb.is_finite() { g(vb, vb * vb + s2) } else { 0.0 };
     let scale = k.pre * FRAC_1_4PI * math::exp(k.log_shift);
     (scale * m, math::abs(scale) * 8.0 * f64::EPSILON * size)
@@ -879,5 +911,37 @@ mod tests {
         }
         println!("Rayleigh and Schlick closed forms vs reference on {n} frames ({n_disc} in the series disc): worst relative difference {worst:.2e}");
         assert!(n > 1200 && n_disc > 60, "{n} frames, {n_disc} in the disc");
+    }
+
+    /// Extreme ends (`v` up to `f64::MAX`, `H` down to 1e-300, in and out of
+    /// the series disc) give a finite value and a finite estimate for every
+    /// kind (products such as `v^4` or `(q_a q_b)^2` are formed as ratios).
+    #[test]
+    fn extreme_ends_stay_finite() {
+        let kinds = [
+            Kind::Isotropic,
+            Kind::Rayleigh,
+            Kind::Schlick { s: 0.0071 },
+            Kind::Schlick { s: 0.5 },
+            Kind::Schlick { s: 141.0 },
+        ];
+        for kind in kinds {
+            for va in [1e-300, 1e-8, 0.5, 1e20, 1e100, 1e149, 1e200, f64::MAX] {
+                for vb in [va * 1.5, va * 1e10, f64::INFINITY] {
+                    for big_h in [1e-300, 1e-200, 1e-160, 1e-20, 1e-3, 10.0, 1e3] {
+                        let e = Ends {
+                            big_h,
+                            va,
+                            vb: if vb.is_nan() { f64::INFINITY } else { vb },
+                            log_shift: 0.0,
+                            pre: 1.0,
+                            kind,
+                        };
+                        let (v, err) = value_of(&e);
+                        assert!(v.is_finite() && err.is_finite() && err >= 0.0, "{e:?}: {v} +- {err}");
+                    }
+                }
+            }
+        }
     }
 }
