@@ -32,8 +32,9 @@ const EXP_ZERO_BELOW: f64 = -745.2;
 /// [`exp`] with arguments below `-745.2` answered 0 without the call: the
 /// correctly rounded value there is 0 either way, and glibc's `exp` takes its
 /// errno-setting slow path for them (24 ns against 6 ns on the bench
-/// machine). For the call sites that underflow often (the closed form's
-/// damping of the far end in a thick medium); not for [`exp`] itself, whose
+/// machine). For the call sites that underflow often (the closed forms'
+/// damping of the far end, `e^{-H (v_b - v_a)}`, in a thick medium; not their
+/// prefactor, which underflows only where the value does); not for [`exp`] itself, whose
 /// extra branch cost the stage's Gauss nodes loop 3% more instructions
 /// (callgrind, 160x90, auto 1e-2: 850.5M to 876.2M).
 pub fn exp_flush(x: f64) -> f64 {

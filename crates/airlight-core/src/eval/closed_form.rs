@@ -170,7 +170,7 @@ impl Ends {
     /// (`sigma_s = 0`, an empty segment, a light on the ray's line): the caller
     /// builds the [`Geometry`](crate::frame::Geometry) for those.
     #[inline]
-    pub(crate) fn new(ray: &Ray, medium: &Medium, light: &Light) -> Option<Ends> {
+    pub(crate) fn new(ray: &Ray, medium: &Medium, light: &Light, kind: Kind) -> Option<Ends> {
         let (t_min, t_max) = (ray.t_min(), ray.t_max());
         if medium.sigma_s() == 0.0 || t_min == t_max {
             return None;
@@ -213,7 +213,7 @@ impl Ends {
             vb,
             log_shift: sigma_t * (t_min - x_h),
             pre: 2.0 * medium.sigma_s() / h,
-            kind: Kind::of(&medium.phase()).unwrap_or(Kind::Isotropic),
+            kind,
         })
     }
 }
@@ -245,13 +245,24 @@ pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     let rb2 = h * h * (vb * vb + 1.0);
     // (v_b <= 1e150: (v_b - v_a)(v_b + v_a) stays finite)
-    let disc = (rb2 <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + 1.0) <= 1.0);
-    match (k.kind, disc) {
-        (Kind::Isotropic, true) => series_value(k),
-        (Kind::Isotropic, false) => ei_value(k),
-        (Kind::Rayleigh, true) => rayleigh_series_value(k),
-        (Kind::Rayleigh, false) => rayleigh_ei_value(k),
-        (Kind::Schlick { s }, _) => {
+    let disc =
+        |rb2: f64, s2: f64| (rb2 <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + s2) <= 1.0);
+    match k.kind {
+        Kind::Isotropic => {
+            if disc(rb2, 1.0) {
+                series_value(k)
+            } else {
+                ei_value(k)
+            }
+        }
+        Kind::Rayleigh => {
+            if disc(rb2, 1.0) {
+                rayleigh_series_value(k)
+            } else {
+                rayleigh_ei_value(k)
+            }
+        }
+        Kind::Schlick { s } => {
             // the disc of u = H (v + i s)
             let sb = h * h * (vb * vb + s * s);
             if (sb <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + s * s) <= 1.0) {
@@ -284,7 +295,7 @@ fn ei_value(k: &Ends) -> (f64, f64) {
     };
     let m0 = (wb - wa).im;
     let log_front = k.log_shift - h * va; // = -sigma_t r(t_min)
-    let scale = k.pre * FRAC_1_4PI * math::exp_flush(log_front);
+    let scale = k.pre * FRAC_1_4PI * math::exp(log_front);
     let v = scale * m0;
     // (|S| by |Re S| + |Im S|, between |S| and sqrt(2) |S|: a square root on
     // the way out costs more than the value's own last steps)
@@ -417,7 +428,7 @@ fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
     } else {
         (0.0, 0.0, 0.0)
     };
-    let scale = k.pre * FRAC_3_8PI * math::exp_flush(k.log_shift - h * va);
+    let scale = k.pre * FRAC_3_8PI * math::exp(k.log_shift - h * va);
     // R = (1 + v^4)/(1 + v^2)^3 = (1 - 2 (v/q)^2)/q, finite for every v
     let ends = ends_rounding(va, vb, damp, |v| {
         let q = 1.0 + v * v;
@@ -551,7 +562,7 @@ fn schlick_ei_value(k: &Ends, s: f64) -> (f64, f64) {
     } else {
         (0.0, 0.0, 0.0)
     };
-    let scale = k.pre * FRAC_1_4PI * math::exp_flush(k.log_shift - h * va);
+    let scale = k.pre * FRAC_1_4PI * math::exp(k.log_shift - h * va);
     // s^2 (1 + v^2)/(v^2 + s^2)^2 = s^2 (1 + (1 - s^2)/d)/d, finite for every v
     let ends = ends_rounding(va, vb, damp, |v| {
         let d = v * v + s * s;
@@ -679,7 +690,7 @@ mod tests {
             let sigma_t = 10f64.powf(4.0 * r() - 3.0);
             let sigma_s = if k % 11 == 0 { 0.0 } else { sigma_t * r() };
             let medium = Medium::new(sigma_s, sigma_t, Phase::Isotropic).unwrap();
-            let direct = Ends::new(&ray, &medium, &light);
+            let direct = Ends::new(&ray, &medium, &light, Kind::Isotropic);
             match Geometry::new_plain_h(&ray, &medium, &light) {
                 Ok(Geometry::Frame(f)) => {
                     let want = Ends::of(&f);

@@ -16,7 +16,7 @@ use super::{adaptive, auto, closed_form, dual, equiangular, first, gauss_legendr
 use super::{Estimate, Method, Work};
 use crate::error::EvalError;
 use crate::frame::Geometry;
-use crate::light::Light;
+use crate::light::{Light, Profile};
 use crate::medium::{Medium, MediumRgb, Ray};
 
 /// One light of unit intensity in one medium, evaluated by one method.
@@ -92,6 +92,14 @@ impl Prepared {
 /// What [`Prepared::new`] refuses: a bad method, and `closed_form` where it
 /// is not exact. The one-shot [`airlight`](super::airlight) checks the same.
 pub(crate) fn check(medium: &Medium, light: &Light, method: &Method) -> Result<(), EvalError> {
+    // auto with a tolerance in (0, 1), the renderer's and the one-shot
+    // queries' case, without building validate()'s Result<(), ParamError>
+    // (about 50 instructions a query on the closed form's path, callgrind)
+    if let Method::Auto { tolerance } = *method {
+        if tolerance > 0.0 && tolerance < 1.0 {
+            return Ok(());
+        }
+    }
     method.validate()?;
     if *method == Method::ClosedForm && !closed_form::applies_to(light.profile_ref(), &medium.phase()) {
         return Err(EvalError::Unsupported {
@@ -126,10 +134,12 @@ pub(crate) fn evaluate_ray(
     // frame without building it); auto goes on with the usual frame only where
     // the closed form's rounding estimate declines, and the degenerate cases
     // (Ends::new gives None) take the usual path, which sorts them out
-    if matches!(method, Method::Auto { .. } | Method::ClosedForm)
-        && closed_form::applies_to(light.profile_ref(), &medium.phase())
-    {
-        if let Some(k) = closed_form::Ends::new(ray, medium, light) {
+    let kind = match (method, light.profile_ref()) {
+        (Method::Auto { .. } | Method::ClosedForm, Profile::Uniform) => closed_form::Kind::of(&medium.phase()),
+        _ => None,
+    };
+    if let Some(kind) = kind {
+        if let Some(k) = closed_form::Ends::new(ray, medium, light, kind) {
             let (v, err) = closed_form::value_of(&k);
             let take = match method {
                 Method::Auto { tolerance } => auto::closed_accepts(v, err, tolerance),
