@@ -128,6 +128,15 @@ impl Kind {
             None
         }
     }
+
+    /// `s`, the poles' distance from the real axis (`+- i s`): 1 but for Schlick's.
+    #[inline]
+    pub(crate) fn pole(self) -> f64 {
+        match self {
+            Kind::Schlick { s } => s,
+            _ => 1.0,
+        }
+    }
 }
 
 /// What the closed form needs of a frame: `H`, the ends `v_a`, `v_b`
@@ -243,34 +252,18 @@ pub(crate) fn value(f: &Frame) -> (f64, f64) {
 #[inline]
 pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
-    let rb2 = h * h * (vb * vb + 1.0);
+    // the disc of u = H (v + i s), s the poles' distance (1 but for Schlick)
+    let s2 = k.kind.pole() * k.kind.pole();
+    let rb2 = h * h * (vb * vb + s2);
     // (v_b <= 1e150: (v_b - v_a)(v_b + v_a) stays finite)
-    let disc =
-        |rb2: f64, s2: f64| (rb2 <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + s2) <= 1.0);
-    match k.kind {
-        Kind::Isotropic => {
-            if disc(rb2, 1.0) {
-                series_value(k)
-            } else {
-                ei_value(k)
-            }
-        }
-        Kind::Rayleigh => {
-            if disc(rb2, 1.0) {
-                rayleigh_series_value(k)
-            } else {
-                rayleigh_ei_value(k)
-            }
-        }
-        Kind::Schlick { s } => {
-            // the disc of u = H (v + i s)
-            let sb = h * h * (vb * vb + s * s);
-            if (sb <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + s * s) <= 1.0) {
-                schlick_series_value(k, s)
-            } else {
-                schlick_ei_value(k, s)
-            }
-        }
+    let disc = (rb2 <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + s2) <= 1.0);
+    match (k.kind, disc) {
+        (Kind::Isotropic, true) => series_value(k),
+        (Kind::Isotropic, false) => ei_value(k),
+        (Kind::Rayleigh, true) => rayleigh_series_value(k),
+        (Kind::Rayleigh, false) => rayleigh_ei_value(k),
+        (Kind::Schlick { s }, true) => schlick_series_value(k, s),
+        (Kind::Schlick { s }, false) => schlick_ei_value(k, s),
     }
 }
 
@@ -359,23 +352,40 @@ fn ends_rounding(va: f64, vb: f64, damp: f64, g: impl Fn(f64) -> f64) -> f64 {
 fn series_value(k: &Ends) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     let (sh, ch) = math::sin_cos(h);
-    let ua = C::new(h * va, h);
-    let (d, size) = if vb.is_finite() {
-        let ub = C::new(h * vb, h);
-        let ln_re = 0.5 * math::ln_1p((vb - va) * (vb + va) / (1.0 + va * va));
-        let ln_im = math::atan2(va - vb, 1.0 + va * vb);
-        // Q(u_b) - Q(u_a) = (u_b - u_a) Q[u_a, u_b], u_b - u_a = H (v_b - v_a) real
-        let dq = e1_series_divided_difference(ua, ub) * (h * (vb - va));
-        let d = C::new(-ln_re, -ln_im) - dq;
-        let size = math::abs(ln_re) + math::abs(ln_im) + l1(dq) + va / (1.0 + va * va) + vb / (1.0 + vb * vb);
-        (d, size)
+    // d = E1(u_b) - E1(u_a)
+    let (dd, dsize) = e1_difference(va, vb, h, 1.0);
+    let d = -dd;
+    let size = if vb.is_finite() {
+        dsize + va / (1.0 + va * va) + vb / (1.0 + vb * vb)
     } else {
-        let e = e1(ua);
-        (-e, l1(e) + va / (1.0 + va * va))
+        dsize + va / (1.0 + va * va)
     };
     let m = sh * d.re + ch * d.im;
     let scale = k.pre * FRAC_1_4PI * math::exp(k.log_shift);
     (scale * m, math::abs(scale) * 4.0 * f64::EPSILON * size)
+}
+
+/// `E1(u_a) - E1(u_b)`, `u = H (v + i s)`, inside the series disc (`|u_b| <=
+/// 1`), and its size for the error estimates, for the three series forms:
+/// `ln((v_b + i s)/(v_a + i s)) + H (v_b - v_a) Q[u_a, u_b]`, the ratio's
+/// logarithm as `ln1p` and one `atan2` and the series' divided difference
+/// ([`e1_series_divided_difference`]; `Q(u_b) - Q(u_a) = (u_b - u_a) Q[u_a,
+/// u_b]`, `u_b - u_a = H (v_b - v_a)` real), so nothing cancels between the
+/// ends; for an unbounded ray `E1(u_a)` ([`e1`]).
+#[inline]
+fn e1_difference(va: f64, vb: f64, h: f64, s: f64) -> (C, f64) {
+    let ua = C::new(h * va, h * s);
+    if vb.is_finite() {
+        let s2 = s * s;
+        let ub = C::new(h * vb, h * s);
+        let ln_re = 0.5 * math::ln_1p((vb - va) * (vb + va) / (va * va + s2));
+        let ln_im = math::atan2(s * (va - vb), va * vb + s2);
+        let dq = e1_series_divided_difference(ua, ub) * (h * (vb - va));
+        (C::new(ln_re, ln_im) + dq, math::abs(ln_re) + math::abs(ln_im) + l1(dq))
+    } else {
+        let e = e1(ua);
+        (e, l1(e))
+    }
 }
 
 /// `3 / (8 pi)`: Rayleigh's `f / (1 + v^2) = (3/(16 pi)) (1 + mu^2) / (1 + v^2)
@@ -404,22 +414,43 @@ const FRAC_3_8PI: f64 = 3.0 / (8.0 * core::f64::consts::PI);
 /// shows in it as in the isotropic form's.
 #[inline]
 fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
+    // R = (1 + v^4)/(1 + v^2)^3 = (1 - 2 (v/q)^2)/q, finite for every v
+    let r = |v: f64| {
+        let q = 1.0 + v * v;
+        let x = v / q;
+        (1.0 - 2.0 * x * x) / q
+    };
+    rational_ei_value(k, 1.0, [0.375, 0.125, 0.25], FRAC_3_8PI, r)
+}
+
+/// The `S_n` form of the closed forms with poles at `+- i s` (Rayleigh's and
+/// Schlick's): `T(v) = 2 Re[i a_1 S_1(u) + a_2 w S_2(u) - i a_3 w^2 S_3(u)]`
+/// at each end, `u = H (v + i s)`, `w = 1/(v + i s)` (so `c_1 = i a_1`, `c_2 =
+/// a_2`, `c_3 = -i a_3`), the value `pre pref e^{-sigma_t r(t_min)} (T(v_a) -
+/// e^{-H (v_b - v_a)} T(v_b))`. The far end is skipped where its bound `2 (|a_1| +
+/// |a_2|/s + |a_3|/s^2) e^{-H (v_b - v_a)}/(H v_b)` (`|S_n(u)| <= 1/Re u`, `|w|
+/// <= 1/s`) is below `2^-56 |T(v_a)|`. Error: the `S_n` bounds through the
+/// coefficients, `8 eps` of each term's size, and the ends' own rounding
+/// ([`ends_rounding`] with `g`, the integrand without the kernel in `T`'s units).
+#[inline]
+fn rational_ei_value(k: &Ends, s: f64, a: [f64; 3], pref: f64, g: impl Fn(f64) -> f64) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     let end = |v: f64| -> (f64, f64) {
-        let (s, e) = e123_scaled(C::new(h * v, h));
-        let w = C::new(v, 1.0).inv();
-        let (ws, w2s) = (w * s[1], w * w * s[2]);
-        // 2 Re[(3i/8) S_1 + (1/8) w S_2 - (i/4) w^2 S_3]
-        let t = 2.0 * (-0.375 * s[0].im + 0.125 * ws.re + 0.25 * w2s.im);
+        let (sn, e) = e123_scaled(C::new(h * v, h * s));
+        let w = C::new(v, s).inv();
+        let (ws, w2s) = (w * sn[1], w * w * sn[2]);
+        let t = 2.0 * (-a[0] * sn[0].im + a[1] * ws.re + a[2] * w2s.im);
         let aw = l1(w);
-        let size = 0.375 * l1(s[0]) + 0.125 * l1(ws) + 0.25 * l1(w2s);
-        let err = 2.0 * (0.375 * e[0] + 0.125 * aw * e[1] + 0.25 * aw * aw * e[2]) + 8.0 * f64::EPSILON * size;
+        let (a1, a2) = (math::abs(a[1]), math::abs(a[2]));
+        let size = a[0] * l1(sn[0]) + a1 * l1(ws) + a2 * l1(w2s);
+        let err = 2.0 * (a[0] * e[0] + a1 * aw * e[1] + a2 * aw * aw * e[2]) + 8.0 * f64::EPSILON * size;
         (t, err)
     };
     let (ta, ea) = end(va);
     let (tb, eb, damp) = if vb.is_finite() {
         let damp = math::exp_flush(-h * (vb - va));
-        if 1.5 * damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(ta) * (h * vb) {
+        let far = 2.0 * (a[0] + math::abs(a[1]) / s + math::abs(a[2]) / (s * s));
+        if far * damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(ta) * (h * vb) {
             (0.0, 0.0, damp)
         } else {
             let (t, e) = end(vb);
@@ -428,13 +459,8 @@ fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
     } else {
         (0.0, 0.0, 0.0)
     };
-    let scale = k.pre * FRAC_3_8PI * math::exp(k.log_shift - h * va);
-    // R = (1 + v^4)/(1 + v^2)^3 = (1 - 2 (v/q)^2)/q, finite for every v
-    let ends = ends_rounding(va, vb, damp, |v| {
-        let q = 1.0 + v * v;
-        let x = v / q;
-        (1.0 - 2.0 * x * x) / q
-    });
+    let scale = k.pre * pref * math::exp(k.log_shift - h * va);
+    let ends = ends_rounding(va, vb, damp, g);
     (scale * (ta - tb), math::abs(scale) * (ea + eb + ends))
 }
 
@@ -463,19 +489,8 @@ fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
 fn rayleigh_series_value(k: &Ends) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     let (sh, ch) = math::sin_cos(h);
-    let ua = C::new(h * va, h);
     // D = E1(u_a) - E1(u_b)
-    let (d, dsize) = if vb.is_finite() {
-        let ub = C::new(h * vb, h);
-        let ln_re = 0.5 * math::ln_1p((vb - va) * (vb + va) / (1.0 + va * va));
-        let ln_im = math::atan2(va - vb, 1.0 + va * vb);
-        let dq = e1_series_divided_difference(ua, ub) * (h * (vb - va));
-        let d = C::new(ln_re, ln_im) + dq;
-        (d, math::abs(ln_re) + math::abs(ln_im) + l1(dq))
-    } else {
-        let e = e1(ua);
-        (e, l1(e))
-    };
+    let (d, dsize) = e1_difference(va, vb, h, 1.0);
     let a = C::new(-0.125 * h, 0.375 - 0.125 * h * h);
     let ad = a * d;
     // Re(e^{iH} A D)
@@ -537,38 +552,14 @@ fn rayleigh_series_value(k: &Ends) -> (f64, f64) {
 /// of each term's size plus the `S_n` bounds, says so and `auto` falls back.
 #[inline]
 fn schlick_ei_value(k: &Ends, s: f64) -> (f64, f64) {
-    let (va, vb, h) = (k.va, k.vb, k.big_h);
     let b1 = 0.25 * (1.0 + s * s) / s; // b_1 = i b1
     let b2 = 0.25 * (s * s - 1.0);
-    let end = |v: f64| -> (f64, f64) {
-        let (sn, e) = e123_scaled(C::new(h * v, h * s));
-        let w = C::new(v, s).inv();
-        let ws = w * sn[1];
-        // 2 Re[i b1 S_1 + b2 w S_2]
-        let t = 2.0 * (-b1 * sn[0].im + b2 * ws.re);
-        let size = b1 * l1(sn[0]) + math::abs(b2) * l1(ws);
-        let err = 2.0 * (b1 * e[0] + math::abs(b2) * l1(w) * e[1]) + 8.0 * f64::EPSILON * size;
-        (t, err)
-    };
-    let (ta, ea) = end(va);
-    let (tb, eb, damp) = if vb.is_finite() {
-        let damp = math::exp_flush(-h * (vb - va));
-        if 2.0 * (b1 + math::abs(b2) / s) * damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(ta) * (h * vb) {
-            (0.0, 0.0, damp)
-        } else {
-            let (t, e) = end(vb);
-            (damp * t, damp * e, damp)
-        }
-    } else {
-        (0.0, 0.0, 0.0)
-    };
-    let scale = k.pre * FRAC_1_4PI * math::exp(k.log_shift - h * va);
     // s^2 (1 + v^2)/(v^2 + s^2)^2 = s^2 (1 + (1 - s^2)/d)/d, finite for every v
-    let ends = ends_rounding(va, vb, damp, |v| {
+    let g = |v: f64| {
         let d = v * v + s * s;
         s * s * (1.0 + (1.0 - s * s) / d) / d
-    });
-    (scale * (ta - tb), math::abs(scale) * (ea + eb + ends))
+    };
+    rational_ei_value(k, s, [b1, b2, 0.0], FRAC_1_4PI, g)
 }
 
 /// Schlick's closed form in the series disc (`H |v_b + i s| <= 1`, or
@@ -591,18 +582,7 @@ fn schlick_series_value(k: &Ends, s: f64) -> (f64, f64) {
     let s2 = s * s;
     let b1 = 0.25 * (1.0 + s2) / s;
     let b2 = 0.25 * (s2 - 1.0);
-    let ua = C::new(h * va, h * s);
-    let (d, dsize) = if vb.is_finite() {
-        let ub = C::new(h * vb, h * s);
-        let ln_re = 0.5 * math::ln_1p((vb - va) * (vb + va) / (va * va + s2));
-        let ln_im = math::atan2(s * (va - vb), va * vb + s2);
-        let dq = e1_series_divided_difference(ua, ub) * (h * (vb - va));
-        let d = C::new(ln_re, ln_im) + dq;
-        (d, math::abs(ln_re) + math::abs(ln_im) + l1(dq))
-    } else {
-        let e = e1(ua);
-        (e, l1(e))
-    };
+    let (d, dsize) = e1_difference(va, vb, h, s);
     let a = C::new(-b2 * h, b1);
     let ad = a * d;
     let m1 = ch * ad.re - sh * ad.im;
@@ -813,10 +793,7 @@ mod tests {
         });
         for k in 0..6000 {
             let kind = if k % 2 == 0 { Kind::Rayleigh } else { kinds[(k / 2) % 5] };
-            let ps = match kind {
-                Kind::Schlick { s } => s,
-                _ => 1.0,
-            };
+            let ps = kind.pole();
             let mut r = || next(&mut s);
             let va = 10f64.powf(9.0 * r() - 6.0);
             let vb = match (k / 2) % 4 {
@@ -902,10 +879,7 @@ mod tests {
             assert!(applies(&f));
             let k_ends = Ends::of(&f);
             let rb = if k_ends.vb.is_finite() { k_ends.vb } else { k_ends.va };
-            let ps = match k_ends.kind {
-                Kind::Schlick { s } => s,
-                _ => 1.0,
-            };
+            let ps = k_ends.kind.pole();
             if k_ends.big_h * k_ends.big_h * (rb * rb + ps * ps) <= 1.0 {
                 n_disc += 1;
             }
