@@ -346,25 +346,54 @@ fn e1s_table(u: C) -> C {
 /// numerator and denominator (multiplications only, one division); from
 /// `|u| = 2^20` the asymptotic series `(1/u)(1 - 1/u + 2/u^2 - 6/u^3 + 24/u^4)`.
 fn e1s_fixed_cf(u: C) -> C {
+    en_fixed_cf::<1>(u)
+}
+
+/// `e^u E3(u)` for `Re u >= 0`, `|u| > TAYLOR_RMAX`: the continued fraction
+/// `1/(u+3 - 3/(u+5 - 8/(u+7 - ...)))` to [`e1s_fixed_cf`]'s tabulated number
+/// of terms plus 3 (`tests/data/generators/en3_cf_terms.py`: `n = 3` needs at
+/// most 3 terms more than `n = 1` for a truncation error below `1e-17`
+/// relative, measured at each row's lower radius); from `|u| = 2^20` the
+/// asymptotic series `(1/u)(1 - 3/u + 12/u^2 - 60/u^3 + 360/u^4)` (error below
+/// `2520/|u|^5`).
+fn e3s_fixed_cf(u: C) -> C {
+    en_fixed_cf::<3>(u)
+}
+
+/// `e^u E_N(u)` (`N` = 1 or 3) for `Re u >= 0`, `|u| > TAYLOR_RMAX`: the
+/// continued fraction `1/(u+N - 1 N/(u+N+2 - 2 (N+1)/(u+N+4 - ...)))` (DLMF
+/// 8.19.17 contracted, `a_k = -(k-1)(N+k-2)`) to `CF_TERMS`' count (plus 3 for
+/// `N = 3`), by the forward three-term recurrence of its numerator and
+/// denominator; from `|u| = 2^20` the asymptotic series `(1/u) sum_{j<5}
+/// (-1)^j (N)_j / u^j`.
+#[inline(always)]
+fn en_fixed_cf<const N: usize>(u: C) -> C {
+    // (N)_j, j = 0..5, the asymptotic series' coefficients
+    let asym: [f64; 5] = if N == 1 {
+        [1.0, 1.0, 2.0, 6.0, 24.0]
+    } else {
+        [1.0, 3.0, 12.0, 60.0, 360.0]
+    };
+    let extra = if N == 1 { 0 } else { 3 };
     let r2 = u.re * u.re + u.im * u.im;
     if !(r2 < CF_RMAX * CF_RMAX) {
         let w = recip(u);
-        return w * (((((w * 24.0) - 6.0) * w + 2.0) * w - 1.0) * w + 1.0);
+        return w * (((((w * asym[4]) - asym[3]) * w + asym[2]) * w - asym[1]) * w + asym[0]);
     }
     let wide = math::abs(u.im) > u.re;
     let mut n = 0;
     for &(r, n0, n1) in CF_TERMS.iter().rev() {
         if r2 >= r * r {
-            n = if wide { n1 } else { n0 };
+            n = extra + if wide { n1 } else { n0 };
             break;
         }
     }
-    // A_1 = 1, B_1 = u + 1; A_k = b_k A_{k-1} + a_k A_{k-2}, b_k = u + 2k - 1, a_k = -(k-1)^2
+    // A_1 = 1, B_1 = u + N; A_k = b_k A_{k-1} + a_k A_{k-2}, b_k = u + N + 2(k-1), a_k = -(k-1)(N+k-2)
     let (mut pa, mut a) = (C::new(0.0, 0.0), C::new(1.0, 0.0));
-    let (mut pb, mut b) = (C::new(1.0, 0.0), u + 1.0);
+    let (mut pb, mut b) = (C::new(1.0, 0.0), u + N as f64);
     for k in 2..=n {
-        let bk = u + (2 * k - 1) as f64;
-        let ak = -(((k - 1) * (k - 1)) as f64);
+        let bk = u + (N + 2 * (k - 1)) as f64;
+        let ak = -(((k - 1) * (N + k - 2)) as f64);
         let na = bk * a + pa * ak;
         let nb = bk * b + pb * ak;
         pa = a;
@@ -373,49 +402,12 @@ fn e1s_fixed_cf(u: C) -> C {
         b = nb;
     }
     let s = a * recip(b);
-    if u.im == 0.0 {
+    if N == 1 && u.im == 0.0 {
+        // (E1 on the real axis: no rounding residue in the imaginary part)
         C::new(s.re, 0.0)
     } else {
         s
     }
-}
-
-/// `e^u E3(u)` for `Re u >= 0`, `|u| > TAYLOR_RMAX`: the continued fraction
-/// `1/(u+3 - 3/(u+5 - 8/(u+7 - ...)))` (DLMF 8.19.17 contracted, `a_k =
-/// -(k-1)(k+1)`) to [`e1s_fixed_cf`]'s tabulated number of terms plus 3
-/// (`tests/data/generators/en3_cf_terms.py`: `n = 3` needs at most 3 terms
-/// more than `n = 1` for a truncation error below `1e-17` relative, measured
-/// at each row's lower radius), by the same forward recurrence; from `|u| =
-/// 2^20` the asymptotic series `(1/u)(1 - 3/u + 12/u^2 - 60/u^3 + 360/u^4)`
-/// (error below `2520/|u|^5`).
-fn e3s_fixed_cf(u: C) -> C {
-    let r2 = u.re * u.re + u.im * u.im;
-    if !(r2 < CF_RMAX * CF_RMAX) {
-        let w = recip(u);
-        return w * (((((w * 360.0) - 60.0) * w + 12.0) * w - 3.0) * w + 1.0);
-    }
-    let wide = math::abs(u.im) > u.re;
-    let mut n = 0;
-    for &(r, n0, n1) in CF_TERMS.iter().rev() {
-        if r2 >= r * r {
-            n = 3 + if wide { n1 } else { n0 };
-            break;
-        }
-    }
-    // A_1 = 1, B_1 = u + 3; A_k = b_k A_{k-1} + a_k A_{k-2}, b_k = u + 2k + 1, a_k = -(k-1)(k+1)
-    let (mut pa, mut a) = (C::new(0.0, 0.0), C::new(1.0, 0.0));
-    let (mut pb, mut b) = (C::new(1.0, 0.0), u + 3.0);
-    for k in 2..=n {
-        let bk = u + (2 * k + 1) as f64;
-        let ak = -(((k - 1) * (k + 1)) as f64);
-        let na = bk * a + pa * ak;
-        let nb = bk * b + pb * ak;
-        pa = a;
-        a = na;
-        pb = b;
-        b = nb;
-    }
-    a * recip(b)
 }
 
 /// `|Re z| + |Im z|`.
