@@ -292,16 +292,25 @@ fn every_method_finite_large() {
 
 // ---------------------------------------------------------------- auto vs reference
 
+/// The reference value of a query, or `None` (tallied) where the light lies
+/// on the segment; any other reference error fails the case.
+fn reference_or_skip(q: &Query, tally: &Tally) -> Result<Option<Estimate>, TestCaseError> {
+    match airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference) {
+        Err(EvalError::LightOnSegment) => {
+            tally.add("light on segment");
+            Ok(None)
+        }
+        r => r
+            .map(Some)
+            .map_err(|e| TestCaseError::fail(format!("reference: {e:?}"))),
+    }
+}
+
 fn auto_matches_reference(n: u32, tol: f64) {
     let tally = Tally::default();
     run(&format!("auto({tol:e}) vs reference"), n, query(), &tally, |q| {
-        let r = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference);
-        let r = match r {
-            Err(EvalError::LightOnSegment) => {
-                tally.add("light on segment");
-                return Ok(());
-            }
-            r => r.map_err(|e| TestCaseError::fail(format!("reference: {e:?}")))?,
+        let Some(r) = reference_or_skip(&q, &tally)? else {
+            return Ok(());
         };
         if r.value >= TINY && r.error_estimate > REF_TRUST * tol * r.value {
             tally.add("reference unconverged");
@@ -392,12 +401,8 @@ fn closed_form_query() -> impl Strategy<Value = Query> {
 fn closed_form_within_its_estimate(n: u32) {
     let tally = Tally::default();
     run("closed_form within its estimate", n, closed_form_query(), &tally, |q| {
-        let r = match airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference) {
-            Err(EvalError::LightOnSegment) => {
-                tally.add("light on segment");
-                return Ok(());
-            }
-            r => r.map_err(|e| TestCaseError::fail(format!("reference: {e:?}")))?,
+        let Some(r) = reference_or_skip(&q, &tally)? else {
+            return Ok(());
         };
         let c = airlight(&q.ray(), &q.medium(), &q.light(), &Method::ClosedForm)
             .map_err(|e| TestCaseError::fail(format!("closed_form: {e:?}")))?;
@@ -475,12 +480,8 @@ fn perpendicular_cos_power(n: u32) {
         perpendicular_cos_power_query(),
         &tally,
         |q| {
-            let r = match airlight(&q.ray(), &q.medium(), &q.light(), &Method::Reference) {
-                Err(EvalError::LightOnSegment) => {
-                    tally.add("light on segment");
-                    return Ok(());
-                }
-                r => r.map_err(|e| TestCaseError::fail(format!("reference: {e:?}")))?,
+            let Some(r) = reference_or_skip(&q, &tally)? else {
+                return Ok(());
             };
             for tol in [1e-3, 1e-6] {
                 let ad = airlight(
