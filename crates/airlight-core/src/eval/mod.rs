@@ -371,7 +371,8 @@ impl Estimate {
 pub fn airlight(ray: &Ray, medium: &Medium, light: &Light, method: &Method) -> Result<Estimate, EvalError> {
     // = Prepared::new(medium, light, method)?.airlight(ray), without copying the light
     prepared::check(medium, light, method)?;
-    prepared::evaluate_ray(ray, medium, light, *method, None)
+    let closed = prepared::closed_kind(*method, light, medium);
+    prepared::evaluate_ray(ray, medium, light, *method, None, closed)
 }
 
 /// Never NaN, infinite or negative: a series method whose truncation gave a
@@ -412,18 +413,19 @@ pub fn airlight_rgb(
     // coefficients, which the check does not look at), without the copies
     let c0 = medium.channel(0);
     prepared::check(&c0, light, method)?;
+    let closed = prepared::closed_kind(*method, light, &c0);
     if matches!(method, Method::Auto { .. }) {
-        return prepared::evaluate_ray_rgb(ray, medium, light, intensity, *method, None);
+        return prepared::evaluate_ray_rgb(ray, medium, light, intensity, *method, None, closed);
     }
     let i = intensity;
     if medium.is_grey() {
-        let e = prepared::evaluate_ray(ray, &c0, light, *method, None)?;
+        let e = prepared::evaluate_ray(ray, &c0, light, *method, None, closed)?;
         return Ok([e.value * i[0], e.value * i[1], e.value * i[2]]);
     }
     let mut out = [0.0; 3];
     for c in 0..3 {
         if i[c] != 0.0 {
-            out[c] = prepared::evaluate_ray(ray, &medium.channel(c), light, *method, None)?.value * i[c];
+            out[c] = prepared::evaluate_ray(ray, &medium.channel(c), light, *method, None, closed)?.value * i[c];
         }
     }
     Ok(out)

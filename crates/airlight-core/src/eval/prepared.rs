@@ -12,6 +12,7 @@
 //! closed form does not answer.
 
 use super::adaptive::Plan;
+use super::closed_form::Kind;
 use super::{adaptive, auto, closed_form, dual, equiangular, first, gauss_legendre, ray_march, reference};
 use super::{Estimate, Method, Work};
 use crate::error::EvalError;
@@ -43,6 +44,8 @@ pub struct Prepared {
     method: Method,
     /// `auto` and `adaptive`: the ray-independent part of the evaluation
     plan: Option<Plan>,
+    /// The closed form's kind where `auto` or `closed_form` takes it ([`closed_kind`])
+    closed: Option<Kind>,
 }
 
 impl core::fmt::Debug for Prepared {
@@ -74,6 +77,7 @@ impl Prepared {
             light: *light,
             method: *method,
             plan,
+            closed: closed_kind(*method, light, medium),
         })
     }
 
@@ -85,7 +89,27 @@ impl Prepared {
     /// The air-light along `ray` for a light of unit intensity (as
     /// [`airlight`](super::airlight)).
     pub fn airlight(&self, ray: &Ray) -> Result<Estimate, EvalError> {
-        evaluate_ray(ray, &self.medium, &self.light, self.method, self.plan.as_ref())
+        evaluate_ray(
+            ray,
+            &self.medium,
+            &self.light,
+            self.method,
+            self.plan.as_ref(),
+            self.closed,
+        )
+    }
+}
+
+/// The closed form's [`Kind`] for a ray of this method, light and medium
+/// (`auto` and `closed_form` on a point light in an isotropic, Rayleigh or
+/// Schlick medium), `None` elsewhere: ray-independent, so a [`Prepared`]
+/// finds it once (Schlick's `s` is a square root) and the one-shot calls once
+/// a call, for every channel.
+#[inline]
+pub(crate) fn closed_kind(method: Method, light: &Light, medium: &Medium) -> Option<Kind> {
+    match (method, light.profile_ref()) {
+        (Method::Auto { .. } | Method::ClosedForm, Profile::Uniform) => Kind::of(&medium.phase()),
+        _ => None,
     }
 }
 
@@ -116,7 +140,9 @@ pub(crate) fn check(medium: &Medium, light: &Light, method: &Method) -> Result<(
 /// `plan`: `auto`'s or `adaptive`'s plan when prepared; without one, the
 /// method makes it when it needs it (`auto` only after the closed form
 /// declined, so that a one-shot isotropic query pays for no plan). A point
-/// light in an isotropic, Rayleigh or Schlick medium under `auto` or `closed_form` gets the closed
+/// light in an isotropic, Rayleigh or Schlick medium under `auto` or
+/// `closed_form` (`closed`, [`closed_kind`] of the method, light and medium,
+/// found by the caller once for all rays and channels) gets the closed
 /// form on the numbers of [`Geometry::new_plain_h`]'s frame (`h` by the plain
 /// root, 30 ns less), computed without the frame
 /// ([`closed_form::Ends::new`]); where `auto`'s closed form declines (its
@@ -128,17 +154,14 @@ pub(crate) fn evaluate_ray(
     light: &Light,
     method: Method,
     plan: Option<&Plan>,
+    closed: Option<Kind>,
 ) -> Result<Estimate, EvalError> {
     // a point light in an isotropic, Rayleigh or Schlick medium: the closed form straight from the
     // ray (closed_form::Ends::new: the numbers of Geometry::new_plain_h's
     // frame without building it); auto goes on with the usual frame only where
     // the closed form's rounding estimate declines, and the degenerate cases
     // (Ends::new gives None) take the usual path, which sorts them out
-    let kind = match (method, light.profile_ref()) {
-        (Method::Auto { .. } | Method::ClosedForm, Profile::Uniform) => closed_form::Kind::of(&medium.phase()),
-        _ => None,
-    };
-    if let Some(kind) = kind {
+    if let Some(kind) = closed {
         if let Some(k) = closed_form::Ends::new(ray, medium, light, kind) {
             let (v, err) = closed_form::value_of(&k);
             let take = match method {
@@ -193,21 +216,25 @@ pub(crate) fn evaluate_ray_rgb(
     intensity: [f64; 3],
     method: Method,
     plan: Option<&Plan>,
+    closed: Option<Kind>,
 ) -> Result<[f64; 3], EvalError> {
     let i = intensity;
     if medium.is_grey() {
-        let e = evaluate_ray(ray, &medium.channel(0), light, method, plan)?;
+        let e = evaluate_ray(ray, &medium.channel(0), light, method, plan, closed)?;
         return Ok([e.value * i[0], e.value * i[1], e.value * i[2]]);
     }
     if let Method::Auto { tolerance } = method {
-        if let Some(out) = auto_rgb(ray, medium, light, intensity, tolerance, plan)? {
-            return Ok(out);
+        // (the closed form takes the channels one by one)
+        if closed.is_none() {
+            if let Some(out) = auto_rgb(ray, medium, light, intensity, tolerance, plan)? {
+                return Ok(out);
+            }
         }
     }
     let mut out = [0.0; 3];
     for c in 0..3 {
         if i[c] != 0.0 {
-            out[c] = evaluate_ray(ray, &medium.channel(c), light, method, plan)?.value * i[c];
+            out[c] = evaluate_ray(ray, &medium.channel(c), light, method, plan, closed)?.value * i[c];
         }
     }
     Ok(out)
@@ -227,9 +254,6 @@ fn auto_rgb(
     let Some(first) = active.iter().position(|&a| a) else {
         return Ok(None);
     };
-    if closed_form::applies_to(light.profile_ref(), &medium.phase()) {
-        return Ok(None);
-    }
     let (sigma_s, sigma_t) = (medium.sigma_s(), medium.sigma_t());
     if (0..3).any(|c| active[c] && sigma_s[c] == 0.0) {
         return Ok(None);
@@ -321,7 +345,7 @@ impl PreparedRgb {
         }
         let p = &self.channels[0];
         if matches!(p.method, Method::Auto { .. }) {
-            return evaluate_ray_rgb(ray, &self.medium, &p.light, i, p.method, p.plan.as_ref());
+            return evaluate_ray_rgb(ray, &self.medium, &p.light, i, p.method, p.plan.as_ref(), p.closed);
         }
         // every other method: the channels' own Prepared, one by one
         let mut out = [0.0; 3];
