@@ -42,5 +42,8 @@ pub struct FrameOut {
 /// The WGSL of `frame_main` for an isotropic medium lit by point lights (the
 /// closed form's airlight(); no series, so it compiles in well under a second).
 pub fn frame_source_isotropic(series: SeriesParams) -> Result<String, GpuError> {
-    compose(&["frame_entry", "closed_form"], &series.consts())
+    compose(
+        &["frame_entry", "closed_form"],
+        &format!("{}{}", series.consts(), crate::shader::closed_consts(false)),
+    )
 }

@@ -25,7 +25,7 @@
 //! the Bernstein ellipse), one midpoint Taylor series against closed-form
 //! kernel moments for the tail `t -> inf`, the closed form (two complex Ei
 //! terms, Gauss-Legendre where they cancel) for isotropic media lit by point
-//! lights. See `docs/gpu.md`.
+//! lights, and its analogue with `E_1` to `E_3` for Rayleigh media. See `docs/gpu.md`.
 
 #![warn(missing_docs)]
 

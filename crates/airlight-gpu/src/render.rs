@@ -16,7 +16,7 @@
 //!    channel the f32 ray-light frame relative to the light (`frame.wgsl`,
 //!    error bound in docs/gpu.md) and the air-light of the scene's variant
 //!    (the medium's phase function and only the profiles the scene uses;
-//!    closed form for an isotropic medium lit by point lights), added to the
+//!    closed form for an isotropic or Rayleigh medium lit by point lights), added to the
 //!    sample. A cone that misses the segment costs its cull test
 //!    (`segment_may_be_lit`) and nothing else.
 //! 3. **Resolve pass** (`resolve_main`, `resolve_entry.wgsl`): per pixel the

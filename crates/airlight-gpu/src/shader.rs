@@ -7,8 +7,9 @@
 //! resolves the modules it needs ([`compose`]) and writes the header:
 //! `NT` (Taylor terms), `MJ`/`MJ2` (moment recurrence lengths), `KAPPA`
 //! (the planner's convergence ratio), `MAXP` (pieces per job) and the
-//! `profile_*` switch over only the profiles present. An isotropic medium
-//! lit by point lights only gets the closed form (two complex Ei terms) and
+//! `profile_*` switch over only the profiles present. An isotropic or
+//! Rayleigh medium lit by point lights only gets the closed form (two complex
+//! Ei terms; Rayleigh: `E_1` to `E_3` at the two ends, `CLOSED_RAYLEIGH`) and
 //! none of the series, moments or profile code.
 
 use std::collections::BTreeSet;
@@ -58,7 +59,8 @@ pub const MODULES: &[Module] = &[
     module!("moments", ["series", "e1_real", "mathf"]),
     module!("airlight", ["job", "series", "moments", "mathf"]),
     module!("gauss", []),
-    module!("closed_form", ["job", "ei", "gauss"]),
+    module!("e123", ["ei"]),
+    module!("closed_form", ["job", "ei", "e123", "gauss"]),
     module!("eval_entry", ["job"]),
     module!("frame", ["job"]),
     module!("frame_entry", ["job", "frame"]),
@@ -152,6 +154,11 @@ impl PhaseKind {
     pub fn of(p: &Phase) -> (PhaseKind, [f32; 4]) {
         if p.is_isotropic() {
             return (PhaseKind::Isotropic, [0.0; 4]);
+        }
+        // (Cornette-Shanks at g = 0 is Rayleigh's function exactly: the
+        // closed form's variant, as airlight-core's closed_form::Kind)
+        if p.is_rayleigh() {
+            return (PhaseKind::Rayleigh, [0.0; 4]);
         }
         match *p {
             Phase::Isotropic => (PhaseKind::Isotropic, [0.0; 4]),
@@ -426,9 +433,13 @@ pub struct Variant {
 }
 
 impl Variant {
-    /// True when the closed form replaces the series machinery.
+    /// True when the closed form replaces the series machinery: point
+    /// lights only, in an isotropic or a Rayleigh medium (closed_form.wgsl).
     pub fn closed_form(&self) -> bool {
-        self.phase == PhaseKind::Isotropic && !self.cos_power && !self.cone && !self.tabulated
+        matches!(self.phase, PhaseKind::Isotropic | PhaseKind::Rayleigh)
+            && !self.cos_power
+            && !self.cone
+            && !self.tabulated
     }
 
     /// The WGSL entry point of the variant's kernel.
@@ -490,6 +501,7 @@ impl Variant {
         };
         let mut h = series.consts();
         h.push_str(&profile_kind_consts(self.cos_power, self.cone, self.tabulated));
+        h.push_str(&closed_consts(self.closed_form() && self.phase == PhaseKind::Rayleigh));
         if self.entry != Entry::Eval || self.closed_form() {
             return h;
         }
@@ -572,6 +584,13 @@ impl Variant {
 /// there. Part of every [`Variant::header`].
 pub fn profile_kind_consts(cos_power: bool, cone: bool, tabulated: bool) -> String {
     format!("const HAS_COS_POWER: bool = {cos_power};\nconst HAS_CONE: bool = {cone};\nconst HAS_TABLE: bool = {tabulated};\n")
+}
+
+/// The generated const of closed_form.wgsl: whether its closed form is
+/// Rayleigh's (`S_1` to `S_3`) or the isotropic one (`S_1`). Part of every
+/// [`Variant::header`].
+pub fn closed_consts(rayleigh: bool) -> String {
+    format!("const CLOSED_RAYLEIGH: bool = {rayleigh};\n")
 }
 
 /// The WGSL of the render pass alone (camera rays, intersection, surface
@@ -842,5 +861,30 @@ mod tests {
         assert!(src3.contains("module profile_table") && src3.contains("module table_eval"));
         let frame = frame_source(v3, true).unwrap();
         assert!(frame.contains("module profile_table") && !frame.contains("module table_eval"));
+    }
+
+    #[test]
+    fn rayleigh_point_variant_is_the_closed_form() {
+        let iso = isotropic_point(1e-4);
+        assert!(iso.source().unwrap().contains("const CLOSED_RAYLEIGH: bool = false;"));
+        let v = Variant {
+            phase: PhaseKind::Rayleigh,
+            ..iso
+        };
+        assert!(v.closed_form());
+        let src = v.source().unwrap();
+        validate(&src).unwrap();
+        assert!(src.contains("const CLOSED_RAYLEIGH: bool = true;") && src.contains("module e123"));
+        assert!(!src.contains("module series") && !src.contains("module phase_rayleigh") && !src.contains("profile_"));
+        // a spot in the same medium keeps the series path
+        let spot = Variant { cone: true, ..v };
+        assert!(!spot.closed_form());
+        let src = spot.source().unwrap();
+        assert!(src.contains("const CLOSED_RAYLEIGH: bool = false;") && src.contains("module phase_rayleigh"));
+        // Cornette-Shanks at g = 0 is Rayleigh's function; at g != 0 its own family
+        let cs0 = Phase::CornetteShanks { g: 0.0 };
+        assert_eq!(PhaseKind::of(&cs0).0, PhaseKind::Rayleigh);
+        let cs = Phase::cornette_shanks(0.3).unwrap();
+        assert_eq!(PhaseKind::of(&cs).0, PhaseKind::CornetteShanks);
     }
 }

@@ -124,6 +124,7 @@ fn gpu_eval_matches_mpmath() {
     assert_error_bounds("random", &head, &errs, &bad);
 
     tabulated_queries_match_the_reference(&mut ev, &gpu);
+    closed_form_queries_match_the_reference(&mut ev, &gpu);
     occluded_queries_match_mpmath_and_the_cpu(&mut ev, &gpu, &queries, &variants);
 }
 
@@ -203,6 +204,112 @@ fn tabulated_queries_match_the_reference(ev: &mut airlight_gpu::Evaluator, gpu: 
     );
     assert_error_bounds("tabulated", &head, &errs, &bad);
     assert!(lit > n / 2, "only {lit}/{n} tabulated queries are lit");
+}
+
+/// The closed forms' variants (point lights in isotropic, Rayleigh and
+/// Cornette-Shanks g = 0 media, closed_form.wgsl), cheap to compile: random
+/// geometry over the regimes the forms switch between (`H = sigma_t h` from
+/// 1e-3 to 100, so `|w|` on both sides of the series disc and of the `S_3`
+/// fraction's switch; segments from 1e-4 to 3 times the light's distance, so
+/// the short-segment Gauss rule and the ends' difference both run; bounded
+/// and unbounded; rays aimed close to the light and away from it), against
+/// `Method::Reference`: every error within `tol::EVAL_REL_MOST`, the same
+/// bound as the eval's 99% (the closed forms have no series truncation).
+fn closed_form_queries_match_the_reference(ev: &mut airlight_gpu::Evaluator, gpu: &airlight_gpu::Gpu) {
+    let phases = [
+        ("isotropic", airlight_core::Phase::Isotropic),
+        ("rayleigh", airlight_core::Phase::Rayleigh),
+        ("cornette_shanks(0)", airlight_core::Phase::CornetteShanks { g: 0.0 }),
+    ];
+    let mut g = Lcg(0x00c1_05ed);
+    let mut rq = Vec::new();
+    let mut names = Vec::new();
+    for k in 0..std::env::var("AIRLIGHT_GPU_CLOSED_QUERIES")
+        .map(|v| v.parse().unwrap())
+        .unwrap_or(600)
+    {
+        let (name, phase) = phases[k % phases.len()];
+        let dist = 10f64.powf(2.0 * g.next() - 1.0);
+        let l = [dist * (2.0 * g.next() - 1.0), dist * (2.0 * g.next() - 1.0), dist];
+        // a direction at angle theta from the light's: h/|l| = sin theta from 1e-3 to 1
+        let to_l = unit(l);
+        let perp = unit(cross(to_l, g.unit()));
+        let sin_t = 10f64.powf(-3.0 * g.next());
+        let cos_t = (1.0 - sin_t * sin_t).sqrt() * if g.next() < 0.8 { 1.0 } else { -1.0 };
+        let d = axpy(sin_t, perp, [to_l[0] * cos_t, to_l[1] * cos_t, to_l[2] * cos_t]);
+        let h = dist * sin_t;
+        // H from 1e-3 to 100, the whole path's optical depth kept below 60
+        let big_h = 10f64.powf(-3.0 + 5.0 * g.next());
+        let sigma_t = (big_h / h).min(60.0 / (4.0 * dist));
+        let sigma_s = sigma_t * (0.2 + 0.8 * g.next());
+        let t_min = [0.0, dist * g.next(), dist * 2.0 * g.next()][(g.next() * 3.0) as usize % 3];
+        let t_max = match (g.next() * 3.0) as usize {
+            0 => f64::INFINITY,
+            1 => t_min + dist * 10f64.powf(-4.0 + 3.0 * g.next()),
+            _ => t_min + dist * 3.0 * g.next() + 1e-6,
+        };
+        let Ok(ray) = Ray::new([0.0; 3], d, t_min, t_max) else {
+            continue;
+        };
+        let medium = MediumRgb::new([sigma_s; 3], [sigma_t; 3], phase).unwrap();
+        let tolerance = [1e-3, Method::DEFAULT_TOLERANCE, 1e-6][k % 3];
+        rq.push(EvalQuery {
+            ray,
+            medium,
+            light: Light::point(l).unwrap(),
+            intensity: [1.0; 3],
+            tolerance,
+            occluders: Vec::new(),
+        });
+        names.push(name);
+    }
+    for q in &rq {
+        let v = airlight_gpu::eval::eval_variant(&q.medium.phase(), &q.light, SeriesParams::for_tolerance(q.tolerance));
+        assert!(v.closed_form(), "{q:?}: not the closed form's variant");
+    }
+    let t0 = std::time::Instant::now();
+    let out = ev.eval_batch(&gpu.device, &gpu.queue, &rq).unwrap();
+    let dt = t0.elapsed();
+    let mut all = Vec::new();
+    let mut bad = Vec::new();
+    for (name, _) in phases {
+        let mut errs = Vec::new();
+        for (i, (q, o)) in rq.iter().zip(&out).enumerate() {
+            if names[i] != name {
+                continue;
+            }
+            let want = airlight_rgb(&q.ray, &q.medium, &q.light, q.intensity, &Method::Reference).unwrap()[0];
+            let got = o.as_ref().unwrap()[0] as f64;
+            assert!(got.is_finite(), "closed form {i}: {got}");
+            let e = common::rel_err_never_zero(got, want);
+            if e > tol::EVAL_REL_MOST {
+                bad.push(format!(
+                    "closed form {i} ({name}): got {got:.6e} want {want:.6e} rel {e:.2e}: {q:?}"
+                ));
+            }
+            errs.push(e);
+        }
+        let (med, max, _) = common::quantiles(errs.clone());
+        println!(
+            "  closed form, {name}: {} queries, median rel err {med:.2e}, max {max:.2e}",
+            errs.len()
+        );
+        all.extend(errs);
+    }
+    println!(
+        "GPU eval, {} closed-form queries against Method::Reference: {:.1} ms (compilation included)",
+        all.len(),
+        dt.as_secs_f64() * 1e3
+    );
+    for b in &bad {
+        println!("  {b}");
+    }
+    assert!(
+        bad.is_empty(),
+        "{} closed-form queries beyond {:.0e}",
+        bad.len(),
+        tol::EVAL_REL_MOST
+    );
 }
 
 /// Prints `head` with the median and the largest of `errs` (relative errors

@@ -75,6 +75,8 @@ fn every_module_file_is_registered_and_validates() {
             // Variant::header's profile kinds, every kind compiled in
             // (render_entry's light_profile)
             hdr.push_str(&shader::profile_kind_consts(true, true, true));
+            // and Variant::header's closed-form const (closed_form.wgsl)
+            hdr.push_str(&shader::closed_consts(false));
         }
         if m.name == "segment_entry" {
             // frame_source's const, the shadow walk compiled in

@@ -152,6 +152,7 @@ fn example_scenes_match_the_cpu_renderer() {
     buffer_layouts_give_the_same_frame(&mut r, &gpu);
     rays_aimed_at_lights(&mut r, &gpu, false);
     rays_aimed_at_lights(&mut r, &gpu, true);
+    rayleigh_point_lights_match_the_cpu(&mut r, &gpu);
 }
 
 /// A row of 24 balls and 12 thin slabs (boxes) under two spots, seen along
@@ -433,8 +434,11 @@ fn frame_renderer_reuses_its_resources(cache: &mut Pipelines, gpu: &airlight_gpu
 /// and BVH make it long enough to span several small uniform pages in which
 /// an off-by-one page choice shows.
 fn small_closed_form_scene() -> Scene {
-    airlight_scene::from_str(
-        r#"[camera]
+    airlight_scene::from_str(SMALL_CLOSED_FORM, airlight_scene::Format::Toml).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// [`small_closed_form_scene`]'s text.
+const SMALL_CLOSED_FORM: &str = r#"[camera]
 position = [0.0, 1.0, -5.0]
 look_at  = [0.0, 1.0, 0.0]
 fov_y    = 50.0
@@ -469,10 +473,28 @@ albedo = 0.4
 [render]
 samples_per_pixel = 2
 volumetric_shadows = false
-"#,
-        airlight_scene::Format::Toml,
-    )
-    .unwrap_or_else(|e| panic!("{e}"))
+"#;
+
+/// The Rayleigh closed form (closed_form.wgsl's `CLOSED_RAYLEIGH`: `S_1` to
+/// `S_3`) in a frame: [`small_closed_form_scene`] in a Rayleigh medium, open
+/// and with volumetric shadows (window_closed.wgsl: a closed form a lit
+/// piece), against the CPU renderer pixel by pixel under the file's bounds;
+/// a cheap variant to compile, as the isotropic one.
+fn rayleigh_point_lights_match_the_cpu(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) {
+    let text = SMALL_CLOSED_FORM.replace("[medium]\n", "[medium]\nphase = { type = \"rayleigh\" }\n");
+    assert!(text.contains("rayleigh"));
+    for shadows in [false, true] {
+        let text = text.replace("volumetric_shadows = false", &format!("volumetric_shadows = {shadows}"));
+        let (scene, got) = render_text(&text, cache, gpu);
+        let label = format!("rayleigh point lights, shadows {shadows}");
+        let (_, errs) = pixel_errors(&label, &scene, &got);
+        let (median, max, within, n) = error_summary(&errs);
+        eprintln!("{label}: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e}");
+        assert!(
+            within as f64 >= SHARE * n as f64,
+            "{label}: {within}/{n} within {REL:e}"
+        );
+    }
 }
 
 /// Tiling (render.rs, "Bands"): a frame dispatched in bands of rows equals

@@ -2,7 +2,7 @@
 // its occluded union (shadow.wgsl's list and next_piece) from one job, for
 // the renderer's air-light pass (segment_entry.wgsl's shadowed_airlight)
 // with airlight.wgsl's planner; window_closed.wgsl is the same function for
-// the closed form's variants (isotropic point lights), a job per piece.
+// the closed form's variants (isotropic or Rayleigh point lights), a job per piece.
 // cx: the ray-light cross product and foot (frame_cx's layout) of the ray
 // o + t d, o the camera.
 
