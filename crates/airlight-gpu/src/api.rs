@@ -149,7 +149,10 @@ pub struct AirlightMedium {
     /// xyz: RGB extinction coefficient, 1/m.
     pub sigma_t: [f32; 4],
     /// The phase function's parameters ([`PhaseKind::of`]); its family must
-    /// be the one the [`library`] was composed for.
+    /// be the one the [`library`] was composed for (a Schlick medium's family
+    /// depends on `|k|`: [`PhaseKind::SchlickMild`] up to
+    /// [`crate::shader::SCHLICK_CLOSED_MAX_K`], whose library with point
+    /// lights only is the closed form, exact for those `k` only).
     pub phase: [f32; 4],
 }
 

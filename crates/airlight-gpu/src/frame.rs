@@ -44,6 +44,6 @@ pub struct FrameOut {
 pub fn frame_source_isotropic(series: SeriesParams) -> Result<String, GpuError> {
     compose(
         &["frame_entry", "closed_form"],
-        &format!("{}{}", series.consts(), crate::shader::closed_consts(false)),
+        &format!("{}{}", series.consts(), crate::shader::closed_consts(0)),
     )
 }

@@ -7,10 +7,11 @@
 //! resolves the modules it needs ([`compose`]) and writes the header:
 //! `NT` (Taylor terms), `MJ`/`MJ2` (moment recurrence lengths), `KAPPA`
 //! (the planner's convergence ratio), `MAXP` (pieces per job) and the
-//! `profile_*` switch over only the profiles present. An isotropic or
-//! Rayleigh medium lit by point lights only gets the closed form (two complex
-//! Ei terms; Rayleigh: `E_1` to `E_3` at the two ends, `CLOSED_RAYLEIGH`) and
-//! none of the series, moments or profile code.
+//! `profile_*` switch over only the profiles present. An isotropic,
+//! Rayleigh or mild Schlick medium lit by point lights only gets the closed
+//! form (two complex Ei terms; Rayleigh: `E_1` to `E_3` at the two ends,
+//! Schlick: `E_1` and `E_2`; `CLOSED_PHASE`) and none of the series, moments
+//! or profile code.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -135,18 +136,32 @@ pub enum PhaseKind {
     DoubleHg,
     /// Schlick's rational approximation of Henyey-Greenstein.
     Schlick,
+    /// Schlick's function with `|k| <=` [`SCHLICK_CLOSED_MAX_K`]: the same
+    /// phase code as [`PhaseKind::Schlick`], and with point lights only the
+    /// closed form (closed_form.wgsl, `CLOSED_PHASE = 2`), whose partial
+    /// fractions cancel by about `1/s^2`, `s^2 = (1 - k)/(1 + k)`, beyond.
+    SchlickMild,
     /// Cornette-Shanks.
     CornetteShanks,
 }
 
+/// The largest `|k|` of a Schlick medium whose point lights get the closed
+/// form on the device ([`PhaseKind::SchlickMild`]). Measured in f32 against
+/// the f64 reference (tests/eval_accuracy.rs's closed-form queries with
+/// `AIRLIGHT_GPU_CLOSED_QUERIES=30000`, 4285 a value): largest errors 4.9e-5
+/// at `k = 0.9` and 1.3e-5 at `-0.9`; with 2000 a value, 5.4e-5 at `0.95`
+/// and 3.3e-4 at `0.99`, past the closed forms' bound of 1e-4.
+pub const SCHLICK_CLOSED_MAX_K: f64 = 0.9;
+
 impl PhaseKind {
     /// Every family, for tests that compile each variant.
-    pub const ALL: [PhaseKind; 6] = [
+    pub const ALL: [PhaseKind; 7] = [
         PhaseKind::Isotropic,
         PhaseKind::Rayleigh,
         PhaseKind::Hg,
         PhaseKind::DoubleHg,
         PhaseKind::Schlick,
+        PhaseKind::SchlickMild,
         PhaseKind::CornetteShanks,
     ];
 
@@ -165,6 +180,9 @@ impl PhaseKind {
             Phase::Rayleigh => (PhaseKind::Rayleigh, [0.0; 4]),
             Phase::HenyeyGreenstein { g } => (PhaseKind::Hg, [g as f32, 0.0, 0.0, 0.0]),
             Phase::DoubleHg { g1, g2, weight } => (PhaseKind::DoubleHg, [g1 as f32, g2 as f32, weight as f32, 0.0]),
+            Phase::Schlick { k } if k.abs() <= SCHLICK_CLOSED_MAX_K => {
+                (PhaseKind::SchlickMild, [k as f32, 0.0, 0.0, 0.0])
+            }
             Phase::Schlick { k } => (PhaseKind::Schlick, [k as f32, 0.0, 0.0, 0.0]),
             Phase::CornetteShanks { g } => (PhaseKind::CornetteShanks, [g as f32, 0.0, 0.0, 0.0]),
         }
@@ -176,7 +194,7 @@ impl PhaseKind {
             PhaseKind::Rayleigh => "phase_rayleigh",
             PhaseKind::Hg => "phase_hg",
             PhaseKind::DoubleHg => "phase_double_hg",
-            PhaseKind::Schlick => "phase_schlick",
+            PhaseKind::Schlick | PhaseKind::SchlickMild => "phase_schlick",
             PhaseKind::CornetteShanks => "phase_cornette_shanks",
         }
     }
@@ -434,12 +452,25 @@ pub struct Variant {
 
 impl Variant {
     /// True when the closed form replaces the series machinery: point
-    /// lights only, in an isotropic or a Rayleigh medium (closed_form.wgsl).
+    /// lights only, in an isotropic, a Rayleigh or a mild Schlick medium
+    /// ([`PhaseKind::SchlickMild`]; closed_form.wgsl).
     pub fn closed_form(&self) -> bool {
-        matches!(self.phase, PhaseKind::Isotropic | PhaseKind::Rayleigh)
-            && !self.cos_power
+        matches!(
+            self.phase,
+            PhaseKind::Isotropic | PhaseKind::Rayleigh | PhaseKind::SchlickMild
+        ) && !self.cos_power
             && !self.cone
             && !self.tabulated
+    }
+
+    /// closed_form.wgsl's `CLOSED_PHASE`: 1 for Rayleigh's closed form, 2
+    /// for Schlick's, else 0 (the isotropic one, or no closed form).
+    pub fn closed_phase(&self) -> u32 {
+        match (self.closed_form(), self.phase) {
+            (true, PhaseKind::Rayleigh) => 1,
+            (true, PhaseKind::SchlickMild) => 2,
+            _ => 0,
+        }
     }
 
     /// The WGSL entry point of the variant's kernel.
@@ -501,7 +532,7 @@ impl Variant {
         };
         let mut h = series.consts();
         h.push_str(&profile_kind_consts(self.cos_power, self.cone, self.tabulated));
-        h.push_str(&closed_consts(self.closed_form() && self.phase == PhaseKind::Rayleigh));
+        h.push_str(&closed_consts(self.closed_phase()));
         if self.entry != Entry::Eval || self.closed_form() {
             return h;
         }
@@ -586,11 +617,11 @@ pub fn profile_kind_consts(cos_power: bool, cone: bool, tabulated: bool) -> Stri
     format!("const HAS_COS_POWER: bool = {cos_power};\nconst HAS_CONE: bool = {cone};\nconst HAS_TABLE: bool = {tabulated};\n")
 }
 
-/// The generated const of closed_form.wgsl: whether its closed form is
-/// Rayleigh's (`S_1` to `S_3`) or the isotropic one (`S_1`). Part of every
-/// [`Variant::header`].
-pub fn closed_consts(rayleigh: bool) -> String {
-    format!("const CLOSED_RAYLEIGH: bool = {rayleigh};\n")
+/// The generated const of closed_form.wgsl: which closed form it is
+/// ([`Variant::closed_phase`]: 0 isotropic, `S_1`; 1 Rayleigh, `S_1` to
+/// `S_3`; 2 Schlick, `S_1` and `S_2`). Part of every [`Variant::header`].
+pub fn closed_consts(phase: u32) -> String {
+    format!("const CLOSED_PHASE: u32 = {phase}u;\n")
 }
 
 /// The WGSL of the render pass alone (camera rays, intersection, surface
@@ -866,7 +897,7 @@ mod tests {
     #[test]
     fn rayleigh_point_variant_is_the_closed_form() {
         let iso = isotropic_point(1e-4);
-        assert!(iso.source().unwrap().contains("const CLOSED_RAYLEIGH: bool = false;"));
+        assert!(iso.source().unwrap().contains("const CLOSED_PHASE: u32 = 0u;"));
         let v = Variant {
             phase: PhaseKind::Rayleigh,
             ..iso
@@ -874,17 +905,50 @@ mod tests {
         assert!(v.closed_form());
         let src = v.source().unwrap();
         validate(&src).unwrap();
-        assert!(src.contains("const CLOSED_RAYLEIGH: bool = true;") && src.contains("module e123"));
+        assert!(src.contains("const CLOSED_PHASE: u32 = 1u;") && src.contains("module e123"));
         assert!(!src.contains("module series") && !src.contains("module phase_rayleigh") && !src.contains("profile_"));
         // a spot in the same medium keeps the series path
         let spot = Variant { cone: true, ..v };
         assert!(!spot.closed_form());
         let src = spot.source().unwrap();
-        assert!(src.contains("const CLOSED_RAYLEIGH: bool = false;") && src.contains("module phase_rayleigh"));
+        assert!(src.contains("const CLOSED_PHASE: u32 = 0u;") && src.contains("module phase_rayleigh"));
         // Cornette-Shanks at g = 0 is Rayleigh's function; at g != 0 its own family
         let cs0 = Phase::CornetteShanks { g: 0.0 };
         assert_eq!(PhaseKind::of(&cs0).0, PhaseKind::Rayleigh);
         let cs = Phase::cornette_shanks(0.3).unwrap();
         assert_eq!(PhaseKind::of(&cs).0, PhaseKind::CornetteShanks);
+    }
+
+    #[test]
+    fn mild_schlick_point_variant_is_the_closed_form() {
+        for (k, mild) in [
+            (0.9, true),
+            (-0.9, true),
+            (0.3, true),
+            (0.0, true),
+            (0.91, false),
+            (-0.99, false),
+        ] {
+            let (kind, p) = PhaseKind::of(&Phase::schlick(k).unwrap());
+            assert_eq!(p[0], k as f32);
+            if k == 0.0 {
+                // Schlick at k = 0 is isotropic
+                assert_eq!(kind, PhaseKind::Isotropic);
+                continue;
+            }
+            assert_eq!(kind == PhaseKind::SchlickMild, mild, "k = {k}");
+            let v = Variant {
+                phase: kind,
+                ..isotropic_point(1e-4)
+            };
+            assert_eq!(v.closed_form(), mild);
+            let src = v.source().unwrap();
+            validate(&src).unwrap();
+            assert_eq!(src.contains("const CLOSED_PHASE: u32 = 2u;"), mild);
+            assert_eq!(src.contains("module series"), !mild);
+            // spots keep the series with Schlick's phase code
+            let spot = Variant { cos_power: true, ..v }.source().unwrap();
+            assert!(spot.contains("module phase_schlick") && spot.contains("const CLOSED_PHASE: u32 = 0u;"));
+        }
     }
 }

@@ -206,8 +206,9 @@ fn tabulated_queries_match_the_reference(ev: &mut airlight_gpu::Evaluator, gpu: 
     assert!(lit > n / 2, "only {lit}/{n} tabulated queries are lit");
 }
 
-/// The closed forms' variants (point lights in isotropic, Rayleigh and
-/// Cornette-Shanks g = 0 media, closed_form.wgsl), cheap to compile: random
+/// The closed forms' variants (point lights in isotropic, Rayleigh,
+/// Cornette-Shanks g = 0 and Schlick media with `|k|` up to the gate
+/// `shader::SCHLICK_CLOSED_MAX_K`, closed_form.wgsl), cheap to compile: random
 /// geometry over the regimes the forms switch between (`H = sigma_t h` from
 /// 1e-3 to 100, so `|w|` on both sides of the series disc and of the `S_3`
 /// fraction's switch; segments from 1e-4 to 3 times the light's distance, so
@@ -220,6 +221,10 @@ fn closed_form_queries_match_the_reference(ev: &mut airlight_gpu::Evaluator, gpu
         ("isotropic", airlight_core::Phase::Isotropic),
         ("rayleigh", airlight_core::Phase::Rayleigh),
         ("cornette_shanks(0)", airlight_core::Phase::CornetteShanks { g: 0.0 }),
+        ("schlick(0.5)", airlight_core::Phase::Schlick { k: 0.5 }),
+        ("schlick(-0.5)", airlight_core::Phase::Schlick { k: -0.5 }),
+        ("schlick(0.9)", airlight_core::Phase::Schlick { k: 0.9 }),
+        ("schlick(-0.9)", airlight_core::Phase::Schlick { k: -0.9 }),
     ];
     let mut g = Lcg(0x00c1_05ed);
     let mut rq = Vec::new();

@@ -76,7 +76,7 @@ fn every_module_file_is_registered_and_validates() {
             // (render_entry's light_profile)
             hdr.push_str(&shader::profile_kind_consts(true, true, true));
             // and Variant::header's closed-form const (closed_form.wgsl)
-            hdr.push_str(&shader::closed_consts(false));
+            hdr.push_str(&shader::closed_consts(0));
         }
         if m.name == "segment_entry" {
             // frame_source's const, the shadow walk compiled in
@@ -229,6 +229,8 @@ fn the_library_composes_into_a_user_shader_for_every_variant() {
             weight: 0.8,
         },
         Phase::Schlick { k: 0.4 },
+        // (beyond shader::SCHLICK_CLOSED_MAX_K: Schlick's series family)
+        Phase::Schlick { k: 0.95 },
         Phase::CornetteShanks { g: 0.6 },
     ];
     let point = Light::point([0.0, 3.0, 2.0]).unwrap();

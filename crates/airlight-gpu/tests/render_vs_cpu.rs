@@ -152,7 +152,7 @@ fn example_scenes_match_the_cpu_renderer() {
     buffer_layouts_give_the_same_frame(&mut r, &gpu);
     rays_aimed_at_lights(&mut r, &gpu, false);
     rays_aimed_at_lights(&mut r, &gpu, true);
-    rayleigh_point_lights_match_the_cpu(&mut r, &gpu);
+    closed_form_media_match_the_cpu(&mut r, &gpu);
 }
 
 /// A row of 24 balls and 12 thin slabs (boxes) under two spots, seen along
@@ -475,25 +475,28 @@ samples_per_pixel = 2
 volumetric_shadows = false
 "#;
 
-/// The Rayleigh closed form (closed_form.wgsl's `CLOSED_RAYLEIGH`: `S_1` to
-/// `S_3`) in a frame: [`small_closed_form_scene`] in a Rayleigh medium, open
-/// and with volumetric shadows (window_closed.wgsl: a closed form a lit
-/// piece), against the CPU renderer pixel by pixel under the file's bounds;
-/// a cheap variant to compile, as the isotropic one.
-fn rayleigh_point_lights_match_the_cpu(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) {
-    let text = SMALL_CLOSED_FORM.replace("[medium]\n", "[medium]\nphase = { type = \"rayleigh\" }\n");
-    assert!(text.contains("rayleigh"));
-    for shadows in [false, true] {
-        let text = text.replace("volumetric_shadows = false", &format!("volumetric_shadows = {shadows}"));
-        let (scene, got) = render_text(&text, cache, gpu);
-        let label = format!("rayleigh point lights, shadows {shadows}");
-        let (_, errs) = pixel_errors(&label, &scene, &got);
-        let (median, max, within, n) = error_summary(&errs);
-        eprintln!("{label}: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e}");
-        assert!(
-            within as f64 >= SHARE * n as f64,
-            "{label}: {within}/{n} within {REL:e}"
-        );
+/// The Rayleigh and Schlick closed forms (closed_form.wgsl's `CLOSED_PHASE`
+/// 1 and 2) in a frame: [`small_closed_form_scene`] in a Rayleigh and in a
+/// Schlick (`k = 0.7`) medium, open and with volumetric shadows
+/// (window_closed.wgsl: a closed form a lit piece), against the CPU renderer
+/// pixel by pixel under the file's bounds; cheap variants to compile, as the
+/// isotropic one.
+fn closed_form_media_match_the_cpu(cache: &mut Pipelines, gpu: &airlight_gpu::Gpu) {
+    for phase in [r#"{ type = "rayleigh" }"#, r#"{ type = "schlick", k = 0.7 }"#] {
+        let text = SMALL_CLOSED_FORM.replace("[medium]\n", &format!("[medium]\nphase = {phase}\n"));
+        assert!(text.contains(phase));
+        for shadows in [false, true] {
+            let text = text.replace("volumetric_shadows = false", &format!("volumetric_shadows = {shadows}"));
+            let (scene, got) = render_text(&text, cache, gpu);
+            let label = format!("point lights, phase {phase}, shadows {shadows}");
+            let (_, errs) = pixel_errors(&label, &scene, &got);
+            let (median, max, within, n) = error_summary(&errs);
+            eprintln!("{label}: {within}/{n} pixels within {REL:e}; median {median:.2e}, max {max:.2e}");
+            assert!(
+                within as f64 >= SHARE * n as f64,
+                "{label}: {within}/{n} within {REL:e}"
+            );
+        }
     }
 }
 

@@ -17,15 +17,15 @@
 // Measured (tests/eval_accuracy.rs's Rayleigh closed-form cases against the
 // core in f64): see docs/gpu.md.
 
-// e^w E3(w) for Re w >= 0, |w| > 2.
-fn e3s_cf(w: vec2f) -> vec2f {
+// e^w E_n(w) (n = 2 or 3) for Re w >= 0, |w| > 2.
+fn ens_cf(w: vec2f, n: i32) -> vec2f {
     let tiny = 1e-30;
-    var b = w + vec2f(3.0, 0.0);
+    var b = w + vec2f(f32(n), 0.0);
     var c = vec2f(1.0 / tiny, 0.0);
     var d = c_recip(b);
     var h = d;
     for (var i = 1; i < 600; i++) {
-        let an = -f32(i * (i + 2));
+        let an = -f32(i * (i + n - 1));
         b = b + vec2f(2.0, 0.0);
         d = c_recip(an * d + b);
         c = b + c_div(vec2f(an, 0.0), c);
@@ -52,9 +52,23 @@ fn s123(w: vec2f) -> array<vec2f, 3> {
         let s3 = 0.5 * (vec2f(1.0, 0.0) - c_mul(w, s2));
         return array<vec2f, 3>(s1, s2, s3);
     }
-    let s3 = e3s_cf(w);
+    let s3 = ens_cf(w, 3);
     let iw = c_recip(w);
     let s2 = c_mul(vec2f(1.0, 0.0) - 2.0 * s3, iw);
     let s1 = c_mul(vec2f(1.0, 0.0) - s2, iw);
     return array<vec2f, 3>(s1, s2, s3);
+}
+
+// [S_1, S_2] at w (Re w >= 0, w != 0): s123's regions, E_2's continued
+// fraction 1/(w+2 - 1*2/(w+4 - 2*3/(w+6 - ...))) and one step down
+// outside |w| <= 2.
+fn s12(w: vec2f) -> array<vec2f, 2> {
+    if (c_abs(w) <= EI_SERIES_R) {
+        let sum = ei_power_sum(-w);
+        let l = c_log(w);
+        let s1 = c_mul(c_exp(w), vec2f(-EULER_F - l.x - sum.x, -l.y - sum.y));
+        return array<vec2f, 2>(s1, vec2f(1.0, 0.0) - c_mul(w, s1));
+    }
+    let s2 = ens_cf(w, 2);
+    return array<vec2f, 2>(c_mul(vec2f(1.0, 0.0) - s2, c_recip(w)), s2);
 }
