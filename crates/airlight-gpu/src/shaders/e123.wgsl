@@ -1,11 +1,12 @@
 // e123: the scaled exponential integrals S_n(w) = e^w E_n(w), n = 1, 2, 3,
 // in f32 for Re w >= 0, w != 0 (the Rayleigh closed form's arguments
-// w = H (v + i), closed_form.wgsl), as airlight-core's `special::e123_scaled`:
+// w = H (v + i), and S_1, S_2 at Schlick's w = H (v + i s): closed_form.wgsl),
+// as airlight-core's `special::e123_scaled`:
 //
 // - |w| <= 2: S_1 by ei.wgsl's power series (e1_scaled_c's), then upward
 //   n S_{n+1} = 1 - w S_n. Each step multiplies the error by at most |w|/n
 //   <= 2, so S_3 keeps about 4x S_1's error.
-// - |w| > 2: S_3 by its continued fraction 1/(w+3 - 1*3/(w+5 - 2*4/(w+7 - ...)))
+// - |w| > 2: S_3 (s12: S_2) by its continued fraction 1/(w+3 - 1*3/(w+5 - 2*4/(w+7 - ...)))
 //   (DLMF 8.19.17 contracted; modified Lentz as ei.wgsl's e1s_cf, stopping
 //   where a step moves the value by below 3e-8), then downward
 //   S_2 = (1 - 2 S_3)/w, S_1 = (1 - S_2)/w, where the error shrinks by
