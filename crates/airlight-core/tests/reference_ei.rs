@@ -249,3 +249,61 @@ fn e123_matches_reference() {
         fails.join("\n")
     );
 }
+
+/// `e1_scaled_to` at its truncated levels on every `S_1` of
+/// `tests/data/en_scaled.jsonl` (1154 points: the method's lines, the rows
+/// of the continued fraction's term table at their lower radius, where each
+/// row's truncation is largest, and `pi/4 -+ 1e-9`, where the angle class
+/// changes; the switch at 9.49, `|u|` to 1e12): within the returned level
+/// (plus `8 eps` of rounding) in the fraction's region, and full accuracy
+/// (`1e-14`, as `e1_scaled_c`) with a returned level of 0 elsewhere; the
+/// worst error per level and set is printed (the figures in `special/ei.rs`).
+#[test]
+fn loose_e1_is_within_its_level() {
+    use airlight_core::special::{e1_scaled_to, Truncation};
+    let text = std::fs::read_to_string(common::data_path("en_scaled.jsonl")).unwrap();
+    let mut worst: std::collections::BTreeMap<(String, String), f64> = Default::default();
+    let mut fails = vec![];
+    let mut in_fraction = 0;
+    for l in text.lines().filter(|l| !l.trim().is_empty()) {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        let u = C::new(v["u"][0].as_f64().unwrap(), v["u"][1].as_f64().unwrap());
+        let set = v["set"].as_str().unwrap().to_string();
+        let p = |s: &serde_json::Value| s.as_str().unwrap().parse::<f64>().unwrap();
+        let want = C::new(p(&v["s1"][0]), p(&v["s1"][1]));
+        let fraction = u.re >= 0.0 && u.norm() > 9.487735836358526;
+        in_fraction += fraction as usize;
+        for (name, level, bound) in [
+            ("1e-12", Truncation::Rel1e12, 1e-12),
+            ("1e-9", Truncation::Rel1e9, 1e-9),
+        ] {
+            let (got, claimed) = e1_scaled_to(u, level);
+            let rel = (got - want).norm() / want.norm();
+            let w = worst.entry((name.to_string(), set.clone())).or_insert(0.0);
+            *w = w.max(rel);
+            let ok = if fraction {
+                claimed == bound && rel <= bound + 8.0 * f64::EPSILON
+            } else {
+                claimed == 0.0 && rel <= 1e-14
+            };
+            if !ok || rel.is_nan() {
+                fails.push(format!(
+                    "{set} u={u} level {name}: got {got} want {want} rel {rel:.2e} claimed {claimed:.1e}"
+                ));
+            }
+        }
+        // Full is e1_scaled_c itself
+        let (full, claimed) = e1_scaled_to(u, Truncation::Full);
+        assert_eq!((full, claimed), (airlight_core::special::e1_scaled_c(u), 0.0), "u={u}");
+    }
+    for ((level, set), w) in &worst {
+        println!("level {level:6} {set:8}: max rel {w:.2e}");
+    }
+    assert!(in_fraction > 500, "{in_fraction} points in the fraction's region");
+    assert!(fails.is_empty(), "{} off:\n{}", fails.len(), fails.join("\n"));
+    assert_eq!(Truncation::for_tolerance(1e-2), Truncation::Rel1e9);
+    assert_eq!(Truncation::for_tolerance(1e-3), Truncation::Rel1e9);
+    assert_eq!(Truncation::for_tolerance(9.9e-4), Truncation::Rel1e12);
+    assert_eq!(Truncation::for_tolerance(1e-6), Truncation::Rel1e12);
+    assert_eq!(Truncation::for_tolerance(9.9e-7), Truncation::Full);
+}

@@ -421,6 +421,25 @@ fn closed_form_within_its_estimate(n: u32) {
             r.error_estimate,
             ((c.value - r.value) / r.value).abs()
         );
+        // auto's closed form, its E1 truncated at the tolerance's level
+        // (special::Truncation): within its own estimate too
+        for tol in [1e-2, 1e-6, 1e-9] {
+            let a = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Auto { tolerance: tol })
+                .map_err(|e| TestCaseError::fail(format!("auto: {e:?}")))?;
+            if a.method != Method::ClosedForm {
+                continue;
+            }
+            let slack = a.error_estimate + r.error_estimate + 1e-12 * r.value + TINY;
+            prop_assert!(
+                (a.value - r.value).abs() <= slack,
+                "auto {tol:e}'s closed form {} (est {:e}) vs reference {} (est {:e}): rel {:.3e}",
+                a.value,
+                a.error_estimate,
+                r.value,
+                r.error_estimate,
+                ((a.value - r.value) / r.value).abs()
+            );
+        }
         Ok(())
     });
 }

@@ -19,6 +19,9 @@ fast complex E1 / Ei (crates/airlight-core/src/special/ei.rs), with mpmath.
   continued fraction for S(u) (convergent n of 1/(u+1- 1/(u+3- 4/(u+5- ...)))),
   the smallest n whose truncation error is below 1e-17 relative on a grid of
   the bin (its lower edge and 8 points inside, 33 angles), plus one.
+- CF_TERMS_LOOSE: the same counts for the truncation levels of CF_LEVELS
+  (1e-12 and 1e-9 relative), for `auto`'s closed form at loose tolerances
+  (crates/airlight-core/src/special/ei.rs, `e1_scaled_to`).
 
 Run: python3 tests/data/generators/ei_tables.py  (needs mpmath; ~1 minute).
 """
@@ -91,7 +94,10 @@ def cf_value(u, n):
     return a / b
 
 
-def cf_terms(r_lo, r_hi, th_lo, th_hi):
+CF_LEVELS = [1e-12, 1e-9]
+
+
+def cf_terms(r_lo, r_hi, th_lo, th_hi, level=1e-17):
     pts = []
     for ir in range(9):
         r = r_lo * (r_hi / r_lo) ** (ir / 8.0) if ir < 8 else r_lo
@@ -101,7 +107,7 @@ def cf_terms(r_lo, r_hi, th_lo, th_hi):
             pts.append((u, S(u)))
     n = 1
     while True:
-        if all(abs(cf_value(u, n) - s) <= 1e-17 * abs(s) for u, s in pts):
+        if all(abs(cf_value(u, n) - s) <= level * abs(s) for u, s in pts):
             return n + 1
         n += 1
 
@@ -181,6 +187,19 @@ def main():
     w('pub(super) const CF_TERMS: [(f64, usize, usize); %d] = [\n' % len(rows))
     for a, n0, n1 in rows:
         w('    (%s, %d, %d),\n' % (rs(a), n0, n1))
+    w('];\n')
+    w('/// The truncation levels of `CF_TERMS_LOOSE` (relative).\n')
+    w('pub(super) const CF_LEVELS: [f64; %d] = [%s];\n' % (len(CF_LEVELS), ', '.join(rs(l) for l in CF_LEVELS)))
+    w('/// `CF_TERMS` for the truncation levels `CF_LEVELS` (the same bins and rule).\n')
+    w('pub(super) const CF_TERMS_LOOSE: [[(f64, usize, usize); %d]; %d] = [\n' % (len(rows), len(CF_LEVELS)))
+    for level in CF_LEVELS:
+        w('    [\n')
+        for a, b in zip(CF_EDGES[:-1], CF_EDGES[1:]):
+            n0 = cf_terms(a, b, 0.0, math.pi / 4, level)
+            n1 = cf_terms(a, b, math.pi / 4, math.pi / 2, level)
+            print('CF at %g: |u| in [%g, %g): %d terms (arg <= pi/4), %d (arg <= pi/2)' % (level, a, b, n0, n1))
+            w('        (%s, %d, %d),\n' % (rs(a), n0, n1))
+        w('    ],\n')
     w('];\n')
     w('/// From this `|u|` on, the asymptotic series to `24/u^5` (error below `120/|u|^5` relative).\n')
     w('pub(super) const CF_RMAX: f64 = %s;\n' % rs(CF_EDGES[-1]))

@@ -7,7 +7,12 @@
 //!    `E_3` at each end, one continued fraction or one `E1` and two recurrence
 //!    steps), exact but for rounding, unless its own rounding estimate
 //!    (the two Ei terms cancel on a short or distant segment) exceeds a tenth
-//!    of the tolerance (then 3).
+//!    of the tolerance (then 3). The isotropic form's `e^z E1(z)` are
+//!    truncated at a millionth of the tolerance where their continued
+//!    fraction serves (`special::e1_scaled_to`: 1e-9 from tolerance 1e-3,
+//!    1e-12 from 1e-6; at `|z| = 10`, 8 to 10 and 12 to 15 terms where the
+//!    full table takes 20 to 26), the truncation's bound in the estimate,
+//!    and recomputed in full where that estimate is too large ([`closed_ends`]).
 //! 3. Everything else: the adaptive method's kink split, each kink-free
 //!    interval first clipped to where the kernel matters (`eval/cut.rs`: in a
 //!    thick medium the tail where `e^{log_shift - H v}` has fallen below a
@@ -56,6 +61,7 @@ use crate::eval::closed_form;
 use crate::eval::{adaptive, Estimate, Method, Work};
 use crate::frame::Frame;
 use crate::math;
+use crate::special::Truncation;
 
 /// The `auto` method on a frame, at relative `tolerance` in (0, 1) (the
 /// module docs give the choice). The adaptive plan is made only when the
@@ -107,9 +113,28 @@ pub(crate) fn evaluate_planned_rgb(
 /// below a tenth of the tolerance.
 pub(crate) fn closed(f: &Frame, tolerance: f64) -> Option<Estimate> {
     if closed_form::applies(f) {
-        let (v, err) = closed_form::value(f);
+        let (v, err) = closed_ends(&closed_form::Ends::of(f), tolerance)?;
+        return Some(Estimate::new(v, Method::ClosedForm, Work::ei(2), err));
+    }
+    None
+}
+
+/// The closed form's value and estimate on `k` where [`closed_accepts`]
+/// takes them: first with `e^z E1(z)` truncated at the tolerance's level
+/// ([`Truncation::for_tolerance`]: 1e-9 from tolerance 1e-3, 1e-12 from
+/// 1e-6), then, where that estimate is too large and the level was not
+/// already `Full`, at full accuracy.
+#[inline]
+pub(crate) fn closed_ends(k: &closed_form::Ends, tolerance: f64) -> Option<(f64, f64)> {
+    let level = Truncation::for_tolerance(tolerance);
+    let (v, err) = closed_form::value_of_to(k, level);
+    if closed_accepts(v, err, tolerance) {
+        return Some((v, err));
+    }
+    if level != Truncation::Full {
+        let (v, err) = closed_form::value_of(k);
         if closed_accepts(v, err, tolerance) {
-            return Some(Estimate::new(v, Method::ClosedForm, Work::ei(2), err));
+            return Some((v, err));
         }
     }
     None

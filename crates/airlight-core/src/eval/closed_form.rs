@@ -47,7 +47,7 @@ use crate::light::{Light, Profile};
 use crate::math::{self, FRAC_1_4PI};
 use crate::medium::{Medium, Ray};
 use crate::phase::Phase;
-use crate::special::{e1, e123_scaled, e1_scaled_c, e1_series_divided_difference};
+use crate::special::{e1, e123_scaled, e1_scaled_to, e1_series_divided_difference, Truncation};
 use num_complex::Complex64 as C;
 
 /// `(v_a, v_b)`: the first reformulation's variable at `t_min` and `t_max`:
@@ -251,6 +251,18 @@ pub(crate) fn value(f: &Frame) -> (f64, f64) {
 /// so `|u_a| <= 1` too), [`series_value`] instead.
 #[inline]
 pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
+    value_of_to(k, Truncation::Full)
+}
+
+/// [`value_of`] with the isotropic Ei form's two `e^z E1(z)` truncated at
+/// `level` ([`e1_scaled_to`]: where an argument is in the fixed continued
+/// fraction's region, its level's relative bound times `|S|` joins the
+/// estimate): `auto`'s closed form at its tolerance's level
+/// ([`Truncation::for_tolerance`]), which retries at `Full` where that
+/// estimate is too large. The series forms and the Rayleigh and Schlick
+/// forms take `Full` whatever the level.
+#[inline]
+pub(crate) fn value_of_to(k: &Ends, level: Truncation) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     // the disc of u = H (v + i s), s the poles' distance (1 but for Schlick)
     let s2 = k.kind.pole() * k.kind.pole();
@@ -259,7 +271,7 @@ pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
     let disc = (rb2 <= 1.0 && vb <= 1e150) || (vb == f64::INFINITY && h * h * (va * va + s2) <= 1.0);
     match (k.kind, disc) {
         (Kind::Isotropic, true) => series_value(k),
-        (Kind::Isotropic, false) => ei_value(k),
+        (Kind::Isotropic, false) => ei_value(k, level),
         (Kind::Rayleigh, true) => rayleigh_series_value(k),
         (Kind::Rayleigh, false) => rayleigh_ei_value(k),
         (Kind::Schlick { s }, true) => schlick_series_value(k, s),
@@ -267,24 +279,26 @@ pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
     }
 }
 
-/// [`value_of`] by the two `e^z E1(z)` everywhere (the formula of the module docs).
+/// [`value_of`] by the two `e^z E1(z)` everywhere (the formula of the module
+/// docs), truncated at `level` ([`value_of_to`]).
 #[inline]
-fn ei_value(k: &Ends) -> (f64, f64) {
+fn ei_value(k: &Ends, level: Truncation) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
-    let wa = e1_scaled_c(C::new(h * va, h));
-    let (wb, damp) = if vb.is_finite() {
+    let (wa, ta) = e1_scaled_to(C::new(h * va, h), level);
+    let (wb, damp, tb) = if vb.is_finite() {
         let damp = math::exp_flush(-h * (vb - va));
         // |S(u)| <= 1/Re u on Re u > 0 (S(u) = Int_0^inf e^{-u t}/(1 + t) dt),
         // so |damp Im S_b| <= damp / (H v_b): where that is below 2^-56 |Im S_a|
         // the far end moves m0 by at most 2^-56 of itself (a quarter of an ulp)
         // and is not computed (a thick medium: the kernel has died out there)
         if damp <= f64::EPSILON * (1.0 / 16.0) * math::abs(wa.im) * (h * vb) {
-            (C::new(0.0, 0.0), damp)
+            (C::new(0.0, 0.0), damp, 0.0)
         } else {
-            (e1_scaled_c(C::new(h * vb, h)) * damp, damp)
+            let (w, t) = e1_scaled_to(C::new(h * vb, h), level);
+            (w * damp, damp, t)
         }
     } else {
-        (C::new(0.0, 0.0), 0.0)
+        (C::new(0.0, 0.0), 0.0, 0.0)
     };
     let m0 = (wb - wa).im;
     let log_front = k.log_shift - h * va; // = -sigma_t r(t_min)
@@ -292,7 +306,10 @@ fn ei_value(k: &Ends) -> (f64, f64) {
     let v = scale * m0;
     // (|S| by |Re S| + |Im S|, between |S| and sqrt(2) |S|: a square root on
     // the way out costs more than the value's own last steps)
-    let err = 4.0 * f64::EPSILON * (l1(wa) + l1(wb)) + ends_rounding(va, vb, damp, |v| 1.0 / (1.0 + v * v));
+    // (a truncated fraction: its level's bound of each |S| besides the rounding)
+    let err = (4.0 * f64::EPSILON + ta) * l1(wa)
+        + (4.0 * f64::EPSILON + tb) * l1(wb)
+        + ends_rounding(va, vb, damp, |v| 1.0 / (1.0 + v * v));
     (v, math::abs(scale) * err)
 }
 
@@ -737,7 +754,7 @@ mod tests {
                 kind: Kind::Isotropic,
             };
             let (vs, es) = series_value(&e);
-            let (ve, ee) = ei_value(&e);
+            let (ve, ee) = ei_value(&e, Truncation::Full);
             assert!(
                 (vs - ve).abs() <= es + ee,
                 "case {k}: {e:?}: series {vs} (+- {es}) vs Ei {ve} (+- {ee})"

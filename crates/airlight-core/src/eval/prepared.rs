@@ -163,12 +163,11 @@ pub(crate) fn evaluate_ray(
     // (Ends::new gives None) take the usual path, which sorts them out
     if let Some(kind) = closed {
         if let Some(k) = closed_form::Ends::new(ray, medium, light, kind) {
-            let (v, err) = closed_form::value_of(&k);
-            let take = match method {
-                Method::Auto { tolerance } => auto::closed_accepts(v, err, tolerance),
-                _ => true,
+            let got = match method {
+                Method::Auto { tolerance } => auto::closed_ends(&k, tolerance),
+                _ => Some(closed_form::value_of(&k)),
             };
-            if take {
+            if let Some((v, err)) = got {
                 return Ok(Estimate::new(super::clean(v), Method::ClosedForm, Work::ei(2), err));
             }
         }

@@ -72,8 +72,8 @@
 use num_complex::Complex64 as C;
 
 use super::ei_table::{
-    CF_RMAX, CF_TERMS, SERIES_COEF, SERIES_TERMS, TAYLOR_CENTRE, TAYLOR_COEF, TAYLOR_DRHO, TAYLOR_RHO_CELLS,
-    TAYLOR_RMAX, TAYLOR_TERMS, TAYLOR_T_CELLS,
+    CF_LEVELS, CF_RMAX, CF_TERMS, CF_TERMS_LOOSE, SERIES_COEF, SERIES_TERMS, TAYLOR_CENTRE, TAYLOR_COEF, TAYLOR_DRHO,
+    TAYLOR_RHO_CELLS, TAYLOR_RMAX, TAYLOR_TERMS, TAYLOR_T_CELLS,
 };
 use crate::math::{self, EULER_GAMMA, PI};
 
@@ -346,7 +346,64 @@ fn e1s_table(u: C) -> C {
 /// numerator and denominator (multiplications only, one division); from
 /// `|u| = 2^20` the asymptotic series `(1/u)(1 - 1/u + 2/u^2 - 6/u^3 + 24/u^4)`.
 fn e1s_fixed_cf(u: C) -> C {
-    en_fixed_cf::<1>(u)
+    en_fixed_cf::<1>(u, &CF_TERMS)
+}
+
+/// How far [`e1_scaled_to`] may truncate its continued fraction: the
+/// truncation error allowed, relative.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Truncation {
+    /// [`e1_scaled`] itself (truncation below `1e-17`).
+    Full,
+    /// Below `1e-12` (`CF_TERMS_LOOSE[0]`).
+    Rel1e12,
+    /// Below `1e-9` (`CF_TERMS_LOOSE[1]`).
+    Rel1e9,
+}
+
+impl Truncation {
+    /// The loosest level at most a millionth of a relative `tolerance`
+    /// (`Rel1e9` from 1e-3, `Rel1e12` from 1e-6, else `Full`): `auto`'s
+    /// closed form at that tolerance. Its estimate then leaves room for a
+    /// cancellation of 1e5 between the two ends within a tenth of the
+    /// tolerance, and the mpmath lines' figures of `auto` stay what they were
+    /// with full accuracy (with a thousandth, `Rel1e9` at 1e-6, `auto`'s
+    /// median error there went from 2.0e-12 to 2.7e-12, its maximum unchanged).
+    #[inline]
+    pub fn for_tolerance(tolerance: f64) -> Truncation {
+        if tolerance >= 1e-3 {
+            Truncation::Rel1e9
+        } else if tolerance >= 1e-6 {
+            Truncation::Rel1e12
+        } else {
+            Truncation::Full
+        }
+    }
+}
+
+/// `e^z E1(z)` as [`e1_scaled`], but in the region of its fixed continued
+/// fraction (`Re z >= 0`, `|z| > 9.49`) with the fewer terms of `level`
+/// (`CF_TERMS_LOOSE`, from the same generator and rule as `CF_TERMS`:
+/// the smallest count whose truncation error is below the level on a grid
+/// of each bin, its lower edge included, plus one), and the relative bound
+/// of that truncation (0 elsewhere, and for `Full`: [`e1_scaled`]'s value).
+/// At `|z| = 10` the fraction takes 8 to 10 terms for 1e-9 where the full
+/// table takes 20 to 26. For `auto`'s closed form at loose tolerances
+/// (`eval/closed_form.rs`); tested against 40-digit values over the whole
+/// region, the term table's rows and `pi/4 -+ 1e-9` included
+/// (`tests/reference_ei.rs::loose_e1_is_within_its_level`).
+#[inline]
+pub fn e1_scaled_to(z: C, level: Truncation) -> (C, f64) {
+    let i = match level {
+        Truncation::Full => return (e1_scaled(z), 0.0),
+        Truncation::Rel1e12 => 0,
+        Truncation::Rel1e9 => 1,
+    };
+    // region(-z) == FixedFraction: Re z >= 0 (-0.0 included) and |z| > 9.49
+    if z.re >= 0.0 && z.re * z.re + z.im * z.im > TAYLOR_RMAX * TAYLOR_RMAX {
+        return (en_fixed_cf::<1>(z, &CF_TERMS_LOOSE[i]), CF_LEVELS[i]);
+    }
+    (e1_scaled(z), 0.0)
 }
 
 /// `e^u E3(u)` for `Re u >= 0`, `|u| > TAYLOR_RMAX`: the continued fraction
@@ -357,17 +414,17 @@ fn e1s_fixed_cf(u: C) -> C {
 /// asymptotic series `(1/u)(1 - 3/u + 12/u^2 - 60/u^3 + 360/u^4)` (error below
 /// `2520/|u|^5`).
 fn e3s_fixed_cf(u: C) -> C {
-    en_fixed_cf::<3>(u)
+    en_fixed_cf::<3>(u, &CF_TERMS)
 }
 
 /// `e^u E_N(u)` (`N` = 1 or 3) for `Re u >= 0`, `|u| > TAYLOR_RMAX`: the
 /// continued fraction `1/(u+N - 1 N/(u+N+2 - 2 (N+1)/(u+N+4 - ...)))` (DLMF
-/// 8.19.17 contracted, `a_k = -(k-1)(N+k-2)`) to `CF_TERMS`' count (plus 3 for
+/// 8.19.17 contracted, `a_k = -(k-1)(N+k-2)`) to `table`'s count (`CF_TERMS`, or a level of `CF_TERMS_LOOSE`; plus 3 for
 /// `N = 3`), by the forward three-term recurrence of its numerator and
 /// denominator; from `|u| = 2^20` the asymptotic series `(1/u) sum_{j<5}
 /// (-1)^j (N)_j / u^j`.
 #[inline(always)]
-fn en_fixed_cf<const N: usize>(u: C) -> C {
+fn en_fixed_cf<const N: usize>(u: C, table: &[(f64, usize, usize); 20]) -> C {
     // (N)_j, j = 0..5, the asymptotic series' coefficients
     let asym: [f64; 5] = if N == 1 {
         [1.0, 1.0, 2.0, 6.0, 24.0]
@@ -382,7 +439,7 @@ fn en_fixed_cf<const N: usize>(u: C) -> C {
     }
     let wide = math::abs(u.im) > u.re;
     let mut n = 0;
-    for &(r, n0, n1) in CF_TERMS.iter().rev() {
+    for &(r, n0, n1) in table.iter().rev() {
         if r2 >= r * r {
             n = extra + if wide { n1 } else { n0 };
             break;
