@@ -250,14 +250,15 @@ fn e123_matches_reference() {
     );
 }
 
-/// `e1_scaled_to` at its truncated levels on every `S_1` of
-/// `tests/data/en_scaled.jsonl` (1154 points: the method's lines, the rows
+/// `e1_scaled_to` and `e123_scaled_to` at their truncated levels on every
+/// point of `tests/data/en_scaled.jsonl` (1154 points: the method's lines, the rows
 /// of the continued fraction's term table at their lower radius, where each
 /// row's truncation is largest, and `pi/4 -+ 1e-9`, where the angle class
 /// changes; the switch at 9.49, `|u|` to 1e12): within the returned level
 /// (plus `8 eps` of rounding) in the fraction's region, and full accuracy
-/// (`1e-14`, as `e1_scaled_c`) with a returned level of 0 elsewhere; the
-/// worst error per level and set is printed (the figures in `special/ei.rs`).
+/// (`1e-14`, as `e1_scaled_c`) with a returned level of 0 elsewhere; each
+/// `S_n` of `e123_scaled_to` within its returned bound and twice the level;
+/// the worst error per level and set is printed (the figures in `special/ei.rs`).
 #[test]
 fn loose_e1_is_within_its_level() {
     use airlight_core::special::{e1_scaled_to, Truncation};
@@ -295,6 +296,36 @@ fn loose_e1_is_within_its_level() {
         // Full is e1_scaled_c itself
         let (full, claimed) = e1_scaled_to(u, Truncation::Full);
         assert_eq!((full, claimed), (airlight_core::special::e1_scaled_c(u), 0.0), "u={u}");
+        // e123_scaled_to: every S_n within its bound (the reference's own
+        // rounding to 20 digits besides) and within twice the level
+        for (name, level, lv) in [
+            ("1e-12", Truncation::Rel1e12, 1e-12),
+            ("1e-9", Truncation::Rel1e9, 1e-9),
+        ] {
+            let (got, bound) = airlight_core::special::e123_scaled_to(u, level);
+            for n in 0..3 {
+                let key = format!("s{}", n + 1);
+                let want = C::new(p(&v[&key][0]), p(&v[&key][1]));
+                let d = got[n] - want;
+                let rel = d.norm() / want.norm();
+                let w = worst.entry((format!("{name} S_{}", n + 1), set.clone())).or_insert(0.0);
+                *w = w.max(rel);
+                let within = d.re.abs() + d.im.abs() <= bound[n] + 1e-19 * (want.re.abs() + want.im.abs());
+                if !within || rel.is_nan() || rel > 2.0 * lv + 2e-14 {
+                    fails.push(format!(
+                        "{set} u={u} S_{} level {name}: got {} want {want} rel {rel:.2e} bound {:.2e}",
+                        n + 1,
+                        got[n],
+                        bound[n] / want.norm()
+                    ));
+                }
+            }
+        }
+        assert_eq!(
+            airlight_core::special::e123_scaled_to(u, Truncation::Full),
+            airlight_core::special::e123_scaled(u),
+            "u={u}"
+        );
     }
     for ((level, set), w) in &worst {
         println!("level {level:6} {set:8}: max rel {w:.2e}");

@@ -8,7 +8,9 @@ contracted: 1/(u+n - 1 n/(u+n+2 - 2 (n+1)/(u+n+4 - ...))), a_k = -(k-1)(n+k-2).
 
 Output (2026-12-22): n = 1 none more, n = 2 at most 2 more, n = 3 at most 3 more
 (the widest angles at the smallest radii); e123_scaled in special/ei.rs uses
-CF_TERMS + 3 for n = 3.
+CF_TERMS + 3 for n = 3. Then the same for the looser tables CF_TERMS_LOOSE
+(truncation 1e-12 and 1e-9, n = 1 and 3): n = 3 needs at most 2 and 1 more,
+and e123_scaled_to uses their counts + 3 as well.
 
 Run: python3 tests/data/generators/en3_cf_terms.py  (needs mpmath; about a minute).
 """
@@ -26,7 +28,10 @@ def cf(u, n, N):
     return a/b
 def exact(u, n):
     return mp.exp(u)*mp.expint(n, u)
-for n in (1,2,3):
+LOOSE = [(1e-12, [(9.487735836358526, 12, 15), (10.5, 11, 14), (12.0, 11, 13), (14.0, 10, 11), (16.0, 9, 10), (19.0, 8, 9), (23.0, 8, 8), (28.0, 7, 8), (35.0, 7, 7), (45.0, 6, 6), (60.0, 6, 6), (80.0, 5, 5), (110.0, 5, 5), (160.0, 5, 5), (250.0, 4, 4), (400.0, 4, 4), (700.0, 4, 4), (1200.0, 4, 4), (2500.0, 3, 3), (6000.0, 3, 3)]),
+         (1e-9, [(9.487735836358526, 8, 10), (10.5, 8, 9), (12.0, 7, 8), (14.0, 7, 8), (16.0, 7, 7), (19.0, 6, 7), (23.0, 6, 6), (28.0, 5, 6), (35.0, 5, 5), (45.0, 5, 5), (60.0, 4, 4), (80.0, 4, 4), (110.0, 4, 4), (160.0, 4, 4), (250.0, 3, 4), (400.0, 3, 3), (700.0, 3, 3), (1200.0, 3, 3), (2500.0, 3, 3), (6000.0, 3, 3)])]
+def extra_terms(TERMS, level, ns):
+ for n in ns:
   worst = {}
   for i,(r,n0,n1) in enumerate(TERMS):
     rhi = TERMS[i+1][0] if i+1 < len(TERMS) else 2**20
@@ -37,7 +42,10 @@ for n in (1,2,3):
                 u = mp.mpc(rr*math.cos(t), rr*math.sin(t))
                 e = exact(u,n)
                 for extra in range(0,12):
-                    if abs(cf(u,n,N+extra)/e-1) < 1e-17: break
+                    if abs(cf(u,n,N+extra)/e-1) < level: break
                 w = max(w, extra)
         worst[(r,side)] = w
-  print(n, [worst[(r,0)] for r,_,_ in TERMS], [worst[(r,1)] for r,_,_ in TERMS])
+  print(level, n, [worst[(r,0)] for r,_,_ in TERMS], [worst[(r,1)] for r,_,_ in TERMS])
+extra_terms(TERMS, 1e-17, (1, 2, 3))
+for level, table in LOOSE:
+    extra_terms(table, level, (1, 3))

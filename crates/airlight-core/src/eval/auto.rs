@@ -7,12 +7,13 @@
 //!    `E_3` at each end, one continued fraction or one `E1` and two recurrence
 //!    steps), exact but for rounding, unless its own rounding estimate
 //!    (the two Ei terms cancel on a short or distant segment) exceeds a tenth
-//!    of the tolerance (then 3). The isotropic form's `e^z E1(z)` are
-//!    truncated at a millionth of the tolerance where their continued
-//!    fraction serves (`special::e1_scaled_to`: 1e-9 from tolerance 1e-3,
+//!    of the tolerance (then 3). The forms' `e^z E1(z)` (Rayleigh and
+//!    Schlick: `e^z E3(z)`) are truncated at a millionth of the tolerance
+//!    where their continued fraction serves (`special::e1_scaled_to`,
+//!    `e123_scaled_to`: 1e-9 from tolerance 1e-3,
 //!    1e-12 from 1e-6; at `|z| = 10`, 8 to 10 and 12 to 15 terms where the
 //!    full table takes 20 to 26), the truncation's bound in the estimate,
-//!    and recomputed in full where that estimate is too large ([`closed_ends`]).
+//!    and recomputed in full where that estimate is too large (`closed_ends`).
 //! 3. Everything else: the adaptive method's kink split, each kink-free
 //!    interval first clipped to where the kernel matters (`eval/cut.rs`: in a
 //!    thick medium the tail where `e^{log_shift - H v}` has fallen below a

@@ -47,7 +47,7 @@ use crate::light::{Light, Profile};
 use crate::math::{self, FRAC_1_4PI};
 use crate::medium::{Medium, Ray};
 use crate::phase::Phase;
-use crate::special::{e1, e123_scaled, e1_scaled_to, e1_series_divided_difference, Truncation};
+use crate::special::{e1, e123_scaled_to, e1_scaled_to, e1_series_divided_difference, Truncation};
 use num_complex::Complex64 as C;
 
 /// `(v_a, v_b)`: the first reformulation's variable at `t_min` and `t_max`:
@@ -254,13 +254,13 @@ pub(crate) fn value_of(k: &Ends) -> (f64, f64) {
     value_of_to(k, Truncation::Full)
 }
 
-/// [`value_of`] with the isotropic Ei form's two `e^z E1(z)` truncated at
-/// `level` ([`e1_scaled_to`]: where an argument is in the fixed continued
+/// [`value_of`] with the Ei forms' continued fractions truncated at `level`
+/// ([`e1_scaled_to`], [`e123_scaled_to`]: where an argument is in the fixed
 /// fraction's region, its level's relative bound times `|S|` joins the
 /// estimate): `auto`'s closed form at its tolerance's level
 /// ([`Truncation::for_tolerance`]), which retries at `Full` where that
-/// estimate is too large. The series forms and the Rayleigh and Schlick
-/// forms take `Full` whatever the level.
+/// estimate is too large. The series forms (inside the disc) take `Full`
+/// whatever the level.
 #[inline]
 pub(crate) fn value_of_to(k: &Ends, level: Truncation) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
@@ -273,9 +273,9 @@ pub(crate) fn value_of_to(k: &Ends, level: Truncation) -> (f64, f64) {
         (Kind::Isotropic, true) => series_value(k),
         (Kind::Isotropic, false) => ei_value(k, level),
         (Kind::Rayleigh, true) => rayleigh_series_value(k),
-        (Kind::Rayleigh, false) => rayleigh_ei_value(k),
+        (Kind::Rayleigh, false) => rayleigh_ei_value(k, level),
         (Kind::Schlick { s }, true) => schlick_series_value(k, s),
-        (Kind::Schlick { s }, false) => schlick_ei_value(k, s),
+        (Kind::Schlick { s }, false) => schlick_ei_value(k, s, level),
     }
 }
 
@@ -422,7 +422,7 @@ const FRAC_3_8PI: f64 = 3.0 / (8.0 * core::f64::consts::PI);
 /// ```
 ///
 /// so `Int_{v_a}^{v_b} e^{-H (v - v_a)} R dv = T(v_a) - e^{-H (v_b - v_a)} T(v_b)`,
-/// `T(v) = 2 Re sum_n c_n (v + i)^{1-n} S_n(H (v + i))` ([`e123_scaled`]: one
+/// `T(v) = 2 Re sum_n c_n (v + i)^{1-n} S_n(H (v + i))` ([`crate::special::e123_scaled`]: one
 /// continued fraction, or one `E1` and two recurrence steps, an end).
 /// The far end is skipped as [`ei_value`]'s (`|S_n(u)| <= 1/Re u`, `|(v +
 /// i)^{1-n}| <= 1`: `|T(v_b)| <= 1.5 / (H v_b)`). Error: the ends' `S_n`
@@ -430,14 +430,14 @@ const FRAC_3_8PI: f64 = 3.0 / (8.0 * core::f64::consts::PI);
 /// cancellation between the ends (a short segment far from the light)
 /// shows in it as in the isotropic form's.
 #[inline]
-fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
+fn rayleigh_ei_value(k: &Ends, level: Truncation) -> (f64, f64) {
     // R = (1 + v^4)/(1 + v^2)^3 = (1 - 2 (v/q)^2)/q, finite for every v
     let r = |v: f64| {
         let q = 1.0 + v * v;
         let x = v / q;
         (1.0 - 2.0 * x * x) / q
     };
-    rational_ei_value(k, 1.0, [0.375, 0.125, 0.25], FRAC_3_8PI, r)
+    rational_ei_value(k, level, 1.0, [0.375, 0.125, 0.25], FRAC_3_8PI, r)
 }
 
 /// The `S_n` form of the closed forms with poles at `+- i s` (Rayleigh's and
@@ -450,10 +450,17 @@ fn rayleigh_ei_value(k: &Ends) -> (f64, f64) {
 /// coefficients, `8 eps` of each term's size, and the ends' own rounding
 /// ([`ends_rounding`] with `g`, the integrand without the kernel in `T`'s units).
 #[inline]
-fn rational_ei_value(k: &Ends, s: f64, a: [f64; 3], pref: f64, g: impl Fn(f64) -> f64) -> (f64, f64) {
+fn rational_ei_value(
+    k: &Ends,
+    level: Truncation,
+    s: f64,
+    a: [f64; 3],
+    pref: f64,
+    g: impl Fn(f64) -> f64,
+) -> (f64, f64) {
     let (va, vb, h) = (k.va, k.vb, k.big_h);
     let end = |v: f64| -> (f64, f64) {
-        let (sn, e) = e123_scaled(C::new(h * v, h * s));
+        let (sn, e) = e123_scaled_to(C::new(h * v, h * s), level);
         let w = C::new(v, s).inv();
         let (ws, w2s) = (w * sn[1], w * w * sn[2]);
         let t = 2.0 * (-a[0] * sn[0].im + a[1] * ws.re + a[2] * w2s.im);
@@ -568,7 +575,7 @@ fn rayleigh_series_value(k: &Ends) -> (f64, f64) {
 /// (by about `1/s^2` or `s^2` where `v` is far from `s`): the estimate, `8 eps`
 /// of each term's size plus the `S_n` bounds, says so and `auto` falls back.
 #[inline]
-fn schlick_ei_value(k: &Ends, s: f64) -> (f64, f64) {
+fn schlick_ei_value(k: &Ends, s: f64, level: Truncation) -> (f64, f64) {
     let b1 = 0.25 * (1.0 + s * s) / s; // b_1 = i b1
     let b2 = 0.25 * (s * s - 1.0);
     // s^2 (1 + v^2)/(v^2 + s^2)^2 = s^2 (1 + (1 - s^2)/d)/d, finite for every v
@@ -576,7 +583,7 @@ fn schlick_ei_value(k: &Ends, s: f64) -> (f64, f64) {
         let d = v * v + s * s;
         s * s * (1.0 + (1.0 - s * s) / d) / d
     };
-    rational_ei_value(k, s, [b1, b2, 0.0], FRAC_1_4PI, g)
+    rational_ei_value(k, level, s, [b1, b2, 0.0], FRAC_1_4PI, g)
 }
 
 /// Schlick's closed form in the series disc (`H |v_b + i s| <= 1`, or
@@ -829,8 +836,8 @@ mod tests {
                 kind,
             };
             let ((vs, es), (ve, ee)) = match kind {
-                Kind::Schlick { s } => (schlick_series_value(&e, s), schlick_ei_value(&e, s)),
-                _ => (rayleigh_series_value(&e), rayleigh_ei_value(&e)),
+                Kind::Schlick { s } => (schlick_series_value(&e, s), schlick_ei_value(&e, s, Truncation::Full)),
+                _ => (rayleigh_series_value(&e), rayleigh_ei_value(&e, Truncation::Full)),
             };
             assert!(
                 (vs - ve).abs() <= es + ee,

@@ -494,15 +494,39 @@ fn l1(z: C) -> f64 {
 /// `S_1` 5.4e-16, `S_2` 2.4e-15, `S_3` 1.1e-14 at the switch (upward side),
 /// 6.4e-15 below `|u| = 9`, 5.2e-15 on the method's lines, 3.0e-16 beyond.
 pub fn e123_scaled(u: C) -> ([C; 3], [f64; 3]) {
+    e123_scaled_to(u, Truncation::Full)
+}
+
+/// [`e123_scaled`] with `S_3`'s continued fraction (`|u| > 9.49`) truncated
+/// at `level` ([`Truncation`]): `CF_TERMS_LOOSE`'s count plus 3, as the
+/// full table's (`tests/data/generators/en3_cf_terms.py`: at 1e-12 and 1e-9
+/// `n = 3` needs at most 2 and 1 terms more than `n = 1`), the level's bound
+/// of `|S_3|` added to each bound (downward the truncation error of `S_3`
+/// shrinks by `2/|u|` and `1/|u|`, below 0.22). Inside `|u| <= 9.49`
+/// nothing is truncated. For `auto`'s Rayleigh and Schlick closed forms at
+/// loose tolerances; tests as [`e1_scaled_to`]'s.
+pub fn e123_scaled_to(u: C, level: Truncation) -> ([C; 3], [f64; 3]) {
     let eps = f64::EPSILON;
     let r2 = u.re * u.re + u.im * u.im;
     if r2 > TAYLOR_RMAX * TAYLOR_RMAX {
-        let s3 = e3s_fixed_cf(u);
+        let (s3, t) = match level {
+            Truncation::Full => (e3s_fixed_cf(u), 0.0),
+            Truncation::Rel1e12 => (en_fixed_cf::<3>(u, &CF_TERMS_LOOSE[0]), CF_LEVELS[0]),
+            Truncation::Rel1e9 => (en_fixed_cf::<3>(u, &CF_TERMS_LOOSE[1]), CF_LEVELS[1]),
+        };
         let w = recip(u);
         let s2 = (C::new(1.0, 0.0) - s3 * 2.0) * w;
         let s1 = (C::new(1.0, 0.0) - s2) * w;
         let s = [s1, s2, s3];
-        return (s, [8.0 * eps * l1(s1), 8.0 * eps * l1(s2), 8.0 * eps * l1(s3)]);
+        let tr = t * l1(s3);
+        return (
+            s,
+            [
+                8.0 * eps * l1(s1) + tr,
+                8.0 * eps * l1(s2) + tr,
+                8.0 * eps * l1(s3) + tr,
+            ],
+        );
     }
     let s1 = e1_scaled(u);
     let us1 = u * s1;
