@@ -251,13 +251,16 @@ fn e123_matches_reference() {
 }
 
 /// `e1_scaled_to` and `e123_scaled_to` at their truncated levels on every
-/// point of `tests/data/en_scaled.jsonl` (1154 points: the method's lines, the rows
+/// point of `tests/data/en_scaled.jsonl`, and `e1_scaled_to` on every point
+/// of `ei_regions.jsonl` (4182: every region's boundary, the Taylor table's
+/// cell edges among them) (en_scaled: 1154 points: the method's lines, the rows
 /// of the continued fraction's term table at their lower radius, where each
 /// row's truncation is largest, and `pi/4 -+ 1e-9`, where the angle class
 /// changes; the switch at 9.49, `|u|` to 1e12): within the returned level
-/// (plus `8 eps` of rounding) in the fraction's region, and full accuracy
+/// (plus `8 eps` of rounding) in the fraction's and the Taylor table's
+/// regions (`|u| > 1`; the set `small` has the table's radii), and full accuracy
 /// (`1e-14`, as `e1_scaled_c`) with a returned level of 0 elsewhere; each
-/// `S_n` of `e123_scaled_to` within its returned bound and twice the level;
+/// `S_n` of `e123_scaled_to` within its returned bound and 50 times the level;
 /// the worst error per level and set is printed (the figures in `special/ei.rs`).
 #[test]
 fn loose_e1_is_within_its_level() {
@@ -272,7 +275,8 @@ fn loose_e1_is_within_its_level() {
         let set = v["set"].as_str().unwrap().to_string();
         let p = |s: &serde_json::Value| s.as_str().unwrap().parse::<f64>().unwrap();
         let want = C::new(p(&v["s1"][0]), p(&v["s1"][1]));
-        let fraction = u.re >= 0.0 && u.norm() > 9.487735836358526;
+        // the truncated regions: the fixed fraction (|u| > 9.49) and the Taylor table (|u| > 1)
+        let fraction = u.re >= 0.0 && u.re * u.re + u.im * u.im > 1.0;
         in_fraction += fraction as usize;
         for (name, level, bound) in [
             ("1e-12", Truncation::Rel1e12, 1e-12),
@@ -297,7 +301,9 @@ fn loose_e1_is_within_its_level() {
         let (full, claimed) = e1_scaled_to(u, Truncation::Full);
         assert_eq!((full, claimed), (airlight_core::special::e1_scaled_c(u), 0.0), "u={u}");
         // e123_scaled_to: every S_n within its bound (the reference's own
-        // rounding to 20 digits besides) and within twice the level
+        // rounding to 20 digits besides) and within 50 times the level (the
+        // upward recurrence below |u| = 9.49 multiplies S_1's truncation by
+        // up to |u|^2/2 = 45 in S_3)
         for (name, level, lv) in [
             ("1e-12", Truncation::Rel1e12, 1e-12),
             ("1e-9", Truncation::Rel1e9, 1e-9),
@@ -311,7 +317,7 @@ fn loose_e1_is_within_its_level() {
                 let w = worst.entry((format!("{name} S_{}", n + 1), set.clone())).or_insert(0.0);
                 *w = w.max(rel);
                 let within = d.re.abs() + d.im.abs() <= bound[n] + 1e-19 * (want.re.abs() + want.im.abs());
-                if !within || rel.is_nan() || rel > 2.0 * lv + 2e-14 {
+                if !within || rel.is_nan() || rel > 50.0 * lv + 2e-14 {
                     fails.push(format!(
                         "{set} u={u} S_{} level {name}: got {} want {want} rel {rel:.2e} bound {:.2e}",
                         n + 1,
@@ -327,10 +333,45 @@ fn loose_e1_is_within_its_level() {
             "u={u}"
         );
     }
+    // and e1_scaled_to on the 4182 points of ei_regions.jsonl (every region's
+    // boundary, the Taylor table's cells' edges among them: set table_edge)
+    let text = std::fs::read_to_string(common::data_path("ei_regions.jsonl")).unwrap();
+    for l in text.lines().filter(|l| !l.trim().is_empty()) {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        let z = C::new(v["z"][0].as_f64().unwrap(), v["z"][1].as_f64().unwrap());
+        let u = C::new(-z.re, if z.im == 0.0 { 0.0 } else { -z.im });
+        let p = |s: &serde_json::Value| s.as_str().unwrap().parse::<f64>().unwrap();
+        let want = C::new(p(&v["e1s"][0]), p(&v["e1s"][1]));
+        if !(1e-290..=1e300).contains(&want.norm()) {
+            continue;
+        }
+        let set = format!("regions:{}", v["set"].as_str().unwrap());
+        let truncated = u.re >= 0.0 && u.re * u.re + u.im * u.im > 1.0;
+        in_fraction += truncated as usize;
+        for (name, level, bound) in [
+            ("1e-12", Truncation::Rel1e12, 1e-12),
+            ("1e-9", Truncation::Rel1e9, 1e-9),
+        ] {
+            let (got, claimed) = e1_scaled_to(u, level);
+            let rel = (got - want).norm() / want.norm();
+            let w = worst.entry((name.to_string(), set.clone())).or_insert(0.0);
+            *w = w.max(rel);
+            let ok = if truncated {
+                claimed == bound && rel <= bound + 8.0 * f64::EPSILON
+            } else {
+                claimed == 0.0 && rel <= 1e-14
+            };
+            if !ok || rel.is_nan() {
+                fails.push(format!(
+                    "{set} u={u} level {name}: got {got} want {want} rel {rel:.2e} claimed {claimed:.1e}"
+                ));
+            }
+        }
+    }
     for ((level, set), w) in &worst {
         println!("level {level:6} {set:8}: max rel {w:.2e}");
     }
-    assert!(in_fraction > 500, "{in_fraction} points in the fraction's region");
+    assert!(in_fraction > 1000, "{in_fraction} points in the truncated regions");
     assert!(fails.is_empty(), "{} off:\n{}", fails.len(), fails.join("\n"));
     assert_eq!(Truncation::for_tolerance(1e-2), Truncation::Rel1e9);
     assert_eq!(Truncation::for_tolerance(1e-3), Truncation::Rel1e9);

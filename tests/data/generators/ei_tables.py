@@ -21,7 +21,10 @@ fast complex E1 / Ei (crates/airlight-core/src/special/ei.rs), with mpmath.
   the bin (its lower edge and 8 points inside, 33 angles), plus one.
 - CF_TERMS_LOOSE: the same counts for the truncation levels of CF_LEVELS
   (1e-12 and 1e-9 relative), for `auto`'s closed form at loose tolerances
-  (crates/airlight-core/src/special/ei.rs, `e1_scaled_to`).
+  (crates/airlight-core/src/special/ei.rs, `e1_scaled_to`); TAYLOR_TERMS_LOOSE:
+  the Taylor polynomials' term counts for those levels (the fewest whose
+  error at the cells' corners and edge midpoints is below half the level,
+  plus one).
 
 Run: python3 tests/data/generators/ei_tables.py  (needs mpmath; ~1 minute).
 """
@@ -95,6 +98,7 @@ def cf_value(u, n):
 
 
 CF_LEVELS = [1e-12, 1e-9]
+TAYLOR_LOOSE_AT = []
 
 
 def cf_terms(r_lo, r_hi, th_lo, th_hi, level=1e-17):
@@ -136,11 +140,14 @@ def main():
     w('pub(super) const TAYLOR_T_CELLS: usize = %d;\n' % TAYLOR_T_CELLS)
     w('/// Terms of each cell\'s Taylor polynomial.\n')
     w('pub(super) const TAYLOR_TERMS: usize = %d;\n' % TAYLOR_TERMS)
+    TAYLOR_LOOSE_AT.append(len(out))
     w('/// Outer radius of the table, `e^(TAYLOR_RHO_CELLS TAYLOR_DRHO)` rounded to nearest.\n')
     w('pub(super) const TAYLOR_RMAX: f64 = %s;\n' % rs(mp.exp(mp.mpf(TAYLOR_RHO_CELLS * TAYLOR_DRHO))))
     w('/// Cell centres `u_c` as `[re, im]`, index `i * TAYLOR_T_CELLS + j`.\n')
     cells = []
     worst = 0
+    # per truncation level of CF_LEVELS: the worst error of the first n terms, per n
+    loose_worst = [0.0] * (TAYLOR_TERMS + 1)
     for i in range(TAYLOR_RHO_CELLS):
         for j in range(TAYLOR_T_CELLS):
             uc = cell_centre(i, j)
@@ -160,9 +167,21 @@ def main():
                         p = p * d + ck
                     e = abs(p - S(u)) / abs(S(u))
                     worst = max(worst, e)
+                    part, dk = mp.mpc(0), mp.mpc(1)
+                    for n in range(1, TAYLOR_TERMS + 1):
+                        part += c[n - 1] * dk
+                        dk *= d
+                        loose_worst[n] = max(loose_worst[n], abs(part - S(u)) / abs(S(u)))
             mp.mp.dps = 60
     print('Taylor table: worst truncation error %.2e' % worst)
     assert worst < 5e-18
+    # the fewest terms whose worst error (corners and edge midpoints) is below
+    # half the level, plus one
+    taylor_loose = []
+    for level in CF_LEVELS:
+        n = next(n for n in range(1, TAYLOR_TERMS + 1) if loose_worst[n] <= level / 2)
+        taylor_loose.append(min(n + 1, TAYLOR_TERMS))
+        print('Taylor table at %g: %d terms (worst %.2e with %d)' % (level, taylor_loose[-1], loose_worst[n], n))
     w('pub(super) const TAYLOR_CENTRE: [[f64; 2]; %d] = [\n' % len(cells))
     for uc, _ in cells:
         w('    [%s, %s],\n' % (rs(uc.real), rs(uc.imag)))
@@ -201,6 +220,11 @@ def main():
             w('        (%s, %d, %d),\n' % (rs(a), n0, n1))
         w('    ],\n')
     w('];\n')
+    out.insert(TAYLOR_LOOSE_AT[0], '/// Terms of the Taylor polynomials for the truncation levels `CF_LEVELS`\n'
+               '/// (the fewest whose error at every cell\'s corners and edge midpoints is\n'
+               '/// below half the level, plus one).\n'
+               'pub(super) const TAYLOR_TERMS_LOOSE: [usize; %d] = [%s];\n'
+               % (len(taylor_loose), ', '.join(str(n) for n in taylor_loose)))
     w('/// From this `|u|` on, the asymptotic series to `24/u^5` (error below `120/|u|^5` relative).\n')
     w('pub(super) const CF_RMAX: f64 = %s;\n' % rs(CF_EDGES[-1]))
     open(OUT, 'w').write(''.join(out))

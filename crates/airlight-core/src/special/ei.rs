@@ -73,7 +73,7 @@ use num_complex::Complex64 as C;
 
 use super::ei_table::{
     CF_LEVELS, CF_RMAX, CF_TERMS, CF_TERMS_LOOSE, SERIES_COEF, SERIES_TERMS, TAYLOR_CENTRE, TAYLOR_COEF, TAYLOR_DRHO,
-    TAYLOR_RHO_CELLS, TAYLOR_RMAX, TAYLOR_TERMS, TAYLOR_T_CELLS,
+    TAYLOR_RHO_CELLS, TAYLOR_RMAX, TAYLOR_TERMS, TAYLOR_TERMS_LOOSE, TAYLOR_T_CELLS,
 };
 use crate::math::{self, EULER_GAMMA, PI};
 
@@ -317,6 +317,13 @@ fn ei_root(z: C) -> C {
 /// `0.17 |u_c|` of its centre `u_c`, so 22 terms leave a truncation error below
 /// `3.6e-18` (measured by the generator at the cells' corners and edges).
 fn e1s_table(u: C) -> C {
+    e1s_table_terms::<TAYLOR_TERMS>(u)
+}
+
+/// [`e1s_table`] with the first `N <= TAYLOR_TERMS` terms of each cell's
+/// polynomial (`TAYLOR_TERMS_LOOSE` for [`e1_scaled_to`]'s levels).
+#[inline(always)]
+fn e1s_table_terms<const N: usize>(u: C) -> C {
     let (x, y) = (u.re, math::abs(u.im));
     let r2 = x * x + y * y;
     let i = ((0.5 * math::ln(r2) * (1.0 / TAYLOR_DRHO)) as usize).min(TAYLOR_RHO_CELLS - 1);
@@ -325,7 +332,7 @@ fn e1s_table(u: C) -> C {
     let cell = i * TAYLOR_T_CELLS + j;
     let c = &TAYLOR_COEF[cell];
     let d = C::new(x - TAYLOR_CENTRE[cell][0], y - TAYLOR_CENTRE[cell][1]);
-    let last = TAYLOR_TERMS - 1;
+    let last = N - 1;
     let mut acc = C::new(c[last][0], c[last][1]);
     for k in (0..last).rev() {
         acc = acc * d + C::new(c[k][0], c[k][1]);
@@ -381,14 +388,16 @@ impl Truncation {
     }
 }
 
-/// `e^z E1(z)` as [`e1_scaled`], but in the region of its fixed continued
-/// fraction (`Re z >= 0`, `|z| > 9.49`) with the fewer terms of `level`
-/// (`CF_TERMS_LOOSE`, from the same generator and rule as `CF_TERMS`:
-/// the smallest count whose truncation error is below the level on a grid
-/// of each bin, its lower edge included, plus one), and the relative bound
-/// of that truncation (0 elsewhere, and for `Full`: [`e1_scaled`]'s value).
-/// At `|z| = 10` the fraction takes 8 to 10 terms for 1e-9 where the full
-/// table takes 20 to 26. For `auto`'s closed form at loose tolerances
+/// `e^z E1(z)` as [`e1_scaled`], but in the regions of its fixed continued
+/// fraction (`Re z >= 0`, `|z| > 9.49`) and of its Taylor table (`Re z >= 0`,
+/// `1 < |z| <= 9.49`) with the fewer terms of `level` (`CF_TERMS_LOOSE`,
+/// `TAYLOR_TERMS_LOOSE`, from the same generator and rules as the full
+/// tables: the smallest count whose truncation error is below the level on
+/// each bin's grid, or below half of it at each cell's corners and edge
+/// midpoints, plus one), and the relative bound of that truncation (0
+/// elsewhere, and for `Full`: [`e1_scaled`]'s value). At `|z| = 10` the
+/// fraction takes 8 to 10 terms for 1e-9 where the full table takes 20 to
+/// 26; the Taylor polynomials 13 (1e-9) and 17 (1e-12) of their 22. For `auto`'s closed form at loose tolerances
 /// (`eval/closed_form.rs`); tested against 40-digit values over the whole
 /// region, the term table's rows and `pi/4 -+ 1e-9` included
 /// (`tests/reference_ei.rs::loose_e1_is_within_its_level`).
@@ -399,9 +408,21 @@ pub fn e1_scaled_to(z: C, level: Truncation) -> (C, f64) {
         Truncation::Rel1e12 => 0,
         Truncation::Rel1e9 => 1,
     };
-    // region(-z) == FixedFraction: Re z >= 0 (-0.0 included) and |z| > 9.49
-    if z.re >= 0.0 && z.re * z.re + z.im * z.im > TAYLOR_RMAX * TAYLOR_RMAX {
-        return (en_fixed_cf::<1>(z, &CF_TERMS_LOOSE[i]), CF_LEVELS[i]);
+    // region(-z): Re z >= 0 (-0.0 included), then FixedFraction beyond
+    // |z| = 9.49 and Table beyond 1
+    if z.re >= 0.0 {
+        let r2 = z.re * z.re + z.im * z.im;
+        if r2 > TAYLOR_RMAX * TAYLOR_RMAX {
+            return (en_fixed_cf::<1>(z, &CF_TERMS_LOOSE[i]), CF_LEVELS[i]);
+        }
+        if r2 > SMALL_RADIUS * SMALL_RADIUS {
+            let s = if i == 0 {
+                e1s_table_terms::<{ TAYLOR_TERMS_LOOSE[0] }>(z)
+            } else {
+                e1s_table_terms::<{ TAYLOR_TERMS_LOOSE[1] }>(z)
+            };
+            return (s, CF_LEVELS[i]);
+        }
     }
     (e1_scaled(z), 0.0)
 }
@@ -502,9 +523,11 @@ pub fn e123_scaled(u: C) -> ([C; 3], [f64; 3]) {
 /// full table's (`tests/data/generators/en3_cf_terms.py`: at 1e-12 and 1e-9
 /// `n = 3` needs at most 2 and 1 terms more than `n = 1`), the level's bound
 /// of `|S_3|` added to each bound (downward the truncation error of `S_3`
-/// shrinks by `2/|u|` and `1/|u|`, below 0.22). Inside `|u| <= 9.49`
-/// nothing is truncated. For `auto`'s Rayleigh and Schlick closed forms at
-/// loose tolerances; tests as [`e1_scaled_to`]'s.
+/// shrinks by `2/|u|` and `1/|u|`, below 0.22). Inside `|u| <= 9.49`, `S_1`
+/// by [`e1_scaled_to`] at `level` (its Taylor table truncated beyond
+/// `|u| = 1`), its bound carried up the recurrence with the rounding's. For
+/// `auto`'s Rayleigh and Schlick closed forms at loose tolerances; tests as
+/// [`e1_scaled_to`]'s.
 pub fn e123_scaled_to(u: C, level: Truncation) -> ([C; 3], [f64; 3]) {
     let eps = f64::EPSILON;
     let r2 = u.re * u.re + u.im * u.im;
@@ -528,13 +551,14 @@ pub fn e123_scaled_to(u: C, level: Truncation) -> ([C; 3], [f64; 3]) {
             ],
         );
     }
-    let s1 = e1_scaled(u);
+    // (Re u >= 0: e1_scaled_to's Taylor table at level beyond |u| = 1)
+    let (s1, t1) = e1_scaled_to(u, level);
     let us1 = u * s1;
     let s2 = C::new(1.0, 0.0) - us1;
     let us2 = u * s2;
     let s3 = (C::new(1.0, 0.0) - us2) * 0.5;
     let au = l1(u);
-    let e1 = 4.0 * eps * l1(s1);
+    let e1 = (4.0 * eps + t1) * l1(s1);
     let e2 = au * e1 + 2.0 * eps * (1.0 + l1(us1));
     let e3 = 0.5 * (au * e2 + 2.0 * eps * (1.0 + l1(us2)));
     ([s1, s2, s3], [e1, e2, e3])

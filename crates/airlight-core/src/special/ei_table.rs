@@ -50,6 +50,10 @@ pub(super) const TAYLOR_RHO_CELLS: usize = 9;
 pub(super) const TAYLOR_T_CELLS: usize = 10;
 /// Terms of each cell's Taylor polynomial.
 pub(super) const TAYLOR_TERMS: usize = 22;
+/// Terms of the Taylor polynomials for the truncation levels `CF_LEVELS`
+/// (the fewest whose error at every cell's corners and edge midpoints is
+/// below half the level, plus one).
+pub(super) const TAYLOR_TERMS_LOOSE: [usize; 2] = [17, 13];
 /// Outer radius of the table, `e^(TAYLOR_RHO_CELLS TAYLOR_DRHO)` rounded to nearest.
 pub(super) const TAYLOR_RMAX: f64 = 9.487735836358526;
 /// Cell centres `u_c` as `[re, im]`, index `i * TAYLOR_T_CELLS + j`.
