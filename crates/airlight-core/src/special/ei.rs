@@ -386,6 +386,17 @@ impl Truncation {
             Truncation::Full
         }
     }
+
+    /// The level's index in `CF_LEVELS`, `CF_TERMS_LOOSE` and
+    /// `TAYLOR_TERMS_LOOSE`; `None` for `Full`.
+    #[inline]
+    fn loose(self) -> Option<usize> {
+        match self {
+            Truncation::Full => None,
+            Truncation::Rel1e12 => Some(0),
+            Truncation::Rel1e9 => Some(1),
+        }
+    }
 }
 
 /// `e^z E1(z)` as [`e1_scaled`], but in the regions of its fixed continued
@@ -403,28 +414,21 @@ impl Truncation {
 /// (`tests/reference_ei.rs::loose_e1_is_within_its_level`).
 #[inline]
 pub fn e1_scaled_to(z: C, level: Truncation) -> (C, f64) {
-    let i = match level {
-        Truncation::Full => return (e1_scaled(z), 0.0),
-        Truncation::Rel1e12 => 0,
-        Truncation::Rel1e9 => 1,
+    let Some(i) = level.loose() else {
+        return (e1_scaled(z), 0.0);
     };
-    // region(-z): Re z >= 0 (-0.0 included), then FixedFraction beyond
-    // |z| = 9.49 and Table beyond 1
-    if z.re >= 0.0 {
-        let r2 = z.re * z.re + z.im * z.im;
-        if r2 > TAYLOR_RMAX * TAYLOR_RMAX {
-            return (en_fixed_cf::<1>(z, &CF_TERMS_LOOSE[i]), CF_LEVELS[i]);
-        }
-        if r2 > SMALL_RADIUS * SMALL_RADIUS {
+    match region(-z) {
+        Region::FixedFraction => (en_fixed_cf::<1>(z, &CF_TERMS_LOOSE[i]), CF_LEVELS[i]),
+        Region::Table => {
             let s = if i == 0 {
                 e1s_table_terms::<{ TAYLOR_TERMS_LOOSE[0] }>(z)
             } else {
                 e1s_table_terms::<{ TAYLOR_TERMS_LOOSE[1] }>(z)
             };
-            return (s, CF_LEVELS[i]);
+            (s, CF_LEVELS[i])
         }
+        _ => (e1_scaled(z), 0.0),
     }
-    (e1_scaled(z), 0.0)
 }
 
 /// `e^u E3(u)` for `Re u >= 0`, `|u| > TAYLOR_RMAX`: the continued fraction
@@ -532,10 +536,9 @@ pub fn e123_scaled_to(u: C, level: Truncation) -> ([C; 3], [f64; 3]) {
     let eps = f64::EPSILON;
     let r2 = u.re * u.re + u.im * u.im;
     if r2 > TAYLOR_RMAX * TAYLOR_RMAX {
-        let (s3, t) = match level {
-            Truncation::Full => (e3s_fixed_cf(u), 0.0),
-            Truncation::Rel1e12 => (en_fixed_cf::<3>(u, &CF_TERMS_LOOSE[0]), CF_LEVELS[0]),
-            Truncation::Rel1e9 => (en_fixed_cf::<3>(u, &CF_TERMS_LOOSE[1]), CF_LEVELS[1]),
+        let (s3, t) = match level.loose() {
+            None => (e3s_fixed_cf(u), 0.0),
+            Some(i) => (en_fixed_cf::<3>(u, &CF_TERMS_LOOSE[i]), CF_LEVELS[i]),
         };
         let w = recip(u);
         let s2 = (C::new(1.0, 0.0) - s3 * 2.0) * w;
