@@ -269,24 +269,26 @@ fn loose_e1_is_within_its_level() {
     let mut worst: std::collections::BTreeMap<(String, String), f64> = Default::default();
     let mut fails = vec![];
     let mut in_fraction = 0;
-    for l in text.lines().filter(|l| !l.trim().is_empty()) {
-        let v: serde_json::Value = serde_json::from_str(l).unwrap();
-        let u = C::new(v["u"][0].as_f64().unwrap(), v["u"][1].as_f64().unwrap());
-        let set = v["set"].as_str().unwrap().to_string();
-        let p = |s: &serde_json::Value| s.as_str().unwrap().parse::<f64>().unwrap();
-        let want = C::new(p(&v["s1"][0]), p(&v["s1"][1]));
-        // the truncated regions: the fixed fraction (|u| > 9.49) and the Taylor table (|u| > 1)
-        let fraction = u.re >= 0.0 && u.re * u.re + u.im * u.im > 1.0;
-        in_fraction += fraction as usize;
+    // e1_scaled_to at both levels against the reference `want` of S_1(u):
+    // within the level in the truncated regions (the fixed fraction, |u| >
+    // 9.49, and the Taylor table, |u| > 1; true returned), full accuracy
+    // elsewhere; the worst error kept per level and `set`
+    let check_e1 = |u: C,
+                    want: C,
+                    set: &str,
+                    worst: &mut std::collections::BTreeMap<(String, String), f64>,
+                    fails: &mut Vec<String>|
+     -> bool {
+        let truncated = u.re >= 0.0 && u.re * u.re + u.im * u.im > 1.0;
         for (name, level, bound) in [
             ("1e-12", Truncation::Rel1e12, 1e-12),
             ("1e-9", Truncation::Rel1e9, 1e-9),
         ] {
             let (got, claimed) = e1_scaled_to(u, level);
             let rel = (got - want).norm() / want.norm();
-            let w = worst.entry((name.to_string(), set.clone())).or_insert(0.0);
+            let w = worst.entry((name.to_string(), set.to_string())).or_insert(0.0);
             *w = w.max(rel);
-            let ok = if fraction {
+            let ok = if truncated {
                 claimed == bound && rel <= bound + 8.0 * f64::EPSILON
             } else {
                 claimed == 0.0 && rel <= 1e-14
@@ -297,6 +299,15 @@ fn loose_e1_is_within_its_level() {
                 ));
             }
         }
+        truncated
+    };
+    for l in text.lines().filter(|l| !l.trim().is_empty()) {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        let u = C::new(v["u"][0].as_f64().unwrap(), v["u"][1].as_f64().unwrap());
+        let set = v["set"].as_str().unwrap().to_string();
+        let p = |s: &serde_json::Value| s.as_str().unwrap().parse::<f64>().unwrap();
+        let want = C::new(p(&v["s1"][0]), p(&v["s1"][1]));
+        in_fraction += check_e1(u, want, &set, &mut worst, &mut fails) as usize;
         // Full is e1_scaled_c itself
         let (full, claimed) = e1_scaled_to(u, Truncation::Full);
         assert_eq!((full, claimed), (airlight_core::special::e1_scaled_c(u), 0.0), "u={u}");
@@ -346,27 +357,7 @@ fn loose_e1_is_within_its_level() {
             continue;
         }
         let set = format!("regions:{}", v["set"].as_str().unwrap());
-        let truncated = u.re >= 0.0 && u.re * u.re + u.im * u.im > 1.0;
-        in_fraction += truncated as usize;
-        for (name, level, bound) in [
-            ("1e-12", Truncation::Rel1e12, 1e-12),
-            ("1e-9", Truncation::Rel1e9, 1e-9),
-        ] {
-            let (got, claimed) = e1_scaled_to(u, level);
-            let rel = (got - want).norm() / want.norm();
-            let w = worst.entry((name.to_string(), set.clone())).or_insert(0.0);
-            *w = w.max(rel);
-            let ok = if truncated {
-                claimed == bound && rel <= bound + 8.0 * f64::EPSILON
-            } else {
-                claimed == 0.0 && rel <= 1e-14
-            };
-            if !ok || rel.is_nan() {
-                fails.push(format!(
-                    "{set} u={u} level {name}: got {got} want {want} rel {rel:.2e} claimed {claimed:.1e}"
-                ));
-            }
-        }
+        in_fraction += check_e1(u, want, &set, &mut worst, &mut fails) as usize;
     }
     for ((level, set), w) in &worst {
         println!("level {level:6} {set:8}: max rel {w:.2e}");

@@ -404,40 +404,38 @@ fn closed_form_within_its_estimate(n: u32) {
         let Some(r) = reference_or_skip(&q, &tally)? else {
             return Ok(());
         };
-        let c = airlight(&q.ray(), &q.medium(), &q.light(), &Method::ClosedForm)
-            .map_err(|e| TestCaseError::fail(format!("closed_form: {e:?}")))?;
-        let slack = c.error_estimate + r.error_estimate + 1e-12 * r.value + TINY;
-        tally.add(if c.error_estimate <= 1e-7 * c.value {
-            "compared (estimate <= 1e-7)"
-        } else {
-            "compared (estimate > 1e-7)"
-        });
-        prop_assert!(
-            (c.value - r.value).abs() <= slack,
-            "closed_form {} (est {:e}) vs reference {} (est {:e}): rel {:.3e}",
-            c.value,
-            c.error_estimate,
-            r.value,
-            r.error_estimate,
-            ((c.value - r.value) / r.value).abs()
-        );
-        // auto's closed form, its E1 truncated at the tolerance's level
-        // (special::Truncation): within its own estimate too
-        for tol in [1e-2, 1e-6, 1e-9] {
-            let a = airlight(&q.ray(), &q.medium(), &q.light(), &Method::Auto { tolerance: tol })
-                .map_err(|e| TestCaseError::fail(format!("auto: {e:?}")))?;
-            if a.method != Method::ClosedForm {
+        // closed_form itself, then auto's closed form at three tolerances
+        // (its E1 and E3 truncated at the tolerance's level,
+        // special::Truncation), where auto takes it
+        let methods = [
+            Method::ClosedForm,
+            Method::Auto { tolerance: 1e-2 },
+            Method::Auto { tolerance: 1e-6 },
+            Method::Auto { tolerance: 1e-9 },
+        ];
+        for m in methods {
+            let c = airlight(&q.ray(), &q.medium(), &q.light(), &m)
+                .map_err(|e| TestCaseError::fail(format!("{m:?}: {e:?}")))?;
+            if m != Method::ClosedForm && c.method != Method::ClosedForm {
+                // auto took another evaluator: the other properties' business
                 continue;
             }
-            let slack = a.error_estimate + r.error_estimate + 1e-12 * r.value + TINY;
+            if m == Method::ClosedForm {
+                tally.add(if c.error_estimate <= 1e-7 * c.value {
+                    "compared (estimate <= 1e-7)"
+                } else {
+                    "compared (estimate > 1e-7)"
+                });
+            }
+            let slack = c.error_estimate + r.error_estimate + 1e-12 * r.value + TINY;
             prop_assert!(
-                (a.value - r.value).abs() <= slack,
-                "auto {tol:e}'s closed form {} (est {:e}) vs reference {} (est {:e}): rel {:.3e}",
-                a.value,
-                a.error_estimate,
+                (c.value - r.value).abs() <= slack,
+                "{m:?}'s closed form {} (est {:e}) vs reference {} (est {:e}): rel {:.3e}",
+                c.value,
+                c.error_estimate,
                 r.value,
                 r.error_estimate,
-                ((a.value - r.value) / r.value).abs()
+                ((c.value - r.value) / r.value).abs()
             );
         }
         Ok(())

@@ -743,23 +743,7 @@ mod tests {
         let mut s = 5u64;
         let (mut worst, mut worst_short) = (0.0f64, 0.0f64);
         for k in 0..3000 {
-            let mut r = || next(&mut s);
-            let va = 10f64.powf(9.0 * r() - 6.0);
-            let vb = match k % 4 {
-                0 => f64::INFINITY,
-                1 => va * (1.0 + 10f64.powf(-6.0 - 6.0 * r())),
-                _ => va + 10f64.powf(6.0 * r() - 3.0),
-            };
-            let edge = if vb.is_finite() { vb } else { va };
-            let big_h = 10f64.powf(-6.0 * r()) / (edge * edge + 1.0).sqrt();
-            let e = Ends {
-                big_h,
-                va,
-                vb,
-                log_shift: -r(),
-                pre: 1.0,
-                kind: Kind::Isotropic,
-            };
+            let e = disc_ends(&mut || next(&mut s), k, Kind::Isotropic);
             let (vs, es) = series_value(&e);
             let (ve, ee) = ei_value(&e, Truncation::Full);
             assert!(
@@ -771,10 +755,7 @@ mod tests {
                 // a segment of relative length 1e-12 to 1e-6 (v_b - v_a exact,
                 // by Sterbenz), where the Ei form loses up to 12 digits: Simpson's
                 // rule is exact there to ~(v_b - v_a)^4 relative
-                let g = |v: f64| math::exp(-big_h * v) / (1.0 + v * v);
-                let vm = 0.5 * (va + vb);
-                let simpson = (vb - va) / 6.0 * (g(va) + 4.0 * g(vm) + g(vb));
-                let mid = FRAC_1_4PI * math::exp(e.log_shift) * simpson;
+                let mid = simpson(&e);
                 let rel = (vs - mid).abs() / mid;
                 assert!(rel <= 1e-13, "case {k}: {e:?}: series {vs} vs Simpson {mid}: {rel:.2e}");
                 worst_short = worst_short.max(rel);
@@ -787,6 +768,39 @@ mod tests {
              short segments against Simpson's rule: {worst_short:.2e}"
         );
         assert!(worst <= 1e-14);
+    }
+
+    /// Ends inside the series disc of `kind` from the uniform draws `r`, by
+    /// `case % 4`: unbounded, a segment of relative length 1e-12 to 1e-6
+    /// (`v_b - v_a` exact, by Sterbenz), or one from 1e-3 to 1e3 long; `v_a`
+    /// from 1e-6 to 1e3, `H` up to the disc's edge `1/|v + i s|`.
+    fn disc_ends(r: &mut impl FnMut() -> f64, case: usize, kind: Kind) -> Ends {
+        let ps = kind.pole();
+        let va = 10f64.powf(9.0 * r() - 6.0);
+        let vb = match case % 4 {
+            0 => f64::INFINITY,
+            1 => va * (1.0 + 10f64.powf(-6.0 - 6.0 * r())),
+            _ => va + 10f64.powf(6.0 * r() - 3.0),
+        };
+        let edge = if vb.is_finite() { vb } else { va };
+        let big_h = 10f64.powf(-6.0 * r()) / (edge * edge + ps * ps).sqrt();
+        Ends {
+            big_h,
+            va,
+            vb,
+            log_shift: -r(),
+            pre: 1.0,
+            kind,
+        }
+    }
+
+    /// Simpson's rule for the closed form's value on `e`'s finite ends (`pre`
+    /// 1): exact to ~`(v_b - v_a)^4` relative on the short segments, where
+    /// the Ei forms cancel.
+    fn simpson(e: &Ends) -> f64 {
+        let g = |v: f64| math::exp(-e.big_h * v) * rational(e.kind, v);
+        let vm = 0.5 * (e.va + e.vb);
+        math::exp(e.log_shift) * (e.vb - e.va) / 6.0 * (g(e.va) + 4.0 * g(vm) + g(e.vb))
     }
 
     /// The integrand of a kind's closed form in `v` without the kernel and the
@@ -817,24 +831,7 @@ mod tests {
         });
         for k in 0..6000 {
             let kind = if k % 2 == 0 { Kind::Rayleigh } else { kinds[(k / 2) % 5] };
-            let ps = kind.pole();
-            let mut r = || next(&mut s);
-            let va = 10f64.powf(9.0 * r() - 6.0);
-            let vb = match (k / 2) % 4 {
-                0 => f64::INFINITY,
-                1 => va * (1.0 + 10f64.powf(-6.0 - 6.0 * r())),
-                _ => va + 10f64.powf(6.0 * r() - 3.0),
-            };
-            let edge = if vb.is_finite() { vb } else { va };
-            let big_h = 10f64.powf(-6.0 * r()) / (edge * edge + ps * ps).sqrt();
-            let e = Ends {
-                big_h,
-                va,
-                vb,
-                log_shift: -r(),
-                pre: 1.0,
-                kind,
-            };
+            let e = disc_ends(&mut || next(&mut s), k / 2, kind);
             let ((vs, es), (ve, ee)) = match kind {
                 Kind::Schlick { s } => (schlick_series_value(&e, s), schlick_ei_value(&e, s, Truncation::Full)),
                 _ => (rayleigh_series_value(&e), rayleigh_ei_value(&e, Truncation::Full)),
@@ -845,10 +842,7 @@ mod tests {
             );
             assert!(vs > 0.0, "case {k}: {e:?}: {vs}");
             if (k / 2) % 4 == 1 {
-                let g = |v: f64| math::exp(-big_h * v) * rational(kind, v);
-                let vm = 0.5 * (va + vb);
-                let simpson = (vb - va) / 6.0 * (g(va) + 4.0 * g(vm) + g(vb));
-                let mid = math::exp(e.log_shift) * simpson;
+                let mid = simpson(&e);
                 let rel = (vs - mid).abs() / mid;
                 assert!(rel <= 1e-13, "case {k}: {e:?}: series {vs} vs Simpson {mid}: {rel:.2e}");
                 worst_short = worst_short.max(rel);
