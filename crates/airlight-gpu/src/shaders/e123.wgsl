@@ -7,7 +7,7 @@
 //   n S_{n+1} = 1 - w S_n. Each step multiplies the error by at most |w|/n
 //   <= 2, so S_3 keeps about 4x S_1's error.
 // - |w| > 2: S_3 (s12: S_2) by its continued fraction 1/(w+3 - 1*3/(w+5 - 2*4/(w+7 - ...)))
-//   (DLMF 8.19.17 contracted; modified Lentz as ei.wgsl's e1s_cf, stopping
+//   (DLMF 8.19.17 contracted; ei.wgsl's ens_cf, modified Lentz, stopping
 //   where a step moves the value by below 3e-8), then downward
 //   S_2 = (1 - 2 S_3)/w, S_1 = (1 - S_2)/w, where the error shrinks by
 //   n/|w| < 1 a step. (Upward from E1's continued fraction would lose
@@ -18,37 +18,11 @@
 // Measured (tests/eval_accuracy.rs's Rayleigh closed-form cases against the
 // core in f64): see docs/gpu.md.
 
-// e^w E_n(w) (n = 2 or 3) for Re w >= 0, |w| > 2.
-fn ens_cf(w: vec2f, n: i32) -> vec2f {
-    let tiny = 1e-30;
-    var b = w + vec2f(f32(n), 0.0);
-    var c = vec2f(1.0 / tiny, 0.0);
-    var d = c_recip(b);
-    var h = d;
-    for (var i = 1; i < 600; i++) {
-        let an = -f32(i * (i + n - 1));
-        b = b + vec2f(2.0, 0.0);
-        d = c_recip(an * d + b);
-        c = b + c_div(vec2f(an, 0.0), c);
-        if (c_abs(c) < tiny) {
-            c = vec2f(tiny, 0.0);
-        }
-        let del = c_mul(c, d);
-        h = c_mul(h, del);
-        if (c_abs(del - vec2f(1.0, 0.0)) < 3e-8) {
-            break;
-        }
-    }
-    return h;
-}
-
 // [S_1, S_2, S_3] at w (Re w >= 0, w != 0).
 fn s123(w: vec2f) -> array<vec2f, 3> {
     if (c_abs(w) <= EI_SERIES_R) {
         // (the series alone, not e1_scaled_c: lavapipe runs every branch)
-        let sum = ei_power_sum(-w);
-        let l = c_log(w);
-        let s1 = c_mul(c_exp(w), vec2f(-EULER_F - l.x - sum.x, -l.y - sum.y));
+        let s1 = e1s_series(w);
         let s2 = vec2f(1.0, 0.0) - c_mul(w, s1);
         let s3 = 0.5 * (vec2f(1.0, 0.0) - c_mul(w, s2));
         return array<vec2f, 3>(s1, s2, s3);
@@ -65,9 +39,7 @@ fn s123(w: vec2f) -> array<vec2f, 3> {
 // outside |w| <= 2.
 fn s12(w: vec2f) -> array<vec2f, 2> {
     if (c_abs(w) <= EI_SERIES_R) {
-        let sum = ei_power_sum(-w);
-        let l = c_log(w);
-        let s1 = c_mul(c_exp(w), vec2f(-EULER_F - l.x - sum.x, -l.y - sum.y));
+        let s1 = e1s_series(w);
         return array<vec2f, 2>(s1, vec2f(1.0, 0.0) - c_mul(w, s1));
     }
     let s2 = ens_cf(w, 2);

@@ -62,13 +62,20 @@ fn ei_root(z: vec2f) -> vec2f {
 
 // e^w E1(w) by the continued fraction 1/(w+1- 1/(w+3- 4/(w+5- ...))).
 fn e1s_cf(w: vec2f) -> vec2f {
+    return ens_cf(w, 1);
+}
+
+// e^w E_n(w) (n = 1, 2, 3; e123.wgsl takes 2 and 3) by the continued
+// fraction 1/(w+n - 1 n/(w+n+2 - 2 (n+1)/(w+n+4 - ...))) (DLMF 8.19.17
+// contracted), modified Lentz, until a step moves the value by below 3e-8.
+fn ens_cf(w: vec2f, n: i32) -> vec2f {
     let tiny = 1e-30;
-    var b = w + vec2f(1.0, 0.0);
+    var b = w + vec2f(f32(n), 0.0);
     var c = vec2f(1.0 / tiny, 0.0);
     var d = c_recip(b);
     var h = d;
     for (var i = 1; i < 600; i++) {
-        let an = -f32(i * i);
+        let an = -f32(i * (i + n - 1));
         b = b + vec2f(2.0, 0.0);
         d = c_recip(an * d + b);
         c = b + c_div(vec2f(an, 0.0), c);
@@ -113,13 +120,18 @@ fn e1_scaled_c(w: vec2f) -> vec2f {
         return e1s_asym(w);
     }
     if (a <= EI_SERIES_R) {
-        // E1(w) = -gamma - ln w - sum (-w)^k/(k k!)
-        let s = ei_power_sum(-w);
-        let l = c_log(w);
-        let e1 = vec2f(-EULER_F - l.x - s.x, -l.y - s.y);
-        return c_mul(c_exp(w), e1);
+        return e1s_series(w);
     }
     return e1s_cf(w);
+}
+
+// e^w E1(w) by the power series, E1(w) = -gamma - ln w - sum (-w)^k/(k k!),
+// for |w| <= 2 (e1_scaled_c's and e123.wgsl's series region).
+fn e1s_series(w: vec2f) -> vec2f {
+    let s = ei_power_sum(-w);
+    let l = c_log(w);
+    let e1 = vec2f(-EULER_F - l.x - s.x, -l.y - s.y);
+    return c_mul(c_exp(w), e1);
 }
 
 // sgn(Im z) for the i pi term: 0 on the positive real axis, the sign of a
