@@ -169,20 +169,36 @@ fn split(side: Side, x: f64) -> (f64, f64) {
 }
 
 /// The phase's maximum over the `mu` of a half `[lo, hi]` of `side` (module docs).
+///
+/// Henyey-Greenstein and Schlick are monotone in `mu` (increasing where `g`
+/// or `k` is at least 0, decreasing below), so each is evaluated once, at
+/// the end of larger `mu` (smaller `1 - mu`) or of smaller `mu` (smaller
+/// `1 + mu`): their `eval_split` is a monotone function of that one argument
+/// (`hg_base` and Schlick's `d` are `t a + b` with `a > 0` in it). Rayleigh's
+/// `1 + mu^2` is cheap at both ends.
 fn phase_max(phase: Phase, side: Side, lo: f64, hi: f64) -> f64 {
     let (e0, e1) = (split(side, lo), split(side, hi));
     let at_ends = |p: Phase| p.eval_split(e0.0, e0.1).max(p.eval_split(e1.0, e1.1));
+    // one evaluation at the end where a family increasing (`up`) or
+    // decreasing in mu peaks: the smaller 1 - mu, or the smaller 1 + mu
+    let monotone = |p: Phase, up: bool| {
+        let first = if up { e0.0 <= e1.0 } else { e0.1 <= e1.1 };
+        let e = if first { e0 } else { e1 };
+        p.eval_split(e.0, e.1)
+    };
     match phase {
-        Phase::Isotropic | Phase::Rayleigh | Phase::HenyeyGreenstein { .. } | Phase::Schlick { .. } => at_ends(phase),
+        Phase::Isotropic | Phase::Rayleigh => at_ends(phase),
+        Phase::HenyeyGreenstein { g } => monotone(phase, g >= 0.0),
+        Phase::Schlick { k } => monotone(phase, k >= 0.0),
         Phase::DoubleHg { g1, g2, weight } => {
-            weight * at_ends(Phase::HenyeyGreenstein { g: g1 })
-                + (1.0 - weight) * at_ends(Phase::HenyeyGreenstein { g: g2 })
+            weight * monotone(Phase::HenyeyGreenstein { g: g1 }, g1 >= 0.0)
+                + (1.0 - weight) * monotone(Phase::HenyeyGreenstein { g: g2 }, g2 >= 0.0)
         }
         Phase::CornetteShanks { g } => {
             // (1 + mu^2) (1 + g^2 - 2 g mu)^{-3/2} c: the HG factor's maximum
             // times that of (1 + mu^2) over the same ends
             let one_plus = |(omm, opm): (f64, f64)| 0.5 * (omm * omm + opm * opm);
-            let hg = at_ends(Phase::HenyeyGreenstein { g }) / ((1.0 - g * g) * math::FRAC_1_4PI);
+            let hg = monotone(Phase::HenyeyGreenstein { g }, g >= 0.0) / ((1.0 - g * g) * math::FRAC_1_4PI);
             one_plus(e0).max(one_plus(e1)) * hg * (3.0 * (1.0 - g * g) / (8.0 * math::PI * (2.0 + g * g)))
         }
     }
