@@ -90,23 +90,49 @@ impl Scalar for f64 {
     #[inline]
     fn pow_m3_2(self) -> Self {
         if (1e-200..=1e200).contains(&self) {
-            let x = self;
-            let s = math::sqrt(x);
-            // sqrt(x) = s + rs / (2 s),  x s = p + ep  (both residuals exact)
-            let rs = math::fma(-s, s, x);
-            let p = x * s;
-            let ep = math::fma(x, s, -p);
-            // x sqrt(x) = p + e
-            // (x rs / (2 s) = s rs / 2 to first order, without overflowing x rs)
-            let e = ep + 0.5 * s * rs;
-            // 1/p = q (1 + eq) to first order, eq = 1 - q p exactly
-            let q = 1.0 / p;
-            let eq = math::fma(-q, p, 1.0);
-            q + q * (eq - e * q)
+            // The three `fma` below are calls into the runtime-dispatched
+            // libm `fma` on the baseline x86-64 target (the compiler may not
+            // assume the instruction): two calls each, a sixth of the
+            // instructions of a Henyey-Greenstein evaluation. Where the CPU
+            // has FMA, one call into a copy compiled with it instead; the
+            // same correctly rounded operations, so the same bits.
+            #[cfg(all(feature = "std", target_arch = "x86_64"))]
+            if std::is_x86_feature_detected!("fma") {
+                // SAFETY: the CPU supports the `fma` target feature.
+                return unsafe { pow_m3_2_with_fma(self) };
+            }
+            pow_m3_2_in_range(self)
         } else {
             math::powf(self, -1.5)
         }
     }
+}
+
+/// [`Scalar::pow_m3_2`] of `x` in `[1e-200, 1e200]`, compiled with the `fma`
+/// target feature (the caller has checked that the CPU has it).
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "fma")]
+unsafe fn pow_m3_2_with_fma(x: f64) -> f64 {
+    pow_m3_2_in_range(x)
+}
+
+/// `x^{-3/2}` for `x` in `[1e-200, 1e200]` to within an ulp: `1 / (x sqrt(x))`
+/// with the roundings of the root, the product and the quotient recovered by
+/// exact `fma` residuals (first order, which is exact to well below an ulp).
+#[inline(always)]
+fn pow_m3_2_in_range(x: f64) -> f64 {
+    let s = math::sqrt(x);
+    // sqrt(x) = s + rs / (2 s),  x s = p + ep  (both residuals exact)
+    let rs = math::fma(-s, s, x);
+    let p = x * s;
+    let ep = math::fma(x, s, -p);
+    // x sqrt(x) = p + e
+    // (x rs / (2 s) = s rs / 2 to first order, without overflowing x rs)
+    let e = ep + 0.5 * s * rs;
+    // 1/p = q (1 + eq) to first order, eq = 1 - q p exactly
+    let q = 1.0 / p;
+    let eq = math::fma(-q, p, 1.0);
+    q + q * (eq - e * q)
 }
 
 /// A Taylor series truncated after `N` coefficients.
@@ -398,6 +424,32 @@ mod tests {
             x *= 1.37;
         }
         assert!(worst <= 1.0, "{worst} ulp");
+    }
+
+    /// The copy compiled for the FMA instruction gives the bits of the
+    /// baseline build's (whose `fma` is libm's, correctly rounded too), on
+    /// the range and 20 000 log-uniform points: the dispatch cannot change a
+    /// result, only its cost.
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    #[test]
+    fn pow_m3_2_fma_copy_gives_the_same_bits() {
+        if !std::is_x86_feature_detected!("fma") {
+            return;
+        }
+        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        for k in 0..20_002 {
+            let x = match k {
+                0 => 1e-200,
+                1 => 1e200,
+                _ => {
+                    rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    10f64.powf(-200.0 + 400.0 * (rng >> 11) as f64 / (1u64 << 53) as f64)
+                }
+            };
+            // SAFETY: the CPU has FMA (checked above).
+            let fast = unsafe { super::pow_m3_2_with_fma(x) };
+            assert_eq!(fast.to_bits(), super::pow_m3_2_in_range(x).to_bits(), "x = {x:e}");
+        }
     }
 
     #[test]
