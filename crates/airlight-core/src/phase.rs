@@ -176,7 +176,9 @@ impl Phase {
                 (d * d).recip() * ((1.0 - k * k) * FRAC_1_4PI)
             }
             Phase::DoubleHg { g1, g2, weight } => {
-                hg_split(g1, omm, opm) * weight + hg_split(g2, omm, opm) * (1.0 - weight)
+                let (p1, p2) = S::pow_m3_2_pair(hg_base(g1, omm, opm), hg_base(g2, omm, opm));
+                // hg_split's operations in hg_split's order: the same bits
+                p1 * ((1.0 - g1 * g1) * FRAC_1_4PI) * weight + p2 * ((1.0 - g2 * g2) * FRAC_1_4PI) * (1.0 - weight)
             }
             Phase::CornetteShanks { g } => {
                 let base = hg_base(g, omm, opm);

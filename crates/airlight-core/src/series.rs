@@ -51,6 +51,11 @@ pub trait Scalar:
     fn pow_m3_2(self) -> Self {
         self.powf(-1.5)
     }
+    /// `(a^{-3/2}, b^{-3/2})` (double Henyey-Greenstein's two powers): each
+    /// bit for bit [`Scalar::pow_m3_2`], in one call where that pays.
+    fn pow_m3_2_pair(a: Self, b: Self) -> (Self, Self) {
+        (a.pow_m3_2(), b.pow_m3_2())
+    }
     /// `1 / self`.
     fn recip(self) -> Self {
         Self::constant(1.0) / self
@@ -106,6 +111,15 @@ impl Scalar for f64 {
             math::powf(self, -1.5)
         }
     }
+    #[inline]
+    fn pow_m3_2_pair(a: f64, b: f64) -> (f64, f64) {
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        if (1e-200..=1e200).contains(&a) && (1e-200..=1e200).contains(&b) && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU supports the `fma` target feature.
+            return unsafe { pow_m3_2_pair_with_fma(a, b) };
+        }
+        (a.pow_m3_2(), b.pow_m3_2())
+    }
 }
 
 /// [`Scalar::pow_m3_2`] of `x` in `[1e-200, 1e200]`, compiled with the `fma`
@@ -114,6 +128,14 @@ impl Scalar for f64 {
 #[target_feature(enable = "fma")]
 unsafe fn pow_m3_2_with_fma(x: f64) -> f64 {
     pow_m3_2_in_range(x)
+}
+
+/// [`Scalar::pow_m3_2_pair`] of `a` and `b` in `[1e-200, 1e200]`, compiled
+/// with the `fma` target feature (the caller has checked that the CPU has it).
+#[cfg(all(feature = "std", target_arch = "x86_64"))]
+#[target_feature(enable = "fma")]
+unsafe fn pow_m3_2_pair_with_fma(a: f64, b: f64) -> (f64, f64) {
+    (pow_m3_2_in_range(a), pow_m3_2_in_range(b))
 }
 
 /// `x^{-3/2}` for `x` in `[1e-200, 1e200]` to within an ulp: `1 / (x sqrt(x))`
@@ -426,13 +448,13 @@ mod tests {
         assert!(worst <= 1.0, "{worst} ulp");
     }
 
-    /// The copy compiled for the FMA instruction gives the bits of the
-    /// baseline build's (whose `fma` is libm's, correctly rounded too), on
+    /// The copies compiled for the FMA instruction (one power, a pair) give
+    /// the bits of the baseline build's (whose `fma` is libm's, correctly rounded too), on
     /// the range and 20 000 log-uniform points: the dispatch cannot change a
     /// result, only its cost.
     #[cfg(all(feature = "std", target_arch = "x86_64"))]
     #[test]
-    fn pow_m3_2_fma_copy_gives_the_same_bits() {
+    fn pow_m3_2_fma_copies_give_the_same_bits() {
         if !std::is_x86_feature_detected!("fma") {
             return;
         }
@@ -449,6 +471,15 @@ mod tests {
             // SAFETY: the CPU has FMA (checked above).
             let fast = unsafe { super::pow_m3_2_with_fma(x) };
             assert_eq!(fast.to_bits(), super::pow_m3_2_in_range(x).to_bits(), "x = {x:e}");
+            // the pair, with the other argument in and out of range
+            for y in [0.37, 1e-250, 1e250] {
+                let (a, b) = f64::pow_m3_2_pair(x, y);
+                assert_eq!(
+                    (a.to_bits(), b.to_bits()),
+                    (x.pow_m3_2().to_bits(), y.pow_m3_2().to_bits()),
+                    "x = {x:e}, y = {y:e}"
+                );
+            }
         }
     }
 
