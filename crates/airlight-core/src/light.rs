@@ -587,7 +587,7 @@ impl Profile {
                 // a small integer exponent by repeated squaring (at most 2 log2(e)
                 // roundings: <= 12 eps relative for e <= 64, against the
                 // exponent's own amplification e eps of the rounding of cos_l)
-                if exponent <= 64.0 && math::floor(exponent) == exponent {
+                if exponent <= 64.0 && math::is_integer(exponent) {
                     powi_small(c, exponent as u32)
                 } else {
                     c.powf(exponent)

@@ -70,6 +70,21 @@ pub fn powi(x: f64, n: i32) -> f64 {
     }
 }
 
+/// Whether `x` is an integer: `floor(x) == x` (infinities count, NaN does
+/// not) without the `floor` call (a libm call on the baseline x86-64
+/// target: it was 2% of `auto`'s instructions on the stage, in `cos^e`'s
+/// test for an integer exponent at every node).
+#[inline(always)]
+pub fn is_integer(x: f64) -> bool {
+    if abs(x) < 4_503_599_627_370_496.0 {
+        // below 2^52 the truncating conversion is exact on integers
+        (x as i64) as f64 == x
+    } else {
+        // from 2^52 on every finite double is an integer
+        !x.is_nan()
+    }
+}
+
 /// `x * y + z` with one rounding.
 #[inline(always)]
 pub fn fma(x: f64, y: f64, z: f64) -> f64 {
@@ -252,6 +267,47 @@ pub fn normalize(a: Vec3) -> Option<Vec3> {
 #[cfg(test)]
 #[allow(clippy::excessive_precision)] // reference values as printed
 mod tests {
+    #[test]
+    fn is_integer_is_floor_equal() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            64.0,
+            64.000000000000014,
+            63.99999999999999,
+            1e-300,
+            2.5e15,
+            4503599627370495.5,
+            4503599627370496.0,
+            4503599627370497.0,
+            9007199254740993.0,
+            1e300,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            9.3e18,
+            9.3e18 + 2048.0,
+            -9.3e18,
+        ];
+        let mut r = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..100_000 {
+            r ^= r << 13;
+            r ^= r >> 7;
+            r ^= r << 17;
+            xs.push(f64::from_bits(r));
+            xs.push((r % 200) as f64 * 0.25 - 25.0);
+        }
+        for x in xs {
+            assert_eq!(is_integer(x), floor(x) == x, "{x:e}");
+        }
+    }
+
     use super::*;
 
     /// `exp_flush`'s early zero answers exactly what the library's `exp` does:

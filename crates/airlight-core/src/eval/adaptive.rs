@@ -747,7 +747,7 @@ fn eval_piece<const N: usize>(f: &Frame, p: &mut Piece, terms: usize, sc: &mut S
 /// perpendicular to the ray (`d_el = 0`: the profile vanishes at nu = 0, like `x^e`).
 fn zero_reach(f: &Frame) -> f64 {
     match *f.profile {
-        crate::light::Profile::CosPower { exponent } if exponent > 64.0 || math::floor(exponent) != exponent => {
+        crate::light::Profile::CosPower { exponent } if exponent > 64.0 || !math::is_integer(exponent) => {
             let (e, c) = (math::abs(f.d_el), math::abs(f.d_c));
             if e == 0.0 {
                 0.0

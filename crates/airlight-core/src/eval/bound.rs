@@ -335,7 +335,7 @@ impl ProfileFactor {
                 FactorKind::Power {
                     scale: 1.0,
                     power: *exponent,
-                    branch: math::floor(*exponent) != *exponent,
+                    branch: !math::is_integer(*exponent),
                     trig: true,
                 },
             )),
