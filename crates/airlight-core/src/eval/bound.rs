@@ -584,18 +584,21 @@ pub(super) struct Model {
     n_parts: usize,
 }
 
-impl Model {
-    fn new(f: &Frame, pb: &PhaseBound, prof: ProfileFactor, c: f64, r: f64, nu: bool) -> Model {
-        Self::with_form(f, pb, prof, c, r, nu, false)
-    }
+/// How far a piece's integrand is analytic: the largest `rho` of a
+/// Bernstein ellipse about `[c - r, c + r]` that avoids the singularities
+/// (module docs: the poles `+- i` and the phase's `+- i y`, in `nu` the
+/// essential singularity at 0, a non-integer `cos^e`'s branch points), with
+/// the semi-major axes through `+- i` and `+- i y` that the bound reuses.
+#[derive(Clone, Copy)]
+struct Reach {
+    rho_max: f64,
+    s_one: f64,
+    s_y: [f64; 2],
+}
 
-    /// The interpolation form of [`super::product`] on `[c - r, c + r]` of the
-    /// `nu` side: the ellipse need not exclude `nu = 0` (the kernel is integrated exactly).
-    pub(super) fn interp(f: &Frame, pb: &PhaseBound, prof: ProfileFactor, c: f64, r: f64) -> Model {
-        Self::with_form(f, pb, prof, c, r, false, true)
-    }
-
-    fn with_form(f: &Frame, pb: &PhaseBound, prof: ProfileFactor, c: f64, r: f64, nu: bool, interp: bool) -> Model {
+impl Reach {
+    #[inline(always)]
+    fn of(pb: &PhaseBound, prof: &ProfileFactor, c: f64, r: f64, nu: bool) -> Reach {
         let (terms, n_terms) = (pb.terms, pb.n);
         let s_one = semi_major(c, r, 1.0);
         let mut s_y = [0.0; 2];
@@ -611,7 +614,91 @@ impl Model {
             a_max = a_max.min(math::abs(c) / r);
         }
         a_max = a_max.min(prof.a_limit(c, r));
-        let rho_max = a_max + math::sqrt((a_max * a_max - 1.0).max(0.0));
+        Reach {
+            rho_max: a_max + math::sqrt((a_max * a_max - 1.0).max(0.0)),
+            s_one,
+            s_y,
+        }
+    }
+}
+
+/// Whether a Gauss piece with reach `rho_max` is declined whatever its
+/// bound's factors: no `rho` point of the grid can give at most
+/// [`MAX_GAUSS`] nodes for the target `log_tol + log_est` ([`gauss_piece`]).
+///
+/// Why (in exact arithmetic, then the margins): at a grid point `rho <
+/// rho_max`, `lb = kernel + ln(r 64 P / (15 (rho^2 - 1))) + LN_MARGIN + lp`
+/// ([`Model::log_b0_parts`], [`Model::kernel_rates`]); `P e^{lp}` bounds
+/// `|g|` on the ellipse, so at its centre, `P e^{lp} >= |g(c)| = p_mid`; the
+/// kernel's term is at least its value at the piece's near end (in `v`,
+/// `-H (c - r a)` is at least `-H (c - r)`; in `nu`, `-H (c - r a)/(c + r
+/// a)^2` is at least `-H/c`), which is [`log_first_guess`]'s `log_k` less
+/// the `ln` of a length at most `2 r`. So `lb - log_tol - log_est` is at
+/// least `E = ln(32 / (15 (rho_max^2 - 1))) - log_tol` and, with `ln rho <=
+/// L = ln rho_max`, every point's node count `1 + (lb - target) / (2 ln
+/// rho)` is at least `1 + E / (2 L)`. Margins: the four [`fast_ln`] on
+/// either side (1.4e-5 each, absolute), against `LN_MARGIN` and 1e-4 more
+/// here. `rho_max <= 1` (or not a number): the grid is empty, no rule
+/// either. The same decisions, bit for bit (test
+/// `hopeless_pieces_are_declined_by_the_full_bound`).
+#[inline]
+fn hopeless(rho_max: f64, log_tol: f64) -> bool {
+    if !(rho_max > 1.0 && rho_max.is_finite()) {
+        return true;
+    }
+    // without a logarithm where it cannot hold (nearly every piece): with
+    // L = ln rho_max, rho_max^2 - 1 >= 2 L, so hopeless needs 128 L <
+    // ln(16 / (15 L)) - log_tol, below 4.92 - log_tol where L >= 1/128; and
+    // L >= (rho_max - 1) / rho_max
+    if (rho_max - 1.0) * 128.0 >= rho_max * (4.92 - log_tol) {
+        return false;
+    }
+    let e = fast_ln(32.0 / (15.0 * (rho_max * rho_max - 1.0))) - log_tol - 1.5e-4;
+    let l = fast_ln(rho_max) + 3e-5;
+    e > 0.0 && l > 0.0 && 1.0 + e / (2.0 * l) > (MAX_GAUSS + 1) as f64
+}
+
+impl Model {
+    /// The Gauss model of the piece, or `None` where [`hopeless`] shows
+    /// before the `rho` grid that no rule of at most [`MAX_GAUSS`] nodes can
+    /// meet `e^{log_tol}` times the piece's first guess: the answer
+    /// [`Rates::nodes`] would give on the full model (see there), at the cost
+    /// of a comparison (two logarithms on the rare pieces near the limit).
+    fn new(f: &Frame, pb: &PhaseBound, prof: ProfileFactor, c: f64, r: f64, nu: bool, log_tol: f64) -> Option<Model> {
+        Self::build(f, pb, prof, c, r, nu, false, Some(log_tol))
+    }
+
+    /// The interpolation form of [`super::product`] on `[c - r, c + r]` of the
+    /// `nu` side: the ellipse need not exclude `nu = 0` (the kernel is integrated exactly).
+    pub(super) fn interp(f: &Frame, pb: &PhaseBound, prof: ProfileFactor, c: f64, r: f64) -> Model {
+        Self::with_form(f, pb, prof, c, r, false, true)
+    }
+
+    fn with_form(f: &Frame, pb: &PhaseBound, prof: ProfileFactor, c: f64, r: f64, nu: bool, interp: bool) -> Model {
+        match Self::build(f, pb, prof, c, r, nu, interp, None) {
+            Some(m) => m,
+            None => unreachable!("build declines only with a tolerance"),
+        }
+    }
+
+    /// The model; `None` only where `log_tol` is given and the piece is [`hopeless`].
+    #[allow(clippy::too_many_arguments)]
+    fn build(
+        f: &Frame,
+        pb: &PhaseBound,
+        prof: ProfileFactor,
+        c: f64,
+        r: f64,
+        nu: bool,
+        interp: bool,
+        log_tol: Option<f64>,
+    ) -> Option<Model> {
+        let reach = Reach::of(pb, &prof, c, r, nu && !interp);
+        if log_tol.is_some_and(|t| hopeless(reach.rho_max, t)) {
+            return None;
+        }
+        let (terms, n_terms) = (pb.terms, pb.n);
+        let Reach { rho_max, s_one, s_y } = reach;
         let mut m = Model {
             c,
             r,
@@ -664,7 +751,7 @@ impl Model {
             }
             m.fill();
         }
-        m
+        Some(m)
     }
 
     /// The same model for another channel of an RGB medium: `f` differs from
@@ -833,6 +920,7 @@ pub(super) struct Rates {
 impl Rates {
     /// The fewest nodes on the menu whose bound is below `e^{log_target}`,
     /// or `None`.
+    #[inline]
     fn nodes(&self, log_target: f64) -> Option<usize> {
         let mut best = f64::INFINITY;
         for k in 0..self.n {
@@ -936,6 +1024,7 @@ fn form_order(f: &Frame, n_c: usize) -> [usize; 2] {
 /// The logarithm of a first guess of a form's value (without `f.pre`):
 /// `p_mid = f / (1 + c^2)` at the middle times the kernel's integral over
 /// the piece, within a factor 2 (`v`: `e^{-H (c - r)} (1 - e^{-2 H r}) / H`).
+#[inline(always)]
 fn log_first_guess(f: &Frame, c: f64, r: f64, nu: bool, p_mid: f64) -> f64 {
     let log_k = if nu {
         f.log_shift - f.big_h / c + fast_ln(2.0 * r)
@@ -995,7 +1084,11 @@ pub(crate) fn gauss_piece(
     for &i in &form_order(f, n_c)[..n_c] {
         let (s, c, r, nu) = cands[i];
         let prof = ProfileFactor::new(f, s, regime)?;
-        let m = Model::new(f, &bounds[side_index(s)], prof, c, r, nu).rates();
+        let Some(m) = Model::new(f, &bounds[side_index(s)], prof, c, r, nu, log_tol) else {
+            // no rule of this form can pass (`hopeless`): as `nodes` = None
+            continue;
+        };
+        let m = m.rates();
         let log_est = log_first_guess(f, c, r, nu, f.f(s, c, regime) / (1.0 + c * c));
         if let Some(n) = m.nodes(log_tol + log_est) {
             if best.as_ref().is_none_or(|b| n < b.0) {
@@ -1084,9 +1177,10 @@ pub(crate) fn gauss_piece_rgb(
         return out;
     };
     let log_tol = fast_ln(tolerance) - LN_MARGIN;
-    // per form, made by the first channel that tries it: the model (or None
-    // where the profile has no factor) and the middle's f / (1 + c^2)
-    let mut shared: [Option<Option<(Model, f64)>>; 2] = [None, None];
+    // per form, made by the first channel that tries it: the model (the
+    // outer None where the profile has no factor, the inner where the form
+    // is `hopeless`) and the middle's f / (1 + c^2)
+    let mut shared: [Option<SharedForm>; 2] = [None, None];
     let mut choice: [Option<(usize, usize, Rates)>; 3] = [None, None, None];
     for ch in 0..3 {
         if !active[ch] {
@@ -1099,16 +1193,18 @@ pub(crate) fn gauss_piece_rgb(
             let (s, c, r, nu) = cands[j];
             let entry = shared[j].get_or_insert_with(|| {
                 ProfileFactor::new(f, s, regime).map(|prof| {
-                    (
-                        Model::new(f, &bounds[side_index(s)], prof, c, r, nu),
-                        f.f(s, c, regime) / (1.0 + c * c),
-                    )
+                    Model::new(f, &bounds[side_index(s)], prof, c, r, nu, log_tol)
+                        .map(|m| (m, f.f(s, c, regime) / (1.0 + c * c)))
                 })
             });
-            let Some((base, p_mid)) = entry else {
+            let Some(entry) = entry else {
                 // as gauss_piece's `?`
                 declined = true;
                 break;
+            };
+            // (the `hopeless` test does not depend on the channel)
+            let Some((base, p_mid)) = entry else {
+                continue;
             };
             let m = base.for_channel(f);
             let log_est = log_first_guess(f, c, r, nu, *p_mid);
@@ -1152,6 +1248,11 @@ pub(crate) fn gauss_piece_rgb(
     }
     out
 }
+
+/// [`gauss_piece_rgb`]'s per-form entry: `None` where the profile has no
+/// factor, `Some(None)` where the form is [`hopeless`], else the model and
+/// the middle's `f / (1 + c^2)`.
+type SharedForm = Option<Option<(Model, f64)>>;
 
 /// [`rule`] for the channels in `group` at once: `f / (1 + x^2)` at each node
 /// once, the kernel per channel; each channel's sum bit for bit [`rule`]'s
@@ -1457,6 +1558,118 @@ mod tests {
         assert!(chosen > 50, "{chosen}");
     }
 
+    /// [`hopeless`] only declines what the full bound declines: on every
+    /// kink-free piece of a spread of frames (point, cone and `cos^e` lights,
+    /// `e` up to 10 000 and non-integer; six phases; `sigma_t` from 1e-4 to
+    /// 100; near, far and unbounded rays), both candidate forms, at five
+    /// tolerances, a piece that `hopeless` turns down gets no node count from
+    /// the full model either, so `gauss_piece`'s decisions are unchanged.
+    #[test]
+    fn hopeless_pieces_are_declined_by_the_full_bound() {
+        let mut rnd = crate::test_util::uniform(20261222);
+        let profiles = [
+            Profile::Uniform,
+            Profile::cone(6.0, 11.0).unwrap(),
+            Profile::cone(0.5, 1.0).unwrap(),
+            Profile::cos_power(2.5).unwrap(),
+            Profile::cos_power(8.0).unwrap(),
+            Profile::cos_power(100.5).unwrap(),
+            Profile::cos_power(10000.0).unwrap(),
+        ];
+        let phases = [
+            Phase::Isotropic,
+            Phase::HenyeyGreenstein { g: 0.55 },
+            Phase::HenyeyGreenstein { g: -0.99 },
+            Phase::Schlick { k: 0.9 },
+            Phase::CornetteShanks { g: 0.7 },
+            Phase::DoubleHg {
+                g1: 0.9,
+                g2: -0.4,
+                weight: 0.6,
+            },
+        ];
+        let (mut pieces, mut hopeless_n, mut declined_n) = (0usize, 0usize, 0usize);
+        for case in 0..1500 {
+            let profile = profiles[case % profiles.len()];
+            let phase = phases[(case / profiles.len()) % phases.len()];
+            let sigma_t = 10f64.powf(-4.0 + 6.0 * rnd());
+            let pos = [4.0 * rnd() - 2.0, 10f64.powf(-3.0 + 4.0 * rnd()), 6.0 * rnd()];
+            let aim = [2.0 * rnd() - 1.0, 0.0, 8.0 * rnd()];
+            let axis = [aim[0] - pos[0], aim[1] - pos[1], aim[2] - pos[2]];
+            let light = match profile {
+                Profile::Uniform => Light::point(pos),
+                p => Light::spot(pos, axis, p),
+            };
+            let Ok(light) = light else {
+                continue;
+            };
+            let t_max = if case % 3 == 0 {
+                f64::INFINITY
+            } else {
+                10f64.powf(3.0 * rnd())
+            };
+            let Ok(ray) = Ray::new([0.0; 3], [0.1 * rnd(), 0.05 * rnd(), 1.0], 0.0, t_max) else {
+                continue;
+            };
+            let medium = Medium::new(0.5 * sigma_t, sigma_t, phase).unwrap();
+            let Ok(Geometry::Frame(f)) = Geometry::new(&ray, &medium, &light) else {
+                continue;
+            };
+            let pbs = PhaseBound::both(phase);
+            let mut ks = [0.0; crate::frame::MAX_KINKS];
+            for half in f.halves() {
+                let nk = f.kinks(half, &mut ks);
+                let mut lo = half.lo;
+                for &x in ks[..nk].iter().chain(core::iter::once(&half.hi)) {
+                    if !(x > lo) {
+                        continue;
+                    }
+                    let (a, b) = (lo, x);
+                    lo = x;
+                    let regime = f.regime(half.side, 0.5 * (a + b));
+                    if matches!(regime, Regime::Dark | Regime::Interval(_)) {
+                        continue;
+                    }
+                    let Some((cands, n_c)) = forms(half.side, a, b) else {
+                        continue;
+                    };
+                    for &(s, c, r, nu) in &cands[..n_c] {
+                        let Some(prof) = ProfileFactor::new(&f, s, regime) else {
+                            continue;
+                        };
+                        pieces += 1;
+                        let full = Model::with_form(&f, &pbs[side_index(s)], prof, c, r, nu, false).rates();
+                        let reach = Reach::of(&pbs[side_index(s)], &prof, c, r, nu);
+                        let log_est = log_first_guess(&f, c, r, nu, f.f(s, c, regime) / (1.0 + c * c));
+                        for tol in [0.25 * 1e-1, 0.25 * 1e-2, 0.25 * 1e-4, 0.25 * 1e-8, 0.25 * 1e-12] {
+                            let log_tol = fast_ln(tol) - LN_MARGIN;
+                            let n = full.nodes(log_tol + log_est);
+                            if n.is_none() {
+                                declined_n += 1;
+                            }
+                            if hopeless(reach.rho_max, log_tol) {
+                                hopeless_n += 1;
+                                assert!(
+                                    n.is_none(),
+                                    "{phase:?} {profile:?} sigma_t {sigma_t:e} [{a:e}, {b:e}] {s:?} tol {tol:e}: \
+                                     hopeless, but the full bound gives {n:?} nodes (rho_max {})",
+                                    reach.rho_max
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        std::println!(
+            "{pieces} pieces x 5 tolerances: {declined_n} declined by the full bound, {hopeless_n} of them by hopeless"
+        );
+        assert!(
+            pieces > 2000 && hopeless_n > 500 && hopeless_n < declined_n,
+            "{pieces} {hopeless_n} {declined_n}"
+        );
+    }
+
     /// The profile bounds (cone falloff, `cos^e` with integer and
     /// non-integer `e`, tabulated cubics): on every kink-free piece of a
     /// spread of frames, for both candidate forms and every node count of the
@@ -1534,7 +1747,7 @@ mod tests {
                     }
                     for (s, c, r, nu) in forms {
                         let prof = ProfileFactor::new(&f, s, regime).unwrap();
-                        let m = Model::new(&f, &pbs[side_index(s)], prof, c, r, nu);
+                        let m = Model::with_form(&f, &pbs[side_index(s)], prof, c, r, nu, false);
                         if m.n_rho == 0 {
                             continue;
                         }
