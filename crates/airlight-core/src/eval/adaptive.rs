@@ -41,7 +41,7 @@
 use crate::eval::cut::{Cut, CUT_SHARE};
 use crate::eval::taylor::with_order;
 use crate::eval::{Estimate, Method, Work};
-use crate::frame::{Frame, Side, MAX_KINKS};
+use crate::frame::{Frame, Side, ANALYTIC_KINKS, MAX_KINKS};
 use crate::light::Regime;
 use crate::math;
 use crate::moments::{rational_moments_ws, Workspace};
@@ -377,18 +377,27 @@ pub(crate) fn run_rgb<const N: usize>(fs: &[Frame; 3], active: [bool; 3], plan: 
 /// included), in order. Geometry only: the same intervals in every channel.
 #[inline(always)]
 fn intervals(f: &Frame, cut: &Cut, mut each: impl FnMut(Side, f64, f64, Regime, bool)) {
-    let mut kinks = [0.0; MAX_KINKS];
+    // (room for a tabulated profile's kinks only where there is one: 1 kB
+    // zeroed per array otherwise)
+    let (mut small, mut small_tmp) = ([0.0; ANALYTIC_KINKS], [0.0; ANALYTIC_KINKS]);
+    let (mut big, mut big_tmp);
+    let (kinks, tmp): (&mut [f64], &mut [f64]) = if f.kink_room() > ANALYTIC_KINKS {
+        big = [0.0; MAX_KINKS];
+        big_tmp = [0.0; MAX_KINKS];
+        (&mut big, &mut big_tmp)
+    } else {
+        (&mut small, &mut small_tmp)
+    };
     for half in f.halves() {
-        let k = f.kinks(half, &mut kinks);
+        let k = f.kinks(half, kinks);
         let kinks_below = if half.side == Side::Nu && half.lo > 0.0 {
-            let mut tmp = [0.0; MAX_KINKS];
             f.kinks(
                 crate::frame::Half {
                     side: Side::Nu,
                     lo: 0.0,
                     hi: half.lo,
                 },
-                &mut tmp,
+                tmp,
             )
         } else {
             0

@@ -13,14 +13,41 @@ use crate::math;
 /// `2 MAX_KNOTS` too.)
 pub const MAX_KINKS: usize = 2 * MAX_KNOTS;
 
+/// The most kinks on one half for a profile that is not tabulated: a cone's
+/// two cosines, two roots each.
+pub const ANALYTIC_KINKS: usize = 4;
+
 impl Frame<'_> {
+    /// The room [`Frame::kinks`] needs on one half: [`MAX_KINKS`] for a
+    /// tabulated profile, else [`ANALYTIC_KINKS`].
+    pub fn kink_room(&self) -> usize {
+        if let crate::light::Profile::Tabulated(_) = self.profile {
+            MAX_KINKS
+        } else {
+            ANALYTIC_KINKS
+        }
+    }
+
     /// The kink positions of the profile inside `(lo, hi)` on a side, sorted.
-    /// Returns the count (at most [`MAX_KINKS`]: two roots per kink cosine).
-    pub fn kinks(&self, half: Half, out: &mut [f64; MAX_KINKS]) -> usize {
-        let mut cs = [0.0; MAX_KNOTS];
-        let nc = self.profile.kinks(&mut cs);
+    /// Returns the count (at most [`MAX_KINKS`]: two roots per kink cosine;
+    /// at most [`ANALYTIC_KINKS`] for a profile that is not tabulated). `out`
+    /// must have room for them: [`MAX_KINKS`] always does ([`Frame::kink_room`]).
+    pub fn kinks(&self, half: Half, out: &mut [f64]) -> usize {
+        // (a tabulated profile's knots need MAX_KNOTS of room; the others'
+        // kink cosines, at most two, are not worth zeroing 512 bytes a call)
+        let mut small = [0.0; 2];
+        let mut big;
+        let cs: &[f64] = if let crate::light::Profile::Tabulated(_) = self.profile {
+            big = [0.0; MAX_KNOTS];
+            let nc = self.profile.kinks(&mut big);
+            &big[..nc]
+        } else {
+            let nc = self.profile.analytic_kinks(&mut small);
+            &small[..nc]
+        };
+        let cap = out.len().min(MAX_KINKS);
         let mut n = 0;
-        for &c in &cs[..nc] {
+        for &c in cs {
             // v side: (d_el - c) x^2 + 2 d_c x - (d_el + c) = 0
             // nu side: (d_el + c) x^2 - 2 d_c x - (d_el - c) = 0
             let (a, b, cc) = match half.side {
@@ -29,7 +56,7 @@ impl Frame<'_> {
             };
             let (roots, k) = quadratic_roots(a, b, cc);
             for &x in &roots[..k] {
-                if x > half.lo && x < half.hi && n < MAX_KINKS {
+                if x > half.lo && x < half.hi && n < cap {
                     out[n] = x;
                     n += 1;
                 }

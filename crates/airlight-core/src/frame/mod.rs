@@ -47,7 +47,7 @@ mod online;
 mod series;
 
 pub(crate) use build::{line_offset, on_line};
-pub use kinks::{quadratic_roots, MAX_KINKS};
+pub use kinks::{quadratic_roots, ANALYTIC_KINKS, MAX_KINKS};
 pub use online::OnLine;
 
 use crate::light::Profile;
