@@ -1034,6 +1034,27 @@ fn log_first_guess(f: &Frame, c: f64, r: f64, nu: bool, p_mid: f64) -> f64 {
     log_k + fast_ln(p_mid)
 }
 
+/// [`log_first_guess`] from `ln_2r = fast_ln(2 r)` and `ln_p = fast_ln(p_mid)`,
+/// which do not depend on the channel of an RGB medium, made once per form
+/// in [`gauss_piece_rgb`] (the same value bit for bit: `fast_ln` of `min(2 r,
+/// 1/H)` is `ln_2r` wherever the minimum is `2 r`; test
+/// `first_guess_from_shared_logs_is_bit_equal`).
+#[inline(always)]
+fn log_first_guess_from(f: &Frame, c: f64, r: f64, nu: bool, ln_2r: f64, ln_p: f64) -> f64 {
+    let log_k = if nu {
+        f.log_shift - f.big_h / c + ln_2r
+    } else {
+        let len = (2.0 * r).min(1.0 / f.big_h);
+        let ln_len = if len.to_bits() == (2.0 * r).to_bits() {
+            ln_2r
+        } else {
+            fast_ln(len)
+        };
+        f.log_shift - f.big_h * (c - r) + ln_len
+    };
+    log_k + ln_p
+}
+
 /// The node count up to which the first form's rule is kept without
 /// bounding the second. A second form's bound costs about as much as 8 to 10
 /// evaluations of the integrand (measured, thick-rayleigh): where the kernel
@@ -1194,7 +1215,7 @@ pub(crate) fn gauss_piece_rgb(
             let entry = shared[j].get_or_insert_with(|| {
                 ProfileFactor::new(f, s, regime).map(|prof| {
                     Model::new(f, &bounds[side_index(s)], prof, c, r, nu, log_tol)
-                        .map(|m| (m, f.f(s, c, regime) / (1.0 + c * c)))
+                        .map(|m| (m, fast_ln(2.0 * r), fast_ln(f.f(s, c, regime) / (1.0 + c * c))))
                 })
             });
             let Some(entry) = entry else {
@@ -1203,11 +1224,11 @@ pub(crate) fn gauss_piece_rgb(
                 break;
             };
             // (the `hopeless` test does not depend on the channel)
-            let Some((base, p_mid)) = entry else {
+            let Some((base, ln_2r, ln_p)) = entry else {
                 continue;
             };
             let m = base.for_channel(f);
-            let log_est = log_first_guess(f, c, r, nu, *p_mid);
+            let log_est = log_first_guess_from(f, c, r, nu, *ln_2r, *ln_p);
             if let Some(n) = m.nodes(log_tol + log_est) {
                 if best.as_ref().is_none_or(|b| n < b.0) {
                     best = Some((n, j, m));
@@ -1251,8 +1272,9 @@ pub(crate) fn gauss_piece_rgb(
 
 /// [`gauss_piece_rgb`]'s per-form entry: `None` where the profile has no
 /// factor, `Some(None)` where the form is [`hopeless`], else the model and
-/// the middle's `f / (1 + c^2)`.
-type SharedForm = Option<Option<(Model, f64)>>;
+/// the channel-independent logarithms of [`log_first_guess_from`]: of `2 r`
+/// and of the middle's `f / (1 + c^2)`.
+type SharedForm = Option<Option<(Model, f64, f64)>>;
 
 /// [`rule`] for the channels in `group` at once: `f / (1 + x^2)` at each node
 /// once, the kernel per channel; each channel's sum bit for bit [`rule`]'s
@@ -1556,6 +1578,37 @@ mod tests {
             }
         }
         assert!(chosen > 50, "{chosen}");
+    }
+
+    /// `log_first_guess_from` with the shared logarithms is
+    /// `log_first_guess` bit for bit, in both forms, where `2 r` or `1/H` is
+    /// the shorter length and where they tie.
+    #[test]
+    fn first_guess_from_shared_logs_is_bit_equal() {
+        let mut rnd = crate::test_util::uniform(20261223);
+        let mut ties = 0;
+        for k in 0..20_000 {
+            let sigma_t = 10f64.powf(-4.0 + 6.0 * rnd());
+            let medium = Medium::new(0.5 * sigma_t, sigma_t, Phase::HenyeyGreenstein { g: 0.5 }).unwrap();
+            let ray = Ray::new([0.0; 3], [0.0, 0.0, 1.0], 0.0, 10f64.powf(3.0 * rnd())).unwrap();
+            let light = Light::point([1.0 + rnd(), 0.3, 2.0 * rnd()]).unwrap();
+            let Geometry::Frame(f) = Geometry::new(&ray, &medium, &light).unwrap() else {
+                continue;
+            };
+            let c = 10f64.powf(-3.0 + 5.0 * rnd());
+            // every fourth: 2 r exactly 1/H (when that is a valid radius)
+            let r = if k % 4 == 0 { 0.5 / f.big_h } else { c * rnd() };
+            if (2.0 * r).to_bits() == (1.0 / f.big_h).to_bits() {
+                ties += 1;
+            }
+            let p_mid = 10f64.powf(-10.0 + 12.0 * rnd());
+            for nu in [false, true] {
+                let a = log_first_guess(&f, c, r, nu, p_mid);
+                let b = log_first_guess_from(&f, c, r, nu, fast_ln(2.0 * r), fast_ln(p_mid));
+                assert_eq!(a.to_bits(), b.to_bits(), "c {c:e} r {r:e} H {:e} nu {nu}", f.big_h);
+            }
+        }
+        assert!(ties > 1000, "{ties}");
     }
 
     /// [`hopeless`] only declines what the full bound declines: on every
