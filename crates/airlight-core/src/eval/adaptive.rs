@@ -76,6 +76,10 @@ struct Piece {
     /// `nu = 0` (no kink between 0 and the piece), so a piece near 0 may be
     /// expanded there.
     zero_ok: bool,
+    /// A plain Gauss rule's piece ([`super::bound::gauss_piece`]): its `err`
+    /// is its share of the tolerance, which splitting would not lower, so
+    /// the refinement splits only the other pieces.
+    gauss: bool,
     value: f64,
     err: f64,
 }
@@ -237,9 +241,31 @@ pub(crate) fn evaluate_planned_rgb(fs: &[Frame; 3], active: [bool; 3], plan: &Pl
     Some(e)
 }
 
-/// The share of the relative tolerance given to each plain Gauss piece (the
-/// loop stops at half the tolerance in all, the series pieces keep the rest).
-const GAUSS_SHARE: f64 = 0.25;
+/// auto's shares of the relative tolerance (issue 10): `(loop, gauss)`.
+/// The refinement stops when the pieces' summed error estimates are within
+/// `loop` times the tolerance of the total: all of it, or 3/4 where a
+/// kernel tail is cut ([`CUT_SHARE`], checked a posteriori, takes the
+/// rest). Each plain Gauss piece claims `gauss = 1/2` of the tolerance of
+/// its own value (its a-priori bound meets that), so that whatever the
+/// Gauss pieces claim (the integrand is positive: at most half the tolerance
+/// of the total), the series pieces keep at least a quarter; the loop splits
+/// only those (a Gauss piece's claim is its share, not lowered by
+/// splitting). The claimed error, cut included, is at most the tolerance.
+/// Before: the loop at 1/2 and the Gauss pieces at 1/4 in every case, so
+/// that at most 3/4 of the tolerance was ever claimed; measured (docs/bench,
+/// "The whole tolerance"): 2-10% fewer instructions in 22 of 25 categories,
+/// the stage's largest pixel error 2.2-2.4x closer to the tolerance.
+fn shares(cut: &Cut) -> (f64, f64) {
+    let loop_share = if cut.v_cut != f64::INFINITY {
+        1.0 - CUT_SHARE
+    } else {
+        1.0
+    };
+    (loop_share, 0.5)
+}
+
+/// The `adaptive` method's refinement target (no Gauss pieces, no cut).
+const ADAPTIVE_SHARE: f64 = 0.5;
 
 /// Kernel steepness `H R` up to which a piece goes to Gauss-Kronrod in hybrid mode.
 const GK_BETA_MAX: f64 = 2.0;
@@ -259,6 +285,7 @@ const WS_LEN: usize = 128;
 
 fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
     let (tolerance, hybrid) = (plan.tolerance, plan.hybrid);
+    let (loop_share, gauss_share) = if hybrid { shares(cut) } else { (ADAPTIVE_SHARE, 0.0) };
     // made by the first series piece: an evaluation whose pieces are all
     // plain Gauss rules or Gauss-Kronrod panels does not zero its 4 kB
     // (measured: 5% of auto's time on point-far at 1e-2)
@@ -273,7 +300,7 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
         // kink-free interval when its a-priori bound says that at most
         // MAX_GAUSS nodes meet the tolerance ([`super::bound`])
         let gauss = if hybrid && regime != Regime::Dark && len < MAX_PIECES {
-            super::bound::gauss_piece(f, &plan.bounds, side, regime, lo, x, GAUSS_SHARE * tolerance)
+            super::bound::gauss_piece(f, &plan.bounds, side, regime, lo, x, gauss_share * tolerance)
         } else {
             None
         };
@@ -284,6 +311,7 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
                 b: x,
                 regime,
                 zero_ok,
+                gauss: true,
                 value,
                 err,
             });
@@ -294,7 +322,7 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
             series_interval::<N>(f, plan, side, lo, x, regime, zero_ok, &mut store, &mut len, &mut sc);
         }
     });
-    refine::<N>(f, plan, &mut store, len, gauss_pieces, gauss_evals, &mut sc)
+    refine::<N>(f, plan, loop_share, &mut store, len, gauss_pieces, gauss_evals, &mut sc)
 }
 
 /// [`run`] for the channels of an RGB medium at once (`auto`'s hybrid plan,
@@ -308,6 +336,7 @@ fn run<const N: usize>(f: &Frame, plan: &Plan, cut: &Cut) -> Estimate {
 /// the rest is the same code on the same frame).
 pub(crate) fn run_rgb<const N: usize>(fs: &[Frame; 3], active: [bool; 3], plan: &Plan) -> [Estimate; 3] {
     let tolerance = plan.tolerance;
+    let (loop_share, gauss_share) = shares(&Cut::NONE);
     let first = active.iter().position(|&a| a).unwrap_or(0);
     let mut sc: [Option<Scratch>; 3] = [None, None, None];
     let mut store = [[core::mem::MaybeUninit::<Piece>::uninit(); MAX_PIECES]; 3];
@@ -321,7 +350,7 @@ pub(crate) fn run_rgb<const N: usize>(fs: &[Frame; 3], active: [bool; 3], plan: 
         for c in 0..3 {
             room[c] = active[c] && len[c] < MAX_PIECES;
         }
-        let gauss = super::bound::gauss_piece_rgb(fs, room, &plan.bounds, side, regime, lo, x, GAUSS_SHARE * tolerance);
+        let gauss = super::bound::gauss_piece_rgb(fs, room, &plan.bounds, side, regime, lo, x, gauss_share * tolerance);
         for c in 0..3 {
             if !active[c] {
                 continue;
@@ -333,6 +362,7 @@ pub(crate) fn run_rgb<const N: usize>(fs: &[Frame; 3], active: [bool; 3], plan: 
                     b: x,
                     regime,
                     zero_ok,
+                    gauss: true,
                     value,
                     err,
                 });
@@ -361,6 +391,7 @@ pub(crate) fn run_rgb<const N: usize>(fs: &[Frame; 3], active: [bool; 3], plan: 
             out[c] = refine::<N>(
                 &fs[c],
                 plan,
+                loop_share,
                 &mut store[c],
                 len[c],
                 gauss_pieces[c],
@@ -472,6 +503,7 @@ fn series_interval<const N: usize>(
                 b: NEAR_ZERO * x,
                 regime,
                 zero_ok: false,
+                gauss: false,
                 value: 0.0,
                 err: 0.0,
             };
@@ -493,6 +525,7 @@ fn series_interval<const N: usize>(
                 b,
                 regime,
                 zero_ok,
+                gauss: false,
                 value: 0.0,
                 err: 0.0,
             };
@@ -508,12 +541,15 @@ fn series_interval<const N: usize>(
     }
 }
 
-/// The error-driven loop over `store[..len]`: bisects the piece of largest
-/// error until the total error is below half the tolerance (or the pieces
-/// run out).
+/// The error-driven loop over `store[..len]`: bisects the series or
+/// Gauss-Kronrod piece of largest error (never a plain Gauss piece: see
+/// [`shares`]) until the total error is below `loop_share` times the
+/// tolerance (or the pieces run out, or none is left to split).
+#[allow(clippy::too_many_arguments)]
 fn refine<const N: usize>(
     f: &Frame,
     plan: &Plan,
+    loop_share: f64,
     store: &mut [core::mem::MaybeUninit<Piece>; MAX_PIECES],
     mut len: usize,
     gauss_pieces: u32,
@@ -527,7 +563,7 @@ fn refine<const N: usize>(
             unsafe { store[$i].assume_init_mut() }
         };
     }
-    let target = 0.5 * tolerance;
+    let target = loop_share * tolerance;
     let mut evaluations = len as u32 - gauss_pieces;
     loop {
         let (mut total, mut err) = (0.0, 0.0);
@@ -536,12 +572,12 @@ fn refine<const N: usize>(
             let p = *piece!(i);
             total += p.value;
             err += p.err;
-            if p.err > worst_err {
+            if !p.gauss && p.err > worst_err {
                 worst = i;
                 worst_err = p.err;
             }
         }
-        if len == 0 || err <= target * math::abs(total) || len + 1 > MAX_PIECES || !(err > 0.0) {
+        if len == 0 || err <= target * math::abs(total) || len + 1 > MAX_PIECES || !(worst_err > 0.0) {
             return Estimate::new(
                 total * f.pre,
                 Method::Adaptive { tolerance, terms },
@@ -893,4 +929,91 @@ fn underflows_inside(f: &Frame, p: &Piece) -> bool {
     let li = |x: f64| log_integrand(f, p.side, x, exponent);
     let hi = li(p.a).max(li(0.5 * (p.a + p.b))).max(li(p.b));
     hi + math::ln(p.b - p.a) > LN_FLOOR
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frame::Geometry;
+    use crate::light::Light;
+    use crate::medium::{Medium, Ray};
+    use crate::phase::Phase;
+
+    /// The refinement splits only the series pieces: a Gauss piece that
+    /// claims most of the loop's share (here 0.9 of the tolerance of the
+    /// total, the series piece 0.5: the Gauss piece is the worst piece and
+    /// the sum is over the target)
+    /// keeps its value and its claim, and the series piece beside it is
+    /// split until the sum is within the target; the total is then within
+    /// the tolerance of the reference. With the loop free to split the Gauss
+    /// piece (before the `gauss` flag), it replaced the claim by a series
+    /// piece's estimate, and this test fails.
+    #[test]
+    fn refine_splits_series_pieces_not_gauss_pieces() {
+        let tol = 1e-4;
+        for (phase, pos) in [
+            (Phase::HenyeyGreenstein { g: 0.9 }, [1.0, 0.5, 3.0]),
+            (Phase::Isotropic, [0.3, -2.0, 1.0]),
+            (Phase::Rayleigh, [-1.5, 0.2, 7.0]),
+        ] {
+            let ray = Ray::new([0.0; 3], [0.0, 0.0, 1.0], 0.0, 10.0).unwrap();
+            let medium = Medium::new(0.05, 0.1, phase).unwrap();
+            let light = Light::point(pos).unwrap();
+            let Ok(Geometry::Frame(f)) = Geometry::new(&ray, &medium, &light) else {
+                panic!("no frame")
+            };
+            let plan = Plan::new(f.phase, tol, 0, true);
+            let half = f.halves().find(|h| h.side == Side::V).expect("a v half");
+            let mid = 0.5 * (half.lo + half.hi);
+            let (gv, _, _) =
+                super::super::bound::gauss_piece(&f, &plan.bounds, Side::V, Regime::Full, half.lo, mid, 1e-12)
+                    .expect("a Gauss rule on the v half's first half");
+            let mut sc = None;
+            let mut store = [core::mem::MaybeUninit::<Piece>::uninit(); MAX_PIECES];
+            let mut series = Piece {
+                side: Side::V,
+                a: mid,
+                b: half.hi,
+                regime: Regime::Full,
+                zero_ok: false,
+                gauss: false,
+                value: 0.0,
+                err: 0.0,
+            };
+            with_order!(plan.terms, N => eval_any::<N>(&f, &mut series, &plan, &mut sc));
+            // the series piece's estimate set to half the tolerance of the
+            // total: with the claim, 1.4 times the target, so the loop must
+            // split, and the Gauss piece is the worst piece
+            series.err = 0.5 * tol * (gv + series.value);
+            let claim = 0.9 * tol * (gv + series.value);
+            store[0].write(Piece {
+                side: Side::V,
+                a: half.lo,
+                b: mid,
+                regime: Regime::Full,
+                zero_ok: false,
+                gauss: true,
+                value: gv,
+                err: claim,
+            });
+            store[1].write(series);
+            let e = with_order!(plan.terms, N => refine::<N>(&f, &plan, 1.0, &mut store, 2, 1, 8, &mut sc));
+            let total = e.value / f.pre;
+            assert!(
+                e.error_estimate / f.pre >= claim,
+                "{phase:?}: the Gauss piece's claim was dropped"
+            );
+            assert!(e.error_estimate <= tol * e.value.abs(), "{phase:?}: {e:?}");
+            assert!(e.work.pieces > 1, "{phase:?}: the series piece was not split");
+            // the reference over the same two pieces: the v half from lo to hi
+            let n = 200;
+            let r: f64 = (0..n)
+                .map(|k| {
+                    let at = |k: usize| half.lo + (half.hi - half.lo) * k as f64 / n as f64;
+                    crate::quad::gk15(&mut |x: f64| f.integrand(Side::V, x) / f.pre, at(k), at(k + 1)).0
+                })
+                .sum();
+            assert!((total - r).abs() <= tol * r, "{phase:?}: {total} vs {r}");
+        }
+    }
 }

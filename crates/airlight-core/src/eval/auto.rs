@@ -27,8 +27,8 @@
 //!    bound (from the distance to the nearest singularity: the poles `+- i`
 //!    and the phase's `+- i s`, a non-integer `cos^e`'s branch points, the
 //!    kernel's and the profile's growth on the ellipse, `nu = 0`) says that a plain
-//!    Gauss-Legendre rule of at most 64 nodes meets a quarter of the
-//!    tolerance gets the fewest such nodes, and nothing else (no estimate
+//!    Gauss-Legendre rule of at most 64 nodes meets half the tolerance
+//!    gets the fewest such nodes, and nothing else (no estimate
 //!    computed and thrown away). Rigorous: the bound itself (for the
 //!    integrand in exact arithmetic). Not rigorous, so checked a posteriori:
 //!    the relative tolerance is measured against the rule's own value (a first
@@ -46,7 +46,10 @@
 //!    where the kernel is steep over it (`H R > 2`) and by one Gauss-Kronrod
 //!    7-15 panel where it is gentle and 15 plain evaluations are cheaper
 //!    ([`adaptive::evaluate_hybrid`]; measured in docs/bench: at loose
-//!    tolerances a baseline rule beat the series pieces in thin media); if that ends with an
+//!    tolerances a baseline rule beat the series pieces in thin media),
+//!    the bisection splitting only these pieces until all the pieces'
+//!    claims together are within the tolerance (3/4 of it where a tail is
+//!    cut; the Gauss pieces claim at most half of it); if that ends with an
 //!    error estimate above 10x the tolerance (out of pieces) or a non-finite
 //!    number, the `reference` quadrature.
 //!
