@@ -252,9 +252,11 @@ pub(crate) fn evaluate_planned_rgb(fs: &[Frame; 3], active: [bool; 3], plan: &Pl
 /// only those (a Gauss piece's claim is its share, not lowered by
 /// splitting). The claimed error, cut included, is at most the tolerance.
 /// Before: the loop at 1/2 and the Gauss pieces at 1/4 in every case, so
-/// that at most 3/4 of the tolerance was ever claimed; measured (docs/bench,
-/// "The whole tolerance"): 2-10% fewer instructions in 22 of 25 categories,
-/// the stage's largest pixel error 2.2-2.4x closer to the tolerance.
+/// that at most 3/4 of the tolerance was ever claimed. Measured (docs/bench,
+/// "The whole tolerance"): at a given tolerance 0-11% fewer instructions a
+/// query in the bench's categories (3% on the stage), the errors 1.7-2.9x
+/// larger and so closer to the tolerance; at a given achieved error the
+/// stage costs the same.
 fn shares(cut: &Cut) -> (f64, f64) {
     let loop_share = if cut.v_cut != f64::INFINITY {
         1.0 - CUT_SHARE
