@@ -493,8 +493,8 @@ impl Profile {
     }
 
     /// [`Profile::kinks`] of a profile that is not tabulated (at most two
-    /// cosines, in the same order); 0 for a tabulated one.
-    pub(crate) fn analytic_kinks(&self, out: &mut [f64; 2]) -> usize {
+    /// cosines; `out` needs room for two); 0 for a tabulated one.
+    pub(crate) fn analytic_kinks(&self, out: &mut [f64]) -> usize {
         match *self {
             Profile::Uniform | Profile::Tabulated(_) => 0,
             Profile::CosPower { .. } => {
@@ -513,16 +513,7 @@ impl Profile {
     /// written to `out`; returns how many.
     pub fn kinks(&self, out: &mut [f64; MAX_KNOTS]) -> usize {
         match *self {
-            Profile::Uniform => 0,
-            Profile::CosPower { .. } => {
-                out[0] = 0.0;
-                1
-            }
-            Profile::Cone(c) => {
-                out[0] = c.cos_outer;
-                out[1] = c.cos_inner;
-                2
-            }
+            Profile::Uniform | Profile::CosPower { .. } | Profile::Cone(_) => self.analytic_kinks(out),
             Profile::Tabulated(ref t) => {
                 let mut k = 0;
                 for i in 0..t.n {
@@ -776,29 +767,6 @@ fn powi_small<S: Scalar>(c: S, mut n: u32) -> S {
 mod tests {
     use super::*;
     use crate::series::Series;
-
-    /// `analytic_kinks` (what `Frame::kinks` reads for a profile that is not
-    /// tabulated) gives `kinks`' cosines in `kinks`' order.
-    #[test]
-    fn analytic_kinks_are_the_kinks() {
-        let profiles = [
-            Profile::Uniform,
-            Profile::cos_power(1.0).unwrap(),
-            Profile::cos_power(37.5).unwrap(),
-            Profile::cone(6.0, 11.0).unwrap(),
-            Profile::cone(0.5, 89.0).unwrap(),
-            Profile::cone(30.0, 30.5).unwrap(),
-        ];
-        for p in profiles {
-            let (mut all, mut two) = ([0.0; MAX_KNOTS], [0.0; 2]);
-            let n = p.kinks(&mut all);
-            assert_eq!(p.analytic_kinks(&mut two), n, "{p:?}");
-            assert!(n <= 2);
-            for k in 0..n {
-                assert_eq!(two[k].to_bits(), all[k].to_bits(), "{p:?}");
-            }
-        }
-    }
 
     #[test]
     fn cone_is_gltf_attenuation() {

@@ -1511,6 +1511,25 @@ mod tests {
     /// The node counts of the looseness statistic (the menu before it was refined).
     const LOOSENESS_NODES: [usize; 10] = [3, 4, 6, 8, 12, 16, 24, 32, 48, 64];
 
+    /// The kink-free intervals of `f`'s halves, split at the profile's
+    /// kinks as `adaptive::intervals` splits them (without a cut), each with
+    /// its regime at the middle: `(side, a, b, regime)`.
+    fn kink_free_pieces(f: &Frame) -> alloc::vec::Vec<(Side, f64, f64, Regime)> {
+        let mut out = alloc::vec::Vec::new();
+        let mut ks = [0.0; crate::frame::MAX_KINKS];
+        for half in f.halves() {
+            let nk = f.kinks(half, &mut ks);
+            let mut lo = half.lo;
+            for &x in ks[..nk].iter().chain(core::iter::once(&half.hi)) {
+                if x > lo {
+                    out.push((half.side, lo, x, f.regime(half.side, 0.5 * (lo + x))));
+                    lo = x;
+                }
+            }
+        }
+        out
+    }
+
     /// 64 panels of 64-node Gauss-Legendre, graded towards `lo` (where a
     /// forward peak sits): far below every bound tested.
     fn composite(g: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> f64 {
@@ -1669,46 +1688,35 @@ mod tests {
                 continue;
             };
             let pbs = PhaseBound::both(phase);
-            let mut ks = [0.0; crate::frame::MAX_KINKS];
-            for half in f.halves() {
-                let nk = f.kinks(half, &mut ks);
-                let mut lo = half.lo;
-                for &x in ks[..nk].iter().chain(core::iter::once(&half.hi)) {
-                    if !(x > lo) {
-                        continue;
-                    }
-                    let (a, b) = (lo, x);
-                    lo = x;
-                    let regime = f.regime(half.side, 0.5 * (a + b));
-                    if matches!(regime, Regime::Dark | Regime::Interval(_)) {
-                        continue;
-                    }
-                    let Some((cands, n_c)) = forms(half.side, a, b) else {
+            for (side, a, b, regime) in kink_free_pieces(&f) {
+                if matches!(regime, Regime::Dark | Regime::Interval(_)) {
+                    continue;
+                }
+                let Some((cands, n_c)) = forms(side, a, b) else {
+                    continue;
+                };
+                for &(s, c, r, nu) in &cands[..n_c] {
+                    let Some(prof) = ProfileFactor::new(&f, s, regime) else {
                         continue;
                     };
-                    for &(s, c, r, nu) in &cands[..n_c] {
-                        let Some(prof) = ProfileFactor::new(&f, s, regime) else {
-                            continue;
-                        };
-                        pieces += 1;
-                        let full = Model::with_form(&f, &pbs[side_index(s)], prof, c, r, nu, false).rates();
-                        let reach = Reach::of(&pbs[side_index(s)], &prof, c, r, nu);
-                        let log_est = log_first_guess(&f, c, r, nu, f.f(s, c, regime) / (1.0 + c * c));
-                        for tol in [0.25 * 1e-1, 0.25 * 1e-2, 0.25 * 1e-4, 0.25 * 1e-8, 0.25 * 1e-12] {
-                            let log_tol = fast_ln(tol) - LN_MARGIN;
-                            let n = full.nodes(log_tol + log_est);
-                            if n.is_none() {
-                                declined_n += 1;
-                            }
-                            if hopeless(reach.rho_max, log_tol) {
-                                hopeless_n += 1;
-                                assert!(
-                                    n.is_none(),
-                                    "{phase:?} {profile:?} sigma_t {sigma_t:e} [{a:e}, {b:e}] {s:?} tol {tol:e}: \
+                    pieces += 1;
+                    let full = Model::with_form(&f, &pbs[side_index(s)], prof, c, r, nu, false).rates();
+                    let reach = Reach::of(&pbs[side_index(s)], &prof, c, r, nu);
+                    let log_est = log_first_guess(&f, c, r, nu, f.f(s, c, regime) / (1.0 + c * c));
+                    for tol in [0.25 * 1e-1, 0.25 * 1e-2, 0.25 * 1e-4, 0.25 * 1e-8, 0.25 * 1e-12] {
+                        let log_tol = fast_ln(tol) - LN_MARGIN;
+                        let n = full.nodes(log_tol + log_est);
+                        if n.is_none() {
+                            declined_n += 1;
+                        }
+                        if hopeless(reach.rho_max, log_tol) {
+                            hopeless_n += 1;
+                            assert!(
+                                n.is_none(),
+                                "{phase:?} {profile:?} sigma_t {sigma_t:e} [{a:e}, {b:e}] {s:?} tol {tol:e}: \
                                      hopeless, but the full bound gives {n:?} nodes (rho_max {})",
-                                    reach.rho_max
-                                );
-                            }
+                                reach.rho_max
+                            );
                         }
                     }
                 }
@@ -1774,66 +1782,49 @@ mod tests {
                 continue;
             };
             let pbs = PhaseBound::both(phase);
-            let mut ks = [0.0; crate::frame::MAX_KINKS];
-            for half in f.halves() {
-                let nk = f.kinks(half, &mut ks);
-                let mut lo = half.lo;
-                for &x in ks[..nk].iter().chain(core::iter::once(&half.hi)) {
-                    if !(x > lo) {
+            for (side, a, b, regime) in kink_free_pieces(&f) {
+                if matches!(regime, Regime::Dark | Regime::Full) {
+                    continue;
+                }
+                // the two forms of gauss_piece
+                let Some((cands, n_c)) = forms(side, a, b) else {
+                    continue;
+                };
+                for &(s, c, r, nu) in &cands[..n_c] {
+                    let prof = ProfileFactor::new(&f, s, regime).unwrap();
+                    let m = Model::with_form(&f, &pbs[side_index(s)], prof, c, r, nu, false);
+                    if m.n_rho == 0 {
                         continue;
                     }
-                    let (a, b) = (lo, x);
-                    lo = x;
-                    let regime = f.regime(half.side, 0.5 * (a + b));
-                    if matches!(regime, Regime::Dark | Regime::Full) {
-                        continue;
-                    }
-                    // the two forms of gauss_piece
-                    let mut forms = alloc::vec![];
-                    match half.side {
-                        Side::V => forms.push((Side::V, 0.5 * (a + b), 0.5 * (b - a), false)),
-                        Side::Nu if a > 0.0 => {
-                            forms.push((Side::V, 0.5 * (1.0 / a + 1.0 / b), 0.5 * (1.0 / a - 1.0 / b), false));
-                            forms.push((Side::Nu, 0.5 * (a + b), 0.5 * (b - a), true));
-                        }
-                        Side::Nu => {}
-                    }
-                    for (s, c, r, nu) in forms {
-                        let prof = ProfileFactor::new(&f, s, regime).unwrap();
-                        let m = Model::with_form(&f, &pbs[side_index(s)], prof, c, r, nu, false);
-                        if m.n_rho == 0 {
-                            continue;
-                        }
-                        let g = |z: f64| {
-                            let k = if nu {
-                                f.log_shift - f.big_h / z
-                            } else {
-                                f.log_shift - f.big_h * z
-                            };
-                            math::exp(k) * f.f(s, z, regime) / (1.0 + z * z)
+                    let g = |z: f64| {
+                        let k = if nu {
+                            f.log_shift - f.big_h / z
+                        } else {
+                            f.log_shift - f.big_h * z
                         };
-                        let exact = composite(&g, c - r, c + r);
-                        for n in NODES {
-                            let q = rule(&f, s, regime, c, r, nu, n);
-                            let bound = (0..m.n_rho)
-                                .map(|k| m.lb[k] - 2.0 * (n - 1) as f64 * m.lr[k])
-                                .fold(f64::INFINITY, f64::min)
-                                .exp();
-                            let err = (q - exact).abs();
-                            assert!(
-                                err <= bound + 1e-13 * exact.abs(),
-                                "{profile:?} {phase:?} sigma_t {sigma_t} {s:?} nu-form {nu} [{}, {}] n {n}: \
+                        math::exp(k) * f.f(s, z, regime) / (1.0 + z * z)
+                    };
+                    let exact = composite(&g, c - r, c + r);
+                    for n in NODES {
+                        let q = rule(&f, s, regime, c, r, nu, n);
+                        let bound = (0..m.n_rho)
+                            .map(|k| m.lb[k] - 2.0 * (n - 1) as f64 * m.lr[k])
+                            .fold(f64::INFINITY, f64::min)
+                            .exp();
+                        let err = (q - exact).abs();
+                        assert!(
+                            err <= bound + 1e-13 * exact.abs(),
+                            "{profile:?} {phase:?} sigma_t {sigma_t} {s:?} nu-form {nu} [{}, {}] n {n}: \
                                  error {err:e} above the bound {bound:e} (value {exact:e})",
-                                c - r,
-                                c + r
-                            );
-                            checked += 1;
-                            // the looseness statistic over the first menu's node
-                            // counts, so that it compares with the figures quoted
-                            // in docs/numerics.md (the bound is checked at all)
-                            if err > 1e-12 * exact.abs() && bound.is_finite() && LOOSENESS_NODES.contains(&n) {
-                                logs.push((bound / err).log10());
-                            }
+                            c - r,
+                            c + r
+                        );
+                        checked += 1;
+                        // the looseness statistic over the first menu's node
+                        // counts, so that it compares with the figures quoted
+                        // in docs/numerics.md (the bound is checked at all)
+                        if err > 1e-12 * exact.abs() && bound.is_finite() && LOOSENESS_NODES.contains(&n) {
+                            logs.push((bound / err).log10());
                         }
                     }
                 }
